@@ -1,0 +1,125 @@
+//! What `rayproof check` prints for a case: the exact verdict, the f32
+//! verdict of the slides' form, every other f32 form under `variants`, and
+//! whether each agrees (see `shared/spec/cases.md`).
+//!
+//! When a case carries `expect`, the report adds `expect_ok`: whether the
+//! exact verdict matches every field `expect` gives (`hit`, `t`,
+//! `location`, `winding`, `crossings`).
+
+use crate::Query;
+use crate::case::{Case, num};
+use crate::exact::{fraction, parse_fraction, round_to_f32, ulps};
+use crate::query::{ExactVerdict, F32Verdict};
+use serde_json::{Map, Value, json};
+
+/// The exact verdict as the JSON object `check` prints.
+/// 2D queries (`planar`) have no `t` and print none.
+pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
+    let mut m = Map::new();
+    m.insert("hit".into(), Value::Bool(e.hit));
+    if !planar {
+        m.insert("t".into(), e.t.as_ref().map_or(Value::Null, |t| Value::String(fraction(t))));
+        m.insert("t_f32".into(), e.t.as_ref().map_or(Value::Null, |t| num(round_to_f32(t))));
+    }
+    m.insert("location".into(), e.location.map_or(Value::Null, |l| Value::String(l.name().into())));
+    if let Some(w) = e.winding {
+        m.insert("winding".into(), json!(w));
+    }
+    if let Some(c) = e.crossings {
+        m.insert("crossings".into(), json!(c));
+    }
+    Value::Object(m)
+}
+
+/// `t_ulps` of an f32 answer against the exact one: the distance from the
+/// f32 `t` to the f32 nearest the exact `t`, when both hit.
+pub fn t_ulps(f: &F32Verdict, e: &ExactVerdict) -> Option<u64> {
+    match (f.t, &e.t) {
+        (Some(t), Some(exact)) if f.hit && e.hit => Some(ulps(t, round_to_f32(exact))),
+        _ => None,
+    }
+}
+
+fn f32_value(f: &F32Verdict, e: &ExactVerdict, planar: bool, with_agree: bool) -> Value {
+    let mut m = Map::new();
+    m.insert("hit".into(), Value::Bool(f.hit));
+    if !planar {
+        m.insert("t".into(), f.t.map_or(Value::Null, num));
+    }
+    if let Some(w) = f.winding {
+        m.insert("winding".into(), json!(w));
+    }
+    if let Some(c) = f.crossings {
+        m.insert("crossings".into(), json!(c));
+    }
+    if with_agree {
+        m.insert("agree".into(), Value::Bool(f.agrees(e)));
+        if let Some(u) = t_ulps(f, e) {
+            m.insert("t_ulps".into(), json!(u));
+        }
+    }
+    Value::Object(m)
+}
+
+/// Whether the exact verdict matches the case's `expect` object, field by
+/// field; `None` when the case has no `expect`. An `expect` that is not an
+/// object, or holds a field of the wrong type, does not match.
+pub fn expect_ok(case: &Case, e: &ExactVerdict) -> Option<bool> {
+    let expect = case.extra.get("expect")?;
+    let Some(expect) = expect.as_object() else {
+        return Some(false);
+    };
+    let ok = expect.iter().all(|(k, v)| match k.as_str() {
+        "hit" => v.as_bool() == Some(e.hit),
+        "t" => match v {
+            Value::Null => e.t.is_none(),
+            Value::String(s) => parse_fraction(s).is_some_and(|t| e.t.as_ref() == Some(&t)),
+            _ => false,
+        },
+        "location" => match v {
+            Value::Null => e.location.is_none(),
+            Value::String(s) => e.location.is_some_and(|l| l.name() == s),
+            _ => false,
+        },
+        "winding" => v.as_i64().is_some() && v.as_i64() == e.winding,
+        "crossings" => v.as_u64().is_some() && v.as_u64() == e.crossings,
+        _ => true,
+    });
+    Some(ok)
+}
+
+/// The whole report line for a case read from line `line`.
+pub fn report(line: usize, case: &Case) -> Value {
+    let exact = case.query.exact();
+    let forms = case.query.run_forms();
+    let planar = matches!(case.query, Query::Crossing(_) | Query::Winding(_));
+    let mut m = Map::new();
+    m.insert("line".into(), json!(line));
+    m.insert("query".into(), Value::String(case.query.name().into()));
+    if let Some(name) = case.name() {
+        m.insert("name".into(), Value::String(name.into()));
+    }
+    m.insert("exact".into(), exact_value(&exact, planar));
+    let primary = &forms[0].verdict;
+    m.insert("f32".into(), f32_value(primary, &exact, planar, false));
+    m.insert("agree".into(), Value::Bool(primary.agrees(&exact)));
+    if let Some(u) = t_ulps(primary, &exact) {
+        m.insert("t_ulps".into(), json!(u));
+    }
+    if forms.len() > 1 {
+        let variants: Map<String, Value> = forms[1..]
+            .iter()
+            .map(|f| (f.form.to_string(), f32_value(&f.verdict, &exact, planar, true)))
+            .collect();
+        m.insert("variants".into(), Value::Object(variants));
+    }
+    if let Some(ok) = expect_ok(case, &exact) {
+        m.insert("expect_ok".into(), Value::Bool(ok));
+    }
+    Value::Object(m)
+}
+
+/// The error line for an unreadable item.
+pub fn error_line(line: usize, error: &dyn std::fmt::Display) -> Value {
+    json!({"line": line, "error": error.to_string()})
+}

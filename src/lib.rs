@@ -1,0 +1,125 @@
+//! # rayproof
+//!
+//! Verified ray-casting predicates and the robustness harness that proves
+//! them. Every test of the MIT 6.837 "Ray Casting II" lecture — the slab
+//! test, crossings, winding numbers, barycentric (Cramer) and Plücker
+//! triangle tests, and ray versus polygon — exists in f32, as the slides
+//! write it, and in exact rational arithmetic (GMP through `rug`), deciding
+//! from the f32 inputs converted without rounding.
+//!
+//! * [`geom`]: validated plain data (rays, boxes, triangles, polygons).
+//! * [`exact`]: f32 → rationals, and correct rounding back.
+//! * [`query`]: one module per test, its statement in the module doc, f32
+//!   and exact side by side.
+//! * [`Query`]: the registry. Everything that runs many queries (the
+//!   `check` command, the campaign, the fuzz targets, the corpus replay)
+//!   reaches the tests through it.
+//! * [`case`]: the shared case-file format; [`check`]: what `check` prints.
+//!
+//! ```
+//! use rayproof::case::parse_line;
+//! let case = parse_line(r#"{"query": "winding", "point": [0.5, 0.5], "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]]}"#).unwrap();
+//! let exact = case.query.exact();
+//! assert!(exact.hit);
+//! assert_eq!(exact.winding, Some(1));
+//! ```
+
+pub mod case;
+pub mod check;
+pub mod exact;
+pub mod geom;
+pub mod query;
+
+use query::{ExactVerdict, F32Verdict, PointInput, Test, TriangleInput, barycentric, crossing, plucker, ray_polygon, slab, winding};
+
+/// One query of any test: the registry of tests.
+///
+/// Adding a test is one module under [`query`], one variant here, and one
+/// line in the dispatch macro below.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Query {
+    /// Ray versus box.
+    Slab(slab::Input),
+    /// Point in polygon by crossing parity.
+    Crossing(PointInput),
+    /// Point in polygon by winding number.
+    Winding(PointInput),
+    /// Ray versus triangle by Cramer's rule.
+    Barycentric(TriangleInput),
+    /// Ray versus triangle by Plücker coordinates.
+    Plucker(TriangleInput),
+    /// Ray versus 3D polygon.
+    RayPolygon(ray_polygon::Input),
+}
+
+/// Runs `$body` with `$T` bound to the query's [`Test`] type and `$i` to its input.
+macro_rules! with_test {
+    ($query:expr, |$T:ident, $i:ident| $body:expr) => {
+        match $query {
+            Query::Slab($i) => {
+                type $T = slab::Slab;
+                $body
+            }
+            Query::Crossing($i) => {
+                type $T = crossing::Crossing;
+                $body
+            }
+            Query::Winding($i) => {
+                type $T = winding::Winding;
+                $body
+            }
+            Query::Barycentric($i) => {
+                type $T = barycentric::Barycentric;
+                $body
+            }
+            Query::Plucker($i) => {
+                type $T = plucker::Plucker;
+                $body
+            }
+            Query::RayPolygon($i) => {
+                type $T = ray_polygon::RayPolygon;
+                $body
+            }
+        }
+    };
+}
+
+/// The names of all tests, as case files and reports spell them.
+pub const TEST_NAMES: [&str; 6] = ["slab", "crossing", "winding", "barycentric", "plucker", "ray_polygon"];
+
+/// One f32 form's answer to a query.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FormVerdict {
+    /// The form's name (`textbook`, `fast`, `angle_sum`).
+    pub form: &'static str,
+    /// Its answer.
+    pub verdict: F32Verdict,
+}
+
+impl Query {
+    /// The test's name.
+    pub fn name(&self) -> &'static str {
+        with_test!(self, |T, _i| <T as Test>::NAME)
+    }
+
+    /// Decides the query exactly.
+    pub fn exact(&self) -> ExactVerdict {
+        with_test!(self, |T, i| <T as Test>::exact(i))
+    }
+
+    /// The names of the test's f32 forms, primary first.
+    pub fn form_names(&self) -> Vec<&'static str> {
+        with_test!(self, |T, _i| <T as Test>::forms().iter().map(|f| f.name).collect())
+    }
+
+    /// Runs every f32 form of the test, primary first.
+    pub fn run_forms(&self) -> Vec<FormVerdict> {
+        with_test!(self, |T, i| <T as Test>::forms()
+            .iter()
+            .map(|f| FormVerdict {
+                form: f.name,
+                verdict: (f.run)(i),
+            })
+            .collect())
+    }
+}

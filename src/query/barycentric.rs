@@ -1,0 +1,207 @@
+//! Ray versus triangle by barycentric coordinates and Cramer's rule.
+//!
+//! # What it decides
+//!
+//! Solve `R + tD = a + β(b − a) + γ(c − a)`, i.e. the 3×3 system
+//! `[a−b | a−c | D] (β, γ, t)ᵀ = a − R`, by Cramer's rule (slides 44–46):
+//! `β = |a−R, a−c, D| / |A|`, `γ = |a−b, a−R, D| / |A|`,
+//! `t = |a−b, a−c, a−R| / |A|`. The triangle is **closed**: the ray hits
+//! iff `|A| ≠ 0`, `β ≥ 0`, `γ ≥ 0`, `β + γ ≤ 1` and `tmin ≤ t ≤ tmax`.
+//! `|A| = 0` is a miss, located `degenerate` when the triangle has zero area
+//! and `parallel` otherwise (the ray is parallel to the plane, or lies in
+//! it: a ray coplanar with a triangle never hits it).
+//!
+//! `exact.location` of a hit counts the barycentric coordinates
+//! `β, γ, α = 1 − β − γ` that are exactly zero: none `interior`, one `edge`,
+//! two `vertex`.
+//!
+//! # Error bound of the f32 form
+//!
+//! Each determinant is a triple product of differences of inputs: with `M`
+//! the largest magnitude of the difference vectors, every f32 determinant is
+//! within about `8 · 2^-24 · M³` of its exact value (three roundings in the
+//! differences, two in each product, two in the sums). A sign error in
+//! `β`, `γ` or `α` therefore needs the exact value within that absolute
+//! bound of zero, i.e. the ray passes within about `8 · 2^-24 · M³ / |A|`
+//! (in barycentric units) of an edge. The harness records every
+//! disagreement with its exact barycentric margin.
+//!
+//! ```
+//! use rayproof::geom::{Interval, Ray, Triangle};
+//! use rayproof::query::{barycentric, TriangleInput, Location};
+//! use glam::Vec3;
+//! let input = TriangleInput {
+//!     ray: Ray::new(Vec3::new(0.2, 0.2, -1.0), Vec3::Z).unwrap(),
+//!     interval: Interval::default(),
+//!     triangle: Triangle::new(Vec3::ZERO, Vec3::X, Vec3::Y).unwrap(),
+//! };
+//! let hit = barycentric::exact(&input).unwrap();
+//! assert_eq!(hit.t, 1);
+//! assert_eq!(hit.location, Location::Interior);
+//! assert_eq!(barycentric::textbook(&input), Some(1.0));
+//! ```
+
+use super::{ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval};
+use crate::exact::{QVec3, cross3, dot3, q3, sub3};
+use glam::Vec3;
+use rug::Rational;
+
+/// The solution of the system, or why there is none.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Solve<T> {
+    /// `|A| ≠ 0`: the unique solution.
+    Solved {
+        /// Weight of `b`.
+        beta: T,
+        /// Weight of `c`.
+        gamma: T,
+        /// Ray parameter.
+        t: T,
+    },
+    /// `|A| = 0` with a non-degenerate triangle.
+    Parallel,
+    /// The triangle has zero area.
+    Degenerate,
+}
+
+/// An exact hit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactHit {
+    /// The ray parameter.
+    pub t: Rational,
+    /// Weight of `b`.
+    pub beta: Rational,
+    /// Weight of `c`.
+    pub gamma: Rational,
+    /// Interior, edge or vertex.
+    pub location: Location,
+}
+
+/// `u · (v × w)`: the determinant of the columns `u, v, w`.
+fn det(u: &QVec3, v: &QVec3, w: &QVec3) -> Rational {
+    dot3(u, &cross3(v, w))
+}
+
+/// Solves the system exactly.
+pub fn exact_solve(input: &TriangleInput) -> Solve<Rational> {
+    let [a, b, c] = input.triangle.vertices().map(q3);
+    let o = q3(input.ray.origin());
+    let d = q3(input.ray.dir());
+    let ab = sub3(&a, &b);
+    let ac = sub3(&a, &c);
+    let ao = sub3(&a, &o);
+    let ac_x_d = cross3(&ac, &d);
+    let det_a = dot3(&ab, &ac_x_d);
+    if det_a.is_zero() {
+        return if cross3(&ab, &ac).iter().all(|x| x.is_zero()) {
+            Solve::Degenerate
+        } else {
+            Solve::Parallel
+        };
+    }
+    let beta = dot3(&ao, &ac_x_d) / &det_a;
+    let gamma = det(&ab, &ao, &d) / &det_a;
+    let t = det(&ab, &ac, &ao) / &det_a;
+    Solve::Solved { beta, gamma, t }
+}
+
+/// The location of the plane point with barycentrics `beta, gamma`, when it
+/// is in the closed triangle.
+pub fn location(beta: &Rational, gamma: &Rational) -> Option<Location> {
+    let alpha = Rational::from(1) - beta - gamma;
+    if beta.is_negative() || gamma.is_negative() || alpha.is_negative() {
+        return None;
+    }
+    let zeros = [beta, gamma, &alpha].iter().filter(|x| x.is_zero()).count();
+    Some(match zeros {
+        0 => Location::Interior,
+        1 => Location::Edge,
+        _ => Location::Vertex,
+    })
+}
+
+/// The exact test: the hit, or `None` for a miss.
+pub fn exact(input: &TriangleInput) -> Option<ExactHit> {
+    decide(exact_solve(input), input)
+}
+
+fn decide(solve: Solve<Rational>, input: &TriangleInput) -> Option<ExactHit> {
+    let Solve::Solved { beta, gamma, t } = solve else {
+        return None;
+    };
+    let location = location(&beta, &gamma)?;
+    let (tmin, tmax) = exact_interval(&input.interval);
+    in_interval(&t, &tmin, &tmax).then_some(ExactHit {
+        t,
+        beta,
+        gamma,
+        location,
+    })
+}
+
+/// Solves the system in f32 by Cramer's rule, as the slides write it.
+pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
+    let [a, b, c] = input.triangle.vertices();
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let (ab, ac, ao) = (a - b, a - c, a - o);
+    let det3 = |u: Vec3, v: Vec3, w: Vec3| u.dot(v.cross(w));
+    let det_a = det3(ab, ac, d);
+    if det_a == 0.0 {
+        return if ab.cross(ac) == Vec3::ZERO {
+            Solve::Degenerate
+        } else {
+            Solve::Parallel
+        };
+    }
+    Solve::Solved {
+        beta: det3(ao, ac, d) / det_a,
+        gamma: det3(ab, ao, d) / det_a,
+        t: det3(ab, ac, ao) / det_a,
+    }
+}
+
+/// The slides' f32 test: `Some(t)` on a hit.
+pub fn textbook(input: &TriangleInput) -> Option<f32> {
+    let Solve::Solved { beta, gamma, t } = f32_solve(input) else {
+        return None;
+    };
+    let inside = beta >= 0.0 && gamma >= 0.0 && beta + gamma <= 1.0;
+    let in_range = t >= input.interval.tmin() && t <= input.interval.tmax();
+    (inside && in_range).then_some(t)
+}
+
+/// The exact verdict: the hit, or a miss located `parallel` or
+/// `degenerate` when `|A| = 0`.
+pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
+    let solve = exact_solve(input);
+    let miss_location = match solve {
+        Solve::Parallel => Some(Location::Parallel),
+        Solve::Degenerate => Some(Location::Degenerate),
+        Solve::Solved { .. } => None,
+    };
+    let hit = decide(solve, input);
+    ExactVerdict {
+        hit: hit.is_some(),
+        location: hit.as_ref().map(|h| h.location).or(miss_location),
+        t: hit.map(|h| h.t),
+        winding: None,
+        crossings: None,
+    }
+}
+
+/// Decides a [`TriangleInput`] by Cramer's rule.
+pub struct Barycentric;
+
+impl Test for Barycentric {
+    type Input = TriangleInput;
+    const NAME: &'static str = "barycentric";
+    fn exact(input: &TriangleInput) -> ExactVerdict {
+        exact_verdict(input)
+    }
+    fn forms() -> &'static [Form<TriangleInput>] {
+        &[Form {
+            name: "textbook",
+            run: |i| F32Verdict::hit_at(textbook(i)),
+        }]
+    }
+}

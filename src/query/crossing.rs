@@ -1,0 +1,210 @@
+//! 2D point in polygon by counting crossings of a ray.
+//!
+//! # What it decides
+//!
+//! From the point `p` a ray runs towards `+x`. An edge `(a, b)` is crossed
+//! when its endpoints lie on opposite sides of the line `y = p.y`, where
+//! **a vertex with `y == p.y` counts as above the ray** (so a horizontal
+//! edge on the ray is never crossed, and a vertex on the ray is counted once
+//! when its edges go on to opposite sides, not at all when they turn back).
+//! A crossed edge is counted when its intersection with the line has
+//! `x >= p.x`: a point **exactly on an edge** is treated as if it were
+//! nudged infinitesimally left (and, by the vertex rule, down), so it is
+//! inside when the polygon extends to its right. The point is inside iff
+//! the count is odd (even-odd rule).
+//!
+//! These two rules are exactly the symbolic perturbation
+//! `p' = (p.x - δ, p.y - ε)` with `0 < ε ≪ δ` infinitesimal: the count is the
+//! true crossing count of `p'`, which lies on no edge. That is why crossing
+//! parity and the winding number of [`super::winding`] (same rules) always
+//! have the same parity, and why the two tests agree on simple polygons.
+//!
+//! The exact test decides `x >= p.x` without division:
+//! `x - p.x = orient(p, a, b) / (b.y - a.y)`, so the edge counts iff
+//! `orient(p, a, b)` is `>= 0` for an upward edge and `<= 0` for a
+//! downward one.
+//!
+//! `exact.location` is the true position, independent of the tie rules:
+//! `boundary` when `p` lies on an edge (or vertex), otherwise `inside` or
+//! `outside` by the even-odd rule.
+//!
+//! # Error bound of the f32 form
+//!
+//! The textbook form computes `x = a.x + (p.y - a.y)(b.x - a.x)/(b.y - a.y)`
+//! with five roundings: `x` is within about `4 · 2^-24 (|a.x| + |b.x - a.x|)`
+//! of the exact intersection, so a miscount needs `p` within that distance
+//! of an edge. The `y` comparisons are exact.
+//!
+//! ```
+//! use rayproof::geom::Polygon2;
+//! use rayproof::query::{crossing, PointInput};
+//! use glam::Vec2;
+//! let square = Polygon2::new(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]).unwrap();
+//! let input = PointInput { point: Vec2::new(0.5, 0.5), polygon: square };
+//! assert_eq!(crossing::exact(&input).crossings, 1);
+//! assert_eq!(crossing::textbook(&input).crossings, 1);
+//! ```
+
+use super::{ExactVerdict, F32Verdict, Form, Location, PointInput, Test};
+use crate::exact::{QVec2, orient2, q2};
+use glam::Vec2;
+use rug::Rational;
+use std::cmp::Ordering;
+
+/// Crossings counted by the tie rules, and the signed sum of them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Counts {
+    /// Edges counted.
+    pub crossings: u64,
+    /// Upward counted edges minus downward ones: the winding number
+    /// (counter-clockwise positive).
+    pub winding: i64,
+}
+
+/// An exact 2D answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ExactCounts {
+    /// The counts under the tie rules.
+    pub counts: Counts,
+    /// Whether `p` lies exactly on an edge or vertex.
+    pub on_boundary: bool,
+    /// Whether `p` is exactly a vertex.
+    pub at_vertex: bool,
+}
+
+/// Counts crossings exactly for `p` against the closed polygon `vertices`.
+pub fn exact_counts(p: &QVec2, vertices: &[QVec2]) -> ExactCounts {
+    let n = vertices.len();
+    let mut counts = Counts {
+        crossings: 0,
+        winding: 0,
+    };
+    let mut on_boundary = false;
+    let mut at_vertex = false;
+    for i in 0..n {
+        let a = &vertices[i];
+        let b = &vertices[(i + 1) % n];
+        let o = orient2(p, a, b);
+        if a == p {
+            at_vertex = true;
+        }
+        if o.is_zero() && within(&a[0], &b[0], &p[0]) && within(&a[1], &b[1], &p[1]) {
+            on_boundary = true;
+        }
+        let a_above = a[1] >= p[1];
+        let b_above = b[1] >= p[1];
+        if a_above == b_above {
+            continue;
+        }
+        let sign = o.cmp0();
+        if b_above && sign != Ordering::Less {
+            counts.crossings += 1;
+            counts.winding += 1;
+        } else if a_above && sign != Ordering::Greater {
+            counts.crossings += 1;
+            counts.winding -= 1;
+        }
+    }
+    ExactCounts {
+        counts,
+        on_boundary,
+        at_vertex,
+    }
+}
+
+fn within(a: &Rational, b: &Rational, x: &Rational) -> bool {
+    let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
+    lo <= x && x <= hi
+}
+
+/// Counts crossings in f32 as the textbook does, for `p` against the
+/// polygon whose `i`-th of `n` vertices is `vertex(i)` (so callers can pass
+/// a projection without allocating).
+pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
+    let mut counts = Counts {
+        crossings: 0,
+        winding: 0,
+    };
+    if n == 0 {
+        return counts;
+    }
+    let mut a = vertex(n - 1);
+    for i in 0..n {
+        let b = vertex(i);
+        let a_above = a.y >= p.y;
+        let b_above = b.y >= p.y;
+        if a_above != b_above {
+            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
+            if x >= p.x {
+                counts.crossings += 1;
+                counts.winding += if b_above { 1 } else { -1 };
+            }
+        }
+        a = b;
+    }
+    counts
+}
+
+/// Exact crossing counts for a point query.
+pub fn exact(input: &PointInput) -> Counts {
+    exact_full(input).counts
+}
+
+/// Exact crossing counts plus the boundary facts.
+pub fn exact_full(input: &PointInput) -> ExactCounts {
+    let p = q2(input.point);
+    let vertices: Vec<QVec2> = input.polygon.vertices().iter().map(|&v| q2(v)).collect();
+    exact_counts(&p, &vertices)
+}
+
+/// The textbook f32 crossing count.
+pub fn textbook(input: &PointInput) -> Counts {
+    let v = input.polygon.vertices();
+    f32_counts(input.point, v.len(), |i| v[i])
+}
+
+/// The true location of the point: `boundary`, or `inside`/`outside` by
+/// the given fill rule (applied to the unperturbed point, where it is
+/// unambiguous).
+pub fn location(e: &ExactCounts, inside: bool) -> Location {
+    if e.on_boundary {
+        Location::Boundary
+    } else if inside {
+        Location::Inside
+    } else {
+        Location::Outside
+    }
+}
+
+/// Decides a [`PointInput`] by crossing parity.
+pub struct Crossing;
+
+impl Test for Crossing {
+    type Input = PointInput;
+    const NAME: &'static str = "crossing";
+    fn exact(input: &PointInput) -> ExactVerdict {
+        let e = exact_full(input);
+        let hit = e.counts.crossings % 2 == 1;
+        ExactVerdict {
+            hit,
+            t: None,
+            location: Some(location(&e, hit)),
+            winding: None,
+            crossings: Some(e.counts.crossings),
+        }
+    }
+    fn forms() -> &'static [Form<PointInput>] {
+        &[Form {
+            name: "textbook",
+            run: |i| {
+                let c = textbook(i);
+                F32Verdict {
+                    hit: c.crossings % 2 == 1,
+                    t: None,
+                    winding: None,
+                    crossings: Some(c.crossings),
+                }
+            },
+        }]
+    }
+}

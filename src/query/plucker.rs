@@ -1,0 +1,147 @@
+//! Ray versus triangle by Plücker coordinates.
+//!
+//! # What it decides
+//!
+//! The ray's line is `L = (D, R × D)`; the edge from `p` to `q` is the line
+//! `E = (q − p, p × q)`. The permuted inner product
+//! `side(L, E) = D · (p × q) + (q − p) · (R × D)` is positive, negative or
+//! zero as `L` passes one way round `E`, the other way, or meets it. With
+//! `s₀, s₁, s₂` for the edges `a→b`, `b→c`, `c→a`, the ray's line meets the
+//! **closed** triangle iff the three signs agree where non-zero (`s ≥ 0` for
+//! all, or `s ≤ 0` for all) and not all three are zero; all zero means the
+//! line lies in the triangle's plane (or the triangle is degenerate), a miss,
+//! as for [`super::barycentric`]. The hit is then `t = n · (a − R) / (n · D)`
+//! with `n = (b − a) × (c − a)`, and it must lie in `[tmin, tmax]`. Note that
+//! `s₀ + s₁ + s₂ = n · D` identically, so a hit never divides by zero.
+//!
+//! `exact.location`: the number of zero `sᵢ` on a hit: none `interior`, one
+//! `edge`, two `vertex`. A miss with `n = 0` is `degenerate`, a miss with
+//! `n · D = 0` is `parallel`.
+//!
+//! For every non-degenerate triangle this decides exactly what the
+//! barycentric test decides (each `sᵢ / (n · D)` is a barycentric
+//! coordinate), which the test suite checks.
+//!
+//! # Error bound of the f32 form
+//!
+//! Each `sᵢ` is two triple products of inputs: within about
+//! `10 · 2^-24 · (|D| |p| |q| + |q − p| |R| |D|)` of its exact value.
+//! A wrong sign needs the exact `sᵢ` within that bound of zero, i.e. the ray
+//! passes that close to an edge line; large `|R|` (a ray from far away)
+//! widens it, a known weakness of the Plücker form.
+
+use super::{ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval};
+use crate::exact::{cross3, dot3, q3, sub3};
+use glam::Vec3;
+use rug::Rational;
+use std::cmp::Ordering;
+
+/// The exact side products `s₀, s₁, s₂` and the plane normal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactSides {
+    /// `side(L, a→b), side(L, b→c), side(L, c→a)`.
+    pub s: [Rational; 3],
+    /// `n = (b − a) × (c − a)`, zero for a degenerate triangle.
+    pub degenerate: bool,
+}
+
+/// The three exact side products.
+pub fn exact_sides(input: &TriangleInput) -> ExactSides {
+    let v = input.triangle.vertices().map(q3);
+    let o = q3(input.ray.origin());
+    let d = q3(input.ray.dir());
+    let moment = cross3(&o, &d);
+    let side = |p: usize, r: usize| dot3(&d, &cross3(&v[p], &v[r])) + dot3(&sub3(&v[r], &v[p]), &moment);
+    let n = cross3(&sub3(&v[1], &v[0]), &sub3(&v[2], &v[0]));
+    ExactSides {
+        s: [side(0, 1), side(1, 2), side(2, 0)],
+        degenerate: n.iter().all(|x| x.is_zero()),
+    }
+}
+
+/// Whether the signs admit a hit: agreeing where non-zero, not all zero.
+fn signs_hit(signs: [Ordering; 3]) -> bool {
+    let any_pos = signs.contains(&Ordering::Greater);
+    let any_neg = signs.contains(&Ordering::Less);
+    any_pos != any_neg
+}
+
+/// The exact test.
+pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
+    let sides = exact_sides(input);
+    let mut verdict = ExactVerdict {
+        hit: false,
+        t: None,
+        location: None,
+        winding: None,
+        crossings: None,
+    };
+    let sum = Rational::from(&sides.s[0] + &sides.s[1]) + &sides.s[2];
+    if sides.degenerate {
+        verdict.location = Some(Location::Degenerate);
+        return verdict;
+    }
+    if sum.is_zero() {
+        verdict.location = Some(Location::Parallel);
+        return verdict;
+    }
+    let signs = sides.s.each_ref().map(|s| s.cmp0());
+    if !signs_hit(signs) {
+        return verdict;
+    }
+    let [a, b, c] = input.triangle.vertices().map(q3);
+    let n = cross3(&sub3(&b, &a), &sub3(&c, &a));
+    let t = dot3(&n, &sub3(&a, &q3(input.ray.origin()))) / sum;
+    let (tmin, tmax) = exact_interval(&input.interval);
+    if !in_interval(&t, &tmin, &tmax) {
+        return verdict;
+    }
+    let zeros = signs.iter().filter(|s| **s == Ordering::Equal).count();
+    verdict.hit = true;
+    verdict.t = Some(t);
+    verdict.location = Some(match zeros {
+        0 => Location::Interior,
+        1 => Location::Edge,
+        _ => Location::Vertex,
+    });
+    verdict
+}
+
+/// The f32 side products.
+pub fn f32_sides(input: &TriangleInput) -> [f32; 3] {
+    let [a, b, c] = input.triangle.vertices();
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let moment = o.cross(d);
+    let side = |p: Vec3, q: Vec3| d.dot(p.cross(q)) + (q - p).dot(moment);
+    [side(a, b), side(b, c), side(c, a)]
+}
+
+/// The f32 Plücker test: `Some(t)` on a hit.
+pub fn textbook(input: &TriangleInput) -> Option<f32> {
+    let s = f32_sides(input);
+    let signs = s.map(|x| x.partial_cmp(&0.0).unwrap_or(Ordering::Equal));
+    if !signs_hit(signs) {
+        return None;
+    }
+    let [a, b, c] = input.triangle.vertices();
+    let n = (b - a).cross(c - a);
+    let t = n.dot(a - input.ray.origin()) / n.dot(input.ray.dir());
+    (t >= input.interval.tmin() && t <= input.interval.tmax()).then_some(t)
+}
+
+/// Decides a [`TriangleInput`] by Plücker side products.
+pub struct Plucker;
+
+impl Test for Plucker {
+    type Input = TriangleInput;
+    const NAME: &'static str = "plucker";
+    fn exact(input: &TriangleInput) -> ExactVerdict {
+        exact_verdict(input)
+    }
+    fn forms() -> &'static [Form<TriangleInput>] {
+        &[Form {
+            name: "textbook",
+            run: |i| F32Verdict::hit_at(textbook(i)),
+        }]
+    }
+}

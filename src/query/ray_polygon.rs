@@ -1,0 +1,238 @@
+//! Ray versus 3D polygon: ray–plane intersection, drop the dominant axis,
+//! then a 2D point-in-polygon test (slide 33).
+//!
+//! # What it decides
+//!
+//! The polygon's plane passes through its first vertex `v₀` with the Newell
+//! normal `n = Σ vᵢ × vᵢ₊₁` (for a planar polygon, twice its area times the
+//! unit normal; for a non-planar one this *defines* the plane used). The ray
+//! meets the plane at `t = n · (v₀ − R) / (n · D)`; `n · D = 0` is a miss
+//! located `parallel` (a ray lying in the plane included) and `n = 0` a miss
+//! located `degenerate`. `t` must lie in `[tmin, tmax]`. The hit point and
+//! the polygon are projected by dropping the axis `k` of the largest `|nₖ|`
+//! (the lowest such axis on a tie), keeping the other two in cyclic order
+//! (`y,z` / `z,x` / `x,y`), and the 2D test of the case's `rule` decides:
+//! odd [`super::crossing`] count, or non-zero [`super::winding`] number,
+//! with those tests' tie rules (a boundary point counts as nudged left and
+//! down in the projection). The winding number is reported relative to the
+//! polygon's own orientation (multiplied by the sign of `nₖ`).
+//!
+//! `exact.location`: `interior` when the exact point is strictly inside by
+//! the rule, `edge` or `vertex` when it lies exactly on the boundary
+//! (whatever the tie rule then decides), none when it is outside.
+//!
+//! # Error bound of the f32 form
+//!
+//! The f32 hit point carries the rounding of `n` (about `4 · 2^-24 |v|²`
+//! per component), of `t` and of `R + tD`: it lies within a few ulps of
+//! `|R| + |t D|` of the exact point, and the 2D test then adds the crossing
+//! test's bound. A wrong answer needs the exact point that close to an edge.
+
+use super::crossing::{self, Counts};
+use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval};
+use crate::exact::{QVec2, QVec3, axpy3, cross3, dot3, q3, sub3};
+use crate::geom::{Interval, Polygon3, Ray};
+use glam::{Vec2, Vec3};
+use rug::Rational;
+use serde::{Deserialize, Serialize};
+
+/// Which 2D test decides.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Rule {
+    /// Even-odd crossing count.
+    Crossing,
+    /// Non-zero winding number.
+    Winding,
+}
+
+impl Rule {
+    /// The name used in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Rule::Crossing => "crossing",
+            Rule::Winding => "winding",
+        }
+    }
+    fn inside(self, c: &Counts) -> bool {
+        match self {
+            Rule::Crossing => c.crossings % 2 == 1,
+            Rule::Winding => c.winding != 0,
+        }
+    }
+}
+
+/// A ray against a 3D polygon.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Input {
+    /// The ray.
+    pub ray: Ray,
+    /// The parameter interval searched.
+    pub interval: Interval,
+    /// The polygon.
+    pub polygon: Polygon3,
+    /// The 2D rule.
+    pub rule: Rule,
+}
+
+/// The axis of the largest `|nₖ|`, lowest on a tie.
+fn dominant_axis<T: PartialOrd>(abs: [T; 3]) -> usize {
+    let mut k = 0;
+    for i in 1..3 {
+        if abs[i] > abs[k] {
+            k = i;
+        }
+    }
+    k
+}
+
+/// The two coordinates kept when axis `k` is dropped, in cyclic order.
+fn kept(k: usize) -> (usize, usize) {
+    ((k + 1) % 3, (k + 2) % 3)
+}
+
+/// The exact plane hit and projection, before the 2D test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactPlaneHit {
+    /// Ray parameter of the plane hit.
+    pub t: Rational,
+    /// The hit point.
+    pub point: QVec3,
+    /// The dropped axis.
+    pub axis: usize,
+    /// The projected point.
+    pub point2: QVec2,
+    /// The projected polygon.
+    pub polygon2: Vec<QVec2>,
+    /// Whether `n_axis < 0` (the projection reverses orientation).
+    pub flipped: bool,
+}
+
+/// Ray–plane intersection and projection, exactly. `Err` carries the miss
+/// location (`parallel`, `degenerate`) or `None` for a plane hit outside the
+/// interval.
+pub fn exact_plane(input: &Input) -> Result<ExactPlaneHit, Option<Location>> {
+    let v: Vec<QVec3> = input.polygon.vertices().iter().map(|&p| q3(p)).collect();
+    let o = q3(input.ray.origin());
+    let d = q3(input.ray.dir());
+    let mut n: QVec3 = Default::default();
+    for i in 0..v.len() {
+        let c = cross3(&v[i], &v[(i + 1) % v.len()]);
+        for k in 0..3 {
+            n[k] += &c[k];
+        }
+    }
+    if n.iter().all(|x| x.is_zero()) {
+        return Err(Some(Location::Degenerate));
+    }
+    let denom = dot3(&n, &d);
+    if denom.is_zero() {
+        return Err(Some(Location::Parallel));
+    }
+    let t = dot3(&n, &sub3(&v[0], &o)) / denom;
+    let (tmin, tmax) = exact_interval(&input.interval);
+    if !in_interval(&t, &tmin, &tmax) {
+        return Err(None);
+    }
+    let point = axpy3(&o, &t, &d);
+    let axis = dominant_axis(n.each_ref().map(|x| Rational::from(x.abs_ref())));
+    let (i, j) = kept(axis);
+    let point2 = [point[i].clone(), point[j].clone()];
+    let polygon2 = v.iter().map(|p| [p[i].clone(), p[j].clone()]).collect();
+    Ok(ExactPlaneHit {
+        t,
+        point,
+        axis,
+        point2,
+        polygon2,
+        flipped: n[axis].is_negative(),
+    })
+}
+
+/// The exact test.
+pub fn exact_verdict(input: &Input) -> ExactVerdict {
+    let mut verdict = ExactVerdict {
+        hit: false,
+        t: None,
+        location: None,
+        winding: None,
+        crossings: None,
+    };
+    let plane = match exact_plane(input) {
+        Ok(p) => p,
+        Err(location) => {
+            verdict.location = location;
+            return verdict;
+        }
+    };
+    let e = crossing::exact_counts(&plane.point2, &plane.polygon2);
+    let inside = input.rule.inside(&e.counts);
+    verdict.location = if e.at_vertex {
+        Some(Location::Vertex)
+    } else if e.on_boundary {
+        Some(Location::Edge)
+    } else if inside {
+        Some(Location::Interior)
+    } else {
+        None
+    };
+    fill_counts(&mut verdict.winding, &mut verdict.crossings, input.rule, e.counts, plane.flipped);
+    verdict.hit = inside;
+    if inside {
+        verdict.t = Some(plane.t);
+    }
+    verdict
+}
+
+fn fill_counts(winding: &mut Option<i64>, crossings: &mut Option<u64>, rule: Rule, c: Counts, flipped: bool) {
+    match rule {
+        Rule::Crossing => *crossings = Some(c.crossings),
+        Rule::Winding => *winding = Some(if flipped { -c.winding } else { c.winding }),
+    }
+}
+
+/// The f32 test as the slides describe it.
+pub fn textbook(input: &Input) -> F32Verdict {
+    let v = input.polygon.vertices();
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let mut verdict = F32Verdict::hit_at(None);
+    let mut n = Vec3::ZERO;
+    for i in 0..v.len() {
+        n += v[i].cross(v[(i + 1) % v.len()]);
+    }
+    let denom = n.dot(d);
+    if denom == 0.0 {
+        return verdict;
+    }
+    let t = n.dot(v[0] - o) / denom;
+    if !(t >= input.interval.tmin() && t <= input.interval.tmax()) {
+        return verdict;
+    }
+    let p = o + t * d;
+    let axis = dominant_axis(n.abs().to_array());
+    let (i, j) = kept(axis);
+    let c = crossing::f32_counts(Vec2::new(p[i], p[j]), v.len(), |m| Vec2::new(v[m][i], v[m][j]));
+    fill_counts(&mut verdict.winding, &mut verdict.crossings, input.rule, c, n[axis] < 0.0);
+    if input.rule.inside(&c) {
+        verdict.hit = true;
+        verdict.t = Some(t);
+    }
+    verdict
+}
+
+/// Decides an [`Input`] by plane hit and 2D test.
+pub struct RayPolygon;
+
+impl Test for RayPolygon {
+    type Input = Input;
+    const NAME: &'static str = "ray_polygon";
+    fn exact(input: &Input) -> ExactVerdict {
+        exact_verdict(input)
+    }
+    fn forms() -> &'static [Form<Input>] {
+        &[Form {
+            name: "textbook",
+            run: textbook,
+        }]
+    }
+}

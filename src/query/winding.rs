@@ -1,0 +1,103 @@
+//! 2D point in polygon by the winding number.
+//!
+//! # What it decides
+//!
+//! The winding number of the polygon around `p`, counter-clockwise
+//! positive, computed as signed crossings of the ray from `p` towards `+x`
+//! with **the same tie rules as [`super::crossing`]** (a vertex on the ray
+//! counts as above it; a point on an edge acts as if nudged infinitesimally
+//! left): an upward counted edge adds 1, a downward one subtracts 1. The
+//! point is inside iff the winding number is non-zero (nonzero rule). For
+//! the star pentagon the centre has winding number 2: inside by this rule,
+//! outside by crossing parity.
+//!
+//! `exact.location` is the true position: `boundary` on an edge, otherwise
+//! `inside` or `outside` by the nonzero rule.
+//!
+//! # The forms
+//!
+//! * `textbook`: signed crossings in f32, the same arithmetic as the
+//!   crossing test (and the same error bound, see there).
+//! * `angle_sum` (slide 32): the sum of the signed angles each edge subtends
+//!   at `p`, divided by `2π` and rounded. Each angle is an `atan2` with
+//!   about one ulp of error, so the sum is off by at most about
+//!   `n · 2^-22` radians away from the boundary, far from the `π` that
+//!   would change the rounded result; at the boundary an edge subtends `±π`
+//!   and the answer is arbitrary. No bound in terms of distance is claimed.
+
+use super::crossing;
+use super::{ExactVerdict, F32Verdict, Form, PointInput, Test};
+use glam::Vec2;
+
+/// The textbook f32 signed-crossing count.
+pub fn textbook(input: &PointInput) -> i64 {
+    crossing::textbook(input).winding
+}
+
+/// The exact winding number under the tie rules.
+pub fn exact(input: &PointInput) -> i64 {
+    crossing::exact(input).winding
+}
+
+/// The winding number of the polygon whose `i`-th of `n` vertices is
+/// `vertex(i)` around `p`, by summing angles in f32.
+pub fn angle_sum_with(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> i64 {
+    if n == 0 {
+        return 0;
+    }
+    let mut total = 0.0f32;
+    let mut a = vertex(n - 1) - p;
+    for i in 0..n {
+        let b = vertex(i) - p;
+        total += a.perp_dot(b).atan2(a.dot(b));
+        a = b;
+    }
+    // Saturating cast: a non-finite sum (from overflowing inputs) gives 0.
+    (total / std::f32::consts::TAU).round() as i64
+}
+
+/// The angle-sum form for a point query.
+pub fn angle_sum(input: &PointInput) -> i64 {
+    let v = input.polygon.vertices();
+    angle_sum_with(input.point, v.len(), |i| v[i])
+}
+
+fn verdict(winding: i64) -> F32Verdict {
+    F32Verdict {
+        hit: winding != 0,
+        t: None,
+        winding: Some(winding),
+        crossings: None,
+    }
+}
+
+/// Decides a [`PointInput`] by the nonzero winding rule.
+pub struct Winding;
+
+impl Test for Winding {
+    type Input = PointInput;
+    const NAME: &'static str = "winding";
+    fn exact(input: &PointInput) -> ExactVerdict {
+        let e = crossing::exact_full(input);
+        let hit = e.counts.winding != 0;
+        ExactVerdict {
+            hit,
+            t: None,
+            location: Some(crossing::location(&e, hit)),
+            winding: Some(e.counts.winding),
+            crossings: None,
+        }
+    }
+    fn forms() -> &'static [Form<PointInput>] {
+        &[
+            Form {
+                name: "textbook",
+                run: |i| verdict(textbook(i)),
+            },
+            Form {
+                name: "angle_sum",
+                run: |i| verdict(angle_sum(i)),
+            },
+        ]
+    }
+}
