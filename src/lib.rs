@@ -123,3 +123,5 @@ impl Query {
             .collect())
     }
 }
+
+pub mod harness;

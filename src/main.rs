@@ -2,7 +2,8 @@
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use rayproof::{case, check};
+use rayproof::harness::{campaign, generate, report};
+use rayproof::{TEST_NAMES, case, check};
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -32,6 +33,84 @@ enum Command {
         /// The case file.
         file: PathBuf,
     },
+    /// Run the differential campaign: hard cases against every f32 form and the exact oracles.
+    ///
+    /// For every test and every class of generated hard case (rays through
+    /// vertices, along edges, parallel to faces, huge and tiny coordinates,
+    /// shared mesh edges, ...), each f32 form is compared with the exact
+    /// test: agreement, false hits, false misses, wrong winding numbers, the
+    /// t error in ulps, and how far each disagreement lies from the
+    /// boundary. The exact oracles are cross-checked on the same cases
+    /// (slab vs naive slab, barycentric vs Plücker, crossing vs winding,
+    /// ray_polygon vs barycentric); any disagreement there is a bug, and the
+    /// exit code is then 1.
+    ///
+    /// Writes OUT/report.json, OUT/report.md and OUT/cases/TEST.jsonl (the
+    /// worst cases of every cell, in the case format, with `expect` filled
+    /// in, so `rayproof check` reproduces each), and prints the Markdown
+    /// table. `rayproof campaign merge A.json B.json ...` combines shard
+    /// reports.
+    #[command(args_conflicts_with_subcommands = true)]
+    Campaign {
+        #[command(subcommand)]
+        merge: Option<CampaignCommand>,
+        #[command(flatten)]
+        args: CampaignArgs,
+    },
+}
+
+#[derive(Subcommand)]
+enum CampaignCommand {
+    /// Merge shard reports (report.json files) into one report.
+    Merge {
+        /// The shard reports.
+        #[arg(required = true)]
+        reports: Vec<PathBuf>,
+        /// Where to write the merged report.json, report.md and cases/.
+        #[arg(long, default_value = "out/merged")]
+        out: PathBuf,
+    },
+}
+
+#[derive(clap::Args)]
+struct CampaignArgs {
+    /// Tests to run, comma-separated (default: all): slab, crossing, winding, barycentric, plucker, ray_polygon.
+    #[arg(long, value_delimiter = ',')]
+    tests: Vec<String>,
+    /// Classes to run, comma-separated (default: all classes of each test). `--list-classes` shows them.
+    #[arg(long, value_delimiter = ',')]
+    classes: Vec<String>,
+    /// Cases per test and class (default 5000; unlimited with --time alone).
+    #[arg(long)]
+    cases: Option<u64>,
+    /// Seed of the deterministic generators.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Stop after about this many seconds in all (shared evenly by the tests).
+    #[arg(long)]
+    time: Option<f64>,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Run only shard K of N (0-based), a disjoint deterministic slice of every class.
+    #[arg(long, value_parser = parse_shard, default_value = "0/1")]
+    shard: (u64, u64),
+    /// Output folder.
+    #[arg(long, default_value = "out/campaign")]
+    out: PathBuf,
+    /// List the tests and classes, then exit.
+    #[arg(long)]
+    list_classes: bool,
+}
+
+fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
+    let (k, n) = s.split_once('/').ok_or("expected K/N, e.g. 0/4")?;
+    let k: u64 = k.trim().parse().map_err(|_| format!("shard index {k:?} is not a number"))?;
+    let n: u64 = n.trim().parse().map_err(|_| format!("shard count {n:?} is not a number"))?;
+    if n == 0 || k >= n {
+        return Err(format!("shard {k}/{n}: need 0 <= K < N"));
+    }
+    Ok((k, n))
 }
 
 fn read_input(path: &PathBuf) -> Result<String> {
@@ -67,10 +146,121 @@ fn run_check(file: &PathBuf) -> Result<ExitCode> {
     Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
 }
 
+fn write_report(r: &campaign::Report, out: &PathBuf) -> Result<()> {
+    std::fs::create_dir_all(out.join("cases")).with_context(|| format!("creating {}", out.display()))?;
+    let json = serde_json::to_string_pretty(r)?;
+    std::fs::write(out.join("report.json"), json).context("writing report.json")?;
+    std::fs::write(out.join("report.md"), report::markdown(r)).context("writing report.md")?;
+    for test in TEST_NAMES {
+        let lines = campaign::sample_cases(r, test);
+        let path = out.join("cases").join(format!("{test}.jsonl"));
+        if lines.is_empty() {
+            let _ = std::fs::remove_file(&path);
+        } else {
+            std::fs::write(&path, lines.join("\n") + "\n").with_context(|| format!("writing {}", path.display()))?;
+        }
+    }
+    Ok(())
+}
+
+fn finish(r: &campaign::Report, out: &PathBuf) -> Result<ExitCode> {
+    write_report(r, out)?;
+    println!("{}", report::markdown(r));
+    eprintln!(
+        "wrote {0}/report.json, {0}/report.md and the worst cases to {0}/cases/",
+        out.display()
+    );
+    if r.failures_total > 0 {
+        eprintln!(
+            "rayproof: BUG: {} exact cross-check failures (see the report); exit 1",
+            r.failures_total
+        );
+        return Ok(ExitCode::FAILURE);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_campaign(args: &CampaignArgs) -> Result<ExitCode> {
+    use std::io::IsTerminal;
+    if args.list_classes {
+        for test in TEST_NAMES {
+            println!("{test}: {}", generate::class_names(test).join(", "));
+        }
+        return Ok(ExitCode::SUCCESS);
+    }
+    let tests: Vec<String> = if args.tests.is_empty() {
+        TEST_NAMES.iter().map(|s| s.to_string()).collect()
+    } else {
+        args.tests.clone()
+    };
+    for t in &tests {
+        anyhow::ensure!(TEST_NAMES.contains(&t.as_str()), "unknown test {t:?}; the tests are {}", TEST_NAMES.join(", "));
+    }
+    for c in &args.classes {
+        anyhow::ensure!(
+            tests.iter().any(|t| generate::class_names(t).contains(&c.as_str())),
+            "class {c:?} belongs to none of the tests run; see --list-classes"
+        );
+    }
+    if let Some(n) = args.threads {
+        anyhow::ensure!(n > 0, "--threads must be at least 1");
+        rayon::ThreadPoolBuilder::new().num_threads(n).build_global()?;
+    }
+    if let Some(t) = args.time {
+        anyhow::ensure!(t.is_finite() && t > 0.0, "--time must be a positive number of seconds");
+    }
+    let plan = campaign::Plan {
+        tests: tests.clone(),
+        classes: args.classes.clone(),
+        cases: args.cases.or(if args.time.is_some() { None } else { Some(5000) }),
+        seed: args.seed,
+        time: args.time,
+        shard: args.shard,
+    };
+    let bar = if std::io::stdout().is_terminal() {
+        indicatif::ProgressBar::new_spinner()
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {elapsed} {prefix:12} {pos} queries ({per_sec}) {msg}")
+            .expect("valid template"),
+    );
+    let progress = |test: &str, done: u64, disagreements: u64| {
+        bar.set_prefix(test.to_string());
+        bar.set_position(done);
+        bar.set_message(format!("{disagreements} f32 disagreements"));
+    };
+    let r = campaign::run(&plan, &progress);
+    bar.finish_and_clear();
+    finish(&r, &args.out)
+}
+
+fn run_merge(reports: &[PathBuf], out: &PathBuf) -> Result<ExitCode> {
+    let mut merged: Option<campaign::Report> = None;
+    for path in reports {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let r: campaign::Report =
+            serde_json::from_str(&text).with_context(|| format!("{} is not a campaign report", path.display()))?;
+        match &mut merged {
+            None => merged = Some(r),
+            Some(m) => {
+                anyhow::ensure!(m.seed == r.seed, "{} has seed {}, the others {}: shards of different campaigns", path.display(), r.seed, m.seed);
+                anyhow::ensure!(m.cases_per_class == r.cases_per_class, "{} ran a different case count", path.display());
+                anyhow::ensure!(!r.shards.iter().any(|s| m.shards.contains(s)), "{} repeats shard {:?}", path.display(), r.shards);
+                m.merge(&r);
+            }
+        }
+    }
+    finish(&merged.expect("clap requires one report"), out)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Check { file } => run_check(file),
+        Command::Campaign { merge: Some(CampaignCommand::Merge { reports, out }), .. } => run_merge(reports, out),
+        Command::Campaign { merge: None, args } => run_campaign(args),
     };
     match result {
         Ok(code) => code,

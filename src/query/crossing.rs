@@ -6,7 +6,9 @@
 //! when its endpoints lie on opposite sides of the line `y = p.y`, where
 //! **a vertex with `y == p.y` counts as above the ray** (so a horizontal
 //! edge on the ray is never crossed, and a vertex on the ray is counted once
-//! when its edges go on to opposite sides, not at all when they turn back).
+//! when its edges go on to opposite sides; when they turn back it is counted
+//! not at all if they stay above the ray, and twice, leaving the parity
+//! unchanged, if they stay below it).
 //! A crossed edge is counted when its intersection with the line has
 //! `x >= p.x`: a point **exactly on an edge** is treated as if it were
 //! nudged infinitesimally left (and, by the vertex rule, down), so it is

@@ -1,0 +1,571 @@
+//! The differential campaign: every generated case decided by every f32
+//! form and exactly, tallied per test × form × class, with the exact
+//! oracles cross-checked against each other on the same cases.
+
+use super::generate::{self, Generated};
+use super::margin::margin;
+use crate::case::{Case, query_value};
+use crate::check::{exact_value, t_ulps};
+use crate::query::{ExactVerdict, F32Verdict, Location, TriangleInput, barycentric, crossing, plucker, slab};
+use crate::{FormVerdict, Query};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+/// Upper edges of the `t_ulps` histogram buckets (the last is open).
+pub const T_ULPS_BUCKETS: [u64; 7] = [0, 1, 2, 4, 16, 256, 65536];
+/// Upper edges of the margin histogram buckets, in roundings (the last is open).
+pub const MARGIN_BUCKETS: [f64; 6] = [0.0, 1.0, 16.0, 256.0, 65536.0, 16_777_216.0];
+/// How many sample cases a cell keeps.
+pub const SAMPLES_PER_CELL: usize = 5;
+/// How many oracle failures a report keeps in full.
+pub const FAILURES_KEPT: usize = 50;
+
+fn bucket<T: PartialOrd>(edges: &[T], x: T) -> usize {
+    edges.iter().position(|e| x <= *e).unwrap_or(edges.len())
+}
+
+/// A case kept as an example: what was wrong, and the case itself.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// 2 for a wrong decision, 1 for a t error only.
+    pub severity: u8,
+    /// The t error in ulps (0 when not both hit).
+    pub t_ulps: u64,
+    /// The case index within its class.
+    pub index: u64,
+    /// The position within a mesh group.
+    pub member: usize,
+    /// The case, as a line of the case format.
+    pub case: Value,
+}
+
+impl Sample {
+    fn key(&self) -> (std::cmp::Reverse<u8>, std::cmp::Reverse<u64>, u64, usize) {
+        (std::cmp::Reverse(self.severity), std::cmp::Reverse(self.t_ulps), self.index, self.member)
+    }
+}
+
+/// Counts for one test × f32 form × class.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Cell {
+    /// Queries decided.
+    pub cases: u64,
+    /// Same decision as exact.
+    pub agree: u64,
+    /// f32 hit (inside), exact miss (outside).
+    pub false_hit: u64,
+    /// f32 miss, exact hit.
+    pub false_miss: u64,
+    /// Same inside/outside but a different winding number.
+    pub wrong_winding: u64,
+    /// Both hit: histogram of the t error in ulps (buckets [`T_ULPS_BUCKETS`]).
+    pub t_ulps_hist: [u64; 8],
+    /// Largest t error in ulps where both hit.
+    pub t_ulps_max: u64,
+    /// Disagreements: histogram of the exact margin (buckets [`MARGIN_BUCKETS`]).
+    pub disagree_margin_hist: [u64; 7],
+    /// Largest exact margin (in roundings) of any disagreement.
+    pub disagree_margin_max: f64,
+    /// The worst cases, most severe first.
+    pub samples: Vec<Sample>,
+}
+
+impl Cell {
+    /// Disagreements of any kind.
+    pub fn disagree(&self) -> u64 {
+        self.false_hit + self.false_miss + self.wrong_winding
+    }
+
+    fn add_sample(&mut self, s: Sample) {
+        self.samples.push(s);
+        self.samples.sort_by_key(Sample::key);
+        self.samples.truncate(SAMPLES_PER_CELL);
+    }
+
+    /// Adds another cell's counts.
+    pub fn merge(&mut self, o: &Cell) {
+        self.cases += o.cases;
+        self.agree += o.agree;
+        self.false_hit += o.false_hit;
+        self.false_miss += o.false_miss;
+        self.wrong_winding += o.wrong_winding;
+        for (a, b) in self.t_ulps_hist.iter_mut().zip(&o.t_ulps_hist) {
+            *a += b;
+        }
+        self.t_ulps_max = self.t_ulps_max.max(o.t_ulps_max);
+        for (a, b) in self.disagree_margin_hist.iter_mut().zip(&o.disagree_margin_hist) {
+            *a += b;
+        }
+        self.disagree_margin_max = self.disagree_margin_max.max(o.disagree_margin_max);
+        for s in &o.samples {
+            self.add_sample(s.clone());
+        }
+    }
+}
+
+/// Watertightness of one f32 form (or the exact test) over mesh groups.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Watertight {
+    /// Groups cast (one ray through a shared edge or vertex each).
+    pub groups: u64,
+    /// Groups where no triangle was hit: a hole.
+    pub holes: u64,
+    /// Groups where exactly one triangle was hit.
+    pub single: u64,
+    /// Groups where two or more triangles were hit.
+    pub multiple: u64,
+}
+
+impl Watertight {
+    fn record(&mut self, hits: usize) {
+        self.groups += 1;
+        match hits {
+            0 => self.holes += 1,
+            1 => self.single += 1,
+            _ => self.multiple += 1,
+        }
+    }
+    fn merge(&mut self, o: &Watertight) {
+        self.groups += o.groups;
+        self.holes += o.holes;
+        self.single += o.single;
+        self.multiple += o.multiple;
+    }
+}
+
+/// An exact oracle that disagreed with another, or a generator whose claim
+/// did not hold: a bug.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Failure {
+    /// The test.
+    pub test: String,
+    /// The class.
+    pub class: String,
+    /// The case index.
+    pub index: u64,
+    /// What disagreed.
+    pub what: String,
+    /// The case.
+    pub case: Value,
+}
+
+/// Throughput of one test in one run.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// Queries decided.
+    pub queries: u64,
+    /// Wall-clock seconds.
+    pub seconds: f64,
+}
+
+/// The whole report of a campaign (or of merged shards).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Report {
+    /// The seed.
+    pub seed: u64,
+    /// Cases requested per test × class (`null` for a time-boxed run).
+    pub cases_per_class: Option<u64>,
+    /// The shards this report covers, as `K/N` strings.
+    pub shards: Vec<String>,
+    /// `test/form/class` → counts.
+    pub cells: BTreeMap<String, Cell>,
+    /// `test/class` → form (or `exact`) → watertightness.
+    pub watertight: BTreeMap<String, BTreeMap<String, Watertight>>,
+    /// How many oracle failures were found.
+    pub failures_total: u64,
+    /// The first [`FAILURES_KEPT`] of them, by test, class, index.
+    pub failures: Vec<Failure>,
+    /// Per test, throughput (not part of the deterministic result).
+    pub timing: BTreeMap<String, Timing>,
+}
+
+impl Report {
+    /// Adds another report (another shard) into this one.
+    pub fn merge(&mut self, o: &Report) {
+        for (k, c) in &o.cells {
+            self.cells.entry(k.clone()).or_default().merge(c);
+        }
+        for (k, forms) in &o.watertight {
+            let mine = self.watertight.entry(k.clone()).or_default();
+            for (f, w) in forms {
+                mine.entry(f.clone()).or_default().merge(w);
+            }
+        }
+        self.failures_total += o.failures_total;
+        self.failures.extend(o.failures.iter().cloned());
+        self.failures.sort_by(|a, b| (&a.test, &a.class, a.index).cmp(&(&b.test, &b.class, b.index)));
+        self.failures.dedup();
+        self.failures.truncate(FAILURES_KEPT);
+        for (k, t) in &o.timing {
+            let mine = self.timing.entry(k.clone()).or_default();
+            mine.queries += t.queries;
+            mine.seconds += t.seconds;
+        }
+        self.shards.extend(o.shards.iter().cloned());
+        self.shards.sort();
+    }
+
+    /// Total queries decided.
+    pub fn total_queries(&self) -> u64 {
+        let mut seen = BTreeMap::new();
+        for (k, c) in &self.cells {
+            // Every form of a test sees the same queries: count one form.
+            let mut parts = k.split('/');
+            let (test, _form, class) = (parts.next(), parts.next(), parts.next());
+            seen.entry((test, class)).or_insert(c.cases);
+        }
+        seen.values().sum()
+    }
+}
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Tests to run (registry names).
+    pub tests: Vec<String>,
+    /// Classes to run; empty for all classes of each test.
+    pub classes: Vec<String>,
+    /// Cases per test × class; `None` with a time budget means "until the time is up".
+    pub cases: Option<u64>,
+    /// The seed.
+    pub seed: u64,
+    /// Wall-clock budget in seconds for the whole run, shared evenly by the tests.
+    pub time: Option<f64>,
+    /// `(k, n)`: this run takes the indices `i` with `i % n == k`.
+    pub shard: (u64, u64),
+}
+
+/// Progress callback: `(queries done so far in this test, disagreements so far)`.
+pub type Progress<'a> = &'a (dyn Fn(&str, u64, u64) + Sync);
+
+/// The partial result of some cases: merged into the report.
+#[derive(Default)]
+struct Partial {
+    cells: BTreeMap<String, Cell>,
+    watertight: BTreeMap<String, BTreeMap<String, Watertight>>,
+    failures: Vec<Failure>,
+    failures_total: u64,
+    queries: u64,
+}
+
+impl Partial {
+    fn merge(mut self, o: Partial) -> Partial {
+        for (k, c) in o.cells {
+            self.cells.entry(k).or_default().merge(&c);
+        }
+        for (k, forms) in o.watertight {
+            let mine = self.watertight.entry(k).or_default();
+            for (f, w) in forms {
+                mine.entry(f).or_default().merge(&w);
+            }
+        }
+        self.failures.extend(o.failures);
+        self.failures.sort_by_key(|f| f.index);
+        self.failures.truncate(FAILURES_KEPT);
+        self.failures_total += o.failures_total;
+        self.queries += o.queries;
+        self
+    }
+}
+
+fn case_value(query: &Query, extra: Vec<(&str, Value)>) -> Value {
+    let mut m = query_value(query);
+    for (k, v) in extra {
+        m.insert(k.to_string(), v);
+    }
+    Value::Object(m)
+}
+
+fn describe(v: &F32Verdict) -> String {
+    let what = if v.hit { "hit" } else { "miss" };
+    match (v.t, v.winding) {
+        (_, Some(w)) => format!("{what} (winding {w})"),
+        (Some(t), _) => format!("{what} at t = {t}"),
+        _ => what.to_string(),
+    }
+}
+
+fn describe_exact(e: &ExactVerdict) -> String {
+    let what = if e.hit { "hit" } else { "miss" };
+    let loc = e.location.map(|l| format!(" ({})", l.name())).unwrap_or_default();
+    match (&e.t, e.winding) {
+        (_, Some(w)) => format!("{what}{loc} (winding {w})"),
+        (Some(t), _) => format!("{what}{loc} at t = {}", crate::exact::fraction(t)),
+        _ => format!("{what}{loc}"),
+    }
+}
+
+/// The exact cross-checks for one query: any message returned is a bug.
+pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<String> {
+    let mut problems = Vec::new();
+    match query {
+        Query::Slab(i) => {
+            let a = slab::exact(i);
+            let b = slab::exact_naive(i);
+            if a != b {
+                problems.push(format!("exact slab {a:?} != exact naive slab {b:?}"));
+            }
+        }
+        Query::Barycentric(i) | Query::Plucker(i) => {
+            let b = barycentric::exact_verdict(i);
+            let p = plucker::exact_verdict(i);
+            if b.location != Some(Location::Degenerate) && b != p {
+                problems.push(format!("exact barycentric ({}) != exact plucker ({})", describe_exact(&b), describe_exact(&p)));
+            }
+        }
+        Query::Crossing(i) | Query::Winding(i) => {
+            let e = crossing::exact_full(i);
+            let c = e.counts;
+            if c.crossings % 2 != c.winding.rem_euclid(2) as u64 {
+                problems.push(format!("crossing parity {} != winding parity {}", c.crossings, c.winding));
+            }
+            if simple && (c.crossings % 2 == 1) != (c.winding != 0) {
+                problems.push(format!("simple polygon: crossings {} but winding {}", c.crossings, c.winding));
+            }
+            if !e.on_boundary {
+                // Off the boundary the answer cannot depend on the ray's
+                // direction: cast towards +y instead (swap the axes, which
+                // reverses orientation) and compare.
+                let swap = |v: glam::Vec2| glam::Vec2::new(v.y, v.x);
+                let transposed = crate::query::PointInput {
+                    point: swap(i.point),
+                    polygon: crate::geom::Polygon2::new(i.polygon.vertices().iter().map(|&v| swap(v)).collect())
+                        .expect("same vertex count"),
+                };
+                let t = crossing::exact(&transposed);
+                if t.winding != -c.winding || t.crossings % 2 != c.crossings % 2 {
+                    problems.push(format!(
+                        "ray towards +x gives winding {} ({} crossings), towards +y {} ({})",
+                        c.winding, c.crossings, -t.winding, t.crossings
+                    ));
+                }
+            }
+        }
+        Query::RayPolygon(i) => {
+            if let [a, b, c] = i.polygon.vertices() {
+                if let Ok(triangle) = crate::geom::Triangle::new(*a, *b, *c) {
+                    let bary = barycentric::exact_verdict(&TriangleInput {
+                        ray: i.ray,
+                        interval: i.interval,
+                        triangle,
+                    });
+                    let on_boundary = matches!(exact.location, Some(Location::Edge | Location::Vertex));
+                    let same_hit = on_boundary || bary.hit == exact.hit;
+                    let same_t = !(bary.hit && exact.hit) || bary.t == exact.t;
+                    if bary.location != exact.location || !same_hit || !same_t {
+                        problems.push(format!(
+                            "exact ray_polygon on a triangle ({}) != exact barycentric ({})",
+                            describe_exact(exact),
+                            describe_exact(&bary)
+                        ));
+                    }
+                }
+            }
+        }
+    }
+    problems
+}
+
+/// Runs one case of one class: every query of the generated group.
+fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) {
+    let Some(Generated { queries, simple, claim }) = generate::generate(test, class, seed, index) else {
+        part.failures_total += 1;
+        part.failures.push(Failure {
+            test: test.into(),
+            class: class.into(),
+            index,
+            what: "the generator produced no valid case in 64 draws".into(),
+            case: Value::Null,
+        });
+        return;
+    };
+    let group = queries.len() > 1;
+    let mut group_hits: BTreeMap<&'static str, usize> = BTreeMap::new();
+    let mut exact_hits = 0;
+    for (member, query) in queries.iter().enumerate() {
+        let exact = query.exact();
+        let forms: Vec<FormVerdict> = query.run_forms();
+        part.queries += 1;
+        let name = format!("{test}/{class}/{index}") + &if group { format!("/{member}") } else { String::new() };
+        let mut problems = oracle_checks(query, &exact, simple);
+        if let Some(c) = claim {
+            if exact.location != Some(c) {
+                problems.push(format!("the class claims location {} but the exact oracle says {}", c.name(), describe_exact(&exact)));
+            }
+        }
+        for what in problems {
+            part.failures_total += 1;
+            part.failures.push(Failure {
+                test: test.into(),
+                class: class.into(),
+                index,
+                what,
+                case: case_value(query, vec![("name", json!(name))]),
+            });
+        }
+        let mut m: Option<f64> = None;
+        for f in &forms {
+            let cell = part.cells.entry(format!("{test}/{}/{class}", f.form)).or_default();
+            let v = &f.verdict;
+            cell.cases += 1;
+            let agree = v.agrees(&exact);
+            let tu = t_ulps(v, &exact);
+            if let Some(u) = tu {
+                cell.t_ulps_hist[bucket(&T_ULPS_BUCKETS, u)] += 1;
+                cell.t_ulps_max = cell.t_ulps_max.max(u);
+            }
+            if agree {
+                cell.agree += 1;
+            } else if v.hit && !exact.hit {
+                cell.false_hit += 1;
+            } else if !v.hit && exact.hit {
+                cell.false_miss += 1;
+            } else {
+                cell.wrong_winding += 1;
+            }
+            if !agree {
+                let margin = *m.get_or_insert_with(|| margin(query));
+                cell.disagree_margin_hist[bucket(&MARGIN_BUCKETS, margin)] += 1;
+                cell.disagree_margin_max = cell.disagree_margin_max.max(margin);
+            }
+            let severity = if !agree { 2 } else { u8::from(tu.unwrap_or(0) > 0) };
+            if severity > 0 {
+                let worst_kept = cell.samples.last().map(Sample::key);
+                let key = (std::cmp::Reverse(severity), std::cmp::Reverse(tu.unwrap_or(0)), index, member);
+                if cell.samples.len() < SAMPLES_PER_CELL || worst_kept.is_some_and(|w| key < w) {
+                    let note = format!(
+                        "campaign seed {seed}: f32 {} says {}, exact says {}{}",
+                        f.form,
+                        describe(v),
+                        describe_exact(&exact),
+                        tu.map(|u| format!(", t off by {u} ulps")).unwrap_or_default()
+                    );
+                    let mut expect = exact_value(&exact, matches!(query, Query::Crossing(_) | Query::Winding(_)));
+                    if let Some(o) = expect.as_object_mut() {
+                        o.remove("t_f32");
+                    }
+                    cell.add_sample(Sample {
+                        severity,
+                        t_ulps: tu.unwrap_or(0),
+                        index,
+                        member,
+                        case: case_value(
+                            query,
+                            vec![
+                                ("name", json!(format!("{name}/{}", f.form))),
+                                ("note", json!(note)),
+                                ("expect", expect),
+                            ],
+                        ),
+                    });
+                }
+            }
+            if group && v.hit {
+                *group_hits.entry(f.form).or_default() += 1;
+            }
+        }
+        if group {
+            for f in &forms {
+                group_hits.entry(f.form).or_default();
+            }
+            exact_hits += usize::from(exact.hit);
+        }
+    }
+    if group {
+        let w = part.watertight.entry(format!("{test}/{class}")).or_default();
+        w.entry("exact".into()).or_default().record(exact_hits);
+        for (form, hits) in group_hits {
+            w.entry(form.into()).or_default().record(hits);
+        }
+    }
+}
+
+/// Runs a campaign. `progress` is called from worker threads as chunks
+/// finish.
+pub fn run(plan: &Plan, progress: Progress) -> Report {
+    let mut report = Report {
+        seed: plan.seed,
+        cases_per_class: plan.cases,
+        shards: vec![format!("{}/{}", plan.shard.0, plan.shard.1)],
+        ..Report::default()
+    };
+    let per_test_budget = plan.time.map(|t| t / plan.tests.len().max(1) as f64);
+    for test in &plan.tests {
+        let classes: Vec<&'static str> = generate::class_names(test)
+            .into_iter()
+            .filter(|c| plan.classes.is_empty() || plan.classes.iter().any(|p| p == c))
+            .collect();
+        if classes.is_empty() {
+            continue;
+        }
+        let start = Instant::now();
+        let (k, n) = plan.shard;
+        // Local index j maps to the global index j * n + k.
+        let local_cases = plan.cases.map(|c| if c > k { (c - k).div_ceil(n) } else { 0 });
+        let chunk: u64 = 256;
+        let mut done: u64 = 0;
+        let mut total = Partial::default();
+        let mut disagreements = 0;
+        loop {
+            let end = local_cases.map_or(done + chunk, |lc| lc.min(done + chunk));
+            if end <= done {
+                break;
+            }
+            let part = (done..end)
+                .into_par_iter()
+                .flat_map_iter(|j| classes.iter().map(move |c| (j, *c)))
+                .fold(Partial::default, |mut part, (j, class)| {
+                    run_case(test, class, plan.seed, j * n + k, &mut part);
+                    part
+                })
+                .reduce(Partial::default, Partial::merge);
+            disagreements += part.cells.values().map(Cell::disagree).sum::<u64>();
+            total = total.merge(part);
+            done = end;
+            progress(test, total.queries, disagreements);
+            if per_test_budget.is_some_and(|b| start.elapsed().as_secs_f64() >= b) {
+                break;
+            }
+        }
+        report.timing.insert(
+            test.clone(),
+            Timing {
+                queries: total.queries,
+                seconds: start.elapsed().as_secs_f64(),
+            },
+        );
+        let failures_total = total.failures_total;
+        let failures = std::mem::take(&mut total.failures);
+        let part_report = Report {
+            cells: total.cells,
+            watertight: total.watertight,
+            failures_total,
+            failures,
+            ..Report::default()
+        };
+        report.merge(&part_report);
+        report.shards.dedup();
+    }
+    report
+}
+
+/// The case lines (JSONL) of every sample kept, for `test`.
+pub fn sample_cases(report: &Report, test: &str) -> Vec<String> {
+    let mut lines = Vec::new();
+    for (key, cell) in &report.cells {
+        if key.split('/').next() == Some(test) {
+            for s in &cell.samples {
+                lines.push(s.case.to_string());
+            }
+        }
+    }
+    lines
+}
+
+/// Reads back a case line kept in a report, as a [`Case`].
+pub fn sample_case(s: &Sample) -> Option<Case> {
+    crate::case::from_value(&s.case).ok()
+}

@@ -1,0 +1,139 @@
+//! How far a case is from the boundary of its decision, exactly.
+//!
+//! A margin is a relative distance, expressed in units of `2^-24` (one f32
+//! rounding): a margin of 3 means that perturbing the deciding quantity by
+//! three roundings could flip the answer. An f32 form that disagrees with
+//! the exact answer only at small margins is wrong only near the boundary,
+//! as its error bound says; a disagreement at a large margin is a bug.
+
+use crate::Query;
+use crate::exact::{QVec2, q, q2, q3};
+use crate::query::{barycentric, ray_polygon, slab};
+use rug::Rational;
+
+/// One f32 rounding, as a relative quantity.
+pub const ROUNDING: f64 = 1.0 / 16_777_216.0;
+
+fn rel(gap: &Rational, scale: f64) -> f64 {
+    let g = gap.to_f64().abs();
+    if g == 0.0 {
+        0.0
+    } else if scale == 0.0 || !scale.is_finite() {
+        f64::INFINITY
+    } else {
+        g / scale / ROUNDING
+    }
+}
+
+/// The margin of a query in units of one rounding (`0` on the boundary).
+pub fn margin(query: &Query) -> f64 {
+    match query {
+        Query::Slab(i) => slab_margin(i),
+        Query::Crossing(i) | Query::Winding(i) => {
+            let p = q2(i.point);
+            let v: Vec<QVec2> = i.polygon.vertices().iter().map(|&v| q2(v)).collect();
+            let scale = i.polygon.vertices().iter().fold(i.point.abs().max_element(), |m, v| m.max(v.abs().max_element()));
+            polygon_margin(&p, &v, f64::from(scale))
+        }
+        Query::Barycentric(i) | Query::Plucker(i) => triangle_margin(i),
+        Query::RayPolygon(i) => ray_polygon_margin(i),
+    }
+}
+
+fn slab_margin(i: &slab::Input) -> f64 {
+    let o = q3(i.ray.origin());
+    let d = q3(i.ray.dir());
+    let lo = q3(i.aabb.min());
+    let hi = q3(i.aabb.max());
+    let mut entry = q(i.interval.tmin());
+    let mut exit: Option<Rational> = i.interval.tmax().is_finite().then(|| q(i.interval.tmax()));
+    let mut best = f64::INFINITY;
+    for k in 0..3 {
+        if d[k].is_zero() {
+            // The parallel test compares R with the planes exactly in f32,
+            // but the fast form's 0 × ∞ makes a ray on a plane a boundary case.
+            let scale = f64::from(i.aabb.min()[k].abs().max(i.aabb.max()[k].abs()).max(i.ray.origin()[k].abs()));
+            best = best.min(rel(&Rational::from(&o[k] - &lo[k]), scale));
+            best = best.min(rel(&Rational::from(&o[k] - &hi[k]), scale));
+            continue;
+        }
+        let mut t1 = Rational::from(&lo[k] - &o[k]) / &d[k];
+        let mut t2 = Rational::from(&hi[k] - &o[k]) / &d[k];
+        if t1 > t2 {
+            std::mem::swap(&mut t1, &mut t2);
+        }
+        if t1 > entry {
+            entry = t1;
+        }
+        if exit.as_ref().is_none_or(|x| t2 < *x) {
+            exit = Some(t2);
+        }
+    }
+    if let Some(x) = exit {
+        let scale = entry.to_f64().abs().max(x.to_f64().abs());
+        best = best.min(rel(&(x - &entry), scale));
+    }
+    best
+}
+
+fn triangle_margin(i: &crate::query::TriangleInput) -> f64 {
+    match barycentric::exact_solve(i) {
+        barycentric::Solve::Solved { beta, gamma, t } => {
+            let alpha = Rational::from(1) - &beta - &gamma;
+            let bary = [beta, gamma, alpha].iter().map(|x| rel(x, 1.0)).fold(f64::INFINITY, f64::min);
+            bary.min(interval_margin(&t, &i.interval))
+        }
+        _ => 0.0,
+    }
+}
+
+fn interval_margin(t: &Rational, interval: &crate::geom::Interval) -> f64 {
+    let tmin = q(interval.tmin());
+    let scale = t.to_f64().abs().max(f64::from(interval.tmin().abs()));
+    let mut m = rel(&Rational::from(t - &tmin), scale);
+    if interval.tmax().is_finite() {
+        let tmax = q(interval.tmax());
+        m = m.min(rel(&Rational::from(t - &tmax), t.to_f64().abs().max(f64::from(interval.tmax().abs()))));
+    }
+    m
+}
+
+/// The exact distance from `p` to the closest edge of the polygon, relative
+/// to `scale`.
+fn polygon_margin(p: &QVec2, v: &[QVec2], scale: f64) -> f64 {
+    let mut best: Option<Rational> = None;
+    for k in 0..v.len() {
+        let (a, b) = (&v[k], &v[(k + 1) % v.len()]);
+        let ab = [Rational::from(&b[0] - &a[0]), Rational::from(&b[1] - &a[1])];
+        let ap = [Rational::from(&p[0] - &a[0]), Rational::from(&p[1] - &a[1])];
+        let len2 = Rational::from(&ab[0] * &ab[0]) + Rational::from(&ab[1] * &ab[1]);
+        let mut u = if len2.is_zero() {
+            Rational::new()
+        } else {
+            (Rational::from(&ap[0] * &ab[0]) + Rational::from(&ap[1] * &ab[1])) / &len2
+        };
+        u.clamp_mut(&0, &1);
+        let dx = Rational::from(&u * &ab[0]) - &ap[0];
+        let dy = Rational::from(&u * &ab[1]) - &ap[1];
+        let d2 = dx.clone() * &dx + dy.clone() * &dy;
+        if best.as_ref().is_none_or(|b| d2 < *b) {
+            best = Some(d2);
+        }
+    }
+    let d = best.map_or(0.0, |d2| d2.to_f64().sqrt());
+    rel(&Rational::from_f64(d).unwrap_or_default(), scale)
+}
+
+fn ray_polygon_margin(i: &ray_polygon::Input) -> f64 {
+    match ray_polygon::exact_plane(i) {
+        Ok(plane) => {
+            let scale = plane
+                .polygon2
+                .iter()
+                .chain([&plane.point2])
+                .fold(0.0f64, |m, p| m.max(p[0].to_f64().abs()).max(p[1].to_f64().abs()));
+            polygon_margin(&plane.point2, &plane.polygon2, scale).min(interval_margin(&plane.t, &i.interval))
+        }
+        Err(_) => 0.0,
+    }
+}

@@ -1,0 +1,101 @@
+//! The campaign report for people: Markdown tables of the counts.
+
+use super::campaign::Report;
+use std::fmt::Write;
+
+fn pct(n: u64, d: u64) -> String {
+    if d == 0 {
+        "-".into()
+    } else if n == 0 {
+        "0".into()
+    } else {
+        let p = 100.0 * n as f64 / d as f64;
+        if p < 0.01 { "<0.01%".into() } else { format!("{p:.2}%") }
+    }
+}
+
+fn margin(m: f64, any: bool) -> String {
+    if !any {
+        "-".into()
+    } else if m == 0.0 {
+        "0".into()
+    } else if m.is_infinite() {
+        "inf".into()
+    } else {
+        format!("{m:.3e}")
+    }
+}
+
+/// The disagreement table: one row per test × form × class.
+pub fn disagreement_table(r: &Report) -> String {
+    let mut s = String::new();
+    s.push_str("| test | f32 form | class | cases | disagree | false hit | false miss | wrong winding | max t ulps | max margin of a disagreement |\n");
+    s.push_str("|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    for (key, c) in &r.cells {
+        let mut parts = key.split('/');
+        let (test, form, class) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""), parts.next().unwrap_or(""));
+        let _ = writeln!(
+            s,
+            "| {test} | {form} | {class} | {} | {} | {} | {} | {} | {} | {} |",
+            c.cases,
+            pct(c.disagree(), c.cases),
+            c.false_hit,
+            c.false_miss,
+            c.wrong_winding,
+            c.t_ulps_max,
+            margin(c.disagree_margin_max, c.disagree() > 0)
+        );
+    }
+    s
+}
+
+/// The watertightness table for mesh classes.
+pub fn watertight_table(r: &Report) -> String {
+    let mut s = String::new();
+    s.push_str("| test | class | form | groups | holes (0 hit) | 1 hit | 2+ hits |\n");
+    s.push_str("|---|---|---|---:|---:|---:|---:|\n");
+    for (key, forms) in &r.watertight {
+        let (test, class) = key.split_once('/').unwrap_or((key, ""));
+        for (form, w) in forms {
+            let _ = writeln!(s, "| {test} | {class} | {form} | {} | {} | {} | {} |", w.groups, w.holes, w.single, w.multiple);
+        }
+    }
+    s
+}
+
+/// Throughput per test.
+pub fn timing_table(r: &Report) -> String {
+    let mut s = String::new();
+    s.push_str("| test | queries | seconds | queries/s |\n|---|---:|---:|---:|\n");
+    for (test, t) in &r.timing {
+        let rate = if t.seconds > 0.0 { t.queries as f64 / t.seconds } else { 0.0 };
+        let _ = writeln!(s, "| {test} | {} | {:.2} | {:.0} |", t.queries, t.seconds, rate);
+    }
+    s
+}
+
+/// The whole Markdown report.
+pub fn markdown(r: &Report) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# rayproof campaign\n\nseed {}, {} per test × class, shards {}; {} queries in all.\n",
+        r.seed,
+        r.cases_per_class.map_or("time-boxed".to_string(), |c| format!("{c} cases")),
+        r.shards.join(", "),
+        r.total_queries()
+    );
+    s.push_str("## f32 against exact\n\n`disagree`: share of queries where the f32 form decides otherwise than the exact test. `max margin`: the largest exact distance from the decision boundary (in f32 roundings, relative) of any disagreement: small means f32 is wrong only next to the boundary.\n\n");
+    s.push_str(&disagreement_table(r));
+    if !r.watertight.is_empty() {
+        s.push_str("\n## Watertightness\n\nOne ray through a shared edge or vertex of a small mesh per group. The exact closed triangles hit every triangle the ray touches, so `2+ hits` is expected of them; a hole (0) is an f32 ray that passes through the mesh.\n\n");
+        s.push_str(&watertight_table(r));
+    }
+    let _ = writeln!(s, "\n## Exact oracles\n\n{} cross-check failures.", r.failures_total);
+    for f in &r.failures {
+        let _ = writeln!(s, "- {}/{} #{}: {}", f.test, f.class, f.index, f.what);
+    }
+    s.push_str("\n## Throughput\n\n");
+    s.push_str(&timing_table(r));
+    s
+}
