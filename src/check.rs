@@ -40,7 +40,7 @@ pub fn t_ulps(f: &F32Verdict, e: &ExactVerdict) -> Option<u64> {
     }
 }
 
-fn f32_value(f: &F32Verdict, e: &ExactVerdict, planar: bool, with_agree: bool) -> Value {
+fn f32_value(f: &F32Verdict, certified: bool, e: &ExactVerdict, planar: bool, with_agree: bool) -> Value {
     let mut m = Map::new();
     m.insert("hit".into(), Value::Bool(f.hit));
     if !planar {
@@ -52,6 +52,7 @@ fn f32_value(f: &F32Verdict, e: &ExactVerdict, planar: bool, with_agree: bool) -
     if let Some(c) = f.crossings {
         m.insert("crossings".into(), json!(c));
     }
+    m.insert("certified".into(), Value::Bool(certified));
     if with_agree {
         m.insert("agree".into(), Value::Bool(f.agrees(e)));
         if let Some(u) = t_ulps(f, e) {
@@ -101,7 +102,7 @@ pub fn report(line: usize, case: &Case) -> Value {
     }
     m.insert("exact".into(), exact_value(&exact, planar));
     let primary = &forms[0].verdict;
-    m.insert("f32".into(), f32_value(primary, &exact, planar, false));
+    m.insert("f32".into(), f32_value(primary, forms[0].certified, &exact, planar, false));
     m.insert("agree".into(), Value::Bool(primary.agrees(&exact)));
     if let Some(u) = t_ulps(primary, &exact) {
         m.insert("t_ulps".into(), json!(u));
@@ -109,7 +110,7 @@ pub fn report(line: usize, case: &Case) -> Value {
     if forms.len() > 1 {
         let variants: Map<String, Value> = forms[1..]
             .iter()
-            .map(|f| (f.form.to_string(), f32_value(&f.verdict, &exact, planar, true)))
+            .map(|f| (f.form.to_string(), f32_value(&f.verdict, f.certified, &exact, planar, true)))
             .collect();
         m.insert("variants".into(), Value::Object(variants));
     }

@@ -24,6 +24,7 @@
 //! assert_eq!(exact.winding, Some(1));
 //! ```
 
+pub mod bound;
 pub mod case;
 pub mod check;
 pub mod exact;
@@ -94,6 +95,8 @@ pub struct FormVerdict {
     pub form: &'static str,
     /// Its answer.
     pub verdict: F32Verdict,
+    /// Whether the form's error bound guarantees the answer.
+    pub certified: bool,
 }
 
 impl Query {
@@ -119,9 +122,11 @@ impl Query {
             .map(|f| FormVerdict {
                 form: f.name,
                 verdict: (f.run)(i),
+                certified: (f.certified)(i),
             })
             .collect())
     }
 }
 
 pub mod harness;
+pub mod render;

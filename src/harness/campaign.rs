@@ -61,6 +61,8 @@ pub struct Cell {
     pub false_miss: u64,
     /// Same inside/outside but a different winding number.
     pub wrong_winding: u64,
+    /// Answers the form's error bound guarantees (see `rayproof::bound`).
+    pub certified: u64,
     /// Both hit: histogram of the t error in ulps (buckets [`T_ULPS_BUCKETS`]).
     pub t_ulps_hist: [u64; 8],
     /// Largest t error in ulps where both hit.
@@ -92,6 +94,7 @@ impl Cell {
         self.false_hit += o.false_hit;
         self.false_miss += o.false_miss;
         self.wrong_winding += o.wrong_winding;
+        self.certified += o.certified;
         for (a, b) in self.t_ulps_hist.iter_mut().zip(&o.t_ulps_hist) {
             *a += b;
         }
@@ -413,6 +416,24 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
             cell.cases += 1;
             let agree = v.agrees(&exact);
             let tu = t_ulps(v, &exact);
+            if f.certified {
+                cell.certified += 1;
+                if !agree {
+                    part.failures_total += 1;
+                    part.failures.push(Failure {
+                        test: test.into(),
+                        class: class.into(),
+                        index,
+                        what: format!(
+                            "f32 {} is certified by its error bound but says {} where exact says {}",
+                            f.form,
+                            describe(v),
+                            describe_exact(&exact)
+                        ),
+                        case: case_value(query, vec![("name", json!(name))]),
+                    });
+                }
+            }
             if let Some(u) = tu {
                 cell.t_ulps_hist[bucket(&T_ULPS_BUCKETS, u)] += 1;
                 cell.t_ulps_max = cell.t_ulps_max.max(u);

@@ -29,19 +29,20 @@ fn margin(m: f64, any: bool) -> String {
 /// The disagreement table: one row per test × form × class.
 pub fn disagreement_table(r: &Report) -> String {
     let mut s = String::new();
-    s.push_str("| test | f32 form | class | cases | disagree | false hit | false miss | wrong winding | max t ulps | max margin of a disagreement |\n");
-    s.push_str("|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n");
+    s.push_str("| test | f32 form | class | cases | disagree | false hit | false miss | wrong winding | certified | max t ulps | max margin of a disagreement |\n");
+    s.push_str("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (key, c) in &r.cells {
         let mut parts = key.split('/');
         let (test, form, class) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""), parts.next().unwrap_or(""));
         let _ = writeln!(
             s,
-            "| {test} | {form} | {class} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {test} | {form} | {class} | {} | {} | {} | {} | {} | {} | {} | {} |",
             c.cases,
             pct(c.disagree(), c.cases),
             c.false_hit,
             c.false_miss,
             c.wrong_winding,
+            pct(c.certified, c.cases),
             c.t_ulps_max,
             margin(c.disagree_margin_max, c.disagree() > 0)
         );
@@ -85,7 +86,7 @@ pub fn markdown(r: &Report) -> String {
         r.shards.join(", "),
         r.total_queries()
     );
-    s.push_str("## f32 against exact\n\n`disagree`: share of queries where the f32 form decides otherwise than the exact test. `max margin`: the largest exact distance from the decision boundary (in f32 roundings, relative) of any disagreement: small means f32 is wrong only next to the boundary.\n\n");
+    s.push_str("## f32 against exact\n\n`disagree`: share of queries where the f32 form decides otherwise than the exact test. `certified`: share of answers the form's own error bound guarantees (a certified answer that disagrees is reported below as a bug; a filter would fall back to exact arithmetic only for the rest). `max margin`: the largest exact distance from the decision boundary (in f32 roundings, relative) of any disagreement: small means f32 is wrong only next to the boundary.\n\n");
     s.push_str(&disagreement_table(r));
     if !r.watertight.is_empty() {
         s.push_str("\n## Watertightness\n\nOne ray through a shared edge or vertex of a small mesh per group. The exact closed triangles hit every triangle the ray touches, so `2+ hits` is expected of them; a hole (0) is an f32 ray that passes through the mesh.\n\n");

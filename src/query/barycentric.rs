@@ -42,6 +42,7 @@
 //! ```
 
 use super::{ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval};
+use crate::bound::{Range, U, all, cross_products_normal, f64x3, permanent3, sum_of_products};
 use crate::exact::{QVec3, cross3, dot3, q3, sub3};
 use glam::Vec3;
 use rug::Rational;
@@ -139,13 +140,34 @@ fn decide(solve: Solve<Rational>, input: &TriangleInput) -> Option<ExactHit> {
     })
 }
 
-/// Solves the system in f32 by Cramer's rule, as the slides write it.
-pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
+/// The f32 columns `a−b, a−c, a−R, D` and determinants
+/// `|A|, |a−R, a−c, D|, |a−b, a−R, D|, |a−b, a−c, a−R|`.
+struct Dets {
+    ab: Vec3,
+    ac: Vec3,
+    ao: Vec3,
+    d: Vec3,
+    det: [f32; 4],
+}
+
+fn f32_dets(input: &TriangleInput) -> Dets {
     let [a, b, c] = input.triangle.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (ab, ac, ao) = (a - b, a - c, a - o);
     let det3 = |u: Vec3, v: Vec3, w: Vec3| u.dot(v.cross(w));
-    let det_a = det3(ab, ac, d);
+    Dets {
+        ab,
+        ac,
+        ao,
+        d,
+        det: [det3(ab, ac, d), det3(ao, ac, d), det3(ab, ao, d), det3(ab, ac, ao)],
+    }
+}
+
+/// Solves the system in f32 by Cramer's rule, as the slides write it.
+pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
+    let Dets { ab, ac, det, .. } = f32_dets(input);
+    let det_a = det[0];
     if det_a == 0.0 {
         return if ab.cross(ac) == Vec3::ZERO {
             Solve::Degenerate
@@ -154,10 +176,75 @@ pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
         };
     }
     Solve::Solved {
-        beta: det3(ao, ac, d) / det_a,
-        gamma: det3(ab, ao, d) / det_a,
-        t: det3(ab, ac, ao) / det_a,
+        beta: det[1] / det_a,
+        gamma: det[2] / det_a,
+        t: det[3] / det_a,
     }
+}
+
+/// The enclosure of the true determinant `u · (v × w)` computed in f32 as
+/// `u.dot(v.cross(w))` from columns that carry `input_roundings` roundings
+/// per term (one per column formed as a difference of inputs).
+///
+/// Each of the six terms `uᵢ vⱼ wₖ` goes through the column roundings, the
+/// product and difference of the cross product (2), and the product and
+/// the two sums of the dot product (3): `γ(5 + input_roundings)` times the
+/// permanent. A partial product `vⱼ wₖ` in the subnormal range could carry
+/// an underflow error that the later product amplifies, so that case is
+/// left uncertain.
+pub(crate) fn det3_range(u: Vec3, v: Vec3, w: Vec3, computed: f32, input_roundings: u32) -> Option<Range> {
+    let (u, v, w) = (f64x3(u), f64x3(v), f64x3(w));
+    if !cross_products_normal(v, w) {
+        return None;
+    }
+    sum_of_products(computed, permanent3(u, v, w), 5 + input_roundings, 12)
+}
+
+/// Whether the textbook form's answer is guaranteed by its error bound
+/// (module doc): every determinant enclosed by [`det3_range`], `|A|`'s
+/// range clear of zero, and each comparison (`β ≥ 0`, `γ ≥ 0`,
+/// `β + γ ≤ 1`, `tmin ≤ t ≤ tmax`) decided by the quotient ranges the same
+/// way the f32 form decided it. A quotient that underflows to `−0` is not
+/// certified.
+pub fn textbook_certified(input: &TriangleInput) -> bool {
+    let Dets { ab, ac, ao, d, det } = f32_dets(input);
+    let Some(ra) = det3_range(ab, ac, d, det[0], 2) else {
+        return false;
+    };
+    if det[0] == 0.0 || ra.contains_zero() {
+        return false;
+    }
+    let (Some(rb), Some(rg), Some(rt)) = (
+        det3_range(ao, ac, d, det[1], 2),
+        det3_range(ab, ao, d, det[2], 2),
+        det3_range(ab, ac, ao, det[3], 3),
+    ) else {
+        return false;
+    };
+    let (Some(beta), Some(gamma), Some(t)) = (rb.div(&ra), rg.div(&ra), rt.div(&ra)) else {
+        return false;
+    };
+    let Some(sum) = beta.add(&gamma) else {
+        return false;
+    };
+    let (fb, fg) = (det[1] / det[0], det[2] / det[0]);
+    // The f32 quotients are the true ones within u each (rounding is
+    // monotone, so comparisons with the representable 0, tmin and tmax
+    // keep their side) except that a negative quotient may underflow to
+    // -0, which reads as >= 0: such a case is not certified.
+    let sign_ok = |decided: Option<bool>, f: f32| decided.filter(|&d| d || f != 0.0);
+    // The f32 sum adds up to three more roundings of |β| + |γ|.
+    let mag = |r: &Range| r.lo.abs().max(r.hi.abs());
+    let sum = Range::around((sum.lo + sum.hi) / 2.0, (sum.hi - sum.lo) / 2.0 + 3.0 * U * (mag(&beta) + mag(&gamma)));
+    let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
+    all(&[
+        sign_ok(beta.ge(0.0), fb),
+        sign_ok(gamma.ge(0.0), fg),
+        sum.and_then(|s| s.le(1.0)),
+        t.ge(f64::from(tmin)),
+        if tmax.is_finite() { t.le(f64::from(tmax)) } else { Some(true) },
+    ])
+    .is_some()
 }
 
 /// The slides' f32 test: `Some(t)` on a hit.
@@ -202,6 +289,7 @@ impl Test for Barycentric {
         &[Form {
             name: "textbook",
             run: |i| F32Verdict::hit_at(textbook(i)),
+            certified: textbook_certified,
         }]
     }
 }

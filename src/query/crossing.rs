@@ -48,6 +48,7 @@
 //! ```
 
 use super::{ExactVerdict, F32Verdict, Form, Location, PointInput, Test};
+use crate::bound::{Range, UNDERFLOW, gamma};
 use crate::exact::{QVec2, orient2, q2};
 use glam::Vec2;
 use rug::Rational;
@@ -147,6 +148,52 @@ pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
     counts
 }
 
+/// Whether the textbook count is guaranteed by its error bound, for the
+/// polygon whose `i`-th of `n` vertices is `vertex(i)`.
+///
+/// The `y` comparisons are exact. For each crossed edge the f32
+/// `x = a.x + q`, `q = (p.y − a.y)(b.x − a.x)/(b.y − a.y)`, has `q` within
+/// `γ(5)` of the true quotient (three differences, a product, a division:
+/// `γ(6) |q̂|` in terms of the computed value) and one more rounding in the
+/// sum; the count is certified when every `x ≥ p.x` is decided for the
+/// whole enclosure. A product in the subnormal range (whose underflow the
+/// division could amplify) or a non-finite intermediate leaves it uncertain.
+pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool {
+    if n == 0 {
+        return true;
+    }
+    let mut a = vertex(n - 1);
+    for i in 0..n {
+        let b = vertex(i);
+        if (a.y >= p.y) != (b.y >= p.y) {
+            let m = (p.y - a.y) * (b.x - a.x);
+            let q = m / (b.y - a.y);
+            let x = a.x + q;
+            // Judge the product by its exact value (in f64): an f32 product
+            // that underflowed may read as 0.
+            let m64 = (f64::from(p.y - a.y) * f64::from(b.x - a.x)).abs();
+            if m64 != 0.0 && m64 < 2.0 * f64::from(f32::MIN_POSITIVE) {
+                return false;
+            }
+            let radius = gamma(6) * f64::from(q.abs()) + gamma(1) * f64::from(x.abs()) + 3.0 * UNDERFLOW;
+            let Some(range) = Range::around(f64::from(x), radius) else {
+                return false;
+            };
+            if !q.is_finite() || range.ge(f64::from(p.x)).is_none() {
+                return false;
+            }
+        }
+        a = b;
+    }
+    true
+}
+
+/// [`f32_certified`] for a point query.
+pub fn textbook_certified(input: &PointInput) -> bool {
+    let v = input.polygon.vertices();
+    f32_certified(input.point, v.len(), |i| v[i])
+}
+
 /// Exact crossing counts for a point query.
 pub fn exact(input: &PointInput) -> Counts {
     exact_full(input).counts
@@ -207,6 +254,7 @@ impl Test for Crossing {
                     crossings: Some(c.crossings),
                 }
             },
+            certified: textbook_certified,
         }]
     }
 }

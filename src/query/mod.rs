@@ -9,9 +9,11 @@
 
 pub mod barycentric;
 pub mod crossing;
+pub mod plane;
 pub mod plucker;
 pub mod ray_polygon;
 pub mod slab;
+pub mod sphere;
 pub mod winding;
 
 use rug::Rational;
@@ -112,13 +114,23 @@ impl F32Verdict {
     }
 }
 
-/// An f32 form of a test: a name and the function.
+/// An f32 form of a test: a name, the function, and its certificate.
 pub struct Form<I> {
     /// The name reports use, e.g. `textbook` or `fast`.
     pub name: &'static str,
     /// Runs the form.
     pub run: fn(&I) -> F32Verdict,
+    /// Whether the form's documented error bound guarantees its answer for
+    /// this input (see [`crate::bound`]); `false` where no bound is known.
+    /// A certified answer that differs from the exact one is a bug.
+    pub certified: fn(&I) -> bool,
 }
+
+/// The certificate of a form with no known bound.
+pub fn no_bound<I>(_: &I) -> bool {
+    false
+}
+
 
 /// One lecture test as the harness sees it: one statement, decided exactly
 /// and by one or more f32 forms (the first is the form the slides give).

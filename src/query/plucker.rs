@@ -31,6 +31,7 @@
 //! widens it, a known weakness of the Plücker form.
 
 use super::{ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval};
+use crate::bound::{all, cross_products_normal, f64x3, permanent3, sum_of_products};
 use crate::exact::{cross3, dot3, q3, sub3};
 use glam::Vec3;
 use rug::Rational;
@@ -129,6 +130,64 @@ pub fn textbook(input: &TriangleInput) -> Option<f32> {
     (t >= input.interval.tmin() && t <= input.interval.tmax()).then_some(t)
 }
 
+/// Whether the f32 form's answer is guaranteed by its error bound.
+///
+/// Each side `d · (p × q) + (q − p) · (R × D)` is enclosed with
+/// `γ(7)` times the sum of the two triple products' permanents (the second
+/// term's six products carry the difference, the cross product's two
+/// roundings, the dot product's three and the final sum: seven). A miss is
+/// certified as soon as two sides are certainly of opposite signs; a hit
+/// when all three signs are certain and the plane parameter `t`, enclosed as
+/// the quotient of two determinant ranges (see
+/// [`super::barycentric::det3_range`]), is certainly inside or outside
+/// `[tmin, tmax]` as the f32 form decided.
+pub fn textbook_certified(input: &TriangleInput) -> bool {
+    let [a, b, c] = input.triangle.vertices();
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let s = f32_sides(input);
+    let (fo, fd) = (f64x3(o), f64x3(d));
+    let moment_ok = cross_products_normal(fo, fd);
+    let range = |p: Vec3, q: Vec3, computed: f32| {
+        let (fp, fq) = (f64x3(p), f64x3(q));
+        if !moment_ok || !cross_products_normal(fp, fq) {
+            return None;
+        }
+        let perm = permanent3(fd, fp, fq) + permanent3(f64x3(q - p), fo, fd);
+        sum_of_products(computed, perm, 7, 25)?.sign()
+    };
+    let signs = [range(a, b, s[0]), range(b, c, s[1]), range(c, a, s[2])];
+    let certain: Vec<i8> = signs.iter().flatten().copied().collect();
+    if certain.contains(&1) && certain.contains(&-1) {
+        // Certainly a miss; the f32 signs are the certain ones.
+        return true;
+    }
+    let [Some(s0), Some(s1), Some(s2)] = signs else {
+        return false;
+    };
+    if !signs_hit([s0, s1, s2].map(|x| x.cmp(&0))) {
+        // Certainly all zero: coplanar, a miss for both.
+        return true;
+    }
+    let (ba, ca, ao) = (b - a, c - a, a - o);
+    let n = ba.cross(ca);
+    let (num, den) = (n.dot(ao), n.dot(d));
+    let (Some(rn), Some(rd)) = (
+        super::barycentric::det3_range(ao, ba, ca, num, 3),
+        super::barycentric::det3_range(d, ba, ca, den, 2),
+    ) else {
+        return false;
+    };
+    let Some(t) = rn.div(&rd) else {
+        return false;
+    };
+    let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
+    all(&[
+        t.ge(f64::from(tmin)),
+        if tmax.is_finite() { t.le(f64::from(tmax)) } else { Some(true) },
+    ])
+    .is_some()
+}
+
 /// Decides a [`TriangleInput`] by Plücker side products.
 pub struct Plucker;
 
@@ -142,6 +201,7 @@ impl Test for Plucker {
         &[Form {
             name: "textbook",
             run: |i| F32Verdict::hit_at(textbook(i)),
+            certified: textbook_certified,
         }]
     }
 }

@@ -233,6 +233,7 @@ impl Test for RayPolygon {
         &[Form {
             name: "textbook",
             run: textbook,
+            certified: super::no_bound,
         }]
     }
 }

@@ -55,6 +55,7 @@
 //! ```
 
 use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval};
+use crate::bound::{Range, UNDERFLOW, gamma};
 use crate::exact::q3;
 use crate::geom::{Aabb, Interval, Ray};
 use glam::Vec3;
@@ -286,6 +287,108 @@ pub fn fast(ray: &FastRay, aabb: &Aabb) -> Option<Hit> {
     (tn <= tf).then_some(Hit { tnear: tn, tfar: tf })
 }
 
+/// The enclosures of one axis' slab ends from f32 values `t1`, `t2` that
+/// carry `roundings` roundings each: the entry in `[min lo, min hi]`, the
+/// exit in `[max lo, max hi]`. `None` if either is not finite.
+fn slab_ends(t1: f32, t2: f32, roundings: u32) -> Option<(Range, Range)> {
+    // |t̂ − t| ≤ γₙ |t| ≤ γₙ₊₁ |t̂|, plus an underflow in the last operation.
+    let r = |t: f32| Range::around(f64::from(t), gamma(roundings + 1) * f64::from(t.abs()) + 2.0 * UNDERFLOW);
+    let (a, b) = (r(t1)?, r(t2)?);
+    Some((
+        Range {
+            lo: a.lo.min(b.lo),
+            hi: a.hi.min(b.hi),
+        },
+        Range {
+            lo: a.lo.max(b.lo),
+            hi: a.hi.max(b.hi),
+        },
+    ))
+}
+
+/// Decides `max(entries) <= min(exits)` for every value in the ranges.
+fn slab_decided(entries: &[Range], exits: &[Range]) -> Option<bool> {
+    let lo_entry = entries.iter().map(|r| r.lo).fold(f64::NEG_INFINITY, f64::max);
+    let hi_entry = entries.iter().map(|r| r.hi).fold(f64::NEG_INFINITY, f64::max);
+    let lo_exit = exits.iter().map(|r| r.lo).fold(f64::INFINITY, f64::min);
+    let hi_exit = exits.iter().map(|r| r.hi).fold(f64::INFINITY, f64::min);
+    if hi_entry <= lo_exit {
+        Some(true)
+    } else if lo_entry > hi_exit {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// Whether the textbook form's answer is guaranteed by its error bound:
+/// each `t = (X − R) / D` (two roundings) enclosed by `γ(3) |t̂|`, the
+/// parallel test exact, and the hit decision `max(entries) ≤ min(exits)`
+/// (with `tmin`, `tmax`) the same for every value in the ranges.
+pub fn textbook_certified(input: &Input) -> bool {
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let (lo, hi) = (input.aabb.min(), input.aabb.max());
+    let mut entries = vec![Range::exact(f64::from(input.interval.tmin()))];
+    let mut exits = Vec::with_capacity(4);
+    if input.interval.tmax().is_finite() {
+        exits.push(Range::exact(f64::from(input.interval.tmax())));
+    }
+    for i in 0..3 {
+        if d[i] == 0.0 {
+            if o[i] < lo[i] || o[i] > hi[i] {
+                // Decided exactly, by both: a miss.
+                return true;
+            }
+            continue;
+        }
+        let Some((entry, exit)) = slab_ends((lo[i] - o[i]) / d[i], (hi[i] - o[i]) / d[i], 2) else {
+            return false;
+        };
+        entries.push(entry);
+        exits.push(exit);
+    }
+    slab_decided(&entries, &exits).is_some()
+}
+
+/// Whether the fast form's answer is guaranteed by its error bound: as
+/// the textbook form's, with three roundings per `t = (X − R) · (1/D)`;
+/// not certified where `1/D` overflows or is subnormal (`|D| < 2^-126` or
+/// `|D| > 2^126`), nor where `0 × ∞` makes a NaN (a ray on a face plane with
+/// `D = 0`). With `D = 0` and `R` strictly inside or outside the slab the
+/// infinities are exact.
+pub fn fast_certified(input: &Input) -> bool {
+    let ray = FastRay::new(&input.ray, &input.interval);
+    let (o, inv, d) = (ray.origin, ray.inv_dir, input.ray.dir());
+    let (lo, hi) = (input.aabb.min(), input.aabb.max());
+    let mut entries = vec![Range::exact(f64::from(input.interval.tmin()))];
+    let mut exits = Vec::with_capacity(4);
+    if input.interval.tmax().is_finite() {
+        exits.push(Range::exact(f64::from(input.interval.tmax())));
+    }
+    for i in 0..3 {
+        if d[i] == 0.0 {
+            if o[i] == lo[i] || o[i] == hi[i] {
+                return false;
+            }
+            if o[i] < lo[i] || o[i] > hi[i] {
+                // Both slab ends are the same infinity: certainly a miss.
+                return true;
+            }
+            continue;
+        }
+        let normal = f64::from(f32::MIN_POSITIVE);
+        if !inv[i].is_finite() || f64::from(inv[i].abs()) < normal {
+            return false;
+        }
+        let Some((entry, exit)) = slab_ends((lo[i] - o[i]) * inv[i], (hi[i] - o[i]) * inv[i], 3) else {
+            return false;
+        };
+        entries.push(entry);
+        exits.push(exit);
+    }
+    slab_decided(&entries, &exits).is_some()
+}
+
 /// Decides [`Input`] exactly and with the textbook and fast f32 forms.
 pub struct Slab;
 
@@ -315,10 +418,12 @@ impl Test for Slab {
             Form {
                 name: "textbook",
                 run: |i| verdict(textbook(i)),
+                certified: textbook_certified,
             },
             Form {
                 name: "fast",
                 run: |i| verdict(fast(&FastRay::new(&i.ray, &i.interval), &i.aabb)),
+                certified: fast_certified,
             },
         ]
     }

@@ -93,10 +93,12 @@ impl Test for Winding {
             Form {
                 name: "textbook",
                 run: |i| verdict(textbook(i)),
+                certified: crossing::textbook_certified,
             },
             Form {
                 name: "angle_sum",
                 run: |i| verdict(angle_sum(i)),
+                certified: super::no_bound,
             },
         ]
     }

@@ -1,0 +1,221 @@
+//! Forward error bounds for the f32 forms: the machinery behind every
+//! form's *certificate*.
+//!
+//! A certificate re-runs the quantities an f32 form decides on and
+//! encloses each true (exact) value in a [`Range`] around the computed one,
+//! using the standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u = 2^-24`,
+//! plus an absolute [`UNDERFLOW`] slack per operation for results in the
+//! subnormal range. When every comparison the form makes is decided the
+//! same way for every value in its range, the f32 answer is *certified*:
+//! it must equal the exact answer, and a certified disagreement is a bug in
+//! the form or in its bound (the campaign and the fuzz targets fail on one).
+//!
+//! Ranges are computed in f64 from f32 data; every f64 result is widened by
+//! [`F64_SLACK`] so that the rounding of the bound computation itself can
+//! only make a range larger. Non-finite f32 intermediates (overflow) make a
+//! quantity uncertain: no bound is claimed past the f32 range.
+
+/// The unit roundoff of f32, `2^-24`.
+pub const U: f64 = 1.0 / 16_777_216.0;
+/// The absolute error one f32 operation can add when its result is
+/// subnormal or underflows: half the smallest subnormal, rounded up to it.
+pub const UNDERFLOW: f64 = 1.401_298_464_324_817e-45;
+/// Relative widening applied to bounds computed in f64.
+pub const F64_SLACK: f64 = 1.0 / (1u64 << 40) as f64;
+
+/// `γₙ = n u / (1 − n u)`: the relative error of `n` chained roundings.
+pub fn gamma(n: u32) -> f64 {
+    let nu = f64::from(n) * U;
+    nu / (1.0 - nu)
+}
+
+/// An enclosure `[lo, hi]` of a true value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// Lower end.
+    pub lo: f64,
+    /// Upper end.
+    pub hi: f64,
+}
+
+impl Range {
+    /// `x ± radius`, with the f64 slack; `None` if `x` or `radius` is not finite.
+    pub fn around(x: f64, radius: f64) -> Option<Range> {
+        if !x.is_finite() || !radius.is_finite() {
+            return None;
+        }
+        let r = radius.abs() * (1.0 + F64_SLACK) + x.abs() * F64_SLACK;
+        Some(Range { lo: x - r, hi: x + r })
+    }
+
+    /// The exact value `x`.
+    pub fn exact(x: f64) -> Range {
+        Range { lo: x, hi: x }
+    }
+
+    fn widen(lo: f64, hi: f64) -> Option<Range> {
+        let r = Range {
+            lo: lo - lo.abs() * F64_SLACK,
+            hi: hi + hi.abs() * F64_SLACK,
+        };
+        (r.lo.is_finite() && r.hi.is_finite()).then_some(r)
+    }
+
+    /// The range widened by `rel` times its largest magnitude (for one
+    /// more rounding of a value in it).
+    pub fn widened(&self, rel: f64) -> Range {
+        let r = self.lo.abs().max(self.hi.abs()) * rel * (1.0 + F64_SLACK);
+        Range {
+            lo: self.lo - r,
+            hi: self.hi + r,
+        }
+    }
+
+    /// Whether zero lies in the range.
+    pub fn contains_zero(&self) -> bool {
+        self.lo <= 0.0 && self.hi >= 0.0
+    }
+
+    /// `self / other`; `None` when `other` may be zero.
+    pub fn div(&self, other: &Range) -> Option<Range> {
+        if other.contains_zero() {
+            return None;
+        }
+        let c = [self.lo / other.lo, self.lo / other.hi, self.hi / other.lo, self.hi / other.hi];
+        Range::widen(c.iter().copied().fold(f64::INFINITY, f64::min), c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+    }
+
+    /// `self + other`.
+    pub fn add(&self, other: &Range) -> Option<Range> {
+        Range::widen(self.lo + other.lo, self.hi + other.hi)
+    }
+
+    /// `self − other`.
+    pub fn sub(&self, other: &Range) -> Option<Range> {
+        Range::widen(self.lo - other.hi, self.hi - other.lo)
+    }
+
+    /// `true value >= x` decided for the whole range, or `None`.
+    pub fn ge(&self, x: f64) -> Option<bool> {
+        if self.lo >= x {
+            Some(true)
+        } else if self.hi < x {
+            Some(false)
+        } else {
+            None
+        }
+    }
+
+    /// `true value <= x` decided for the whole range, or `None`.
+    pub fn le(&self, x: f64) -> Option<bool> {
+        if self.hi <= x {
+            Some(true)
+        } else if self.lo > x {
+            Some(false)
+        } else {
+            None
+        }
+    }
+
+    /// The sign (`-1`, `0`, `1`) decided for the whole range, or `None`.
+    /// A range `[0, 0]` is certainly zero.
+    pub fn sign(&self) -> Option<i8> {
+        if self.lo > 0.0 {
+            Some(1)
+        } else if self.hi < 0.0 {
+            Some(-1)
+        } else if self.lo == 0.0 && self.hi == 0.0 {
+            Some(0)
+        } else {
+            None
+        }
+    }
+}
+
+/// The enclosure of a value computed in f32 as a sum of products (a
+/// determinant, a dot or triple product) whose every term went through at
+/// most `roundings` roundings: `|computed − true| ≤ γ(roundings) · permanent
+/// + ops · UNDERFLOW`, where `permanent` is the sum of the absolute values
+/// of the terms.
+pub fn sum_of_products(computed: f32, permanent: f64, roundings: u32, ops: u32) -> Option<Range> {
+    if permanent == 0.0 && computed == 0.0 {
+        // Every term is a product with an exactly zero factor (an f32
+        // difference is zero only when its operands are equal).
+        return Some(Range::exact(0.0));
+    }
+    if !computed.is_finite() || !(permanent * (1.0 + 4.0 * U)).is_finite() || permanent * (1.0 + 4.0 * U) > f64::from(f32::MAX) {
+        // A term may have overflowed: no bound.
+        return None;
+    }
+    // The permanent is taken over the computed (rounded) columns; the true
+    // columns are within (1 + u) of them per factor, at most three factors.
+    let radius = gamma(roundings) * permanent * (1.0 + 4.0 * U) + f64::from(ops) * UNDERFLOW;
+    Range::around(f64::from(computed), radius)
+}
+
+/// `|u · (v × w)|` expanded into its six terms, in f64: the permanent of
+/// the 3×3 determinant with columns `u, v, w`.
+pub fn permanent3(u: [f64; 3], v: [f64; 3], w: [f64; 3]) -> f64 {
+    let a = |x: f64| x.abs();
+    a(u[0]) * (a(v[1]) * a(w[2]) + a(v[2]) * a(w[1]))
+        + a(u[1]) * (a(v[2]) * a(w[0]) + a(v[0]) * a(w[2]))
+        + a(u[2]) * (a(v[0]) * a(w[1]) + a(v[1]) * a(w[0]))
+}
+
+/// Whether no non-zero partial product `vⱼ wₖ` of the cross product `v × w`
+/// lies in (or near) the subnormal range, where an underflow error could be
+/// amplified by a later product.
+pub fn cross_products_normal(v: [f64; 3], w: [f64; 3]) -> bool {
+    [(1, 2), (2, 0), (0, 1), (2, 1), (0, 2), (1, 0)].iter().all(|&(j, k)| {
+        let p = (v[j] * w[k]).abs();
+        p == 0.0 || p >= 2.0 * f64::from(f32::MIN_POSITIVE)
+    })
+}
+
+/// A 3-vector of f32 as f64.
+pub fn f64x3(v: glam::Vec3) -> [f64; 3] {
+    [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+}
+
+/// Combines decided sub-predicates of a conjunction: certainly false if
+/// any part is certainly false, certainly true if all are certainly true,
+/// otherwise undecided.
+pub fn all(parts: &[Option<bool>]) -> Option<bool> {
+    if parts.contains(&Some(false)) {
+        Some(false)
+    } else if parts.iter().all(|p| *p == Some(true)) {
+        Some(true)
+    } else {
+        None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_decide_only_when_the_boundary_is_outside() {
+        let r = Range::around(1.0, 0.5).unwrap();
+        assert_eq!(r.ge(0.4), Some(true));
+        assert_eq!(r.ge(1.0), None);
+        assert_eq!(r.le(0.4), Some(false));
+        assert_eq!(Range::exact(0.0).sign(), Some(0));
+        assert_eq!(Range::around(0.0, 1e-30).unwrap().sign(), None);
+        assert!(Range::around(1.0, 1.0).unwrap().div(&Range::around(0.0, 1.0).unwrap()).is_none());
+    }
+
+    #[test]
+    fn overflowing_sums_of_products_have_no_bound() {
+        assert!(sum_of_products(f32::INFINITY, 1.0, 3, 3).is_none());
+        assert!(sum_of_products(1.0, 1e300, 3, 3).is_none());
+        assert!(sum_of_products(1.0, 1.0, 3, 3).is_some());
+    }
+
+    #[test]
+    fn all_is_a_three_valued_conjunction() {
+        assert_eq!(all(&[Some(true), None, Some(false)]), Some(false));
+        assert_eq!(all(&[Some(true), Some(true)]), Some(true));
+        assert_eq!(all(&[Some(true), None]), None);
+    }
+}
