@@ -111,10 +111,11 @@ fn point_inputs() -> Vec<PointInput> {
                     centre + radius * Vec2::from_angle(angle)
                 })
                 .collect();
-            PointInput {
-                point: centre + rng.vec2(-1.0, 1.0),
-                polygon: Polygon2::new(vertices).unwrap(),
-            }
+            PointInput::new(
+                centre + rng.vec2(-1.0, 1.0),
+                Polygon2::new(vertices).unwrap(),
+            )
+            .unwrap()
         })
         .collect()
 }

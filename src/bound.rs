@@ -45,7 +45,10 @@ impl Range {
             return None;
         }
         let r = radius.abs() * (1.0 + F64_SLACK) + x.abs() * F64_SLACK;
-        Some(Range { lo: x - r, hi: x + r })
+        Some(Range {
+            lo: x - r,
+            hi: x + r,
+        })
     }
 
     /// The exact value `x`.
@@ -81,8 +84,16 @@ impl Range {
         if other.contains_zero() {
             return None;
         }
-        let c = [self.lo / other.lo, self.lo / other.hi, self.hi / other.lo, self.hi / other.hi];
-        Range::widen(c.iter().copied().fold(f64::INFINITY, f64::min), c.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+        let c = [
+            self.lo / other.lo,
+            self.lo / other.hi,
+            self.hi / other.lo,
+            self.hi / other.hi,
+        ];
+        Range::widen(
+            c.iter().copied().fold(f64::INFINITY, f64::min),
+            c.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
     }
 
     /// `self + other`.
@@ -134,16 +145,19 @@ impl Range {
 
 /// The enclosure of a value computed in f32 as a sum of products (a
 /// determinant, a dot or triple product) whose every term went through at
-/// most `roundings` roundings: `|computed − true| ≤ γ(roundings) · permanent
-/// + ops · UNDERFLOW`, where `permanent` is the sum of the absolute values
-/// of the terms.
+/// most `roundings` roundings:
+/// `|computed − true| ≤ γ(roundings) · permanent + ops · UNDERFLOW`,
+/// where `permanent` is the sum of the absolute values of the terms.
 pub fn sum_of_products(computed: f32, permanent: f64, roundings: u32, ops: u32) -> Option<Range> {
     if permanent == 0.0 && computed == 0.0 {
         // Every term is a product with an exactly zero factor (an f32
         // difference is zero only when its operands are equal).
         return Some(Range::exact(0.0));
     }
-    if !computed.is_finite() || !(permanent * (1.0 + 4.0 * U)).is_finite() || permanent * (1.0 + 4.0 * U) > f64::from(f32::MAX) {
+    if !computed.is_finite()
+        || !(permanent * (1.0 + 4.0 * U)).is_finite()
+        || permanent * (1.0 + 4.0 * U) > f64::from(f32::MAX)
+    {
         // A term may have overflowed: no bound.
         return None;
     }
@@ -166,10 +180,12 @@ pub fn permanent3(u: [f64; 3], v: [f64; 3], w: [f64; 3]) -> f64 {
 /// lies in (or near) the subnormal range, where an underflow error could be
 /// amplified by a later product.
 pub fn cross_products_normal(v: [f64; 3], w: [f64; 3]) -> bool {
-    [(1, 2), (2, 0), (0, 1), (2, 1), (0, 2), (1, 0)].iter().all(|&(j, k)| {
-        let p = (v[j] * w[k]).abs();
-        p == 0.0 || p >= 2.0 * f64::from(f32::MIN_POSITIVE)
-    })
+    [(1, 2), (2, 0), (0, 1), (2, 1), (0, 2), (1, 0)]
+        .iter()
+        .all(|&(j, k)| {
+            let p = (v[j] * w[k]).abs();
+            p == 0.0 || p >= 2.0 * f64::from(f32::MIN_POSITIVE)
+        })
 }
 
 /// A 3-vector of f32 as f64.
@@ -202,7 +218,12 @@ mod tests {
         assert_eq!(r.le(0.4), Some(false));
         assert_eq!(Range::exact(0.0).sign(), Some(0));
         assert_eq!(Range::around(0.0, 1e-30).unwrap().sign(), None);
-        assert!(Range::around(1.0, 1.0).unwrap().div(&Range::around(0.0, 1.0).unwrap()).is_none());
+        assert!(
+            Range::around(1.0, 1.0)
+                .unwrap()
+                .div(&Range::around(0.0, 1.0).unwrap())
+                .is_none()
+        );
     }
 
     #[test]

@@ -63,7 +63,9 @@ pub enum CaseError {
         reason: String,
     },
     /// `query` names no known test.
-    #[error("unknown query {0:?}; expected one of slab, crossing, winding, barycentric, plucker, ray_polygon")]
+    #[error(
+        "unknown query {0:?}; expected one of slab, crossing, winding, barycentric, plucker, ray_polygon"
+    )]
     UnknownQuery(String),
     /// The geometry is invalid.
     #[error("{0}")]
@@ -95,7 +97,9 @@ impl Case {
 }
 
 /// The fields a query owns (everything else is extra).
-const QUERY_FIELDS: [&str; 9] = ["query", "ray", "box", "triangle", "polygon", "point", "tmin", "tmax", "rule"];
+const QUERY_FIELDS: [&str; 9] = [
+    "query", "ray", "box", "triangle", "polygon", "point", "tmin", "tmax", "rule",
+];
 
 fn abbreviate(v: &Value) -> String {
     let s = v.to_string();
@@ -126,15 +130,25 @@ pub fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
         // With serde_json's arbitrary_precision the number keeps its text.
         Value::Number(n) => {
             let text = n.to_string();
-            text.parse::<f32>().map_err(|e| bad(&text, &e.to_string()))?
+            text.parse::<f32>()
+                .map_err(|e| bad(&text, &e.to_string()))?
         }
         Value::String(s) => {
             if let Some(hex) = s.strip_prefix("bits:") {
-                let digits = hex.strip_prefix("0x").or_else(|| hex.strip_prefix("0X")).unwrap_or(hex);
-                let bits = u32::from_str_radix(digits, 16).map_err(|_| bad(s, "bits: wants up to 8 hex digits"))?;
+                let digits = hex
+                    .strip_prefix("0x")
+                    .or_else(|| hex.strip_prefix("0X"))
+                    .unwrap_or(hex);
+                let bits = u32::from_str_radix(digits, 16)
+                    .map_err(|_| bad(s, "bits: wants up to 8 hex digits"))?;
                 f32::from_bits(bits)
             } else {
-                parse_hex_float(s).ok_or_else(|| bad(s, "not a hex float such as \"0x1.8p-3\" nor \"bits:0x3e400000\""))?
+                parse_hex_float(s).ok_or_else(|| {
+                    bad(
+                        s,
+                        "not a hex float such as \"0x1.8p-3\" nor \"bits:0x3e400000\"",
+                    )
+                })?
             }
         }
         other => return Err(shape(field, "a number or a hex-float string", other)),
@@ -146,7 +160,14 @@ pub fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
             Value::String(s) => s.clone(),
             other => other.to_string(),
         };
-        Err(bad(&text, if x.is_nan() { "NaN" } else { "out of range: rounds to infinity" }))
+        Err(bad(
+            &text,
+            if x.is_nan() {
+                "NaN"
+            } else {
+                "out of range: rounds to infinity"
+            },
+        ))
     }
 }
 
@@ -157,7 +178,9 @@ pub fn parse_hex_float(s: &str) -> Option<f32> {
         Some(r) => (true, r),
         None => (false, s.strip_prefix('+').unwrap_or(s)),
     };
-    let rest = rest.strip_prefix("0x").or_else(|| rest.strip_prefix("0X"))?;
+    let rest = rest
+        .strip_prefix("0x")
+        .or_else(|| rest.strip_prefix("0X"))?;
     let (mantissa, exp) = match rest.find(['p', 'P']) {
         Some(i) => (&rest[..i], rest[i + 1..].parse::<i32>().ok()?),
         None => (rest, 0),
@@ -167,7 +190,10 @@ pub fn parse_hex_float(s: &str) -> Option<f32> {
         return None;
     }
     let digits = format!("{int}{frac}");
-    if !digits.chars().all(|c| c.is_ascii_hexdigit()) || digits.len() > 4096 || exp.unsigned_abs() > 100_000 {
+    if !digits.chars().all(|c| c.is_ascii_hexdigit())
+        || digits.len() > 4096
+        || exp.unsigned_abs() > 100_000
+    {
         return None;
     }
     let m = Integer::from_str_radix(&digits, 16).ok()?;
@@ -183,7 +209,8 @@ pub fn parse_hex_float(s: &str) -> Option<f32> {
 }
 
 fn get<'a>(obj: &'a Map<String, Value>, field: &str) -> Result<&'a Value, CaseError> {
-    obj.get(field).ok_or_else(|| CaseError::Missing(field.to_string()))
+    obj.get(field)
+        .ok_or_else(|| CaseError::Missing(field.to_string()))
 }
 
 fn array<'a>(field: &str, v: &'a Value, len: Option<usize>) -> Result<&'a Vec<Value>, CaseError> {
@@ -191,7 +218,9 @@ fn array<'a>(field: &str, v: &'a Value, len: Option<usize>) -> Result<&'a Vec<Va
         Value::Array(a) if len.is_none_or(|n| a.len() == n) => Ok(a),
         other => Err(shape(
             field,
-            &len.map_or("an array".to_string(), |n| format!("an array of {n} numbers")),
+            &len.map_or("an array".to_string(), |n| {
+                format!("an array of {n} numbers")
+            }),
             other,
         )),
     }
@@ -216,15 +245,31 @@ fn vec2(field: &str, v: &Value) -> Result<Vec2, CaseError> {
 
 fn ray(obj: &Map<String, Value>) -> Result<Ray, CaseError> {
     let r = get(obj, "ray")?;
-    let r = r.as_object().ok_or_else(|| shape("ray", "an object {\"origin\", \"dir\"}", r))?;
-    let origin = vec3("ray.origin", get(r, "origin").map_err(|_| CaseError::Missing("ray.origin".into()))?)?;
-    let dir = vec3("ray.dir", get(r, "dir").map_err(|_| CaseError::Missing("ray.dir".into()))?)?;
+    let r = r
+        .as_object()
+        .ok_or_else(|| shape("ray", "an object {\"origin\", \"dir\"}", r))?;
+    let origin = vec3(
+        "ray.origin",
+        get(r, "origin").map_err(|_| CaseError::Missing("ray.origin".into()))?,
+    )?;
+    let dir = vec3(
+        "ray.dir",
+        get(r, "dir").map_err(|_| CaseError::Missing("ray.dir".into()))?,
+    )?;
     Ok(Ray::new(origin, dir)?)
 }
 
 fn interval(obj: &Map<String, Value>) -> Result<Interval, CaseError> {
-    let tmin = obj.get("tmin").map(|v| parse_coord("tmin", v)).transpose()?.unwrap_or(0.0);
-    let tmax = obj.get("tmax").map(|v| parse_coord("tmax", v)).transpose()?.unwrap_or(f32::INFINITY);
+    let tmin = obj
+        .get("tmin")
+        .map(|v| parse_coord("tmin", v))
+        .transpose()?
+        .unwrap_or(0.0);
+    let tmax = obj
+        .get("tmax")
+        .map(|v| parse_coord("tmax", v))
+        .transpose()?
+        .unwrap_or(f32::INFINITY);
     Ok(Interval::new(tmin, tmax)?)
 }
 
@@ -265,10 +310,10 @@ fn triangle(obj: &Map<String, Value>) -> Result<Triangle, CaseError> {
 }
 
 fn point_input(obj: &Map<String, Value>) -> Result<PointInput, CaseError> {
-    Ok(PointInput {
-        point: vec2("point", get(obj, "point")?)?,
-        polygon: polygon2(obj)?,
-    })
+    Ok(PointInput::new(
+        vec2("point", get(obj, "point")?)?,
+        polygon2(obj)?,
+    )?)
 }
 
 fn triangle_input(obj: &Map<String, Value>) -> Result<TriangleInput, CaseError> {
@@ -281,15 +326,27 @@ fn triangle_input(obj: &Map<String, Value>) -> Result<TriangleInput, CaseError> 
 
 /// Reads a case from a parsed JSON value.
 pub fn from_value(v: &Value) -> Result<Case, CaseError> {
-    let obj = v.as_object().ok_or_else(|| CaseError::NotObject(abbreviate(v)))?;
+    let obj = v
+        .as_object()
+        .ok_or_else(|| CaseError::NotObject(abbreviate(v)))?;
     let kind = get(obj, "query")?;
-    let kind = kind.as_str().ok_or_else(|| shape("query", "a string", kind))?;
+    let kind = kind
+        .as_str()
+        .ok_or_else(|| shape("query", "a string", kind))?;
     let query = match kind {
         "slab" => {
             let b = get(obj, "box")?;
-            let bo = b.as_object().ok_or_else(|| shape("box", "an object {\"min\", \"max\"}", b))?;
-            let min = vec3("box.min", get(bo, "min").map_err(|_| CaseError::Missing("box.min".into()))?)?;
-            let max = vec3("box.max", get(bo, "max").map_err(|_| CaseError::Missing("box.max".into()))?)?;
+            let bo = b
+                .as_object()
+                .ok_or_else(|| shape("box", "an object {\"min\", \"max\"}", b))?;
+            let min = vec3(
+                "box.min",
+                get(bo, "min").map_err(|_| CaseError::Missing("box.min".into()))?,
+            )?;
+            let max = vec3(
+                "box.max",
+                get(bo, "max").map_err(|_| CaseError::Missing("box.max".into()))?,
+            )?;
             Query::Slab(slab::Input {
                 ray: ray(obj)?,
                 interval: interval(obj)?,
@@ -336,16 +393,20 @@ pub fn parse_line(text: &str) -> Result<Case, CaseError> {
 /// are skipped in JSONL.
 pub fn parse_file(text: &str) -> Vec<(usize, Result<Case, CaseError>)> {
     let trimmed = text.trim_start();
-    if trimmed.starts_with('[') || (trimmed.starts_with('{') && text.trim().lines().count() > 1) {
-        if let Ok(v) = serde_json::from_str::<Value>(text) {
-            return match v {
-                Value::Array(items) => items.iter().enumerate().map(|(i, v)| (i + 1, from_value(v))).collect(),
-                v => {
-                    let line = text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1;
-                    vec![(line, from_value(&v))]
-                }
-            };
-        }
+    let whole =
+        trimmed.starts_with('[') || (trimmed.starts_with('{') && text.trim().lines().count() > 1);
+    if whole && let Ok(v) = serde_json::from_str::<Value>(text) {
+        return match v {
+            Value::Array(items) => items
+                .iter()
+                .enumerate()
+                .map(|(i, v)| (i + 1, from_value(v)))
+                .collect(),
+            v => {
+                let line = text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1;
+                vec![(line, from_value(&v))]
+            }
+        };
     }
     text.lines()
         .enumerate()
@@ -407,24 +468,42 @@ pub fn query_value(q: &Query) -> Map<String, Value> {
             m.insert("box".into(), Value::Object(b));
         }
         Query::Crossing(i) | Query::Winding(i) => {
-            m.insert("point".into(), vec2_value(i.point));
+            m.insert("point".into(), vec2_value(i.point()));
             m.insert(
                 "polygon".into(),
-                Value::Array(i.polygon.vertices().iter().map(|&v| vec2_value(v)).collect()),
+                Value::Array(
+                    i.polygon()
+                        .vertices()
+                        .iter()
+                        .map(|&v| vec2_value(v))
+                        .collect(),
+                ),
             );
         }
         Query::Barycentric(i) | Query::Plucker(i) => {
             ray_fields(&mut m, &i.ray, &i.interval);
             m.insert(
                 "triangle".into(),
-                Value::Array(i.triangle.vertices().iter().map(|&v| vec3_value(v)).collect()),
+                Value::Array(
+                    i.triangle
+                        .vertices()
+                        .iter()
+                        .map(|&v| vec3_value(v))
+                        .collect(),
+                ),
             );
         }
         Query::RayPolygon(i) => {
             ray_fields(&mut m, &i.ray, &i.interval);
             m.insert(
                 "polygon".into(),
-                Value::Array(i.polygon.vertices().iter().map(|&v| vec3_value(v)).collect()),
+                Value::Array(
+                    i.polygon
+                        .vertices()
+                        .iter()
+                        .map(|&v| vec3_value(v))
+                        .collect(),
+                ),
             );
             m.insert("rule".into(), Value::String(i.rule.name().into()));
         }
@@ -450,9 +529,17 @@ mod tests {
     fn decimal_is_rounded_once_straight_to_f32() {
         // The spec's example: via f64 this would become 1.0.
         let v: Value = serde_json::from_str("1.000000059604644775390625001").unwrap();
-        assert_eq!(parse_coord("x", &v).unwrap(), 1.0000001192092896);
+        assert_eq!(
+            parse_coord("x", &v).unwrap(),
+            1.0 + f32::EPSILON,
+            "1 + 2^-23"
+        );
         let v: Value = serde_json::from_str("1.000000059604644775390625").unwrap();
-        assert_eq!(parse_coord("x", &v).unwrap(), 1.0, "an exact tie goes to even");
+        assert_eq!(
+            parse_coord("x", &v).unwrap(),
+            1.0,
+            "an exact tie goes to even"
+        );
     }
 
     #[test]
@@ -460,16 +547,25 @@ mod tests {
         assert_eq!(parse_coord("x", &json!("0x1.8p-3")).unwrap(), 0.1875);
         assert_eq!(parse_coord("x", &json!("-0x1p0")).unwrap(), -1.0);
         assert_eq!(parse_coord("x", &json!("bits:0x3e400000")).unwrap(), 0.1875);
-        assert_eq!(parse_coord("x", &json!("0x1p-149")).unwrap(), f32::from_bits(1));
+        assert_eq!(
+            parse_coord("x", &json!("0x1p-149")).unwrap(),
+            f32::from_bits(1)
+        );
         assert!(parse_coord("x", &json!("0x1p128")).is_err());
-        assert!(parse_coord("x", &json!("bits:0x7fc00000")).is_err(), "NaN bits");
+        assert!(
+            parse_coord("x", &json!("bits:0x7fc00000")).is_err(),
+            "NaN bits"
+        );
         assert!(parse_coord("x", &json!("0x")).is_err());
         assert!(parse_coord("x", &json!("12")).is_err());
     }
 
     #[test]
     fn out_of_range_decimal_is_an_error_naming_the_field() {
-        let err = parse_line(r#"{"query": "crossing", "point": [1e39, 0], "polygon": [[0, 0], [1, 0], [1, 1]]}"#).unwrap_err();
+        let err = parse_line(
+            r#"{"query": "crossing", "point": [1e39, 0], "polygon": [[0, 0], [1, 0], [1, 1]]}"#,
+        )
+        .unwrap_err();
         assert!(err.to_string().contains("point[0]"), "{err}");
     }
 
@@ -479,7 +575,9 @@ mod tests {
         let case = parse_line(text).unwrap();
         let again = parse_line(&write_case(&case)).unwrap();
         assert_eq!(again, case);
-        let Query::RayPolygon(i) = &again.query else { panic!() };
+        let Query::RayPolygon(i) = &again.query else {
+            panic!()
+        };
         assert_eq!(i.ray.dir().x.to_bits(), 1);
         assert!(i.interval.tmin().is_sign_negative());
         assert_eq!(again.name(), Some("x"));
@@ -490,7 +588,8 @@ mod tests {
         let one = r#"{"query": "winding", "point": [0, 0], "polygon": [[0, 0], [1, 0], [1, 1]]}"#;
         assert_eq!(parse_file(&format!("{one}\n\n{one}\n")).len(), 2);
         assert_eq!(parse_file(&format!("[{one},\n{one},\n{one}]")).len(), 3);
-        let pretty = serde_json::to_string_pretty(&serde_json::from_str::<Value>(one).unwrap()).unwrap();
+        let pretty =
+            serde_json::to_string_pretty(&serde_json::from_str::<Value>(one).unwrap()).unwrap();
         let items = parse_file(&pretty);
         assert_eq!(items.len(), 1);
         assert!(items[0].1.is_ok());
@@ -502,7 +601,9 @@ mod tests {
         assert!(err.to_string().contains("ray.dir"), "{err}");
         let err = parse_line(r#"{"query": "slab", "ray": {"origin": [0, 0, 0], "dir": [1, 0, 0]}, "box": {"min": [2, 0, 0], "max": [1, 1, 1]}}"#).unwrap_err();
         assert!(err.to_string().contains("box.min[0] = 2"), "{err}");
-        let err = parse_line(r#"{"query": "crossing", "point": [0, 0], "polygon": [[0, 0], [1, 0]]}"#).unwrap_err();
+        let err =
+            parse_line(r#"{"query": "crossing", "point": [0, 0], "polygon": [[0, 0], [1, 0]]}"#)
+                .unwrap_err();
         assert!(err.to_string().contains("2 vertices"), "{err}");
         let err = parse_line(r#"{"query": "sphere"}"#).unwrap_err();
         assert!(matches!(err, CaseError::UnknownQuery(_)));

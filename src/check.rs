@@ -18,10 +18,21 @@ pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
     let mut m = Map::new();
     m.insert("hit".into(), Value::Bool(e.hit));
     if !planar {
-        m.insert("t".into(), e.t.as_ref().map_or(Value::Null, |t| Value::String(fraction(t))));
-        m.insert("t_f32".into(), e.t.as_ref().map_or(Value::Null, |t| num(round_to_f32(t))));
+        m.insert(
+            "t".into(),
+            e.t.as_ref()
+                .map_or(Value::Null, |t| Value::String(fraction(t))),
+        );
+        m.insert(
+            "t_f32".into(),
+            e.t.as_ref().map_or(Value::Null, |t| num(round_to_f32(t))),
+        );
     }
-    m.insert("location".into(), e.location.map_or(Value::Null, |l| Value::String(l.name().into())));
+    m.insert(
+        "location".into(),
+        e.location
+            .map_or(Value::Null, |l| Value::String(l.name().into())),
+    );
     if let Some(w) = e.winding {
         m.insert("winding".into(), json!(w));
     }
@@ -40,7 +51,13 @@ pub fn t_ulps(f: &F32Verdict, e: &ExactVerdict) -> Option<u64> {
     }
 }
 
-fn f32_value(f: &F32Verdict, certified: bool, e: &ExactVerdict, planar: bool, with_agree: bool) -> Value {
+fn f32_value(
+    f: &F32Verdict,
+    certified: bool,
+    e: &ExactVerdict,
+    planar: bool,
+    with_agree: bool,
+) -> Value {
     let mut m = Map::new();
     m.insert("hit".into(), Value::Bool(f.hit));
     if !planar {
@@ -102,7 +119,10 @@ pub fn report(line: usize, case: &Case) -> Value {
     }
     m.insert("exact".into(), exact_value(&exact, planar));
     let primary = &forms[0].verdict;
-    m.insert("f32".into(), f32_value(primary, forms[0].certified, &exact, planar, false));
+    m.insert(
+        "f32".into(),
+        f32_value(primary, forms[0].certified, &exact, planar, false),
+    );
     m.insert("agree".into(), Value::Bool(primary.agrees(&exact)));
     if let Some(u) = t_ulps(primary, &exact) {
         m.insert("t_ulps".into(), json!(u));
@@ -110,7 +130,12 @@ pub fn report(line: usize, case: &Case) -> Value {
     if forms.len() > 1 {
         let variants: Map<String, Value> = forms[1..]
             .iter()
-            .map(|f| (f.form.to_string(), f32_value(&f.verdict, f.certified, &exact, planar, true)))
+            .map(|f| {
+                (
+                    f.form.to_string(),
+                    f32_value(&f.verdict, f.certified, &exact, planar, true),
+                )
+            })
             .collect();
         m.insert("variants".into(), Value::Object(variants));
     }

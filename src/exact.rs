@@ -197,7 +197,10 @@ mod tests {
         ] {
             let back = round_to_f32(&q(x));
             // A rational zero has no sign, so -0 comes back as +0.
-            assert!(back == x && (x == 0.0 || back.to_bits() == x.to_bits()), "{x}");
+            assert!(
+                back == x && (x == 0.0 || back.to_bits() == x.to_bits()),
+                "{x}"
+            );
         }
     }
 
@@ -209,7 +212,11 @@ mod tests {
         for p in -50i32..50 {
             for d in (1i32..40).step_by(2) {
                 let r = Rational::from((p, d));
-                assert_eq!(round_to_f32(&r), (f64::from(p) / f64::from(d)) as f32, "{p}/{d}");
+                assert_eq!(
+                    round_to_f32(&r),
+                    (f64::from(p) / f64::from(d)) as f32,
+                    "{p}/{d}"
+                );
             }
         }
     }

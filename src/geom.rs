@@ -42,8 +42,16 @@ pub enum GeomError {
         /// How many vertices it had.
         count: usize,
     },
+    /// A sphere has a negative radius.
+    #[error("sphere.radius is {0}, but a radius must be >= 0")]
+    NegativeRadius(f32),
+    /// A plane's normal is the zero vector.
+    #[error("plane.normal is [0, 0, 0]: a plane needs a non-zero normal")]
+    ZeroNormal,
     /// The parameter interval is not `tmin <= tmax` with finite `tmin`.
-    #[error("the interval [tmin, tmax] = [{tmin}, {tmax}] is invalid: tmin must be finite, tmax finite or +inf, and tmin <= tmax")]
+    #[error(
+        "the interval [tmin, tmax] = [{tmin}, {tmax}] is invalid: tmin must be finite, tmax finite or +inf, and tmin <= tmax"
+    )]
     BadInterval {
         /// Lower end.
         tmin: f32,
@@ -192,6 +200,77 @@ impl Aabb {
     /// Upper corner.
     pub fn max(&self) -> Vec3 {
         self.max
+    }
+}
+
+/// A sphere: the points at distance `radius` from `center` (a surface, not a
+/// ball). A zero radius is allowed: the sphere is then one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sphere {
+    center: Vec3,
+    radius: f32,
+}
+
+impl Sphere {
+    /// The sphere of `center` and `radius`: finite, `radius >= 0`.
+    ///
+    /// ```
+    /// use rayproof::geom::Sphere;
+    /// use glam::Vec3;
+    /// assert!(Sphere::new(Vec3::ZERO, 1.0).is_ok());
+    /// assert!(Sphere::new(Vec3::ZERO, -1.0).is_err());
+    /// ```
+    pub fn new(center: Vec3, radius: f32) -> Result<Self, GeomError> {
+        let center = finite3("sphere.center", center)?;
+        let radius = finite("sphere.radius", radius)?;
+        if radius < 0.0 {
+            return Err(GeomError::NegativeRadius(radius));
+        }
+        Ok(Sphere { center, radius })
+    }
+    /// The centre.
+    pub fn center(&self) -> Vec3 {
+        self.center
+    }
+    /// The radius.
+    pub fn radius(&self) -> f32 {
+        self.radius
+    }
+}
+
+/// A plane: the points `P` with `normal · P = offset` (the course's
+/// `Plane { normal … offset … }`). The normal need not be unit length; it
+/// orients the plane and scales `offset` with it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plane {
+    normal: Vec3,
+    offset: f32,
+}
+
+impl Plane {
+    /// The plane `normal · P = offset`: finite, `normal` non-zero.
+    ///
+    /// ```
+    /// use rayproof::geom::Plane;
+    /// use glam::Vec3;
+    /// assert!(Plane::new(Vec3::Y, -1.0).is_ok());
+    /// assert!(Plane::new(Vec3::ZERO, 0.0).is_err());
+    /// ```
+    pub fn new(normal: Vec3, offset: f32) -> Result<Self, GeomError> {
+        let normal = finite3("plane.normal", normal)?;
+        let offset = finite("plane.offset", offset)?;
+        if normal == Vec3::ZERO {
+            return Err(GeomError::ZeroNormal);
+        }
+        Ok(Plane { normal, offset })
+    }
+    /// The normal, as given.
+    pub fn normal(&self) -> Vec3 {
+        self.normal
+    }
+    /// The offset, as given.
+    pub fn offset(&self) -> f32 {
+        self.offset
     }
 }
 

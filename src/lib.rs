@@ -31,7 +31,10 @@ pub mod exact;
 pub mod geom;
 pub mod query;
 
-use query::{ExactVerdict, F32Verdict, PointInput, Test, TriangleInput, barycentric, crossing, plucker, ray_polygon, slab, winding};
+use query::{
+    ExactVerdict, F32Verdict, PointInput, Test, TriangleInput, barycentric, crossing, plucker,
+    ray_polygon, slab, winding,
+};
 
 /// One query of any test: the registry of tests.
 ///
@@ -86,7 +89,14 @@ macro_rules! with_test {
 }
 
 /// The names of all tests, as case files and reports spell them.
-pub const TEST_NAMES: [&str; 6] = ["slab", "crossing", "winding", "barycentric", "plucker", "ray_polygon"];
+pub const TEST_NAMES: [&str; 6] = [
+    "slab",
+    "crossing",
+    "winding",
+    "barycentric",
+    "plucker",
+    "ray_polygon",
+];
 
 /// One f32 form's answer to a query.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -112,7 +122,10 @@ impl Query {
 
     /// The names of the test's f32 forms, primary first.
     pub fn form_names(&self) -> Vec<&'static str> {
-        with_test!(self, |T, _i| <T as Test>::forms().iter().map(|f| f.name).collect())
+        with_test!(self, |T, _i| <T as Test>::forms()
+            .iter()
+            .map(|f| f.name)
+            .collect())
     }
 
     /// Runs every f32 form of the test, primary first.
@@ -129,4 +142,3 @@ impl Query {
 }
 
 pub mod harness;
-pub mod render;

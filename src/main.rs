@@ -5,7 +5,7 @@ use clap::{Parser, Subcommand};
 use rayproof::harness::{campaign, generate, report};
 use rayproof::{TEST_NAMES, case, check};
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Verified ray-casting predicates: f32 against exact rational arithmetic.
@@ -105,25 +105,32 @@ struct CampaignArgs {
 
 fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
     let (k, n) = s.split_once('/').ok_or("expected K/N, e.g. 0/4")?;
-    let k: u64 = k.trim().parse().map_err(|_| format!("shard index {k:?} is not a number"))?;
-    let n: u64 = n.trim().parse().map_err(|_| format!("shard count {n:?} is not a number"))?;
+    let k: u64 = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("shard index {k:?} is not a number"))?;
+    let n: u64 = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("shard count {n:?} is not a number"))?;
     if n == 0 || k >= n {
         return Err(format!("shard {k}/{n}: need 0 <= K < N"));
     }
     Ok((k, n))
 }
 
-fn read_input(path: &PathBuf) -> Result<String> {
+fn read_input(path: &Path) -> Result<String> {
     if path.as_os_str() == "-" {
         let mut s = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s).context("reading standard input")?;
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
+            .context("reading standard input")?;
         Ok(s)
     } else {
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
     }
 }
 
-fn run_check(file: &PathBuf) -> Result<ExitCode> {
+fn run_check(file: &Path) -> Result<ExitCode> {
     let text = read_input(file)?;
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
@@ -143,11 +150,16 @@ fn run_check(file: &PathBuf) -> Result<ExitCode> {
         writeln!(out, "{value}")?;
     }
     out.flush()?;
-    Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+    Ok(if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
-fn write_report(r: &campaign::Report, out: &PathBuf) -> Result<()> {
-    std::fs::create_dir_all(out.join("cases")).with_context(|| format!("creating {}", out.display()))?;
+fn write_report(r: &campaign::Report, out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out.join("cases"))
+        .with_context(|| format!("creating {}", out.display()))?;
     let json = serde_json::to_string_pretty(r)?;
     std::fs::write(out.join("report.json"), json).context("writing report.json")?;
     std::fs::write(out.join("report.md"), report::markdown(r)).context("writing report.md")?;
@@ -157,13 +169,14 @@ fn write_report(r: &campaign::Report, out: &PathBuf) -> Result<()> {
         if lines.is_empty() {
             let _ = std::fs::remove_file(&path);
         } else {
-            std::fs::write(&path, lines.join("\n") + "\n").with_context(|| format!("writing {}", path.display()))?;
+            std::fs::write(&path, lines.join("\n") + "\n")
+                .with_context(|| format!("writing {}", path.display()))?;
         }
     }
     Ok(())
 }
 
-fn finish(r: &campaign::Report, out: &PathBuf) -> Result<ExitCode> {
+fn finish(r: &campaign::Report, out: &Path) -> Result<ExitCode> {
     write_report(r, out)?;
     println!("{}", report::markdown(r));
     eprintln!(
@@ -194,25 +207,40 @@ fn run_campaign(args: &CampaignArgs) -> Result<ExitCode> {
         args.tests.clone()
     };
     for t in &tests {
-        anyhow::ensure!(TEST_NAMES.contains(&t.as_str()), "unknown test {t:?}; the tests are {}", TEST_NAMES.join(", "));
+        anyhow::ensure!(
+            TEST_NAMES.contains(&t.as_str()),
+            "unknown test {t:?}; the tests are {}",
+            TEST_NAMES.join(", ")
+        );
     }
     for c in &args.classes {
         anyhow::ensure!(
-            tests.iter().any(|t| generate::class_names(t).contains(&c.as_str())),
+            tests
+                .iter()
+                .any(|t| generate::class_names(t).contains(&c.as_str())),
             "class {c:?} belongs to none of the tests run; see --list-classes"
         );
     }
     if let Some(n) = args.threads {
         anyhow::ensure!(n > 0, "--threads must be at least 1");
-        rayon::ThreadPoolBuilder::new().num_threads(n).build_global()?;
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()?;
     }
     if let Some(t) = args.time {
-        anyhow::ensure!(t.is_finite() && t > 0.0, "--time must be a positive number of seconds");
+        anyhow::ensure!(
+            t.is_finite() && t > 0.0,
+            "--time must be a positive number of seconds"
+        );
     }
     let plan = campaign::Plan {
         tests: tests.clone(),
         classes: args.classes.clone(),
-        cases: args.cases.or(if args.time.is_some() { None } else { Some(5000) }),
+        cases: args.cases.or(if args.time.is_some() {
+            None
+        } else {
+            Some(5000)
+        }),
         seed: args.seed,
         time: args.time,
         shard: args.shard,
@@ -223,8 +251,10 @@ fn run_campaign(args: &CampaignArgs) -> Result<ExitCode> {
         indicatif::ProgressBar::hidden()
     };
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} {elapsed} {prefix:12} {pos} queries ({per_sec}) {msg}")
-            .expect("valid template"),
+        indicatif::ProgressStyle::with_template(
+            "{spinner} {elapsed} {prefix:12} {pos} queries ({per_sec}) {msg}",
+        )
+        .expect("valid template"),
     );
     let progress = |test: &str, done: u64, disagreements: u64| {
         bar.set_prefix(test.to_string());
@@ -236,18 +266,34 @@ fn run_campaign(args: &CampaignArgs) -> Result<ExitCode> {
     finish(&r, &args.out)
 }
 
-fn run_merge(reports: &[PathBuf], out: &PathBuf) -> Result<ExitCode> {
+fn run_merge(reports: &[PathBuf], out: &Path) -> Result<ExitCode> {
     let mut merged: Option<campaign::Report> = None;
     for path in reports {
-        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let r: campaign::Report =
-            serde_json::from_str(&text).with_context(|| format!("{} is not a campaign report", path.display()))?;
+        let text =
+            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let r: campaign::Report = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a campaign report", path.display()))?;
         match &mut merged {
             None => merged = Some(r),
             Some(m) => {
-                anyhow::ensure!(m.seed == r.seed, "{} has seed {}, the others {}: shards of different campaigns", path.display(), r.seed, m.seed);
-                anyhow::ensure!(m.cases_per_class == r.cases_per_class, "{} ran a different case count", path.display());
-                anyhow::ensure!(!r.shards.iter().any(|s| m.shards.contains(s)), "{} repeats shard {:?}", path.display(), r.shards);
+                anyhow::ensure!(
+                    m.seed == r.seed,
+                    "{} has seed {}, the others {}: shards of different campaigns",
+                    path.display(),
+                    r.seed,
+                    m.seed
+                );
+                anyhow::ensure!(
+                    m.cases_per_class == r.cases_per_class,
+                    "{} ran a different case count",
+                    path.display()
+                );
+                anyhow::ensure!(
+                    !r.shards.iter().any(|s| m.shards.contains(s)),
+                    "{} repeats shard {:?}",
+                    path.display(),
+                    r.shards
+                );
                 m.merge(&r);
             }
         }
@@ -259,7 +305,10 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Check { file } => run_check(file),
-        Command::Campaign { merge: Some(CampaignCommand::Merge { reports, out }), .. } => run_merge(reports, out),
+        Command::Campaign {
+            merge: Some(CampaignCommand::Merge { reports, out }),
+            ..
+        } => run_merge(reports, out),
         Command::Campaign { merge: None, args } => run_campaign(args),
     };
     match result {

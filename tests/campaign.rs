@@ -32,7 +32,8 @@ fn every_claimed_location_holds_exactly_for_every_class() {
     for test in TEST_NAMES {
         for class in class_names(test) {
             for index in 0..150 {
-                let g = generate(test, class, 3, index).unwrap_or_else(|| panic!("{test}/{class} #{index} generated nothing"));
+                let g = generate(test, class, 3, index)
+                    .unwrap_or_else(|| panic!("{test}/{class} #{index} generated nothing"));
                 let Some(claim) = g.claim else { continue };
                 claimed += 1;
                 for q in &g.queries {
@@ -42,7 +43,10 @@ fn every_claimed_location_holds_exactly_for_every_class() {
             }
         }
     }
-    assert!(claimed > 3000, "only {claimed} claimed cases: the claiming classes went missing");
+    assert!(
+        claimed > 3000,
+        "only {claimed} claimed cases: the claiming classes went missing"
+    );
 }
 
 #[test]
@@ -64,7 +68,11 @@ fn on_edge_classes_lie_exactly_on_the_boundary() {
         for index in 0..300 {
             let g = generate(test, class, 11, index).unwrap();
             for q in &g.queries {
-                assert_eq!(q.exact().location.map(|l| l.name()), Some(location), "{test}/{class} #{index}");
+                assert_eq!(
+                    q.exact().location.map(|l| l.name()),
+                    Some(location),
+                    "{test}/{class} #{index}"
+                );
             }
         }
     }
@@ -100,7 +108,11 @@ fn the_default_campaign_finds_no_oracle_failure_on_a_sample() {
     assert_eq!(r.failures_total, 0, "{:#?}", r.failures);
     // Every test and class was run.
     let classes: usize = TEST_NAMES.iter().map(|t| class_names(t).len()).sum();
-    let cells_of_primary = r.cells.keys().filter(|k| k.split('/').nth(1) == Some("textbook")).count();
+    let cells_of_primary = r
+        .cells
+        .keys()
+        .filter(|k| k.split('/').nth(1) == Some("textbook"))
+        .count();
     assert_eq!(cells_of_primary, classes);
 }
 

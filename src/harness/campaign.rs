@@ -6,7 +6,9 @@ use super::generate::{self, Generated};
 use super::margin::margin;
 use crate::case::{Case, query_value};
 use crate::check::{exact_value, t_ulps};
-use crate::query::{ExactVerdict, F32Verdict, Location, TriangleInput, barycentric, crossing, plucker, slab};
+use crate::query::{
+    ExactVerdict, F32Verdict, Location, TriangleInput, barycentric, crossing, plucker, slab,
+};
 use crate::{FormVerdict, Query};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -44,7 +46,12 @@ pub struct Sample {
 
 impl Sample {
     fn key(&self) -> (std::cmp::Reverse<u8>, std::cmp::Reverse<u64>, u64, usize) {
-        (std::cmp::Reverse(self.severity), std::cmp::Reverse(self.t_ulps), self.index, self.member)
+        (
+            std::cmp::Reverse(self.severity),
+            std::cmp::Reverse(self.t_ulps),
+            self.index,
+            self.member,
+        )
     }
 }
 
@@ -99,7 +106,11 @@ impl Cell {
             *a += b;
         }
         self.t_ulps_max = self.t_ulps_max.max(o.t_ulps_max);
-        for (a, b) in self.disagree_margin_hist.iter_mut().zip(&o.disagree_margin_hist) {
+        for (a, b) in self
+            .disagree_margin_hist
+            .iter_mut()
+            .zip(&o.disagree_margin_hist)
+        {
             *a += b;
         }
         self.disagree_margin_max = self.disagree_margin_max.max(o.disagree_margin_max);
@@ -199,7 +210,8 @@ impl Report {
         }
         self.failures_total += o.failures_total;
         self.failures.extend(o.failures.iter().cloned());
-        self.failures.sort_by(|a, b| (&a.test, &a.class, a.index).cmp(&(&b.test, &b.class, b.index)));
+        self.failures
+            .sort_by(|a, b| (&a.test, &a.class, a.index).cmp(&(&b.test, &b.class, b.index)));
         self.failures.dedup();
         self.failures.truncate(FAILURES_KEPT);
         for (k, t) in &o.timing {
@@ -293,7 +305,10 @@ fn describe(v: &F32Verdict) -> String {
 
 fn describe_exact(e: &ExactVerdict) -> String {
     let what = if e.hit { "hit" } else { "miss" };
-    let loc = e.location.map(|l| format!(" ({})", l.name())).unwrap_or_default();
+    let loc = e
+        .location
+        .map(|l| format!(" ({})", l.name()))
+        .unwrap_or_default();
     match (&e.t, e.winding) {
         (_, Some(w)) => format!("{what}{loc} (winding {w})"),
         (Some(t), _) => format!("{what}{loc} at t = {}", crate::exact::fraction(t)),
@@ -316,28 +331,39 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
             let b = barycentric::exact_verdict(i);
             let p = plucker::exact_verdict(i);
             if b.location != Some(Location::Degenerate) && b != p {
-                problems.push(format!("exact barycentric ({}) != exact plucker ({})", describe_exact(&b), describe_exact(&p)));
+                problems.push(format!(
+                    "exact barycentric ({}) != exact plucker ({})",
+                    describe_exact(&b),
+                    describe_exact(&p)
+                ));
             }
         }
         Query::Crossing(i) | Query::Winding(i) => {
             let e = crossing::exact_full(i);
             let c = e.counts;
             if c.crossings % 2 != c.winding.rem_euclid(2) as u64 {
-                problems.push(format!("crossing parity {} != winding parity {}", c.crossings, c.winding));
+                problems.push(format!(
+                    "crossing parity {} != winding parity {}",
+                    c.crossings, c.winding
+                ));
             }
             if simple && (c.crossings % 2 == 1) != (c.winding != 0) {
-                problems.push(format!("simple polygon: crossings {} but winding {}", c.crossings, c.winding));
+                problems.push(format!(
+                    "simple polygon: crossings {} but winding {}",
+                    c.crossings, c.winding
+                ));
             }
             if !e.on_boundary {
                 // Off the boundary the answer cannot depend on the ray's
                 // direction: cast towards +y instead (swap the axes, which
                 // reverses orientation) and compare.
                 let swap = |v: glam::Vec2| glam::Vec2::new(v.y, v.x);
-                let transposed = crate::query::PointInput {
-                    point: swap(i.point),
-                    polygon: crate::geom::Polygon2::new(i.polygon.vertices().iter().map(|&v| swap(v)).collect())
-                        .expect("same vertex count"),
-                };
+                let polygon = crate::geom::Polygon2::new(
+                    i.polygon().vertices().iter().map(|&v| swap(v)).collect(),
+                );
+                let transposed = polygon
+                    .and_then(|p| crate::query::PointInput::new(swap(i.point()), p))
+                    .expect("swapping keeps the input valid");
                 let t = crossing::exact(&transposed);
                 if t.winding != -c.winding || t.crossings % 2 != c.crossings % 2 {
                     problems.push(format!(
@@ -348,23 +374,23 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
             }
         }
         Query::RayPolygon(i) => {
-            if let [a, b, c] = i.polygon.vertices() {
-                if let Ok(triangle) = crate::geom::Triangle::new(*a, *b, *c) {
-                    let bary = barycentric::exact_verdict(&TriangleInput {
-                        ray: i.ray,
-                        interval: i.interval,
-                        triangle,
-                    });
-                    let on_boundary = matches!(exact.location, Some(Location::Edge | Location::Vertex));
-                    let same_hit = on_boundary || bary.hit == exact.hit;
-                    let same_t = !(bary.hit && exact.hit) || bary.t == exact.t;
-                    if bary.location != exact.location || !same_hit || !same_t {
-                        problems.push(format!(
-                            "exact ray_polygon on a triangle ({}) != exact barycentric ({})",
-                            describe_exact(exact),
-                            describe_exact(&bary)
-                        ));
-                    }
+            if let [a, b, c] = i.polygon.vertices()
+                && let Ok(triangle) = crate::geom::Triangle::new(*a, *b, *c)
+            {
+                let bary = barycentric::exact_verdict(&TriangleInput {
+                    ray: i.ray,
+                    interval: i.interval,
+                    triangle,
+                });
+                let on_boundary = matches!(exact.location, Some(Location::Edge | Location::Vertex));
+                let same_hit = on_boundary || bary.hit == exact.hit;
+                let same_t = !(bary.hit && exact.hit) || bary.t == exact.t;
+                if bary.location != exact.location || !same_hit || !same_t {
+                    problems.push(format!(
+                        "exact ray_polygon on a triangle ({}) != exact barycentric ({})",
+                        describe_exact(exact),
+                        describe_exact(&bary)
+                    ));
                 }
             }
         }
@@ -372,9 +398,44 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
     problems
 }
 
+/// Every invariant a query must satisfy, whatever its input: the exact
+/// oracles agree ([`oracle_checks`]), and no f32 form is certified by its
+/// error bound yet disagrees with the exact answer. Returns the violations
+/// (empty when all hold). This is what the campaign, the fuzz targets and
+/// the corpus replay assert.
+pub fn invariant_violations(
+    query: &Query,
+    exact: &ExactVerdict,
+    forms: &[FormVerdict],
+    simple: bool,
+) -> Vec<String> {
+    let mut problems = oracle_checks(query, exact, simple);
+    for f in forms {
+        if f.certified && !f.verdict.agrees(exact) {
+            problems.push(format!(
+                "f32 {} is certified by its error bound but says {} where exact says {}",
+                f.form,
+                describe(&f.verdict),
+                describe_exact(exact)
+            ));
+        }
+    }
+    problems
+}
+
+/// [`invariant_violations`] of a query, computing its verdicts.
+pub fn check_invariants(query: &Query, simple: bool) -> Vec<String> {
+    invariant_violations(query, &query.exact(), &query.run_forms(), simple)
+}
+
 /// Runs one case of one class: every query of the generated group.
 fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) {
-    let Some(Generated { queries, simple, claim }) = generate::generate(test, class, seed, index) else {
+    let Some(Generated {
+        queries,
+        simple,
+        claim,
+    }) = generate::generate(test, class, seed, index)
+    else {
         part.failures_total += 1;
         part.failures.push(Failure {
             test: test.into(),
@@ -392,12 +453,21 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
         let exact = query.exact();
         let forms: Vec<FormVerdict> = query.run_forms();
         part.queries += 1;
-        let name = format!("{test}/{class}/{index}") + &if group { format!("/{member}") } else { String::new() };
-        let mut problems = oracle_checks(query, &exact, simple);
-        if let Some(c) = claim {
-            if exact.location != Some(c) {
-                problems.push(format!("the class claims location {} but the exact oracle says {}", c.name(), describe_exact(&exact)));
-            }
+        let name = format!("{test}/{class}/{index}")
+            + &if group {
+                format!("/{member}")
+            } else {
+                String::new()
+            };
+        let mut problems = invariant_violations(query, &exact, &forms, simple);
+        if let Some(c) = claim
+            && exact.location != Some(c)
+        {
+            problems.push(format!(
+                "the class claims location {} but the exact oracle says {}",
+                c.name(),
+                describe_exact(&exact)
+            ));
         }
         for what in problems {
             part.failures_total += 1;
@@ -411,29 +481,15 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
         }
         let mut m: Option<f64> = None;
         for f in &forms {
-            let cell = part.cells.entry(format!("{test}/{}/{class}", f.form)).or_default();
+            let cell = part
+                .cells
+                .entry(format!("{test}/{}/{class}", f.form))
+                .or_default();
             let v = &f.verdict;
             cell.cases += 1;
             let agree = v.agrees(&exact);
             let tu = t_ulps(v, &exact);
-            if f.certified {
-                cell.certified += 1;
-                if !agree {
-                    part.failures_total += 1;
-                    part.failures.push(Failure {
-                        test: test.into(),
-                        class: class.into(),
-                        index,
-                        what: format!(
-                            "f32 {} is certified by its error bound but says {} where exact says {}",
-                            f.form,
-                            describe(v),
-                            describe_exact(&exact)
-                        ),
-                        case: case_value(query, vec![("name", json!(name))]),
-                    });
-                }
-            }
+            cell.certified += u64::from(f.certified);
             if let Some(u) = tu {
                 cell.t_ulps_hist[bucket(&T_ULPS_BUCKETS, u)] += 1;
                 cell.t_ulps_max = cell.t_ulps_max.max(u);
@@ -452,19 +508,32 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
                 cell.disagree_margin_hist[bucket(&MARGIN_BUCKETS, margin)] += 1;
                 cell.disagree_margin_max = cell.disagree_margin_max.max(margin);
             }
-            let severity = if !agree { 2 } else { u8::from(tu.unwrap_or(0) > 0) };
+            let severity = if !agree {
+                2
+            } else {
+                u8::from(tu.unwrap_or(0) > 0)
+            };
             if severity > 0 {
                 let worst_kept = cell.samples.last().map(Sample::key);
-                let key = (std::cmp::Reverse(severity), std::cmp::Reverse(tu.unwrap_or(0)), index, member);
+                let key = (
+                    std::cmp::Reverse(severity),
+                    std::cmp::Reverse(tu.unwrap_or(0)),
+                    index,
+                    member,
+                );
                 if cell.samples.len() < SAMPLES_PER_CELL || worst_kept.is_some_and(|w| key < w) {
                     let note = format!(
                         "campaign seed {seed}: f32 {} says {}, exact says {}{}",
                         f.form,
                         describe(v),
                         describe_exact(&exact),
-                        tu.map(|u| format!(", t off by {u} ulps")).unwrap_or_default()
+                        tu.map(|u| format!(", t off by {u} ulps"))
+                            .unwrap_or_default()
                     );
-                    let mut expect = exact_value(&exact, matches!(query, Query::Crossing(_) | Query::Winding(_)));
+                    let mut expect = exact_value(
+                        &exact,
+                        matches!(query, Query::Crossing(_) | Query::Winding(_)),
+                    );
                     if let Some(o) = expect.as_object_mut() {
                         o.remove("t_f32");
                     }
@@ -496,7 +565,10 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
         }
     }
     if group {
-        let w = part.watertight.entry(format!("{test}/{class}")).or_default();
+        let w = part
+            .watertight
+            .entry(format!("{test}/{class}"))
+            .or_default();
         w.entry("exact".into()).or_default().record(exact_hits);
         for (form, hits) in group_hits {
             w.entry(form.into()).or_default().record(hits);
@@ -525,7 +597,9 @@ pub fn run(plan: &Plan, progress: Progress) -> Report {
         let start = Instant::now();
         let (k, n) = plan.shard;
         // Local index j maps to the global index j * n + k.
-        let local_cases = plan.cases.map(|c| if c > k { (c - k).div_ceil(n) } else { 0 });
+        let local_cases = plan
+            .cases
+            .map(|c| if c > k { (c - k).div_ceil(n) } else { 0 });
         let chunk: u64 = 256;
         let mut done: u64 = 0;
         let mut total = Partial::default();

@@ -73,7 +73,11 @@ impl Rng {
     }
     /// A random integer grid point with components in `[lo, hi]`.
     pub fn grid3(&mut self, lo: i64, hi: i64) -> Vec3 {
-        Vec3::new(self.int(lo, hi) as f32, self.int(lo, hi) as f32, self.int(lo, hi) as f32)
+        Vec3::new(
+            self.int(lo, hi) as f32,
+            self.int(lo, hi) as f32,
+            self.int(lo, hi) as f32,
+        )
     }
     /// A random point of the grid of spacing 2^-12 with components in
     /// `[lo, hi]`: sums of a few such values are exact in f32, products are not.
@@ -153,7 +157,11 @@ fn ray(o: Vec3, d: Vec3) -> Option<Ray> {
 
 fn grid_box(rng: &mut Rng) -> Aabb {
     let min = rng.grid3(-6, 4);
-    let size = Vec3::new(rng.int(1, 5) as f32, rng.int(1, 5) as f32, rng.int(1, 5) as f32);
+    let size = Vec3::new(
+        rng.int(1, 5) as f32,
+        rng.int(1, 5) as f32,
+        rng.int(1, 5) as f32,
+    );
     Aabb::new(min, min + size).expect("grid box is valid")
 }
 
@@ -358,7 +366,11 @@ fn tri_near(rng: &mut Rng) -> Option<Built<TriangleInput>> {
 }
 
 fn tri_random(rng: &mut Rng) -> Option<Built<TriangleInput>> {
-    let v = [rng.vec3(-5.0, 5.0), rng.vec3(-5.0, 5.0), rng.vec3(-5.0, 5.0)];
+    let v = [
+        rng.vec3(-5.0, 5.0),
+        rng.vec3(-5.0, 5.0),
+        rng.vec3(-5.0, 5.0),
+    ];
     let o = rng.vec3(-10.0, 10.0);
     let w = [rng.range(-0.3, 1.3), rng.range(-0.3, 1.3)];
     let aim = v[0] + (v[1] - v[0]) * w[0] + (v[2] - v[0]) * w[1];
@@ -494,13 +506,23 @@ fn mesh_fan(rng: &mut Rng) -> Option<Built<TriangleInput>> {
             v + Vec3::new(ang.cos(), ang.sin(), rng.range(-0.3, 0.3)) * rng.range(0.5, 2.0)
         })
         .collect();
-    let o = v + Vec3::new(rng.int(-2, 2) as f32, rng.int(-2, 2) as f32, rng.int(2, 8) as f32);
+    let o = v + Vec3::new(
+        rng.int(-2, 2) as f32,
+        rng.int(-2, 2) as f32,
+        rng.int(2, 8) as f32,
+    );
     let dir = v - o;
     let tris: Vec<[Vec3; 3]> = (0..k).map(|i| [v, ring[i], ring[(i + 1) % k]]).collect();
-    if tris.iter().any(|t| (t[1] - t[0]).cross(t[2] - t[0]).dot(dir).abs() < 1e-3) {
+    if tris
+        .iter()
+        .any(|t| (t[1] - t[0]).cross(t[2] - t[0]).dot(dir).abs() < 1e-3)
+    {
         return None;
     }
-    let inputs = tris.iter().map(|&t| tri_input(o, dir, t)).collect::<Option<Vec<_>>>()?;
+    let inputs = tris
+        .iter()
+        .map(|&t| tri_input(o, dir, t))
+        .collect::<Option<Vec<_>>>()?;
     Some(Built {
         inputs,
         simple: true,
@@ -584,7 +606,9 @@ pub const TRIANGLE: &[Class<TriangleInput>] = &[
 fn hull(mut pts: Vec<(i64, i64)>) -> Option<Vec<(i64, i64)>> {
     pts.sort_unstable();
     pts.dedup();
-    let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0);
+    let cross = |o: (i64, i64), a: (i64, i64), b: (i64, i64)| {
+        (a.0 - o.0) * (b.1 - o.1) - (a.1 - o.1) * (b.0 - o.0)
+    };
     let mut lower: Vec<(i64, i64)> = Vec::new();
     for &p in &pts {
         while lower.len() >= 2 && cross(lower[lower.len() - 2], lower[lower.len() - 1], p) <= 0 {
@@ -609,7 +633,12 @@ fn hull(mut pts: Vec<(i64, i64)>) -> Option<Vec<(i64, i64)>> {
 fn grid_convex(rng: &mut Rng) -> Option<Vec<Vec2>> {
     let n = rng.int(3, 9);
     let pts = (0..n).map(|_| (rng.int(-8, 8), rng.int(-8, 8))).collect();
-    Some(hull(pts)?.into_iter().map(|(x, y)| Vec2::new(x as f32, y as f32)).collect())
+    Some(
+        hull(pts)?
+            .into_iter()
+            .map(|(x, y)| Vec2::new(x as f32, y as f32))
+            .collect(),
+    )
 }
 
 /// A convex polygon with f32 vertices on a jittered circle.
@@ -625,13 +654,15 @@ fn float_convex(rng: &mut Rng, centre: Vec2, radius: f32) -> Vec<Vec2> {
 }
 
 fn point_input(point: Vec2, polygon: Vec<Vec2>) -> Option<PointInput> {
-    Some(PointInput {
-        point,
-        polygon: Polygon2::new(polygon).ok()?,
-    })
+    PointInput::new(point, Polygon2::new(polygon).ok()?).ok()
 }
 
-fn built2(point: Vec2, polygon: Vec<Vec2>, simple: bool, claim: Option<Location>) -> Option<Built<PointInput>> {
+fn built2(
+    point: Vec2,
+    polygon: Vec<Vec2>,
+    simple: bool,
+    claim: Option<Location>,
+) -> Option<Built<PointInput>> {
     Some(Built {
         inputs: vec![point_input(point, polygon)?],
         simple,
@@ -645,14 +676,26 @@ fn quarter(rng: &mut Rng, lo: f32, hi: f32) -> f32 {
 
 fn poly_random(rng: &mut Rng) -> Option<Built<PointInput>> {
     let n = rng.int(3, 8);
-    let poly = (0..n).map(|_| Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0))).collect();
-    built2(Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)), poly, false, None)
+    let poly = (0..n)
+        .map(|_| Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)))
+        .collect();
+    built2(
+        Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)),
+        poly,
+        false,
+        None,
+    )
 }
 
 fn poly_convex(rng: &mut Rng) -> Option<Built<PointInput>> {
     let radius = rng.range(0.5, 5.0);
     let poly = float_convex(rng, Vec2::ZERO, radius);
-    built2(Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)), poly, true, None)
+    built2(
+        Vec2::new(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0)),
+        poly,
+        true,
+        None,
+    )
 }
 
 fn poly_on_edge(rng: &mut Rng) -> Option<Built<PointInput>> {
@@ -720,7 +763,11 @@ fn poly_repeated(rng: &mut Rng) -> Option<Built<PointInput>> {
             poly.push(v);
         }
     }
-    let p = if rng.coin() { rng.pick(&base) } else { Vec2::new(quarter(rng, -8.0, 8.0), rng.pick(&base).y) };
+    let p = if rng.coin() {
+        rng.pick(&base)
+    } else {
+        Vec2::new(quarter(rng, -8.0, 8.0), rng.pick(&base).y)
+    };
     built2(p, poly, true, None)
 }
 
@@ -739,7 +786,11 @@ fn poly_star(rng: &mut Rng) -> Option<Built<PointInput>> {
     let centre = Vec2::new(rng.range(-2.0, 2.0), rng.range(-2.0, 2.0));
     let radius = rng.range(1.0, 4.0);
     let poly = star(n, k, centre, radius, rng.range(0.0, 6.3));
-    let p = if rng.coin() { centre } else { centre + Vec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)) * radius };
+    let p = if rng.coin() {
+        centre
+    } else {
+        centre + Vec2::new(rng.range(-1.0, 1.0), rng.range(-1.0, 1.0)) * radius
+    };
     built2(p, poly, false, None)
 }
 
@@ -747,7 +798,11 @@ fn near_edge_point(rng: &mut Rng, poly: &[Vec2]) -> Vec2 {
     let i = rng.int(0, poly.len() as i64 - 1) as usize;
     let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
     let p = a.lerp(b, rng.range(0.0, 1.0));
-    if rng.coin() { Vec2::new(nudge(rng, p.x, 4), nudge(rng, p.y, 4)) } else { p }
+    if rng.coin() {
+        Vec2::new(nudge(rng, p.x, 4), nudge(rng, p.y, 4))
+    } else {
+        p
+    }
 }
 
 fn poly_near_edge(rng: &mut Rng) -> Option<Built<PointInput>> {
@@ -758,7 +813,10 @@ fn poly_near_edge(rng: &mut Rng) -> Option<Built<PointInput>> {
 }
 
 fn poly_scaled(rng: &mut Rng, scale: f32, offset: Vec2) -> Option<Built<PointInput>> {
-    let poly: Vec<Vec2> = float_convex(rng, Vec2::ZERO, 1.0).into_iter().map(|v| v * scale + offset).collect();
+    let poly: Vec<Vec2> = float_convex(rng, Vec2::ZERO, 1.0)
+        .into_iter()
+        .map(|v| v * scale + offset)
+        .collect();
     let p = near_edge_point(rng, &poly);
     built2(p, poly, true, None)
 }
@@ -840,7 +898,11 @@ fn rp_input(o: Vec3, d: Vec3, poly: Vec<Vec3>, rng: &mut Rng) -> Option<ray_poly
         ray: ray(o, d)?,
         interval: Interval::default(),
         polygon: Polygon3::new(poly).ok()?,
-        rule: if rng.coin() { ray_polygon::Rule::Crossing } else { ray_polygon::Rule::Winding },
+        rule: if rng.coin() {
+            ray_polygon::Rule::Crossing
+        } else {
+            ray_polygon::Rule::Winding
+        },
     })
 }
 
@@ -998,13 +1060,20 @@ pub struct Generated {
 
 const MAX_DRAWS: usize = 64;
 
-fn draw<I>(classes: &[Class<I>], class: &str, rng: &mut Rng, wrap: fn(I) -> Query) -> Option<Generated> {
+fn draw<I>(
+    classes: &[Class<I>],
+    class: &str,
+    rng: &mut Rng,
+    wrap: fn(I) -> Query,
+) -> Option<Generated> {
     let c = classes.iter().find(|c| c.name == class)?;
-    (0..MAX_DRAWS).find_map(|_| (c.build)(rng)).map(|b| Generated {
-        queries: b.inputs.into_iter().map(wrap).collect(),
-        simple: b.simple,
-        claim: b.claim,
-    })
+    (0..MAX_DRAWS)
+        .find_map(|_| (c.build)(rng))
+        .map(|b| Generated {
+            queries: b.inputs.into_iter().map(wrap).collect(),
+            simple: b.simple,
+            claim: b.claim,
+        })
 }
 
 /// Builds case `index` of `class` for `test` from `seed`; `None` for an

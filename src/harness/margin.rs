@@ -30,9 +30,15 @@ pub fn margin(query: &Query) -> f64 {
     match query {
         Query::Slab(i) => slab_margin(i),
         Query::Crossing(i) | Query::Winding(i) => {
-            let p = q2(i.point);
-            let v: Vec<QVec2> = i.polygon.vertices().iter().map(|&v| q2(v)).collect();
-            let scale = i.polygon.vertices().iter().fold(i.point.abs().max_element(), |m, v| m.max(v.abs().max_element()));
+            let p = q2(i.point());
+            let v: Vec<QVec2> = i.polygon().vertices().iter().map(|&v| q2(v)).collect();
+            let scale = i
+                .polygon()
+                .vertices()
+                .iter()
+                .fold(i.point().abs().max_element(), |m, v| {
+                    m.max(v.abs().max_element())
+                });
             polygon_margin(&p, &v, f64::from(scale))
         }
         Query::Barycentric(i) | Query::Plucker(i) => triangle_margin(i),
@@ -52,7 +58,12 @@ fn slab_margin(i: &slab::Input) -> f64 {
         if d[k].is_zero() {
             // The parallel test compares R with the planes exactly in f32,
             // but the fast form's 0 × ∞ makes a ray on a plane a boundary case.
-            let scale = f64::from(i.aabb.min()[k].abs().max(i.aabb.max()[k].abs()).max(i.ray.origin()[k].abs()));
+            let scale = f64::from(
+                i.aabb.min()[k]
+                    .abs()
+                    .max(i.aabb.max()[k].abs())
+                    .max(i.ray.origin()[k].abs()),
+            );
             best = best.min(rel(&Rational::from(&o[k] - &lo[k]), scale));
             best = best.min(rel(&Rational::from(&o[k] - &hi[k]), scale));
             continue;
@@ -80,7 +91,10 @@ fn triangle_margin(i: &crate::query::TriangleInput) -> f64 {
     match barycentric::exact_solve(i) {
         barycentric::Solve::Solved { beta, gamma, t } => {
             let alpha = Rational::from(1) - &beta - &gamma;
-            let bary = [beta, gamma, alpha].iter().map(|x| rel(x, 1.0)).fold(f64::INFINITY, f64::min);
+            let bary = [beta, gamma, alpha]
+                .iter()
+                .map(|x| rel(x, 1.0))
+                .fold(f64::INFINITY, f64::min);
             bary.min(interval_margin(&t, &i.interval))
         }
         _ => 0.0,
@@ -93,7 +107,10 @@ fn interval_margin(t: &Rational, interval: &crate::geom::Interval) -> f64 {
     let mut m = rel(&Rational::from(t - &tmin), scale);
     if interval.tmax().is_finite() {
         let tmax = q(interval.tmax());
-        m = m.min(rel(&Rational::from(t - &tmax), t.to_f64().abs().max(f64::from(interval.tmax().abs()))));
+        m = m.min(rel(
+            &Rational::from(t - &tmax),
+            t.to_f64().abs().max(f64::from(interval.tmax().abs())),
+        ));
     }
     m
 }
@@ -131,8 +148,11 @@ fn ray_polygon_margin(i: &ray_polygon::Input) -> f64 {
                 .polygon2
                 .iter()
                 .chain([&plane.point2])
-                .fold(0.0f64, |m, p| m.max(p[0].to_f64().abs()).max(p[1].to_f64().abs()));
-            polygon_margin(&plane.point2, &plane.polygon2, scale).min(interval_margin(&plane.t, &i.interval))
+                .fold(0.0f64, |m, p| {
+                    m.max(p[0].to_f64().abs()).max(p[1].to_f64().abs())
+                });
+            polygon_margin(&plane.point2, &plane.polygon2, scale)
+                .min(interval_margin(&plane.t, &i.interval))
         }
         Err(_) => 0.0,
     }

@@ -10,7 +10,11 @@ fn pct(n: u64, d: u64) -> String {
         "0".into()
     } else {
         let p = 100.0 * n as f64 / d as f64;
-        if p < 0.01 { "<0.01%".into() } else { format!("{p:.2}%") }
+        if p < 0.01 {
+            "<0.01%".into()
+        } else {
+            format!("{p:.2}%")
+        }
     }
 }
 
@@ -33,7 +37,11 @@ pub fn disagreement_table(r: &Report) -> String {
     s.push_str("|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     for (key, c) in &r.cells {
         let mut parts = key.split('/');
-        let (test, form, class) = (parts.next().unwrap_or(""), parts.next().unwrap_or(""), parts.next().unwrap_or(""));
+        let (test, form, class) = (
+            parts.next().unwrap_or(""),
+            parts.next().unwrap_or(""),
+            parts.next().unwrap_or(""),
+        );
         let _ = writeln!(
             s,
             "| {test} | {form} | {class} | {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -58,7 +66,11 @@ pub fn watertight_table(r: &Report) -> String {
     for (key, forms) in &r.watertight {
         let (test, class) = key.split_once('/').unwrap_or((key, ""));
         for (form, w) in forms {
-            let _ = writeln!(s, "| {test} | {class} | {form} | {} | {} | {} | {} |", w.groups, w.holes, w.single, w.multiple);
+            let _ = writeln!(
+                s,
+                "| {test} | {class} | {form} | {} | {} | {} | {} |",
+                w.groups, w.holes, w.single, w.multiple
+            );
         }
     }
     s
@@ -69,8 +81,16 @@ pub fn timing_table(r: &Report) -> String {
     let mut s = String::new();
     s.push_str("| test | queries | seconds | queries/s |\n|---|---:|---:|---:|\n");
     for (test, t) in &r.timing {
-        let rate = if t.seconds > 0.0 { t.queries as f64 / t.seconds } else { 0.0 };
-        let _ = writeln!(s, "| {test} | {} | {:.2} | {:.0} |", t.queries, t.seconds, rate);
+        let rate = if t.seconds > 0.0 {
+            t.queries as f64 / t.seconds
+        } else {
+            0.0
+        };
+        let _ = writeln!(
+            s,
+            "| {test} | {} | {:.2} | {:.0} |",
+            t.queries, t.seconds, rate
+        );
     }
     s
 }
@@ -82,7 +102,8 @@ pub fn markdown(r: &Report) -> String {
         s,
         "# rayproof campaign\n\nseed {}, {} per test × class, shards {}; {} queries in all.\n",
         r.seed,
-        r.cases_per_class.map_or("time-boxed".to_string(), |c| format!("{c} cases")),
+        r.cases_per_class
+            .map_or("time-boxed".to_string(), |c| format!("{c} cases")),
         r.shards.join(", "),
         r.total_queries()
     );
@@ -92,7 +113,11 @@ pub fn markdown(r: &Report) -> String {
         s.push_str("\n## Watertightness\n\nOne ray through a shared edge or vertex of a small mesh per group. The exact closed triangles hit every triangle the ray touches, so `2+ hits` is expected of them; a hole (0) is an f32 ray that passes through the mesh.\n\n");
         s.push_str(&watertight_table(r));
     }
-    let _ = writeln!(s, "\n## Exact oracles\n\n{} cross-check failures.", r.failures_total);
+    let _ = writeln!(
+        s,
+        "\n## Exact oracles\n\n{} cross-check failures.",
+        r.failures_total
+    );
     for f in &r.failures {
         let _ = writeln!(s, "- {}/{} #{}: {}", f.test, f.class, f.index, f.what);
     }

@@ -41,7 +41,9 @@
 //! assert_eq!(barycentric::textbook(&input), Some(1.0));
 //! ```
 
-use super::{ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval};
+use super::{
+    ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval,
+};
 use crate::bound::{Range, U, all, cross_products_normal, f64x3, permanent3, sum_of_products};
 use crate::exact::{QVec3, cross3, dot3, q3, sub3};
 use glam::Vec3;
@@ -160,7 +162,12 @@ fn f32_dets(input: &TriangleInput) -> Dets {
         ac,
         ao,
         d,
-        det: [det3(ab, ac, d), det3(ao, ac, d), det3(ab, ao, d), det3(ab, ac, ao)],
+        det: [
+            det3(ab, ac, d),
+            det3(ao, ac, d),
+            det3(ab, ao, d),
+            det3(ab, ac, ao),
+        ],
     }
 }
 
@@ -192,7 +199,13 @@ pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
 /// permanent. A partial product `vⱼ wₖ` in the subnormal range could carry
 /// an underflow error that the later product amplifies, so that case is
 /// left uncertain.
-pub(crate) fn det3_range(u: Vec3, v: Vec3, w: Vec3, computed: f32, input_roundings: u32) -> Option<Range> {
+pub(crate) fn det3_range(
+    u: Vec3,
+    v: Vec3,
+    w: Vec3,
+    computed: f32,
+    input_roundings: u32,
+) -> Option<Range> {
     let (u, v, w) = (f64x3(u), f64x3(v), f64x3(w));
     if !cross_products_normal(v, w) {
         return None;
@@ -235,14 +248,21 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
     let sign_ok = |decided: Option<bool>, f: f32| decided.filter(|&d| d || f != 0.0);
     // The f32 sum adds up to three more roundings of |β| + |γ|.
     let mag = |r: &Range| r.lo.abs().max(r.hi.abs());
-    let sum = Range::around((sum.lo + sum.hi) / 2.0, (sum.hi - sum.lo) / 2.0 + 3.0 * U * (mag(&beta) + mag(&gamma)));
+    let sum = Range::around(
+        (sum.lo + sum.hi) / 2.0,
+        (sum.hi - sum.lo) / 2.0 + 3.0 * U * (mag(&beta) + mag(&gamma)),
+    );
     let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
     all(&[
         sign_ok(beta.ge(0.0), fb),
         sign_ok(gamma.ge(0.0), fg),
         sum.and_then(|s| s.le(1.0)),
         t.ge(f64::from(tmin)),
-        if tmax.is_finite() { t.le(f64::from(tmax)) } else { Some(true) },
+        if tmax.is_finite() {
+            t.le(f64::from(tmax))
+        } else {
+            Some(true)
+        },
     ])
     .is_some()
 }

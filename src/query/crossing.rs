@@ -42,7 +42,7 @@
 //! use rayproof::query::{crossing, PointInput};
 //! use glam::Vec2;
 //! let square = Polygon2::new(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]).unwrap();
-//! let input = PointInput { point: Vec2::new(0.5, 0.5), polygon: square };
+//! let input = PointInput::new(Vec2::new(0.5, 0.5), square).unwrap();
 //! assert_eq!(crossing::exact(&input).crossings, 1);
 //! assert_eq!(crossing::textbook(&input).crossings, 1);
 //! ```
@@ -175,7 +175,8 @@ pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool 
             if m64 != 0.0 && m64 < 2.0 * f64::from(f32::MIN_POSITIVE) {
                 return false;
             }
-            let radius = gamma(6) * f64::from(q.abs()) + gamma(1) * f64::from(x.abs()) + 3.0 * UNDERFLOW;
+            let radius =
+                gamma(6) * f64::from(q.abs()) + gamma(1) * f64::from(x.abs()) + 3.0 * UNDERFLOW;
             let Some(range) = Range::around(f64::from(x), radius) else {
                 return false;
             };
@@ -190,8 +191,8 @@ pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool 
 
 /// [`f32_certified`] for a point query.
 pub fn textbook_certified(input: &PointInput) -> bool {
-    let v = input.polygon.vertices();
-    f32_certified(input.point, v.len(), |i| v[i])
+    let v = input.polygon().vertices();
+    f32_certified(input.point(), v.len(), |i| v[i])
 }
 
 /// Exact crossing counts for a point query.
@@ -201,15 +202,15 @@ pub fn exact(input: &PointInput) -> Counts {
 
 /// Exact crossing counts plus the boundary facts.
 pub fn exact_full(input: &PointInput) -> ExactCounts {
-    let p = q2(input.point);
-    let vertices: Vec<QVec2> = input.polygon.vertices().iter().map(|&v| q2(v)).collect();
+    let p = q2(input.point());
+    let vertices: Vec<QVec2> = input.polygon().vertices().iter().map(|&v| q2(v)).collect();
     exact_counts(&p, &vertices)
 }
 
 /// The textbook f32 crossing count.
 pub fn textbook(input: &PointInput) -> Counts {
-    let v = input.polygon.vertices();
-    f32_counts(input.point, v.len(), |i| v[i])
+    let v = input.polygon().vertices();
+    f32_counts(input.point(), v.len(), |i| v[i])
 }
 
 /// The true location of the point: `boundary`, or `inside`/`outside` by

@@ -131,7 +131,6 @@ pub fn no_bound<I>(_: &I) -> bool {
     false
 }
 
-
 /// One lecture test as the harness sees it: one statement, decided exactly
 /// and by one or more f32 forms (the first is the form the slides give).
 pub trait Test {
@@ -150,7 +149,11 @@ pub(crate) fn exact_interval(i: &crate::geom::Interval) -> (Rational, Option<Rat
     let tmax = i.tmax();
     (
         crate::exact::q(i.tmin()),
-        if tmax.is_finite() { Some(crate::exact::q(tmax)) } else { None },
+        if tmax.is_finite() {
+            Some(crate::exact::q(tmax))
+        } else {
+            None
+        },
     )
 }
 
@@ -170,11 +173,39 @@ pub struct TriangleInput {
     pub triangle: crate::geom::Triangle,
 }
 
-/// A 2D point against a polygon: the input of the crossing and winding tests.
+/// A 2D point against a polygon: the input of the crossing and winding
+/// tests. Built by [`PointInput::new`], so the point is finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointInput {
+    point: glam::Vec2,
+    polygon: crate::geom::Polygon2,
+}
+
+impl PointInput {
+    /// The query of `point` (finite) against `polygon`.
+    ///
+    /// ```
+    /// use rayproof::geom::Polygon2;
+    /// use rayproof::query::PointInput;
+    /// use glam::Vec2;
+    /// let tri = Polygon2::new(vec![Vec2::ZERO, Vec2::X, Vec2::Y]).unwrap();
+    /// assert!(PointInput::new(Vec2::new(0.2, 0.2), tri.clone()).is_ok());
+    /// assert!(PointInput::new(Vec2::new(f32::NAN, 0.0), tri).is_err());
+    /// ```
+    pub fn new(
+        point: glam::Vec2,
+        polygon: crate::geom::Polygon2,
+    ) -> Result<Self, crate::geom::GeomError> {
+        crate::geom::finite("point[0]", point.x)?;
+        crate::geom::finite("point[1]", point.y)?;
+        Ok(PointInput { point, polygon })
+    }
     /// The point.
-    pub point: glam::Vec2,
+    pub fn point(&self) -> glam::Vec2 {
+        self.point
+    }
     /// The polygon.
-    pub polygon: crate::geom::Polygon2,
+    pub fn polygon(&self) -> &crate::geom::Polygon2 {
+        &self.polygon
+    }
 }

@@ -29,7 +29,9 @@
 //! assert_eq!(plane::textbook(&input), Some(4.0));
 //! ```
 
-use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, no_bound, in_interval};
+use super::{
+    ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval, no_bound,
+};
 use crate::exact::{dot3, q, q3};
 use crate::geom::{Interval, Plane, Ray};
 use rug::Rational;

@@ -30,7 +30,9 @@
 //! passes that close to an edge line; large `|R|` (a ray from far away)
 //! widens it, a known weakness of the Plücker form.
 
-use super::{ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval};
+use super::{
+    ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval,
+};
 use crate::bound::{all, cross_products_normal, f64x3, permanent3, sum_of_products};
 use crate::exact::{cross3, dot3, q3, sub3};
 use glam::Vec3;
@@ -52,7 +54,8 @@ pub fn exact_sides(input: &TriangleInput) -> ExactSides {
     let o = q3(input.ray.origin());
     let d = q3(input.ray.dir());
     let moment = cross3(&o, &d);
-    let side = |p: usize, r: usize| dot3(&d, &cross3(&v[p], &v[r])) + dot3(&sub3(&v[r], &v[p]), &moment);
+    let side =
+        |p: usize, r: usize| dot3(&d, &cross3(&v[p], &v[r])) + dot3(&sub3(&v[r], &v[p]), &moment);
     let n = cross3(&sub3(&v[1], &v[0]), &sub3(&v[2], &v[0]));
     ExactSides {
         s: [side(0, 1), side(1, 2), side(2, 0)],
@@ -183,7 +186,11 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
     let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
     all(&[
         t.ge(f64::from(tmin)),
-        if tmax.is_finite() { t.le(f64::from(tmax)) } else { Some(true) },
+        if tmax.is_finite() {
+            t.le(f64::from(tmax))
+        } else {
+            Some(true)
+        },
     ])
     .is_some()
 }

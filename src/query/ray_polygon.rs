@@ -176,7 +176,13 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
     } else {
         None
     };
-    fill_counts(&mut verdict.winding, &mut verdict.crossings, input.rule, e.counts, plane.flipped);
+    fill_counts(
+        &mut verdict.winding,
+        &mut verdict.crossings,
+        input.rule,
+        e.counts,
+        plane.flipped,
+    );
     verdict.hit = inside;
     if inside {
         verdict.t = Some(plane.t);
@@ -184,7 +190,13 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
     verdict
 }
 
-fn fill_counts(winding: &mut Option<i64>, crossings: &mut Option<u64>, rule: Rule, c: Counts, flipped: bool) {
+fn fill_counts(
+    winding: &mut Option<i64>,
+    crossings: &mut Option<u64>,
+    rule: Rule,
+    c: Counts,
+    flipped: bool,
+) {
     match rule {
         Rule::Crossing => *crossings = Some(c.crossings),
         Rule::Winding => *winding = Some(if flipped { -c.winding } else { c.winding }),
@@ -211,8 +223,16 @@ pub fn textbook(input: &Input) -> F32Verdict {
     let p = o + t * d;
     let axis = dominant_axis(n.abs().to_array());
     let (i, j) = kept(axis);
-    let c = crossing::f32_counts(Vec2::new(p[i], p[j]), v.len(), |m| Vec2::new(v[m][i], v[m][j]));
-    fill_counts(&mut verdict.winding, &mut verdict.crossings, input.rule, c, n[axis] < 0.0);
+    let c = crossing::f32_counts(Vec2::new(p[i], p[j]), v.len(), |m| {
+        Vec2::new(v[m][i], v[m][j])
+    });
+    fill_counts(
+        &mut verdict.winding,
+        &mut verdict.crossings,
+        input.rule,
+        c,
+        n[axis] < 0.0,
+    );
     if input.rule.inside(&c) {
         verdict.hit = true;
         verdict.t = Some(t);

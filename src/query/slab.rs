@@ -28,6 +28,11 @@
 //!   For a ray along a face with `D_i = 0` the product `0 × ∞` is NaN, and
 //!   `f32::min`/`max` drop the NaN in favour of the other slab end, so the
 //!   fast form answers **miss** along the `min` face and the `max` face alike.
+//!   A ray parallel to a slab and outside it gets both ends `+∞` or both
+//!   `−∞`; when every slab end is `+∞` and `tmax = +∞` (for instance a
+//!   direction whose other components are 0 or so small that `1/D`
+//!   overflows), the fast form reports a **hit at `t = +∞`** for a ray that
+//!   misses (found by the `slab` fuzz target).
 //!
 //! # Error bound of the f32 forms
 //!
@@ -156,7 +161,13 @@ fn location_at(
     }
 }
 
-fn point_in_box(o: &[Rational; 3], d: &[Rational; 3], lo: &[Rational; 3], hi: &[Rational; 3], t: &Rational) -> bool {
+fn point_in_box(
+    o: &[Rational; 3],
+    d: &[Rational; 3],
+    lo: &[Rational; 3],
+    hi: &[Rational; 3],
+    t: &Rational,
+) -> bool {
     (0..3).all(|i| {
         let p = Rational::from(t * &d[i]) + &o[i];
         p >= lo[i] && p <= hi[i]
@@ -284,7 +295,10 @@ pub fn fast(ray: &FastRay, aabb: &Aabb) -> Option<Hit> {
     tf = tf.min(tz1.max(tz2));
     tn = tn.max(ray.tmin);
     tf = tf.min(ray.tmax);
-    (tn <= tf).then_some(Hit { tnear: tn, tfar: tf })
+    (tn <= tf).then_some(Hit {
+        tnear: tn,
+        tfar: tf,
+    })
 }
 
 /// The enclosures of one axis' slab ends from f32 values `t1`, `t2` that
@@ -292,7 +306,12 @@ pub fn fast(ray: &FastRay, aabb: &Aabb) -> Option<Hit> {
 /// exit in `[max lo, max hi]`. `None` if either is not finite.
 fn slab_ends(t1: f32, t2: f32, roundings: u32) -> Option<(Range, Range)> {
     // |t̂ − t| ≤ γₙ |t| ≤ γₙ₊₁ |t̂|, plus an underflow in the last operation.
-    let r = |t: f32| Range::around(f64::from(t), gamma(roundings + 1) * f64::from(t.abs()) + 2.0 * UNDERFLOW);
+    let r = |t: f32| {
+        Range::around(
+            f64::from(t),
+            gamma(roundings + 1) * f64::from(t.abs()) + 2.0 * UNDERFLOW,
+        )
+    };
     let (a, b) = (r(t1)?, r(t2)?);
     Some((
         Range {
@@ -308,8 +327,14 @@ fn slab_ends(t1: f32, t2: f32, roundings: u32) -> Option<(Range, Range)> {
 
 /// Decides `max(entries) <= min(exits)` for every value in the ranges.
 fn slab_decided(entries: &[Range], exits: &[Range]) -> Option<bool> {
-    let lo_entry = entries.iter().map(|r| r.lo).fold(f64::NEG_INFINITY, f64::max);
-    let hi_entry = entries.iter().map(|r| r.hi).fold(f64::NEG_INFINITY, f64::max);
+    let lo_entry = entries
+        .iter()
+        .map(|r| r.lo)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let hi_entry = entries
+        .iter()
+        .map(|r| r.hi)
+        .fold(f64::NEG_INFINITY, f64::max);
     let lo_exit = exits.iter().map(|r| r.lo).fold(f64::INFINITY, f64::min);
     let hi_exit = exits.iter().map(|r| r.hi).fold(f64::INFINITY, f64::min);
     if hi_entry <= lo_exit {
@@ -371,8 +396,15 @@ pub fn fast_certified(input: &Input) -> bool {
                 return false;
             }
             if o[i] < lo[i] || o[i] > hi[i] {
-                // Both slab ends are the same infinity: certainly a miss.
-                return true;
+                // Both slab ends are the same infinity. -inf: the exit is
+                // below tmin, certainly a miss. +inf: the entry is +inf,
+                // a miss unless every exit is +inf too (tmax = +inf), when
+                // the fast form reports a hit at t = +inf.
+                let ends_negative = ((lo[i] - o[i]) * inv[i]) < 0.0;
+                if ends_negative || input.interval.tmax().is_finite() {
+                    return true;
+                }
+                return false;
             }
             continue;
         }
@@ -380,7 +412,8 @@ pub fn fast_certified(input: &Input) -> bool {
         if !inv[i].is_finite() || f64::from(inv[i].abs()) < normal {
             return false;
         }
-        let Some((entry, exit)) = slab_ends((lo[i] - o[i]) * inv[i], (hi[i] - o[i]) * inv[i], 3) else {
+        let Some((entry, exit)) = slab_ends((lo[i] - o[i]) * inv[i], (hi[i] - o[i]) * inv[i], 3)
+        else {
             return false;
         };
         entries.push(entry);

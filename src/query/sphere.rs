@@ -133,7 +133,8 @@ impl Surd {
         }
         // Beyond MAX + ulp(MAX)/2 = 2^128 - 2^103 lies infinity (MAX is odd,
         // so the tie goes to infinity too).
-        let limit = Rational::from(Integer::from(1) << 128u32) - Rational::from(Integer::from(1) << 103u32);
+        let limit =
+            Rational::from(Integer::from(1) << 128u32) - Rational::from(Integer::from(1) << 103u32);
         if self.cmp_rational(&limit) != Ordering::Less {
             return f32::INFINITY;
         }
@@ -200,7 +201,11 @@ fn from_key(k: i64) -> f32 {
 /// The sign of `a + b√d`.
 fn sign1(a: &Rational, b: &Rational, d: &Rational) -> Ordering {
     let sa = a.cmp0();
-    let sb = if d.is_zero() { Ordering::Equal } else { b.cmp0() };
+    let sb = if d.is_zero() {
+        Ordering::Equal
+    } else {
+        b.cmp0()
+    };
     if sb == Ordering::Equal || sa == sb {
         return if sa == Ordering::Equal { sb } else { sa };
     }
@@ -218,14 +223,28 @@ fn sign1(a: &Rational, b: &Rational, d: &Rational) -> Ordering {
 }
 
 /// The sign of `α + β√m + γ√n`.
-fn sign2(alpha: &Rational, beta: &Rational, m: &Rational, gamma: &Rational, n: &Rational) -> Ordering {
+fn sign2(
+    alpha: &Rational,
+    beta: &Rational,
+    m: &Rational,
+    gamma: &Rational,
+    n: &Rational,
+) -> Ordering {
     if m == n {
         return sign1(alpha, &Rational::from(beta + gamma), m);
     }
     // W = β√m + γ√n; its sign is sign1(β√m, γ√n) with both roots positive.
     let sw = {
-        let sb = if m.is_zero() { Ordering::Equal } else { beta.cmp0() };
-        let sg = if n.is_zero() { Ordering::Equal } else { gamma.cmp0() };
+        let sb = if m.is_zero() {
+            Ordering::Equal
+        } else {
+            beta.cmp0()
+        };
+        let sg = if n.is_zero() {
+            Ordering::Equal
+        } else {
+            gamma.cmp0()
+        };
         if sb == Ordering::Equal || sb == sg {
             sg
         } else if sg == Ordering::Equal {
@@ -246,7 +265,9 @@ fn sign2(alpha: &Rational, beta: &Rational, m: &Rational, gamma: &Rational, n: &
         return sw;
     }
     // Opposite signs: compare α² with W² = β²m + γ²n + 2βγ√(mn).
-    let rest = Rational::from(alpha * alpha) - Rational::from(beta * beta) * m - Rational::from(gamma * gamma) * n;
+    let rest = Rational::from(alpha * alpha)
+        - Rational::from(beta * beta) * m
+        - Rational::from(gamma * gamma) * n;
     let coeff = Rational::from(beta * gamma) * -2i32;
     let mn = Rational::from(m * n);
     match sign1(&rest, &coeff, &mn) {
@@ -302,7 +323,8 @@ pub struct ExactHit {
 /// `√x` when the rational `x >= 0` is the square of a rational.
 fn rational_sqrt(x: &Rational) -> Option<Rational> {
     let (n, d) = (x.numer(), x.denom());
-    (n.is_perfect_square() && d.is_perfect_square()).then(|| Rational::from((n.clone().sqrt(), d.clone().sqrt())))
+    (n.is_perfect_square() && d.is_perfect_square())
+        .then(|| Rational::from((n.clone().sqrt(), d.clone().sqrt())))
 }
 
 /// The exact test: the nearest root in the interval, or `None` for a miss.
@@ -319,7 +341,11 @@ pub fn exact(input: &Input) -> Option<ExactHit> {
     if disc.is_negative() {
         return None;
     }
-    let location = if disc.is_zero() { Location::Edge } else { Location::Interior };
+    let location = if disc.is_zero() {
+        Location::Edge
+    } else {
+        Location::Interior
+    };
     let centre = -b / &a;
     let roots: [Surd; 2] = match rational_sqrt(&disc) {
         Some(s) => {
@@ -347,7 +373,10 @@ pub fn exact(input: &Input) -> Option<ExactHit> {
     };
     let (tmin, tmax) = exact_interval(&input.interval);
     let inside = |t: &Surd| {
-        t.cmp_rational(&tmin) != Ordering::Less && tmax.as_ref().is_none_or(|m| t.cmp_rational(m) != Ordering::Greater)
+        t.cmp_rational(&tmin) != Ordering::Less
+            && tmax
+                .as_ref()
+                .is_none_or(|m| t.cmp_rational(m) != Ordering::Greater)
     };
     let [near, far] = roots;
     if inside(&near) {
@@ -433,7 +462,12 @@ mod tests {
     fn surd_comparison_matches_f64_where_values_are_far_apart_and_is_exact_at_ties() {
         let values: Vec<(Surd, f64)> = (-3..=3)
             .flat_map(|a| (-2..=2).flat_map(move |b| [0, 2, 3, 8, 9].map(|d| (a, b, d))))
-            .map(|(a, b, d)| (surd(a, b, d), f64::from(a) + f64::from(b) * f64::from(d).sqrt()))
+            .map(|(a, b, d)| {
+                (
+                    surd(a, b, d),
+                    f64::from(a) + f64::from(b) * f64::from(d).sqrt(),
+                )
+            })
             .collect();
         for (x, fx) in &values {
             for (y, fy) in &values {

@@ -58,8 +58,8 @@ pub fn angle_sum_with(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> i64 
 
 /// The angle-sum form for a point query.
 pub fn angle_sum(input: &PointInput) -> i64 {
-    let v = input.polygon.vertices();
-    angle_sum_with(input.point, v.len(), |i| v[i])
+    let v = input.polygon().vertices();
+    angle_sum_with(input.point(), v.len(), |i| v[i])
 }
 
 fn verdict(winding: i64) -> F32Verdict {

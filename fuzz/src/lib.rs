@@ -1,0 +1,423 @@
+//! The fuzz targets' shared structure.
+//!
+//! Each query target (`slab`, `crossing`, `winding`, `barycentric`,
+//! `plucker`, `ray_polygon`) reads its input one of two ways:
+//!
+//! * a leading `0` byte, then a case line in the shared case format: how
+//!   the seed corpora (made from `corpus/` by `scripts/fuzz-seeds.sh`) enter;
+//! * anything else: structured input through `arbitrary`, which builds the
+//!   library's own geometry types with structure that reaches the hard
+//!   cases: coordinates on a small integer grid, on a dyadic grid, or raw
+//!   bits (NaN and infinities included, which must give a typed error);
+//!   rays aimed at a vertex, an edge point, a box corner, edge or face,
+//!   with direction components forced to zero (rays in a face plane) and
+//!   nudged by a few ulps.
+//!
+//! What each target asserts (so it can fail):
+//!
+//! * nothing panics, for any input: invalid input yields the typed error;
+//! * the independent exact oracles agree (slab vs naive slab, barycentric
+//!   vs Plücker, crossing parity vs winding, and on polygons built simple
+//!   crossing parity ≡ winding ≠ 0, the +x ray vs the +y ray off the
+//!   boundary, ray_polygon on triangles vs barycentric);
+//! * every f32 answer is explainable: an answer its form's error bound
+//!   certifies (`rayproof::bound`) equals the exact one. Where a form has
+//!   no bound (angle sum, ray_polygon) a disagreement is only recorded.
+
+use arbitrary::{Arbitrary, Unstructured};
+use glam::{Vec2, Vec3};
+use rayproof::Query;
+use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
+use rayproof::harness::campaign::check_invariants;
+use rayproof::query::{PointInput, TriangleInput, ray_polygon, slab};
+
+/// A coordinate: mostly on grids where boundaries are exact, sometimes raw.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub enum Coord {
+    /// A small integer.
+    Grid(i8),
+    /// `m / 2^k`: a dyadic on a finer grid.
+    Dyadic(i16, u8),
+    /// Scaled far out: `m * 2^e`, e in about ±100 (huge and tiny).
+    Scaled(i8, i8),
+    /// Any f32 bit pattern, NaN and infinities included.
+    Bits(u32),
+}
+
+impl Coord {
+    /// The f32 value.
+    pub fn value(self) -> f32 {
+        match self {
+            Coord::Grid(i) => f32::from(i),
+            Coord::Dyadic(m, k) => f32::from(m) / (1u32 << (k % 24)) as f32,
+            Coord::Scaled(m, e) => f32::from(m) * 2f32.powi(i32::from(e) % 110),
+            Coord::Bits(b) => f32::from_bits(b),
+        }
+    }
+}
+
+/// A 3D point.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub struct P3(pub Coord, pub Coord, pub Coord);
+
+impl P3 {
+    /// The point.
+    pub fn value(self) -> Vec3 {
+        Vec3::new(self.0.value(), self.1.value(), self.2.value())
+    }
+}
+
+/// A 2D point.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub struct P2(pub Coord, pub Coord);
+
+impl P2 {
+    /// The point.
+    pub fn value(self) -> Vec2 {
+        Vec2::new(self.0.value(), self.1.value())
+    }
+}
+
+/// How the ray direction is finished: zero some components by moving the
+/// origin onto the aim point's coordinate, then nudge some by a few ulps.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub struct Finish {
+    /// Bits 0-2: components of the direction forced to zero.
+    pub zero: u8,
+    /// Bits 0-2: components nudged; bits 3-5: by how many ulps (0-7).
+    pub nudge: u8,
+    /// Direction of the nudge.
+    pub up: bool,
+}
+
+fn step(x: f32, n: u8, up: bool) -> f32 {
+    (0..n).fold(x, |y, _| if up { y.next_up() } else { y.next_down() })
+}
+
+/// A ray from `origin` through `aim`, finished as `f` says.
+fn aimed(mut origin: Vec3, aim: Vec3, f: Finish) -> Option<Ray> {
+    for i in 0..3 {
+        if f.zero & (1 << i) != 0 {
+            origin[i] = aim[i];
+        }
+    }
+    let mut d = aim - origin;
+    let n = (f.nudge >> 3) & 7;
+    for i in 0..3 {
+        if f.nudge & (1 << i) != 0 {
+            d[i] = step(d[i], n, f.up);
+        }
+    }
+    Ray::new(origin, d).ok()
+}
+
+/// The interval, if the input names one.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub struct Span(pub Option<Coord>, pub Option<Coord>);
+
+impl Span {
+    fn value(self) -> Option<Interval> {
+        Interval::new(
+            self.0.map_or(0.0, Coord::value),
+            self.1.map_or(f32::INFINITY, Coord::value),
+        )
+        .ok()
+    }
+}
+
+/// Where on a box a ray is aimed.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub enum BoxAim {
+    /// A corner: bit i picks min or max on axis i.
+    Corner(u8),
+    /// A point on an edge or face: bit i of `on` puts axis i on a face
+    /// (bit i of `side` says which), the others at `frac/256` of the way.
+    Boundary {
+        /// Axes on a face.
+        on: u8,
+        /// Which face per axis.
+        side: u8,
+        /// Position along the free axes.
+        frac: u8,
+    },
+    /// Anywhere.
+    Free(P3),
+}
+
+/// The slab target's input.
+#[derive(Arbitrary, Debug)]
+pub struct SlabInput {
+    min: P3,
+    size: P3,
+    aim: BoxAim,
+    origin: P3,
+    finish: Finish,
+    span: Span,
+}
+
+fn slab_query(s: SlabInput) -> Option<Query> {
+    let min = s.min.value();
+    let max = min + s.size.value().abs();
+    let aabb = Aabb::new(min, max).ok()?;
+    let aim = match s.aim {
+        BoxAim::Corner(bits) => Vec3::from_array(std::array::from_fn(|i| {
+            if bits & (1 << i) != 0 { max[i] } else { min[i] }
+        })),
+        BoxAim::Boundary { on, side, frac } => Vec3::from_array(std::array::from_fn(|i| {
+            if on & (1 << i) != 0 {
+                if side & (1 << i) != 0 { max[i] } else { min[i] }
+            } else {
+                min[i] + (max[i] - min[i]) * (f32::from(frac) / 256.0)
+            }
+        })),
+        BoxAim::Free(p) => p.value(),
+    };
+    Some(Query::Slab(slab::Input {
+        ray: aimed(s.origin.value(), aim, s.finish)?,
+        interval: s.span.value()?,
+        aabb,
+    }))
+}
+
+/// Where on a triangle or polygon a ray (or point) is aimed.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub enum Aim {
+    /// Vertex `i mod n`.
+    Vertex(u8),
+    /// `k/8` of the way along edge `i mod n`.
+    Edge(u8, u8),
+    /// Barycentric weights `(w1, w2) / 256` of the first three vertices.
+    Inside(u8, u8),
+    /// Level with vertex `i` (2D: on the horizontal line through it), x free.
+    Level(u8, Coord),
+    /// Anywhere.
+    Free(P3),
+}
+
+fn aim_point(aim: Aim, v: &[Vec3]) -> Vec3 {
+    let n = v.len();
+    match aim {
+        Aim::Vertex(i) => v[usize::from(i) % n],
+        Aim::Edge(i, k) => {
+            let i = usize::from(i) % n;
+            let (a, b) = (v[i], v[(i + 1) % n]);
+            a + (b - a) * (f32::from(k % 9) / 8.0)
+        }
+        Aim::Inside(w1, w2) => {
+            let (w1, w2) = (f32::from(w1) / 512.0, f32::from(w2) / 512.0);
+            v[0] + (v[1 % n] - v[0]) * w1 + (v[2 % n] - v[0]) * w2
+        }
+        Aim::Level(i, x) => {
+            let p = v[usize::from(i) % n];
+            Vec3::new(x.value(), p.y, p.z)
+        }
+        Aim::Free(p) => p.value(),
+    }
+}
+
+/// The triangle targets' input.
+#[derive(Arbitrary, Debug)]
+pub struct TriangleFuzz {
+    v: [P3; 3],
+    /// Put all three vertices in the plane `z = v[0].z` (for rays parallel
+    /// to it or lying in it, with `finish.zero` bit 2).
+    flat: bool,
+    aim: Aim,
+    origin: P3,
+    finish: Finish,
+    span: Span,
+}
+
+fn triangle_input(t: TriangleFuzz) -> Option<TriangleInput> {
+    let mut v = t.v.map(P3::value);
+    if t.flat {
+        let z = v[0].z;
+        for p in &mut v {
+            p.z = z;
+        }
+    }
+    Some(TriangleInput {
+        ray: aimed(t.origin.value(), aim_point(t.aim, &v), t.finish)?,
+        interval: t.span.value()?,
+        triangle: Triangle::new(v[0], v[1], v[2]).ok()?,
+    })
+}
+
+/// A polygon: raw vertices, or a star-shaped one that is simple by
+/// construction.
+#[derive(Arbitrary, Debug)]
+pub enum PolygonFuzz {
+    /// Any vertices.
+    Raw(Vec<P2>),
+    /// Integer offsets from an integer centre, sorted by exact angle,
+    /// directions deduplicated, kept only if every angular gap is below π:
+    /// a simple polygon.
+    StarShaped((i8, i8), Vec<(i8, i8)>),
+}
+
+/// Sorts integer offsets by angle (exactly) and checks every gap is < π.
+fn star_shaped(offsets: &[(i8, i8)]) -> Option<Vec<(i64, i64)>> {
+    let mut v: Vec<(i64, i64)> = offsets
+        .iter()
+        .map(|&(x, y)| (i64::from(x), i64::from(y)))
+        .filter(|&p| p != (0, 0))
+        .collect();
+    let half = |p: (i64, i64)| u8::from(p.1 < 0 || (p.1 == 0 && p.0 < 0));
+    let cross = |a: (i64, i64), b: (i64, i64)| a.0 * b.1 - a.1 * b.0;
+    v.sort_by(|&a, &b| half(a).cmp(&half(b)).then_with(|| 0.cmp(&cross(a, b))));
+    v.dedup_by(|a, b| half(*a) == half(*b) && cross(*a, *b) == 0);
+    if v.len() < 3 {
+        return None;
+    }
+    // Every turn from one direction to the next is strictly counter-clockwise
+    // by less than π.
+    (0..v.len())
+        .all(|i| cross(v[i], v[(i + 1) % v.len()]) > 0)
+        .then_some(v)
+}
+
+fn polygon2(p: PolygonFuzz) -> Option<(Vec<Vec2>, bool)> {
+    match p {
+        PolygonFuzz::Raw(v) => Some((v.into_iter().take(24).map(P2::value).collect(), false)),
+        PolygonFuzz::StarShaped((cx, cy), offsets) => {
+            let v = star_shaped(&offsets[..offsets.len().min(24)])?;
+            let c = Vec2::new(f32::from(cx), f32::from(cy));
+            Some((
+                v.into_iter()
+                    .map(|(x, y)| c + Vec2::new(x as f32, y as f32))
+                    .collect(),
+                true,
+            ))
+        }
+    }
+}
+
+/// The 2D targets' input.
+#[derive(Arbitrary, Debug)]
+pub struct PointFuzz {
+    polygon: PolygonFuzz,
+    aim: Aim,
+}
+
+fn point_input(p: PointFuzz) -> Option<(PointInput, bool)> {
+    let (v, simple) = polygon2(p.polygon)?;
+    if v.is_empty() {
+        return None;
+    }
+    let v3: Vec<Vec3> = v.iter().map(|p| p.extend(0.0)).collect();
+    let point = aim_point(p.aim, &v3).truncate();
+    Some((PointInput::new(point, Polygon2::new(v).ok()?).ok()?, simple))
+}
+
+/// How a 2D polygon is placed in 3D.
+#[derive(Arbitrary, Debug, Clone, Copy)]
+pub enum Plane {
+    /// The plane `axis = c`, the other two in cyclic order.
+    Axis(u8, Coord),
+    /// `x + y + z = c`: a tilted plane, exact on integer grids.
+    Tilted(Coord),
+}
+
+/// The ray_polygon target's input.
+#[derive(Arbitrary, Debug)]
+pub struct RayPolygonFuzz {
+    polygon: PolygonFuzz,
+    plane: Plane,
+    aim: Aim,
+    origin: P3,
+    finish: Finish,
+    span: Span,
+    winding: bool,
+}
+
+fn ray_polygon_query(r: RayPolygonFuzz) -> Option<Query> {
+    let (v, _) = polygon2(r.polygon)?;
+    let lift = |p: Vec2| match r.plane {
+        Plane::Axis(k, c) => {
+            let c = c.value();
+            match k % 3 {
+                0 => Vec3::new(c, p.x, p.y),
+                1 => Vec3::new(p.y, c, p.x),
+                _ => Vec3::new(p.x, p.y, c),
+            }
+        }
+        Plane::Tilted(c) => Vec3::new(p.x, p.y, c.value() - p.x - p.y),
+    };
+    let v: Vec<Vec3> = v.into_iter().map(lift).collect();
+    if v.is_empty() {
+        return None;
+    }
+    let aim = aim_point(r.aim, &v);
+    Some(Query::RayPolygon(ray_polygon::Input {
+        ray: aimed(r.origin.value(), aim, r.finish)?,
+        interval: r.span.value()?,
+        polygon: Polygon3::new(v).ok()?,
+        rule: if r.winding {
+            ray_polygon::Rule::Winding
+        } else {
+            ray_polygon::Rule::Crossing
+        },
+    }))
+}
+
+/// Builds the target's query from structured input; `None` when the input
+/// is invalid (a typed error, which is the right answer) or unusable.
+fn structured(test: &str, u: &mut Unstructured) -> arbitrary::Result<Option<(Query, bool)>> {
+    Ok(match test {
+        "slab" => slab_query(SlabInput::arbitrary(u)?).map(|q| (q, false)),
+        "barycentric" => {
+            triangle_input(TriangleFuzz::arbitrary(u)?).map(|i| (Query::Barycentric(i), false))
+        }
+        "plucker" => {
+            triangle_input(TriangleFuzz::arbitrary(u)?).map(|i| (Query::Plucker(i), false))
+        }
+        "crossing" => point_input(PointFuzz::arbitrary(u)?).map(|(i, s)| (Query::Crossing(i), s)),
+        "winding" => point_input(PointFuzz::arbitrary(u)?).map(|(i, s)| (Query::Winding(i), s)),
+        "ray_polygon" => ray_polygon_query(RayPolygonFuzz::arbitrary(u)?).map(|q| (q, false)),
+        _ => None,
+    })
+}
+
+/// Runs target `test` on `data`: panics (a fuzz failure) on any violated
+/// invariant, naming it and printing the case in the shared format.
+pub fn run(test: &str, data: &[u8]) {
+    let query = if let [0, rest @ ..] = data {
+        let Ok(text) = std::str::from_utf8(rest) else {
+            return;
+        };
+        match rayproof::case::parse_line(text) {
+            Ok(case) if case.query.name() == test => Some((case.query, false)),
+            _ => None,
+        }
+    } else {
+        structured(test, &mut Unstructured::new(data))
+            .ok()
+            .flatten()
+    };
+    let Some((query, simple)) = query else { return };
+    let problems = check_invariants(&query, simple);
+    if !problems.is_empty() {
+        let case = rayproof::case::write_case(&rayproof::case::Case::new(query));
+        panic!(
+            "{test}: invariant violated:\n  {}\ncase: {case}",
+            problems.join("\n  ")
+        );
+    }
+}
+
+/// The `case_parser` target: any bytes parse or give an error; what parses
+/// is checked, written, re-read, and must come back the same, bit for bit.
+pub fn run_case_parser(data: &[u8]) {
+    let text = String::from_utf8_lossy(data);
+    for (line, item) in rayproof::case::parse_file(&text) {
+        let Ok(case) = item else { continue };
+        // Reporting a case runs every test on it: it must not panic.
+        let _ = rayproof::check::report(line, &case);
+        let written = rayproof::case::write_case(&case);
+        let again = rayproof::case::parse_line(&written)
+            .unwrap_or_else(|e| panic!("written case does not re-read: {e}\n{written}"));
+        let rewritten = rayproof::case::write_case(&again);
+        assert_eq!(written, rewritten, "a case changed on a round trip");
+        assert_eq!(again, case, "a case changed on a round trip: {written}");
+    }
+}
