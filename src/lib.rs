@@ -142,3 +142,4 @@ impl Query {
 }
 
 pub mod harness;
+pub mod render;

@@ -18,9 +18,9 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Decide every case of a case file exactly and in f32, one JSON line per case.
+    /// Decide every case of case files exactly and in f32, one JSON line per case.
     ///
-    /// FILE is JSONL (one case a line), one JSON object, or an array of
+    /// Each FILE is JSONL (one case a line), one JSON object, or an array of
     /// objects, in the format of shared/spec/cases.md; `-` reads standard
     /// input. Each output line holds the exact verdict (t as a reduced
     /// fraction p/q, t_f32, location), the f32 verdict of the slides' form,
@@ -30,8 +30,14 @@ enum Command {
     /// in a case, `expect_ok` says whether the exact verdict matches it, and
     /// a mismatch also makes the exit code 1.
     Check {
-        /// The case file.
-        file: PathBuf,
+        /// Case files, or folders searched for *.jsonl and *.json files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Manage the curated corpus of hard cases (corpus/TEST/*.jsonl).
+    Corpus {
+        #[command(subcommand)]
+        command: CorpusCommand,
     },
     /// Run the differential campaign: hard cases against every f32 form and the exact oracles.
     ///
@@ -56,6 +62,50 @@ enum Command {
         merge: Option<CampaignCommand>,
         #[command(flatten)]
         args: CampaignArgs,
+    },
+    /// Render a scene with the course's ray-caster command line (`rayproof render -help`).
+    ///
+    /// rayproof render -input scene.txt -size 200 200 -output out.png
+    /// [-depth 9 10 depth.png] [-normals normals.png] [--arith f32|exact|both]
+    /// [--diff diff.png] [--stats]
+    #[command(disable_help_flag = true)]
+    Render {
+        /// The course-style arguments, passed through as given.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
+        args: Vec<String>,
+    },
+}
+
+#[derive(Subcommand)]
+enum CorpusCommand {
+    /// Add cases to the corpus: minimised, with `expect` from the exact oracle.
+    ///
+    /// Reads case files (a campaign's cases/TEST.jsonl, a fuzz crash turned
+    /// into a case by scripts/crash-to-corpus.sh, any case file; `-` for
+    /// standard input). Each case is shrunk while the set of f32 forms that
+    /// disagree with the exact answer, and any invariant failure, stay the
+    /// same; `expect` is filled in from the exact oracle; `name` and `note`
+    /// are kept, given, or derived. The entry is appended to
+    /// DIR/TEST/TOPIC.jsonl. A name already in the corpus is refused.
+    Add {
+        /// The case files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// The name of the entry (only with a single case).
+        #[arg(long)]
+        name: Option<String>,
+        /// A one-line note saying why the case is hard.
+        #[arg(long)]
+        note: Option<String>,
+        /// The corpus folder.
+        #[arg(long, default_value = "corpus")]
+        dir: PathBuf,
+        /// The file within the test's folder (without .jsonl).
+        #[arg(long, default_value = "added")]
+        topic: String,
+        /// Keep the case as it is instead of minimising it.
+        #[arg(long)]
+        no_minimise: bool,
     },
 }
 
@@ -130,24 +180,64 @@ fn read_input(path: &Path) -> Result<String> {
     }
 }
 
-fn run_check(file: &Path) -> Result<ExitCode> {
-    let text = read_input(file)?;
+/// The case files named: files as given, folders searched (sorted) for
+/// `*.jsonl` and `*.json`.
+fn case_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found = Vec::new();
+            let mut stack = vec![p.clone()];
+            while let Some(d) = stack.pop() {
+                for entry in
+                    std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))?
+                {
+                    let path = entry?.path();
+                    if path.is_dir() {
+                        stack.push(path);
+                    } else if path
+                        .extension()
+                        .is_some_and(|e| e == "jsonl" || e == "json")
+                    {
+                        found.push(path);
+                    }
+                }
+            }
+            found.sort();
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+fn run_check(paths: &[PathBuf]) -> Result<ExitCode> {
+    let files = case_files(paths)?;
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut failed = false;
-    for (line, item) in case::parse_file(&text) {
-        let value = match item {
-            Ok(c) => {
-                let r = check::report(line, &c);
-                failed |= r.get("expect_ok") == Some(&serde_json::Value::Bool(false));
-                r
+    for file in &files {
+        let text = read_input(file)?;
+        for (line, item) in case::parse_file(&text) {
+            let mut value = match item {
+                Ok(c) => {
+                    let r = check::report(line, &c);
+                    failed |= r.get("expect_ok") == Some(&serde_json::Value::Bool(false));
+                    r
+                }
+                Err(e) => {
+                    failed = true;
+                    check::error_line(line, &e)
+                }
+            };
+            if files.len() > 1
+                && let Some(o) = value.as_object_mut()
+            {
+                o.insert("file".into(), file.display().to_string().into());
             }
-            Err(e) => {
-                failed = true;
-                check::error_line(line, &e)
-            }
-        };
-        writeln!(out, "{value}")?;
+            writeln!(out, "{value}")?;
+        }
     }
     out.flush()?;
     Ok(if failed {
@@ -155,6 +245,66 @@ fn run_check(file: &Path) -> Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+fn corpus_names(dir: &Path) -> Result<std::collections::BTreeSet<String>> {
+    let mut names = std::collections::BTreeSet::new();
+    if dir.exists() {
+        for file in case_files(&[dir.to_path_buf()])? {
+            for (_, item) in case::parse_file(&std::fs::read_to_string(&file)?) {
+                if let Ok(c) = item
+                    && let Some(n) = c.name()
+                {
+                    names.insert(n.to_string());
+                }
+            }
+        }
+    }
+    Ok(names)
+}
+
+fn run_corpus_add(
+    files: &[PathBuf],
+    name: Option<&str>,
+    note: Option<&str>,
+    dir: &Path,
+    topic: &str,
+    minimise: bool,
+) -> Result<ExitCode> {
+    let mut cases = Vec::new();
+    for file in case_files(files)? {
+        for (line, item) in case::parse_file(&read_input(&file)?) {
+            let c = item.with_context(|| format!("{}:{line}", file.display()))?;
+            cases.push(c);
+        }
+    }
+    anyhow::ensure!(!cases.is_empty(), "no cases in the files given");
+    anyhow::ensure!(
+        name.is_none() || cases.len() == 1,
+        "--name names one case, but {} were given",
+        cases.len()
+    );
+    let mut names = corpus_names(dir)?;
+    for c in &cases {
+        let entry = rayproof::harness::minimise::corpus_entry(c, name, note, minimise);
+        let entry_name = entry.name().unwrap_or_default().to_string();
+        anyhow::ensure!(
+            !names.contains(&entry_name),
+            "the corpus already has a case named {entry_name:?}; give --name"
+        );
+        names.insert(entry_name.clone());
+        let folder = dir.join(entry.query.name());
+        std::fs::create_dir_all(&folder)
+            .with_context(|| format!("creating {}", folder.display()))?;
+        let path = folder.join(format!("{topic}.jsonl"));
+        let mut f = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(&path)?;
+        writeln!(f, "{}", case::write_case(&entry))?;
+        eprintln!("added {entry_name} to {}", path.display());
+    }
+    Ok(ExitCode::SUCCESS)
 }
 
 fn write_report(r: &campaign::Report, out: &Path) -> Result<()> {
@@ -304,12 +454,33 @@ fn run_merge(reports: &[PathBuf], out: &Path) -> Result<ExitCode> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Check { file } => run_check(file),
+        Command::Check { files } => run_check(files),
+        Command::Corpus {
+            command:
+                CorpusCommand::Add {
+                    files,
+                    name,
+                    note,
+                    dir,
+                    topic,
+                    no_minimise,
+                },
+        } => run_corpus_add(
+            files,
+            name.as_deref(),
+            note.as_deref(),
+            dir,
+            topic,
+            !no_minimise,
+        ),
         Command::Campaign {
             merge: Some(CampaignCommand::Merge { reports, out }),
             ..
         } => run_merge(reports, out),
         Command::Campaign { merge: None, args } => run_campaign(args),
+        Command::Render { args } => {
+            rayproof::render::cli::run(args).map_err(|e| anyhow::anyhow!("{e}"))
+        }
     };
     match result {
         Ok(code) => code,

@@ -378,13 +378,11 @@ fn structured(test: &str, u: &mut Unstructured) -> arbitrary::Result<Option<(Que
     })
 }
 
-/// Runs target `test` on `data`: panics (a fuzz failure) on any violated
-/// invariant, naming it and printing the case in the shared format.
-pub fn run(test: &str, data: &[u8]) {
-    let query = if let [0, rest @ ..] = data {
-        let Ok(text) = std::str::from_utf8(rest) else {
-            return;
-        };
+/// Decodes a target's input into its query (and whether its polygon is
+/// simple by construction); `None` when the input builds no valid query.
+pub fn decode(test: &str, data: &[u8]) -> Option<(Query, bool)> {
+    if let [0, rest @ ..] = data {
+        let text = std::str::from_utf8(rest).ok()?;
         match rayproof::case::parse_line(text) {
             Ok(case) if case.query.name() == test => Some((case.query, false)),
             _ => None,
@@ -393,8 +391,15 @@ pub fn run(test: &str, data: &[u8]) {
         structured(test, &mut Unstructured::new(data))
             .ok()
             .flatten()
+    }
+}
+
+/// Runs target `test` on `data`: panics (a fuzz failure) on any violated
+/// invariant, naming it and printing the case in the shared format.
+pub fn run(test: &str, data: &[u8]) {
+    let Some((query, simple)) = decode(test, data) else {
+        return;
     };
-    let Some((query, simple)) = query else { return };
     let problems = check_invariants(&query, simple);
     if !problems.is_empty() {
         let case = rayproof::case::write_case(&rayproof::case::Case::new(query));

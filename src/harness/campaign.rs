@@ -294,7 +294,8 @@ fn case_value(query: &Query, extra: Vec<(&str, Value)>) -> Value {
     Value::Object(m)
 }
 
-fn describe(v: &F32Verdict) -> String {
+/// An f32 answer in words, for notes and failure messages.
+pub fn describe(v: &F32Verdict) -> String {
     let what = if v.hit { "hit" } else { "miss" };
     match (v.t, v.winding) {
         (_, Some(w)) => format!("{what} (winding {w})"),
@@ -303,7 +304,8 @@ fn describe(v: &F32Verdict) -> String {
     }
 }
 
-fn describe_exact(e: &ExactVerdict) -> String {
+/// An exact answer in words, for notes and failure messages.
+pub fn describe_exact(e: &ExactVerdict) -> String {
     let what = if e.hit { "hit" } else { "miss" };
     let loc = e
         .location

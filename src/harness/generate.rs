@@ -96,6 +96,10 @@ impl Rng {
     }
 }
 
+/// The scales of the huge/tiny classes: far beyond 1 either way, where f32
+/// products overflow or underflow.
+const HUGE_TINY: [f32; 4] = [1e30, 1e-30, 3e25, 2e-25];
+
 /// `x` moved by 1 to `max_ulps` representable steps, up or down.
 pub fn nudge(rng: &mut Rng, x: f32, max_ulps: i64) -> f32 {
     let steps = rng.int(1, max_ulps);
@@ -248,7 +252,7 @@ fn slab_nearly_parallel(rng: &mut Rng) -> Option<Built<slab::Input>> {
 }
 
 fn slab_huge_tiny(rng: &mut Rng) -> Option<Built<slab::Input>> {
-    let scale = rng.pick(&[1e30f32, 1e-30, 3e25, 2e-25]);
+    let scale = rng.pick(&HUGE_TINY);
     let on = rng.int(1, 3) as usize;
     let (b, aim, o) = slab_aim(rng, on);
     let b = Aabb::new(b.min() * scale, b.max() * scale).ok()?;
@@ -453,7 +457,7 @@ fn tri_scaled(rng: &mut Rng, scale: f32, offset: Vec3) -> Option<Built<TriangleI
 }
 
 fn tri_huge_tiny(rng: &mut Rng) -> Option<Built<TriangleInput>> {
-    let scale = rng.pick(&[1e30f32, 1e-30, 3e25, 2e-25]);
+    let scale = rng.pick(&HUGE_TINY);
     tri_scaled(rng, scale, Vec3::ZERO)
 }
 
@@ -877,7 +881,7 @@ pub const POLYGON: &[Class<PointInput>] = &[
         name: "huge_tiny",
         about: "near-edge points of polygons scaled to 1e30 or 1e-30",
         build: |r| {
-            let s = r.pick(&[1e30f32, 1e-30, 3e25, 2e-25]);
+            let s = r.pick(&HUGE_TINY);
             poly_scaled(r, s, Vec2::ZERO)
         },
     },
@@ -1022,7 +1026,7 @@ pub const RAY_POLYGON: &[Class<ray_polygon::Input>] = &[
         name: "huge_tiny",
         about: "near-boundary cases scaled to 1e30 or 1e-30",
         build: |r| {
-            let s = r.pick(&[1e30f32, 1e-30, 3e25, 2e-25]);
+            let s = r.pick(&HUGE_TINY);
             rp_scaled(r, s, Vec3::ZERO)
         },
     },

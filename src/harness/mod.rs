@@ -5,4 +5,5 @@
 pub mod campaign;
 pub mod generate;
 pub mod margin;
+pub mod minimise;
 pub mod report;

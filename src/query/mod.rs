@@ -91,6 +91,19 @@ pub struct F32Verdict {
     pub crossings: Option<u64>,
 }
 
+impl ExactVerdict {
+    /// A miss with nothing more to say (fields are filled in as known).
+    pub fn miss() -> Self {
+        ExactVerdict {
+            hit: false,
+            t: None,
+            location: None,
+            winding: None,
+            crossings: None,
+        }
+    }
+}
+
 impl F32Verdict {
     /// A 3D answer.
     pub fn hit_at(t: Option<f32>) -> Self {

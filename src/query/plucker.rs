@@ -73,13 +73,7 @@ fn signs_hit(signs: [Ordering; 3]) -> bool {
 /// The exact test.
 pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
     let sides = exact_sides(input);
-    let mut verdict = ExactVerdict {
-        hit: false,
-        t: None,
-        location: None,
-        winding: None,
-        crossings: None,
-    };
+    let mut verdict = ExactVerdict::miss();
     let sum = Rational::from(&sides.s[0] + &sides.s[1]) + &sides.s[2];
     if sides.degenerate {
         verdict.location = Some(Location::Degenerate);

@@ -151,13 +151,7 @@ pub fn exact_plane(input: &Input) -> Result<ExactPlaneHit, Option<Location>> {
 
 /// The exact test.
 pub fn exact_verdict(input: &Input) -> ExactVerdict {
-    let mut verdict = ExactVerdict {
-        hit: false,
-        t: None,
-        location: None,
-        winding: None,
-        crossings: None,
-    };
+    let mut verdict = ExactVerdict::miss();
     let plane = match exact_plane(input) {
         Ok(p) => p,
         Err(location) => {

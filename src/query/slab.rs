@@ -325,6 +325,18 @@ fn slab_ends(t1: f32, t2: f32, roundings: u32) -> Option<(Range, Range)> {
     ))
 }
 
+/// The interval's ends as the first entry and (if finite) exit.
+fn interval_ends(interval: &Interval) -> (Vec<Range>, Vec<Range>) {
+    let exits = interval
+        .tmax()
+        .is_finite()
+        .then(|| Range::exact(f64::from(interval.tmax())));
+    (
+        vec![Range::exact(f64::from(interval.tmin()))],
+        exits.into_iter().collect(),
+    )
+}
+
 /// Decides `max(entries) <= min(exits)` for every value in the ranges.
 fn slab_decided(entries: &[Range], exits: &[Range]) -> Option<bool> {
     let lo_entry = entries
@@ -353,11 +365,7 @@ fn slab_decided(entries: &[Range], exits: &[Range]) -> Option<bool> {
 pub fn textbook_certified(input: &Input) -> bool {
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
-    let mut entries = vec![Range::exact(f64::from(input.interval.tmin()))];
-    let mut exits = Vec::with_capacity(4);
-    if input.interval.tmax().is_finite() {
-        exits.push(Range::exact(f64::from(input.interval.tmax())));
-    }
+    let (mut entries, mut exits) = interval_ends(&input.interval);
     for i in 0..3 {
         if d[i] == 0.0 {
             if o[i] < lo[i] || o[i] > hi[i] {
@@ -385,11 +393,7 @@ pub fn fast_certified(input: &Input) -> bool {
     let ray = FastRay::new(&input.ray, &input.interval);
     let (o, inv, d) = (ray.origin, ray.inv_dir, input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
-    let mut entries = vec![Range::exact(f64::from(input.interval.tmin()))];
-    let mut exits = Vec::with_capacity(4);
-    if input.interval.tmax().is_finite() {
-        exits.push(Range::exact(f64::from(input.interval.tmax())));
-    }
+    let (mut entries, mut exits) = interval_ends(&input.interval);
     for i in 0..3 {
         if d[i] == 0.0 {
             if o[i] == lo[i] || o[i] == hi[i] {

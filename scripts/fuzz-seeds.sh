@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Makes the fuzz seed corpora fuzz/corpus/TARGET/ from the curated corpus:
+# each case line becomes a seed (prefixed by a 0 byte, the targets' "case
+# line" mode); case_parser gets the lines as they are.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+for target in slab crossing winding barycentric plucker ray_polygon; do
+  mkdir -p "fuzz/corpus/$target"
+  for f in corpus/"$target"/*.jsonl; do
+    [ -e "$f" ] || continue
+    while IFS= read -r line; do
+      [ -n "$line" ] || continue
+      h=$(printf '%s' "$line" | sha1sum | cut -c1-16)
+      { printf '\0'; printf '%s' "$line"; } > "fuzz/corpus/$target/seed-$h"
+    done < "$f"
+  done
+done
+mkdir -p fuzz/corpus/case_parser
+for f in corpus/*/*.jsonl; do
+  [ -e "$f" ] || continue
+  while IFS= read -r line; do
+    [ -n "$line" ] || continue
+    h=$(printf '%s' "$line" | sha1sum | cut -c1-16)
+    printf '%s\n' "$line" > "fuzz/corpus/case_parser/seed-$h"
+  done < "$f"
+done
+echo "seeded: $(for t in slab crossing winding barycentric plucker ray_polygon case_parser; do printf '%s=%s ' "$t" "$(ls fuzz/corpus/$t | grep -c '^seed-' || true)"; done)"

@@ -1,0 +1,697 @@
+//! Tracing one ray: closest hit, any hit (shadows), hit census, shading.
+//!
+//! A [`Tracer`] decides every hit in one arithmetic ([`Arith`]): the f32
+//! forms of the core tests, or their exact forms. Everything else —
+//! camera rays, hit points, normals, shading, secondary ray directions — is
+//! f32 and the same code for both, so two renders differ only where a test
+//! decided differently.
+//!
+//! # Closest hit and the tie rule
+//!
+//! The closest hit is the primitive with the smallest `t` in the interval;
+//! **equal `t` goes to the lowest primitive index in scene order** (the
+//! order objects appear in the scene file, a mesh's triangles in file
+//! order). f32 compares the f32 `t`s; exact compares the exact ones: the
+//! rationals of the planar tests and the [`Surd`]s of spheres, across kinds,
+//! without rounding. Shading then uses the exact `t` rounded to the nearest
+//! f32.
+//!
+//! # Secondary rays
+//!
+//! Shadow and reflection rays start at the f32 hit point and search
+//! `[SECONDARY_TMIN, …]` ([`SECONDARY_TMIN`]), the course's epsilon against
+//! re-hitting the surface the ray leaves; they are decided in the tracer's
+//! arithmetic too.
+
+use super::world::{Kind, Shape, World};
+use crate::exact::q;
+use crate::geom::{Interval, Ray};
+use crate::query::sphere::Surd;
+use crate::query::{
+    Location, TriangleInput, barycentric, plane, plucker, ray_polygon, slab, sphere,
+};
+use glam::Vec3;
+use std::cmp::Ordering;
+
+/// Where shadow and reflection rays start searching (in units of their
+/// unit-length direction).
+pub const SECONDARY_TMIN: f32 = 1e-4;
+
+/// Which arithmetic decides hits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Arith {
+    /// The f32 forms of the tests.
+    F32,
+    /// The exact forms.
+    Exact,
+}
+
+impl Arith {
+    /// `f32` or `exact`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Arith::F32 => "f32",
+            Arith::Exact => "exact",
+        }
+    }
+}
+
+/// Which test decides ray versus triangle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TriangleTest {
+    /// [`barycentric`]: Cramer's rule.
+    Barycentric,
+    /// [`plucker`]: Plücker side products.
+    Plucker,
+}
+
+impl TriangleTest {
+    /// `barycentric` or `plucker`.
+    pub fn name(self) -> &'static str {
+        match self {
+            TriangleTest::Barycentric => "barycentric",
+            TriangleTest::Plucker => "plucker",
+        }
+    }
+}
+
+/// What a render computed. Every counter counts work actually done.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+pub struct Stats {
+    /// Camera rays.
+    pub primary_rays: u64,
+    /// Shadow rays.
+    pub shadow_rays: u64,
+    /// Reflection rays.
+    pub reflection_rays: u64,
+    /// Intersection tests per primitive kind, [`Kind::ALL`] order.
+    pub tests: [u64; 5],
+    /// Hierarchy node boxes tested (padded f32 slab test).
+    pub bvh_nodes: u64,
+    /// Of those, nodes tested with the exact slab test (rays outside the
+    /// padding's guarantee, exact arithmetic only).
+    pub bvh_exact_nodes: u64,
+    /// Flat-colour lookups (scenes without lights).
+    pub flat: u64,
+    /// Ambient terms.
+    pub ambient: u64,
+    /// Diffuse terms.
+    pub diffuse: u64,
+    /// Specular terms.
+    pub specular: u64,
+    /// Normals computed (for shading or the normals image).
+    pub normals: u64,
+    /// Depth values written.
+    pub depth: u64,
+    /// Camera rays that hit something.
+    pub primary_hits: u64,
+    /// Exact arithmetic: camera rays whose closest hit lies exactly on an edge.
+    pub primary_edge_hits: u64,
+    /// Exact arithmetic: camera rays whose closest hit lies exactly at a vertex.
+    pub primary_vertex_hits: u64,
+    /// Exact arithmetic with the filter: triangle tests decided by a
+    /// certified f32 miss instead of exactly (counted in `tests` too).
+    pub certified_misses: u64,
+}
+
+impl Stats {
+    /// Adds `other` into `self`.
+    pub fn add(&mut self, o: &Stats) {
+        self.primary_rays += o.primary_rays;
+        self.shadow_rays += o.shadow_rays;
+        self.reflection_rays += o.reflection_rays;
+        for k in 0..5 {
+            self.tests[k] += o.tests[k];
+        }
+        self.bvh_nodes += o.bvh_nodes;
+        self.bvh_exact_nodes += o.bvh_exact_nodes;
+        self.flat += o.flat;
+        self.ambient += o.ambient;
+        self.diffuse += o.diffuse;
+        self.specular += o.specular;
+        self.normals += o.normals;
+        self.depth += o.depth;
+        self.primary_hits += o.primary_hits;
+        self.primary_edge_hits += o.primary_edge_hits;
+        self.primary_vertex_hits += o.primary_vertex_hits;
+        self.certified_misses += o.certified_misses;
+    }
+
+    /// Intersection tests of one kind.
+    pub fn tests_of(&self, kind: Kind) -> u64 {
+        self.tests[kind_index(kind)]
+    }
+
+    /// All shading evaluations: flat, ambient, diffuse and specular terms.
+    pub fn shading(&self) -> u64 {
+        self.flat + self.ambient + self.diffuse + self.specular
+    }
+}
+
+impl std::fmt::Display for Stats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "rays: primary {}, shadow {}, reflection {}",
+            self.primary_rays, self.shadow_rays, self.reflection_rays
+        )?;
+        let tests: Vec<String> = Kind::ALL
+            .iter()
+            .map(|k| format!("{} {}", k.name(), self.tests_of(*k)))
+            .collect();
+        writeln!(f, "intersection tests: {}", tests.join(", "))?;
+        writeln!(
+            f,
+            "bvh nodes: {} (exact slab: {}); certified f32 misses: {}",
+            self.bvh_nodes, self.bvh_exact_nodes, self.certified_misses
+        )?;
+        writeln!(
+            f,
+            "shading: flat {}, ambient {}, diffuse {}, specular {}; normals {}; depth {}",
+            self.flat, self.ambient, self.diffuse, self.specular, self.normals, self.depth
+        )?;
+        write!(
+            f,
+            "primary hits: {} (exactly on an edge {}, at a vertex {})",
+            self.primary_hits, self.primary_edge_hits, self.primary_vertex_hits
+        )
+    }
+}
+
+fn kind_index(kind: Kind) -> usize {
+    match kind {
+        Kind::Sphere => 0,
+        Kind::Plane => 1,
+        Kind::Triangle => 2,
+        Kind::Polygon => 3,
+        Kind::Box => 4,
+    }
+}
+
+/// A closest hit as shading sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hit {
+    /// The primitive index.
+    pub prim: u32,
+    /// The ray parameter (exact arithmetic: the exact `t` rounded to nearest).
+    pub t: f32,
+    /// Exact arithmetic: where on the primitive the hit lies.
+    pub location: Option<Location>,
+}
+
+/// Render settings a tracer needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceSettings {
+    /// The arithmetic.
+    pub arith: Arith,
+    /// The triangle test.
+    pub triangle: TriangleTest,
+    /// Whether shadow rays are cast.
+    pub shadows: bool,
+    /// Reflection depth limit (0: no reflection rays).
+    pub bounces: u32,
+    /// Reflection rays whose accumulated weight falls below this are not cast.
+    pub min_weight: f32,
+    /// Exact arithmetic: skip the exact triangle test where the f32 form
+    /// misses and its error bound certifies the miss
+    /// (`barycentric::textbook_certified`, `plucker::textbook_certified`).
+    pub filter: bool,
+}
+
+/// Traces rays through a [`World`] in one arithmetic, counting its work.
+pub struct Tracer<'w> {
+    world: &'w World,
+    settings: TraceSettings,
+    /// Per-tracer copies of the polygon inputs, so that a test reuses them
+    /// instead of allocating.
+    polys: Vec<ray_polygon::Input>,
+    /// The work done so far.
+    pub stats: Stats,
+}
+
+fn order_better(t: f32, p: u32, best: Option<(u32, f32)>) -> bool {
+    best.is_none_or(|(bp, bt)| t < bt || (t == bt && p < bp))
+}
+
+/// The smallest f32 `>= t`.
+fn round_up(t: &Surd) -> f32 {
+    let r = t.round_to_f32();
+    if r.is_finite() && t.cmp_rational(&q(r)) == Ordering::Greater {
+        r.next_up()
+    } else {
+        r
+    }
+}
+
+impl<'w> Tracer<'w> {
+    /// A tracer over `world`.
+    pub fn new(world: &'w World, settings: TraceSettings) -> Self {
+        let placeholder = Ray::new(Vec3::ZERO, Vec3::X).unwrap_or_else(|_| unreachable!());
+        let polys = world
+            .polygons
+            .iter()
+            .map(|p| ray_polygon::Input {
+                ray: placeholder,
+                interval: Interval::default(),
+                polygon: p.clone(),
+                rule: ray_polygon::Rule::Crossing,
+            })
+            .collect();
+        Tracer {
+            world,
+            settings,
+            polys,
+            stats: Stats::default(),
+        }
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TraceSettings {
+        &self.settings
+    }
+
+    /// The ray in the primitive's own space (instances), or the ray itself.
+    fn local_ray(&self, prim: u32, ray: &Ray) -> Option<Ray> {
+        match self.world.prims[prim as usize].instance {
+            Some(k) => self.world.instances[k as usize].object_ray(ray),
+            None => Some(*ray),
+        }
+    }
+
+    /// The f32 test of one primitive.
+    pub fn test_f32(&mut self, prim: u32, ray: &Ray, interval: Interval) -> Option<f32> {
+        let shape = self.world.prims[prim as usize].shape;
+        self.stats.tests[kind_index(shape.kind())] += 1;
+        let ray = self.local_ray(prim, ray)?;
+        match shape {
+            Shape::Sphere(s) => sphere::textbook(&sphere::Input {
+                ray,
+                interval,
+                sphere: s,
+            }),
+            Shape::Plane(p) => plane::textbook(&plane::Input {
+                ray,
+                interval,
+                plane: p,
+            }),
+            Shape::Triangle(triangle) => {
+                let input = TriangleInput {
+                    ray,
+                    interval,
+                    triangle,
+                };
+                match self.settings.triangle {
+                    TriangleTest::Barycentric => barycentric::textbook(&input),
+                    TriangleTest::Plucker => plucker::textbook(&input),
+                }
+            }
+            Shape::Polygon(k) => {
+                let input = &mut self.polys[k as usize];
+                input.ray = ray;
+                input.interval = interval;
+                ray_polygon::textbook(input).t
+            }
+            Shape::Box(aabb) => slab::textbook(&slab::Input {
+                ray,
+                interval,
+                aabb,
+            })
+            .map(|h| h.tnear),
+        }
+    }
+
+    /// The exact test of one primitive: the exact `t` and where it lies.
+    pub fn test_exact(
+        &mut self,
+        prim: u32,
+        ray: &Ray,
+        interval: Interval,
+    ) -> Option<(Surd, Location)> {
+        let shape = self.world.prims[prim as usize].shape;
+        self.stats.tests[kind_index(shape.kind())] += 1;
+        let ray = self.local_ray(prim, ray)?;
+        match shape {
+            Shape::Sphere(s) => sphere::exact(&sphere::Input {
+                ray,
+                interval,
+                sphere: s,
+            })
+            .map(|h| (h.t, h.location)),
+            Shape::Plane(p) => plane::exact(&plane::Input {
+                ray,
+                interval,
+                plane: p,
+            })
+            .map(|t| (Surd::rational(t), Location::Interior)),
+            Shape::Triangle(triangle) => {
+                let input = TriangleInput {
+                    ray,
+                    interval,
+                    triangle,
+                };
+                if self.settings.filter {
+                    let certified_miss = match self.settings.triangle {
+                        TriangleTest::Barycentric => {
+                            barycentric::textbook(&input).is_none()
+                                && barycentric::textbook_certified(&input)
+                        }
+                        TriangleTest::Plucker => {
+                            plucker::textbook(&input).is_none()
+                                && plucker::textbook_certified(&input)
+                        }
+                    };
+                    if certified_miss {
+                        self.stats.certified_misses += 1;
+                        return None;
+                    }
+                }
+                match self.settings.triangle {
+                    TriangleTest::Barycentric => {
+                        barycentric::exact(&input).map(|h| (Surd::rational(h.t), h.location))
+                    }
+                    TriangleTest::Plucker => {
+                        let v = plucker::exact_verdict(&input);
+                        Some((Surd::rational(v.t?), v.location?)).filter(|_| v.hit)
+                    }
+                }
+            }
+            Shape::Polygon(k) => {
+                let input = &mut self.polys[k as usize];
+                input.ray = ray;
+                input.interval = interval;
+                let v = ray_polygon::exact_verdict(input);
+                Some((Surd::rational(v.t?), v.location?)).filter(|_| v.hit)
+            }
+            Shape::Box(aabb) => slab::exact(&slab::Input {
+                ray,
+                interval,
+                aabb,
+            })
+            .map(|h| (Surd::rational(h.tnear), h.location)),
+        }
+    }
+
+    /// Calls `f(self, prim, bound)` for every primitive the ray may hit
+    /// within `[tmin, *bound]`: planes and instances, then the hierarchy's
+    /// leaves, nearer child first. `f` may lower `*bound`, and stops the
+    /// walk by returning true (then so does this).
+    fn candidates(
+        &mut self,
+        ray: &Ray,
+        tmin: f32,
+        bound: &mut f32,
+        mut f: impl FnMut(&mut Self, u32, &mut f32) -> bool,
+    ) -> bool {
+        let world = self.world;
+        for &p in &world.unbounded {
+            if f(self, p, bound) {
+                return true;
+            }
+        }
+        let bvh = &world.bvh;
+        if bvh.nodes.is_empty() {
+            return false;
+        }
+        let exact_nodes = self.settings.arith == Arith::Exact && !bvh.padded_ok(ray);
+        let dir = ray.dir();
+        let mut fast = slab::FastRay {
+            origin: ray.origin(),
+            inv_dir: dir.recip(),
+            tmin,
+            tmax: *bound,
+        };
+        let mut stack = [0u32; 64];
+        let mut sp = 1;
+        while sp > 0 {
+            sp -= 1;
+            let node = &bvh.nodes[stack[sp] as usize];
+            self.stats.bvh_nodes += 1;
+            let enter = if exact_nodes {
+                self.stats.bvh_exact_nodes += 1;
+                match Interval::new(tmin, *bound) {
+                    Ok(interval) => slab::exact(&slab::Input {
+                        ray: *ray,
+                        interval,
+                        aabb: node.bounds,
+                    })
+                    .is_some(),
+                    Err(_) => true,
+                }
+            } else {
+                fast.tmax = *bound;
+                slab::fast(&fast, &node.padded).is_some()
+            };
+            if !enter {
+                continue;
+            }
+            if node.count > 0 {
+                for k in node.first..node.first + node.count {
+                    if f(self, bvh.order[k as usize], bound) {
+                        return true;
+                    }
+                }
+            } else {
+                // Push the farther child first so the nearer is walked first.
+                let (near, far) = if dir[node.axis as usize] < 0.0 {
+                    (node.right, node.left)
+                } else {
+                    (node.left, node.right)
+                };
+                stack[sp] = far;
+                stack[sp + 1] = near;
+                sp += 2;
+            }
+        }
+        false
+    }
+
+    /// The closest hit in `[tmin, tmax]` (see the module doc for the tie rule).
+    pub fn closest(&mut self, ray: &Ray, tmin: f32, tmax: f32) -> Option<Hit> {
+        match self.settings.arith {
+            Arith::F32 => self.closest_f32(ray, tmin, tmax).map(|(prim, t)| Hit {
+                prim,
+                t,
+                location: None,
+            }),
+            Arith::Exact => self
+                .closest_exact(ray, tmin, tmax)
+                .map(|(prim, t, location)| Hit {
+                    prim,
+                    t: t.round_to_f32(),
+                    location: Some(location),
+                }),
+        }
+    }
+
+    fn closest_f32(&mut self, ray: &Ray, tmin: f32, tmax: f32) -> Option<(u32, f32)> {
+        let mut best: Option<(u32, f32)> = None;
+        let mut bound = tmax;
+        self.candidates(ray, tmin, &mut bound, |tr, p, bound| {
+            let interval = Interval::new(tmin, *bound).unwrap_or_default();
+            if let Some(t) = tr.test_f32(p, ray, interval)
+                && order_better(t, p, best)
+            {
+                best = Some((p, t));
+                *bound = t;
+            }
+            false
+        });
+        best
+    }
+
+    /// The exact closest hit: exact `t`s compared exactly, equal `t` to the
+    /// lowest index.
+    pub fn closest_exact(
+        &mut self,
+        ray: &Ray,
+        tmin: f32,
+        tmax: f32,
+    ) -> Option<(u32, Surd, Location)> {
+        let mut best: Option<(u32, Surd, Location)> = None;
+        let mut bound = tmax;
+        self.candidates(ray, tmin, &mut bound, |tr, p, bound| {
+            let interval = Interval::new(tmin, *bound).unwrap_or_default();
+            if let Some((t, location)) = tr.test_exact(p, ray, interval) {
+                let better = match &best {
+                    None => true,
+                    Some((bp, bt, _)) => match t.cmp(bt) {
+                        Ordering::Less => true,
+                        Ordering::Equal => p < *bp,
+                        Ordering::Greater => false,
+                    },
+                };
+                if better {
+                    // Every primitive with exact t <= best is still reached:
+                    // the padded boxes are guaranteed up to any f32 >= t.
+                    *bound = round_up(&t);
+                    best = Some((p, t, location));
+                }
+            }
+            false
+        });
+        best
+    }
+
+    /// Whether anything is hit in `[tmin, tmax]` (shadow rays).
+    pub fn occluded(&mut self, ray: &Ray, tmin: f32, tmax: f32) -> bool {
+        let mut bound = tmax;
+        let exact = self.settings.arith == Arith::Exact;
+        self.candidates(ray, tmin, &mut bound, |tr, p, bound| {
+            let interval = Interval::new(tmin, *bound).unwrap_or_default();
+            if exact {
+                tr.test_exact(p, ray, interval).is_some()
+            } else {
+                tr.test_f32(p, ray, interval).is_some()
+            }
+        })
+    }
+
+    /// How many primitives the ray hits in `[0, +inf]`, every one counted
+    /// (not only the closest). The work is not added to [`Tracer::stats`].
+    pub fn count_hits(&mut self, ray: &Ray) -> u32 {
+        let saved = self.stats;
+        let mut n = 0;
+        let mut bound = f32::INFINITY;
+        let exact = self.settings.arith == Arith::Exact;
+        self.candidates(ray, 0.0, &mut bound, |tr, p, _| {
+            let interval = Interval::default();
+            let hit = if exact {
+                tr.test_exact(p, ray, interval).is_some()
+            } else {
+                tr.test_f32(p, ray, interval).is_some()
+            };
+            n += u32::from(hit);
+            false
+        });
+        self.stats = saved;
+        n
+    }
+
+    /// The unit world-space normal of `hit` on `ray` (f32), as the
+    /// primitive orients it.
+    pub fn normal(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
+        self.stats.normals += 1;
+        let world = self.world;
+        let prim = &world.prims[hit.prim as usize];
+        let local = self.local_ray(hit.prim, ray).unwrap_or(*ray);
+        let p = local.at(hit.t);
+        let n = match prim.shape {
+            Shape::Sphere(s) => p - s.center(),
+            Shape::Plane(pl) => pl.normal(),
+            Shape::Triangle(t) => {
+                let [a, b, c] = t.vertices();
+                (b - a).cross(c - a)
+            }
+            Shape::Polygon(k) => {
+                let v = world.polygons[k as usize].vertices();
+                (0..v.len()).fold(Vec3::ZERO, |n, i| n + v[i].cross(v[(i + 1) % v.len()]))
+            }
+            Shape::Box(b) => {
+                let mut best = (f32::INFINITY, Vec3::X);
+                for i in 0..3 {
+                    let mut e = Vec3::ZERO;
+                    e[i] = 1.0;
+                    for (dist, n) in [
+                        ((p[i] - b.min()[i]).abs(), -e),
+                        ((p[i] - b.max()[i]).abs(), e),
+                    ] {
+                        if dist < best.0 {
+                            best = (dist, n);
+                        }
+                    }
+                }
+                best.1
+            }
+        };
+        let n = match prim.instance {
+            Some(k) => world.instances[k as usize].normal_to_world * n,
+            None => n,
+        };
+        n.normalize_or_zero()
+    }
+
+    /// The colour seen along `ray` at `hit`: flat colour without lights;
+    /// else ambient, then per light diffuse and specular terms where the
+    /// material has them (after a shadow ray where shadows are on), then a
+    /// reflection ray where the material is reflective and `depth` is
+    /// below the bounce limit.
+    pub fn shade(&mut self, ray: &Ray, hit: &Hit, depth: u32, weight: f32) -> Vec3 {
+        let world = self.world;
+        let m = world.material(hit.prim);
+        let diffuse = Vec3::from(m.diffuse_color);
+        if world.lights.is_empty() {
+            self.stats.flat += 1;
+            return diffuse;
+        }
+        let specular = Vec3::from(m.specular_color);
+        let reflective = Vec3::from(m.reflective_color);
+        let mut n = self.normal(ray, hit);
+        if n.dot(ray.dir()) > 0.0 {
+            n = -n;
+        }
+        let p = ray.at(hit.t);
+        self.stats.ambient += 1;
+        let mut color = Vec3::from(world.background.ambient_light) * diffuse;
+        let (has_diffuse, has_specular) = (diffuse != Vec3::ZERO, specular != Vec3::ZERO);
+        for light in &world.lights {
+            if !(has_diffuse || has_specular) {
+                break;
+            }
+            let (to_light, distance, light_color) = match *light {
+                super::scene::Light::Directional { direction, color } => (
+                    -Vec3::from(direction).normalize_or_zero(),
+                    f32::INFINITY,
+                    Vec3::from(color),
+                ),
+                super::scene::Light::Point {
+                    position,
+                    color,
+                    attenuation: [a, b, c],
+                } => {
+                    let v = Vec3::from(position) - p;
+                    let d = v.length();
+                    let att = 1.0 / (a + b * d + c * d * d);
+                    (v.normalize_or_zero(), d, Vec3::from(color) * att)
+                }
+            };
+            let ndotl = n.dot(to_light);
+            if ndotl <= 0.0 || !ndotl.is_finite() {
+                continue;
+            }
+            if self.settings.shadows {
+                self.stats.shadow_rays += 1;
+                if let Ok(shadow) = Ray::new(p, to_light)
+                    && distance > SECONDARY_TMIN
+                    && self.occluded(&shadow, SECONDARY_TMIN, distance)
+                {
+                    continue;
+                }
+            }
+            if has_diffuse {
+                self.stats.diffuse += 1;
+                color += diffuse * light_color * ndotl;
+            }
+            if has_specular {
+                self.stats.specular += 1;
+                let h = (to_light - ray.dir().normalize_or_zero()).normalize_or_zero();
+                color += specular * light_color * n.dot(h).max(0.0).powf(m.exponent);
+            }
+        }
+        let w = weight * reflective.max_element();
+        if reflective != Vec3::ZERO
+            && depth < self.settings.bounces
+            && w >= self.settings.min_weight
+        {
+            let d = ray.dir();
+            if let Ok(reflected) = Ray::new(p, d - 2.0 * d.dot(n) * n) {
+                self.stats.reflection_rays += 1;
+                let seen = match self.closest(&reflected, SECONDARY_TMIN, f32::INFINITY) {
+                    Some(h) => self.shade(&reflected, &h, depth + 1, w),
+                    None => Vec3::from(world.background.color),
+                };
+                color += reflective * seen;
+            }
+        }
+        color
+    }
+}
