@@ -64,10 +64,14 @@ impl Range {
         (r.lo.is_finite() && r.hi.is_finite()).then_some(r)
     }
 
-    /// The range widened by `rel` times its largest magnitude (for one
-    /// more rounding of a value in it).
-    pub fn widened(&self, rel: f64) -> Range {
-        let r = self.lo.abs().max(self.hi.abs()) * rel * (1.0 + F64_SLACK);
+    /// The enclosure of every value obtained from one in the range by `n`
+    /// more f32 roundings (relative `γₙ`, plus one underflow step each). It
+    /// contains the range, so a decision on it holds for the true value
+    /// and for the f32 value alike; the absolute step keeps a value that
+    /// could underflow to `±0` undecided.
+    pub fn with_rounding(&self, n: u32) -> Range {
+        let r = self.lo.abs().max(self.hi.abs()) * gamma(n) * (1.0 + F64_SLACK)
+            + f64::from(n) * UNDERFLOW;
         Range {
             lo: self.lo - r,
             hi: self.hi + r,

@@ -44,7 +44,7 @@
 use super::{
     ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval,
 };
-use crate::bound::{Range, U, all, cross_products_normal, f64x3, permanent3, sum_of_products};
+use crate::bound::{Range, all, cross_products_normal, f64x3, permanent3, sum_of_products};
 use crate::exact::{QVec3, cross3, dot3, q3, sub3};
 use glam::Vec3;
 use rug::Rational;
@@ -237,26 +237,19 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
     let (Some(beta), Some(gamma), Some(t)) = (rb.div(&ra), rg.div(&ra), rt.div(&ra)) else {
         return false;
     };
-    let Some(sum) = beta.add(&gamma) else {
+    // The f32 quotients and their sum are the values in these ranges
+    // after one more rounding each: decide on the widened ranges, which hold
+    // the true and the f32 values alike.
+    let (beta, gamma) = (beta.with_rounding(1), gamma.with_rounding(1));
+    let Some(sum) = beta.add(&gamma).map(|s| s.with_rounding(1)) else {
         return false;
     };
-    let (fb, fg) = (det[1] / det[0], det[2] / det[0]);
-    // The f32 quotients are the true ones within u each (rounding is
-    // monotone, so comparisons with the representable 0, tmin and tmax
-    // keep their side) except that a negative quotient may underflow to
-    // -0, which reads as >= 0: such a case is not certified.
-    let sign_ok = |decided: Option<bool>, f: f32| decided.filter(|&d| d || f != 0.0);
-    // The f32 sum adds up to three more roundings of |β| + |γ|.
-    let mag = |r: &Range| r.lo.abs().max(r.hi.abs());
-    let sum = Range::around(
-        (sum.lo + sum.hi) / 2.0,
-        (sum.hi - sum.lo) / 2.0 + 3.0 * U * (mag(&beta) + mag(&gamma)),
-    );
+    let t = t.with_rounding(1);
     let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
     all(&[
-        sign_ok(beta.ge(0.0), fb),
-        sign_ok(gamma.ge(0.0), fg),
-        sum.and_then(|s| s.le(1.0)),
+        beta.ge(0.0),
+        gamma.ge(0.0),
+        sum.le(1.0),
         t.ge(f64::from(tmin)),
         if tmax.is_finite() {
             t.le(f64::from(tmax))

@@ -159,12 +159,31 @@ pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
 /// whole enclosure. A product in the subnormal range (whose underflow the
 /// division could amplify) or a non-finite intermediate leaves it uncertain.
 pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool {
+    f32_certified_near(p, [0.0, 0.0], n, vertex)
+}
+
+/// [`f32_certified`] for a point known only to within `radius` (per
+/// coordinate) of the f32 point `p` it is tested at, as the projected hit
+/// point of [`super::ray_polygon`]: every `y` comparison must be decided for
+/// the whole interval, and each `x ≥ p.x` for the enclosure widened by
+/// `radius.y · |slope| + radius.x`.
+pub fn f32_certified_near(
+    p: Vec2,
+    radius: [f64; 2],
+    n: usize,
+    vertex: impl Fn(usize) -> Vec2,
+) -> bool {
     if n == 0 {
         return true;
     }
+    let py = f64::from(p.y);
+    let level = |y: f32| (f64::from(y) - py).abs() <= radius[1];
     let mut a = vertex(n - 1);
     for i in 0..n {
         let b = vertex(i);
+        if radius[1] > 0.0 && level(b.y) {
+            return false;
+        }
         if (a.y >= p.y) != (b.y >= p.y) {
             let m = (p.y - a.y) * (b.x - a.x);
             let q = m / (b.y - a.y);
@@ -175,8 +194,13 @@ pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool 
             if m64 != 0.0 && m64 < 2.0 * f64::from(f32::MIN_POSITIVE) {
                 return false;
             }
-            let radius =
-                gamma(6) * f64::from(q.abs()) + gamma(1) * f64::from(x.abs()) + 3.0 * UNDERFLOW;
+            let slope =
+                (f64::from(b.x) - f64::from(a.x)).abs() / (f64::from(b.y) - f64::from(a.y)).abs();
+            let radius = gamma(6) * f64::from(q.abs())
+                + gamma(1) * f64::from(x.abs())
+                + 3.0 * UNDERFLOW
+                + radius[1] * slope * (1.0 + 1e-12)
+                + radius[0];
             let Some(range) = Range::around(f64::from(x), radius) else {
                 return false;
             };

@@ -174,7 +174,8 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
     ) else {
         return false;
     };
-    let Some(t) = rn.div(&rd) else {
+    // The f32 quotient rounds once more.
+    let Some(t) = rn.div(&rd).map(|t| t.with_rounding(1)) else {
         return false;
     };
     let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());

@@ -30,6 +30,7 @@
 
 use super::crossing::{self, Counts};
 use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval};
+use crate::bound::{F64_SLACK, Range, U, UNDERFLOW, all, f64x3, gamma};
 use crate::exact::{QVec2, QVec3, axpy3, cross3, dot3, q3, sub3};
 use crate::geom::{Interval, Polygon3, Ray};
 use glam::{Vec2, Vec3};
@@ -234,6 +235,95 @@ pub fn textbook(input: &Input) -> F32Verdict {
     verdict
 }
 
+/// Whether the textbook form's answer is guaranteed by its error bound.
+///
+/// Every component of the f32 Newell normal is a sum of `2m` products for
+/// `m` vertices, each through a product, a difference and at most `m − 1`
+/// sums: within `γ(m + 1)` of its permanent. `n · D` and `n · (v₀ − R)`
+/// add the dot products' roundings (`γ(3)`, `γ(4)` with the difference) and
+/// carry the normal's error; their quotient encloses `t`, decided against
+/// `[tmin, tmax]` after the division's own rounding. On a hit, the f32 point
+/// `R + t̂ D` is within `u(|p| + |t̂ D|) + |t̂ − t| |D|` of the exact one per
+/// component; the dominant axis must be the same for every normal in its
+/// enclosure (so a tilted plane with equal `|nₖ|` is never certified), and
+/// the 2D count is certified by [`crossing::f32_certified_near`] for the
+/// point's enclosure.
+pub fn textbook_certified(input: &Input) -> bool {
+    let v = input.polygon.vertices();
+    let m = v.len();
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let mut n = Vec3::ZERO;
+    let mut perm = [0.0f64; 3];
+    for k in 0..m {
+        let (a, b) = (f64x3(v[k]), f64x3(v[(k + 1) % m]));
+        n += v[k].cross(v[(k + 1) % m]);
+        for c in 0..3 {
+            let (i, j) = ((c + 1) % 3, (c + 2) % 3);
+            perm[c] += (a[i] * b[j]).abs() + (a[j] * b[i]).abs();
+        }
+    }
+    let limit = f64::from(f32::MAX);
+    if !n.is_finite() || perm.iter().any(|p| *p > limit) {
+        return false;
+    }
+    let mu = m as u32;
+    let e = perm.map(|p| gamma(mu + 1) * p * (1.0 + F64_SLACK) + 2.0 * f64::from(mu) * UNDERFLOW);
+    let (fnv, fd) = (f64x3(n), f64x3(d));
+    let w = v[0] - o;
+    let fw = f64x3(w);
+    let dot_bound = |x: [f64; 3], rounds: u32| {
+        (0..3)
+            .map(|k| gamma(rounds) * (fnv[k] * x[k]).abs() + e[k] * x[k].abs() * (1.0 + 2.0 * U))
+            .sum::<f64>()
+            + 3.0 * UNDERFLOW
+    };
+    let (denom, num) = (n.dot(d), n.dot(w));
+    let (Some(den), Some(numr)) = (
+        Range::around(f64::from(denom), dot_bound(fd, 3)),
+        Range::around(f64::from(num), dot_bound(fw, 4)),
+    ) else {
+        return false;
+    };
+    let Some(t) = numr.div(&den) else {
+        return false;
+    };
+    let tc = t.with_rounding(1);
+    let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
+    match all(&[
+        tc.ge(f64::from(tmin)),
+        if tmax.is_finite() {
+            tc.le(f64::from(tmax))
+        } else {
+            Some(true)
+        },
+    ]) {
+        Some(false) => return true,
+        None => return false,
+        Some(true) => {}
+    }
+    let tf = num / denom;
+    let p = o + tf * d;
+    if !tf.is_finite() || !p.is_finite() {
+        return false;
+    }
+    let t_err = (t.hi - t.lo) + 2.0 * U * f64::from(tf.abs());
+    let fp = f64x3(p);
+    let r = |k: usize| {
+        2.0 * U * (fp[k].abs() + (f64::from(tf) * fd[k]).abs())
+            + t_err * fd[k].abs()
+            + 2.0 * UNDERFLOW
+    };
+    let axis = dominant_axis(n.abs().to_array());
+    let low = fnv[axis].abs() - e[axis];
+    if low <= 0.0 || (0..3).any(|j| j != axis && fnv[j].abs() + e[j] >= low) {
+        return false;
+    }
+    let (i, j) = kept(axis);
+    crossing::f32_certified_near(Vec2::new(p[i], p[j]), [r(i), r(j)], m, |q| {
+        Vec2::new(v[q][i], v[q][j])
+    })
+}
+
 /// Decides an [`Input`] by plane hit and 2D test.
 pub struct RayPolygon;
 
@@ -247,7 +337,7 @@ impl Test for RayPolygon {
         &[Form {
             name: "textbook",
             run: textbook,
-            certified: super::no_bound,
+            certified: textbook_certified,
         }]
     }
 }
