@@ -257,9 +257,9 @@ pub fn textbook_certified(input: &Input) -> bool {
     for k in 0..m {
         let (a, b) = (f64x3(v[k]), f64x3(v[(k + 1) % m]));
         n += v[k].cross(v[(k + 1) % m]);
-        for c in 0..3 {
+        for (c, p) in perm.iter_mut().enumerate() {
             let (i, j) = ((c + 1) % 3, (c + 2) % 3);
-            perm[c] += (a[i] * b[j]).abs() + (a[j] * b[i]).abs();
+            *p += (a[i] * b[j]).abs() + (a[j] * b[i]).abs();
         }
     }
     let limit = f64::from(f32::MAX);
