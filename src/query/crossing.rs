@@ -12,7 +12,7 @@
 //! A crossed edge is counted when its intersection with the line has
 //! `x >= p.x`: a point **exactly on an edge** is treated as if it were
 //! nudged infinitesimally left (and, by the vertex rule, down), so it is
-//! inside when the polygon extends to its right. The point is inside iff
+//! inside when the polygon extends to its left. The point is inside iff
 //! the count is odd (even-odd rule).
 //!
 //! These two rules are exactly the symbolic perturbation
