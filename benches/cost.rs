@@ -217,6 +217,13 @@ fn bench_slab(c: &mut Criterion) {
     bench_batch(&mut g, "fast", &fast_inputs, |(ray, aabb)| {
         slab::fast(ray, aabb)
     });
+    bench_batch(
+        &mut g,
+        "textbook_certified",
+        &inputs,
+        slab::textbook_certified,
+    );
+    bench_batch(&mut g, "fast_certified", &inputs, slab::fast_certified);
     bench_batch(&mut g, "exact", &inputs, slab::exact);
     bench_batch(&mut g, "exact_naive", &inputs, slab::exact_naive);
     g.finish();
@@ -236,6 +243,12 @@ fn bench_crossing(c: &mut Criterion) {
     report_mix("crossing", hits, agree);
     let mut g = group(c, "crossing");
     bench_batch(&mut g, "textbook", &inputs, crossing::textbook);
+    bench_batch(
+        &mut g,
+        "textbook_certified",
+        &inputs,
+        crossing::textbook_certified,
+    );
     bench_batch(&mut g, "exact", &inputs, crossing::exact);
     g.finish();
 }
@@ -251,6 +264,12 @@ fn bench_winding(c: &mut Criterion) {
     let mut g = group(c, "winding");
     bench_batch(&mut g, "textbook", &inputs, winding::textbook);
     bench_batch(&mut g, "angle_sum", &inputs, winding::angle_sum);
+    bench_batch(
+        &mut g,
+        "textbook_certified",
+        &inputs,
+        crossing::textbook_certified,
+    );
     bench_batch(&mut g, "exact", &inputs, winding::exact);
     g.finish();
 }
@@ -268,6 +287,12 @@ fn bench_barycentric(c: &mut Criterion) {
     report_mix("barycentric", hits, agree);
     let mut g = group(c, "barycentric");
     bench_batch(&mut g, "textbook", &inputs, barycentric::textbook);
+    bench_batch(
+        &mut g,
+        "textbook_certified",
+        &inputs,
+        barycentric::textbook_certified,
+    );
     bench_batch(&mut g, "exact", &inputs, barycentric::exact);
     g.finish();
 }
@@ -285,6 +310,12 @@ fn bench_plucker(c: &mut Criterion) {
     report_mix("plucker", hits, agree);
     let mut g = group(c, "plucker");
     bench_batch(&mut g, "textbook", &inputs, plucker::textbook);
+    bench_batch(
+        &mut g,
+        "textbook_certified",
+        &inputs,
+        plucker::textbook_certified,
+    );
     bench_batch(&mut g, "exact", &inputs, plucker::exact_verdict);
     g.finish();
 }
@@ -302,6 +333,12 @@ fn bench_ray_polygon(c: &mut Criterion) {
     report_mix("ray_polygon", hits, agree);
     let mut g = group(c, "ray_polygon");
     bench_batch(&mut g, "textbook", &inputs, ray_polygon::textbook);
+    bench_batch(
+        &mut g,
+        "textbook_certified",
+        &inputs,
+        ray_polygon::textbook_certified,
+    );
     bench_batch(&mut g, "exact", &inputs, ray_polygon::exact_verdict);
     g.finish();
 }

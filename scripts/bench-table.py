@@ -118,11 +118,13 @@ def main():
                 missing.append(f"{test}/{form}")
                 continue
             batches.add((m.batch, m.batch_recorded))
+            cert = load(cdir, test, form + "_certified")
+            cert_ns = fmt_ns(cert.per_query) if cert is not None else "-"
             if exact is None:
-                rows.append((test, form, fmt_ns(m.per_query), "n/a", "n/a"))
+                rows.append((test, form, fmt_ns(m.per_query), cert_ns, "n/a", "n/a"))
             else:
                 ratio = exact.per_query / m.per_query
-                rows.append((test, form, fmt_ns(m.per_query), fmt_ns(exact.per_query), f"{ratio:,.0f}×"))
+                rows.append((test, form, fmt_ns(m.per_query), cert_ns, fmt_ns(exact.per_query), f"{ratio:,.0f}×"))
         for form in other_exact:
             m = load(cdir, test, form)
             if m is None:
@@ -140,8 +142,8 @@ def main():
         print(f"- Batch: {batch} inputs per iteration ({source}); ns/query = mean ns per iteration / batch")
     print("- Source: `cargo bench --bench cost` (benches/cost.rs), criterion mean point estimates")
     print()
-    print("| test | f32 form | f32 ns/query | exact ns/query | exact/f32 |")
-    print("|---|---|---:|---:|---:|")
+    print("| test | f32 form | f32 ns/query | its certificate ns/query | exact ns/query | exact/f32 |")
+    print("|---|---|---:|---:|---:|---:|")
     for row in rows:
         print("| " + " | ".join(row) + " |")
     if notes:

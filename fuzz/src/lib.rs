@@ -22,7 +22,7 @@
 //!   boundary, ray_polygon on triangles vs barycentric);
 //! * every f32 answer is explainable: an answer its form's error bound
 //!   certifies (`rayproof::bound`) equals the exact one. Where a form has
-//!   no bound (angle sum, ray_polygon) a disagreement is only recorded.
+//!   no bound (the angle-sum winding number) a disagreement is only recorded.
 
 use arbitrary::{Arbitrary, Unstructured};
 use glam::{Vec2, Vec3};

@@ -23,10 +23,16 @@
 //!
 //! # Error bound of the f32 form
 //!
-//! The f32 hit point carries the rounding of `n` (about `4 · 2^-24 |v|²`
-//! per component), of `t` and of `R + tD`: it lies within a few ulps of
-//! `|R| + |t D|` of the exact point, and the 2D test then adds the crossing
-//! test's bound. A wrong answer needs the exact point that close to an edge.
+//! The f32 Newell normal of `m` vertices is within `γ(m + 1)` of its
+//! permanent per component (`Σ |vᵢ,ⱼ vᵢ₊₁,ₖ| + |vᵢ,ₖ vᵢ₊₁,ⱼ|`); `t` carries
+//! that error and the dot products' roundings; the f32 hit point
+//! `R + t̂ D` lies within `2u (|p| + |t̂ D|) + |t̂ − t| |D|` of the exact one
+//! per component, and the 2D test adds the crossing test's bound for that
+//! enclosure. A wrong answer needs the exact point that close to an edge, a
+//! near-tie between the largest normal components (a different projection),
+//! or `t` that close to `tmin`/`tmax`. [`textbook_certified`] implements it;
+//! overflowing or underflowing normals (coordinates near `1e±19`) are not
+//! certified.
 
 use super::crossing::{self, Counts};
 use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval};
