@@ -181,6 +181,24 @@ pub fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
     if a.diff.is_some() && a.arith.len() != 2 {
         return Err("--diff needs --arith both".into());
     }
+    // Refuse an image format before rendering, not after.
+    let images = [
+        a.output.as_ref(),
+        a.depth.as_ref().map(|d| &d.2),
+        a.normals.as_ref(),
+        a.diff.as_ref(),
+    ];
+    for path in images.into_iter().flatten() {
+        if !matches!(
+            path.extension().and_then(|e| e.to_str()),
+            Some("png" | "tga")
+        ) {
+            return Err(format!(
+                "{}: the output format is chosen by extension: .png or .tga",
+                path.display()
+            ));
+        }
+    }
     Ok(Some(a))
 }
 
