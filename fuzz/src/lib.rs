@@ -19,7 +19,8 @@
 //! * the independent exact oracles agree (slab vs naive slab, barycentric
 //!   vs Plücker, crossing parity vs winding, and on polygons built simple
 //!   crossing parity ≡ winding ≠ 0, the +x ray vs the +y ray off the
-//!   boundary, ray_polygon on triangles vs barycentric);
+//!   boundary, the tie rules vs an explicitly perturbed point everywhere,
+//!   ray_polygon on triangles vs barycentric);
 //! * every f32 answer is explainable: an answer its form's error bound
 //!   certifies (`rayproof::bound`) equals the exact one. Where a form has
 //!   no bound (the angle-sum winding number) a disagreement is only recorded.

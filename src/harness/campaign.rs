@@ -349,6 +349,20 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
                     c.crossings, c.winding
                 ));
             }
+            let p = crate::exact::q2(i.point());
+            let v: Vec<crate::exact::QVec2> = i
+                .polygon()
+                .vertices()
+                .iter()
+                .map(|&v| crate::exact::q2(v))
+                .collect();
+            let perturbed = crossing::perturbed_counts(&p, &v);
+            if perturbed != Some(c) {
+                problems.push(format!(
+                    "the tie rules give {} crossings (winding {}), the explicitly perturbed point {:?}",
+                    c.crossings, c.winding, perturbed
+                ));
+            }
             if simple && (c.crossings % 2 == 1) != (c.winding != 0) {
                 problems.push(format!(
                     "simple polygon: crossings {} but winding {}",
@@ -376,6 +390,16 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
             }
         }
         Query::RayPolygon(i) => {
+            if let Ok(plane) = crate::query::ray_polygon::exact_plane(i) {
+                let c = crossing::exact_counts(&plane.point2, &plane.polygon2).counts;
+                let perturbed = crossing::perturbed_counts(&plane.point2, &plane.polygon2);
+                if perturbed != Some(c) {
+                    problems.push(format!(
+                        "in the projection the tie rules give {} crossings (winding {}), the explicitly perturbed point {:?}",
+                        c.crossings, c.winding, perturbed
+                    ));
+                }
+            }
             if let [a, b, c] = i.polygon.vertices()
                 && let Ok(triangle) = crate::geom::Triangle::new(*a, *b, *c)
             {

@@ -17,7 +17,8 @@
 //!
 //! These two rules are exactly the symbolic perturbation
 //! `p' = (p.x - δ, p.y - ε)` with `0 < ε ≪ δ` infinitesimal: the count is the
-//! true crossing count of `p'`, which lies on no edge. That is why crossing
+//! true crossing count of `p'`, which lies on no edge. [`perturbed_counts`]
+//! checks that claim independently, with explicit small rationals. That is why crossing
 //! parity and the winding number of [`super::winding`] (same rules) always
 //! have the same parity, and why the two tests agree on simple polygons.
 //!
@@ -113,6 +114,88 @@ pub fn exact_counts(p: &QVec2, vertices: &[QVec2]) -> ExactCounts {
         on_boundary,
         at_vertex,
     }
+}
+
+/// An independent oracle for the tie rules: the counts of the point
+/// `p' = p + (−δ, −ε)` for explicit rationals `δ` and `ε` small enough that
+/// no vertex height lies in `[p.y − ε, p.y)` and no counted intersection
+/// moves across `p'.x`, decided with strict comparisons only (nothing is
+/// tied at `p'`). The symbolic rules of [`exact_counts`] claim to be exactly
+/// this perturbation, so the two must agree everywhere, on the boundary
+/// too. Returns `None` if a tie appears at `p'` anyway (which would mean
+/// `δ`, `ε` were chosen too large).
+pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2]) -> Option<Counts> {
+    let n = vertices.len();
+    let edges = || (0..n).map(|i| (&vertices[i], &vertices[(i + 1) % n]));
+    // ε below the smallest drop to a vertex under the ray.
+    let mut gap_y: Option<Rational> = None;
+    for v in vertices {
+        if v[1] < p[1] {
+            let d = Rational::from(&p[1] - &v[1]);
+            if gap_y.as_ref().is_none_or(|g| d < *g) {
+                gap_y = Some(d);
+            }
+        }
+    }
+    // For each edge crossing the line y = p.y (by the vertex rule): the
+    // gap g = x − p.x of its intersection and its slope dx/dy.
+    let mut min_g: Option<Rational> = None;
+    let mut max_s = Rational::new();
+    for (a, b) in edges() {
+        if (a[1] >= p[1]) == (b[1] >= p[1]) {
+            continue;
+        }
+        let dy = Rational::from(&b[1] - &a[1]);
+        let s = Rational::from(&b[0] - &a[0]) / &dy;
+        let g = orient2(p, a, b) / &dy;
+        if !g.is_zero() {
+            let g = g.abs();
+            if min_g.as_ref().is_none_or(|m| g < *m) {
+                min_g = Some(g);
+            }
+        }
+        let s = s.abs();
+        if s > max_s {
+            max_s = s;
+        }
+    }
+    let one = Rational::from(1);
+    let delta = min_g.clone().map_or(one.clone(), |g| g / 4);
+    let damp = Rational::from(&max_s + &one) * 4;
+    let mut eps = Rational::from(&delta / &damp);
+    if let Some(g) = min_g {
+        eps = eps.min(g / &damp);
+    }
+    if let Some(g) = gap_y {
+        eps = eps.min(g / 2);
+    }
+    let y = Rational::from(&p[1] - &eps);
+    let x = Rational::from(&p[0] - &delta);
+    let mut counts = Counts {
+        crossings: 0,
+        winding: 0,
+    };
+    for (a, b) in edges() {
+        if a[1] == y || b[1] == y {
+            return None;
+        }
+        let (a_above, b_above) = (a[1] > y, b[1] > y);
+        if a_above == b_above {
+            continue;
+        }
+        let xi = Rational::from(&y - &a[1]) * Rational::from(&b[0] - &a[0])
+            / Rational::from(&b[1] - &a[1])
+            + &a[0];
+        match xi.cmp(&x) {
+            Ordering::Equal => return None,
+            Ordering::Greater => {
+                counts.crossings += 1;
+                counts.winding += if b_above { 1 } else { -1 };
+            }
+            Ordering::Less => {}
+        }
+    }
+    Some(counts)
 }
 
 fn within(a: &Rational, b: &Rational, x: &Rational) -> bool {
