@@ -121,6 +121,19 @@ impl Range {
         }
     }
 
+    /// `tmin <= true value <= tmax` decided for the whole range, or `None`.
+    pub fn within(&self, interval: &crate::geom::Interval) -> Option<bool> {
+        let tmax = interval.tmax();
+        all(&[
+            self.ge(f64::from(interval.tmin())),
+            if tmax.is_finite() {
+                self.le(f64::from(tmax))
+            } else {
+                Some(true)
+            },
+        ])
+    }
+
     /// `true value <= x` decided for the whole range, or `None`.
     pub fn le(&self, x: f64) -> Option<bool> {
         if self.hi <= x {

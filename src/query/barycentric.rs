@@ -245,17 +245,11 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
         return false;
     };
     let t = t.with_rounding(1);
-    let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
     all(&[
         beta.ge(0.0),
         gamma.ge(0.0),
         sum.le(1.0),
-        t.ge(f64::from(tmin)),
-        if tmax.is_finite() {
-            t.le(f64::from(tmax))
-        } else {
-            Some(true)
-        },
+        t.within(&input.interval),
     ])
     .is_some()
 }

@@ -33,7 +33,7 @@
 use super::{
     ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval,
 };
-use crate::bound::{all, cross_products_normal, f64x3, permanent3, sum_of_products};
+use crate::bound::{cross_products_normal, f64x3, permanent3, sum_of_products};
 use crate::exact::{cross3, dot3, q3, sub3};
 use glam::Vec3;
 use rug::Rational;
@@ -178,16 +178,7 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
     let Some(t) = rn.div(&rd).map(|t| t.with_rounding(1)) else {
         return false;
     };
-    let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
-    all(&[
-        t.ge(f64::from(tmin)),
-        if tmax.is_finite() {
-            t.le(f64::from(tmax))
-        } else {
-            Some(true)
-        },
-    ])
-    .is_some()
+    t.within(&input.interval).is_some()
 }
 
 /// Decides a [`TriangleInput`] by Plücker side products.

@@ -36,7 +36,7 @@
 
 use super::crossing::{self, Counts};
 use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval};
-use crate::bound::{F64_SLACK, Range, U, UNDERFLOW, all, f64x3, gamma};
+use crate::bound::{F64_SLACK, Range, U, UNDERFLOW, f64x3, gamma};
 use crate::exact::{QVec2, QVec3, axpy3, cross3, dot3, q3, sub3};
 use crate::geom::{Interval, Polygon3, Ray};
 use glam::{Vec2, Vec3};
@@ -294,15 +294,7 @@ pub fn textbook_certified(input: &Input) -> bool {
         return false;
     };
     let tc = t.with_rounding(1);
-    let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
-    match all(&[
-        tc.ge(f64::from(tmin)),
-        if tmax.is_finite() {
-            tc.le(f64::from(tmax))
-        } else {
-            Some(true)
-        },
-    ]) {
+    match tc.within(&input.interval) {
         Some(false) => return true,
         None => return false,
         Some(true) => {}
