@@ -325,36 +325,44 @@ fn slab_ends(t1: f32, t2: f32, roundings: u32) -> Option<(Range, Range)> {
     ))
 }
 
-/// The interval's ends as the first entry and (if finite) exit.
-fn interval_ends(interval: &Interval) -> (Vec<Range>, Vec<Range>) {
-    let exits = interval
-        .tmax()
-        .is_finite()
-        .then(|| Range::exact(f64::from(interval.tmax())));
-    (
-        vec![Range::exact(f64::from(interval.tmin()))],
-        exits.into_iter().collect(),
-    )
+/// The enclosures of `max(entries)` and `min(exits)`, kept as running
+/// bounds (no allocation): the largest entry lies in `[entry_lo, entry_hi]`,
+/// the smallest exit in `[exit_lo, exit_hi]`.
+struct Ends {
+    entry_lo: f64,
+    entry_hi: f64,
+    exit_lo: f64,
+    exit_hi: f64,
 }
 
-/// Decides `max(entries) <= min(exits)` for every value in the ranges.
-fn slab_decided(entries: &[Range], exits: &[Range]) -> Option<bool> {
-    let lo_entry = entries
-        .iter()
-        .map(|r| r.lo)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let hi_entry = entries
-        .iter()
-        .map(|r| r.hi)
-        .fold(f64::NEG_INFINITY, f64::max);
-    let lo_exit = exits.iter().map(|r| r.lo).fold(f64::INFINITY, f64::min);
-    let hi_exit = exits.iter().map(|r| r.hi).fold(f64::INFINITY, f64::min);
-    if hi_entry <= lo_exit {
-        Some(true)
-    } else if lo_entry > hi_exit {
-        Some(false)
-    } else {
-        None
+impl Ends {
+    /// The interval's ends: `tmin` is the first entry, a finite `tmax` the first exit.
+    fn new(interval: &Interval) -> Ends {
+        let (tmin, tmax) = (f64::from(interval.tmin()), f64::from(interval.tmax()));
+        Ends {
+            entry_lo: tmin,
+            entry_hi: tmin,
+            exit_lo: tmax,
+            exit_hi: tmax,
+        }
+    }
+
+    fn push(&mut self, entry: Range, exit: Range) {
+        self.entry_lo = self.entry_lo.max(entry.lo);
+        self.entry_hi = self.entry_hi.max(entry.hi);
+        self.exit_lo = self.exit_lo.min(exit.lo);
+        self.exit_hi = self.exit_hi.min(exit.hi);
+    }
+
+    /// `max(entries) <= min(exits)` decided for every value in the ranges.
+    fn decided(&self) -> Option<bool> {
+        if self.entry_hi <= self.exit_lo {
+            Some(true)
+        } else if self.entry_lo > self.exit_hi {
+            Some(false)
+        } else {
+            None
+        }
     }
 }
 
@@ -365,7 +373,7 @@ fn slab_decided(entries: &[Range], exits: &[Range]) -> Option<bool> {
 pub fn textbook_certified(input: &Input) -> bool {
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
-    let (mut entries, mut exits) = interval_ends(&input.interval);
+    let mut ends = Ends::new(&input.interval);
     for i in 0..3 {
         if d[i] == 0.0 {
             if o[i] < lo[i] || o[i] > hi[i] {
@@ -377,10 +385,9 @@ pub fn textbook_certified(input: &Input) -> bool {
         let Some((entry, exit)) = slab_ends((lo[i] - o[i]) / d[i], (hi[i] - o[i]) / d[i], 2) else {
             return false;
         };
-        entries.push(entry);
-        exits.push(exit);
+        ends.push(entry, exit);
     }
-    slab_decided(&entries, &exits).is_some()
+    ends.decided().is_some()
 }
 
 /// Whether the fast form's answer is guaranteed by its error bound: as
@@ -393,7 +400,7 @@ pub fn fast_certified(input: &Input) -> bool {
     let ray = FastRay::new(&input.ray, &input.interval);
     let (o, inv, d) = (ray.origin, ray.inv_dir, input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
-    let (mut entries, mut exits) = interval_ends(&input.interval);
+    let mut ends = Ends::new(&input.interval);
     for i in 0..3 {
         if d[i] == 0.0 {
             if o[i] == lo[i] || o[i] == hi[i] {
@@ -420,10 +427,9 @@ pub fn fast_certified(input: &Input) -> bool {
         else {
             return false;
         };
-        entries.push(entry);
-        exits.push(exit);
+        ends.push(entry, exit);
     }
-    slab_decided(&entries, &exits).is_some()
+    ends.decided().is_some()
 }
 
 /// Decides [`Input`] exactly and with the textbook and fast f32 forms.
