@@ -268,6 +268,12 @@ pub fn f32_certified_near(
             return false;
         }
         if (a.y >= p.y) != (b.y >= p.y) {
+            // A difference that overflows to ±inf has no relative error
+            // bound (and m / inf reads as 0): not certified.
+            let (dy_p, dx, dy) = (p.y - a.y, b.x - a.x, b.y - a.y);
+            if !(dy_p.is_finite() && dx.is_finite() && dy.is_finite()) {
+                return false;
+            }
             let m = (p.y - a.y) * (b.x - a.x);
             let q = m / (b.y - a.y);
             let x = a.x + q;

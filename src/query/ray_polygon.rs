@@ -304,7 +304,10 @@ pub fn textbook_certified(input: &Input) -> bool {
     if !tf.is_finite() || !p.is_finite() {
         return false;
     }
-    let t_err = (t.hi - t.lo) + 2.0 * U * f64::from(tf.abs());
+    // t̂ and the true t both lie in tc, which includes the division's
+    // relative rounding and its absolute underflow step (a subnormal t̂ is
+    // off by up to 2^-150, which |D| then scales).
+    let t_err = tc.hi - tc.lo;
     let fp = f64x3(p);
     let r = |k: usize| {
         2.0 * U * (fp[k].abs() + (f64::from(tf) * fd[k]).abs())
