@@ -120,14 +120,6 @@ impl Query {
         with_test!(self, |T, i| <T as Test>::exact(i))
     }
 
-    /// The names of the test's f32 forms, primary first.
-    pub fn form_names(&self) -> Vec<&'static str> {
-        with_test!(self, |T, _i| <T as Test>::forms()
-            .iter()
-            .map(|f| f.name)
-            .collect())
-    }
-
     /// Runs every f32 form of the test, primary first.
     pub fn run_forms(&self) -> Vec<FormVerdict> {
         with_test!(self, |T, i| <T as Test>::forms()

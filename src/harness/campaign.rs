@@ -4,7 +4,7 @@
 
 use super::generate::{self, Generated};
 use super::margin::margin;
-use crate::case::{Case, query_value};
+use crate::case::query_value;
 use crate::check::{exact_value, t_ulps};
 use crate::query::{
     ExactVerdict, F32Verdict, Location, TriangleInput, barycentric, crossing, plucker, slab,
@@ -684,9 +684,4 @@ pub fn sample_cases(report: &Report, test: &str) -> Vec<String> {
         }
     }
     lines
-}
-
-/// Reads back a case line kept in a report, as a [`Case`].
-pub fn sample_case(s: &Sample) -> Option<Case> {
-    crate::case::from_value(&s.case).ok()
 }

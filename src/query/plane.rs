@@ -29,9 +29,7 @@
 //! assert_eq!(plane::textbook(&input), Some(4.0));
 //! ```
 
-use super::{
-    ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval, no_bound,
-};
+use super::{ExactVerdict, Location, exact_interval, in_interval};
 use crate::exact::{dot3, q, q3};
 use crate::geom::{Interval, Plane, Ray};
 use rug::Rational;
@@ -96,24 +94,6 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
         location,
         winding: None,
         crossings: None,
-    }
-}
-
-/// Decides an [`Input`] by the plane equation.
-pub struct PlaneTest;
-
-impl Test for PlaneTest {
-    type Input = Input;
-    const NAME: &'static str = "plane";
-    fn exact(input: &Input) -> ExactVerdict {
-        exact_verdict(input)
-    }
-    fn forms() -> &'static [Form<Input>] {
-        &[Form {
-            name: "textbook",
-            run: |i| F32Verdict::hit_at(textbook(i)),
-            certified: no_bound,
-        }]
     }
 }
 

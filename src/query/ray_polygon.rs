@@ -204,15 +204,18 @@ fn fill_counts(
     }
 }
 
+/// The Newell normal `Σ vᵢ × vᵢ₊₁` in f32, summed in vertex order (the
+/// order [`textbook_certified`]'s bound assumes).
+pub fn newell_normal(v: &[Vec3]) -> Vec3 {
+    (0..v.len()).fold(Vec3::ZERO, |n, i| n + v[i].cross(v[(i + 1) % v.len()]))
+}
+
 /// The f32 test as the slides describe it.
 pub fn textbook(input: &Input) -> F32Verdict {
     let v = input.polygon.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let mut verdict = F32Verdict::hit_at(None);
-    let mut n = Vec3::ZERO;
-    for i in 0..v.len() {
-        n += v[i].cross(v[(i + 1) % v.len()]);
-    }
+    let n = newell_normal(v);
     let denom = n.dot(d);
     if denom == 0.0 {
         return verdict;
@@ -258,11 +261,10 @@ pub fn textbook_certified(input: &Input) -> bool {
     let v = input.polygon.vertices();
     let m = v.len();
     let (o, d) = (input.ray.origin(), input.ray.dir());
-    let mut n = Vec3::ZERO;
+    let n = newell_normal(v);
     let mut perm = [0.0f64; 3];
     for k in 0..m {
         let (a, b) = (f64x3(v[k]), f64x3(v[(k + 1) % m]));
-        n += v[k].cross(v[(k + 1) % m]);
         for (c, p) in perm.iter_mut().enumerate() {
             let (i, j) = ((c + 1) % 3, (c + 2) % 3);
             *p += (a[i] * b[j]).abs() + (a[j] * b[i]).abs();

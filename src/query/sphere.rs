@@ -60,7 +60,7 @@
 //! assert_eq!(t.round_to_f32(), (5.0f64 - 2.0f64.sqrt()) as f32);
 //! ```
 
-use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, no_bound};
+use super::{ExactVerdict, Location, exact_interval};
 use crate::exact::{dot3, q, q3, round_to_f32, sub3};
 use crate::geom::{Interval, Ray, Sphere};
 use rug::{Integer, Rational};
@@ -424,24 +424,6 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
         t: hit.and_then(|h| h.t.as_rational().cloned()),
         winding: None,
         crossings: None,
-    }
-}
-
-/// Decides an [`Input`] by the quadratic.
-pub struct SphereTest;
-
-impl Test for SphereTest {
-    type Input = Input;
-    const NAME: &'static str = "sphere";
-    fn exact(input: &Input) -> ExactVerdict {
-        exact_verdict(input)
-    }
-    fn forms() -> &'static [Form<Input>] {
-        &[Form {
-            name: "textbook",
-            run: |i| F32Verdict::hit_at(textbook(i)),
-            certified: no_bound,
-        }]
     }
 }
 

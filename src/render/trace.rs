@@ -584,7 +584,7 @@ impl<'w> Tracer<'w> {
             }
             Shape::Polygon(k) => {
                 let v = world.polygons[k as usize].vertices();
-                (0..v.len()).fold(Vec3::ZERO, |n, i| n + v[i].cross(v[(i + 1) % v.len()]))
+                ray_polygon::newell_normal(v)
             }
             Shape::Box(b) => {
                 let mut best = (f32::INFINITY, Vec3::X);

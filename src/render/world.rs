@@ -523,18 +523,6 @@ impl World {
     pub fn material(&self, prim: u32) -> &Material {
         &self.materials[self.prims[prim as usize].material as usize]
     }
-
-    /// How many primitives of each kind ([`Kind::ALL`] order).
-    pub fn kind_counts(&self) -> [usize; 5] {
-        let mut n = [0; 5];
-        for p in &self.prims {
-            n[Kind::ALL
-                .iter()
-                .position(|k| *k == p.shape.kind())
-                .unwrap_or(0)] += 1;
-        }
-        n
-    }
 }
 
 struct Builder<'a> {
