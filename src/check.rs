@@ -7,8 +7,8 @@
 //! `location`, `winding`, `crossings`).
 
 use crate::Query;
+use crate::arith::{Fraction, Real};
 use crate::case::{Case, num};
-use crate::exact::{fraction, parse_fraction, round_to_f32, ulps};
 use crate::query::{ExactVerdict, F32Verdict};
 use serde_json::{Map, Value, json};
 
@@ -21,11 +21,11 @@ pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
         m.insert(
             "t".into(),
             e.t.as_ref()
-                .map_or(Value::Null, |t| Value::String(fraction(t))),
+                .map_or(Value::Null, |t| Value::String(t.to_string())),
         );
         m.insert(
             "t_f32".into(),
-            e.t.as_ref().map_or(Value::Null, |t| num(round_to_f32(t))),
+            e.t.as_ref().map_or(Value::Null, |t| num(t.round::<f32>())),
         );
     }
     m.insert(
@@ -46,7 +46,7 @@ pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
 /// f32 `t` to the f32 nearest the exact `t`, when both hit.
 pub fn t_ulps(f: &F32Verdict, e: &ExactVerdict) -> Option<u64> {
     match (f.t, &e.t) {
-        (Some(t), Some(exact)) if f.hit && e.hit => Some(ulps(t, round_to_f32(exact))),
+        (Some(t), Some(exact)) if f.hit && e.hit => Some(Real::ulps(t, exact.round::<f32>())),
         _ => None,
     }
 }
@@ -91,7 +91,7 @@ pub fn expect_ok(case: &Case, e: &ExactVerdict) -> Option<bool> {
         "hit" => v.as_bool() == Some(e.hit),
         "t" => match v {
             Value::Null => e.t.is_none(),
-            Value::String(s) => parse_fraction(s).is_some_and(|t| e.t.as_ref() == Some(&t)),
+            Value::String(s) => Fraction::parse(s).is_some_and(|t| e.t.as_ref() == Some(&t)),
             _ => false,
         },
         "location" => match v {

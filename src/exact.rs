@@ -29,6 +29,32 @@ pub fn q(x: f32) -> Rational {
     Rational::from_f32(x).unwrap_or_default()
 }
 
+/// The exact rational value of a finite f64 (or f32 widened to f64).
+pub fn q64(x: f64) -> Rational {
+    Rational::from_f64(x).unwrap_or_default()
+}
+
+/// The exact rational coordinates of a 3-vector of any precision.
+pub fn q3_of<F: crate::arith::Real>(v: F::V3) -> QVec3 {
+    [q64(v[0].to_f64()), q64(v[1].to_f64()), q64(v[2].to_f64())]
+}
+
+/// The exact rational coordinates of a 2-vector of any precision.
+pub fn q2_of<F: crate::arith::Real>(v: F::V2) -> QVec2 {
+    [q64(v[0].to_f64()), q64(v[1].to_f64())]
+}
+
+/// The exact interval `tmin` and `tmax` (None for +inf) of any precision.
+pub fn interval_of<F: crate::arith::Real>(
+    i: &crate::geom::IntervalOf<F>,
+) -> (Rational, Option<Rational>) {
+    let tmax = i.tmax();
+    (
+        q64(i.tmin().to_f64()),
+        tmax.is_finite().then(|| q64(tmax.to_f64())),
+    )
+}
+
 /// [`q`] of each coordinate.
 pub fn q3(v: Vec3) -> QVec3 {
     [q(v.x), q(v.y), q(v.z)]

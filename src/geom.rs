@@ -1,14 +1,34 @@
 //! Validated plain geometry: rays, parameter intervals, boxes, triangles and
 //! polygons.
 //!
+//! Each type is generic over the precision of its coordinates
+//! ([`Real`]: f32 or f64) and has a short alias for f32, the precision of
+//! every lecture test (`Ray = RayOf<f32>`, …) and one for f64 cases
+//! (`Ray64`, …), whose exact verdicts decide the f64 values as given.
+//!
 //! Every constructor checks its input and returns a [`GeomError`] naming the
 //! offending field and value; nothing here panics on any f32, NaN and
 //! infinities included. Once built, a value is known to hold only finite
 //! coordinates, which is what lets [`crate::exact`] convert it to rationals
 //! without a failure path.
 
-use glam::{Vec2, Vec3};
+use crate::arith::{Real, Vec3Like};
 use thiserror::Error;
+
+/// A coordinate as a message shows it: in f32 terms when it is an f32.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let x = self.0;
+        if x.is_nan() || f64::from(x as f32) == x {
+            write!(f, "{}", x as f32)
+        } else {
+            write!(f, "{x}")
+        }
+    }
+}
 
 /// Why a geometric value was rejected.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -19,7 +39,7 @@ pub enum GeomError {
         /// Dotted path of the field, e.g. `ray.dir[1]`.
         field: String,
         /// The value given.
-        value: f32,
+        value: Shown,
     },
     /// The ray direction is the zero vector.
     #[error("ray.dir is [0, 0, 0]: a ray needs a non-zero direction")]
@@ -30,9 +50,9 @@ pub enum GeomError {
         /// The axis (0, 1, 2).
         axis: usize,
         /// `min` on that axis.
-        min: f32,
+        min: Shown,
         /// `max` on that axis.
-        max: f32,
+        max: Shown,
     },
     /// A polygon has fewer than three vertices.
     #[error("{field} has {count} vertices, but a polygon needs at least 3")]
@@ -44,7 +64,7 @@ pub enum GeomError {
     },
     /// A sphere has a negative radius.
     #[error("sphere.radius is {0}, but a radius must be >= 0")]
-    NegativeRadius(f32),
+    NegativeRadius(Shown),
     /// A plane's normal is the zero vector.
     #[error("plane.normal is [0, 0, 0]: a plane needs a non-zero normal")]
     ZeroNormal,
@@ -54,32 +74,32 @@ pub enum GeomError {
     )]
     BadInterval {
         /// Lower end.
-        tmin: f32,
+        tmin: Shown,
         /// Upper end.
-        tmax: f32,
+        tmax: Shown,
     },
 }
 
 /// Checks that `value` is finite, naming `field` otherwise.
-pub fn finite(field: &str, value: f32) -> Result<f32, GeomError> {
+pub fn finite<F: Real>(field: &str, value: F) -> Result<F, GeomError> {
     if value.is_finite() {
         Ok(value)
     } else {
         Err(GeomError::NonFinite {
             field: field.to_string(),
-            value,
+            value: Shown(value.to_f64()),
         })
     }
 }
 
-fn finite3(field: &str, v: Vec3) -> Result<Vec3, GeomError> {
+fn finite3<F: Real>(field: &str, v: F::V3) -> Result<F::V3, GeomError> {
     for i in 0..3 {
         finite(&format!("{field}[{i}]"), v[i])?;
     }
     Ok(v)
 }
 
-fn finite2(field: &str, v: Vec2) -> Result<Vec2, GeomError> {
+fn finite2<F: Real>(field: &str, v: F::V2) -> Result<F::V2, GeomError> {
     for i in 0..2 {
         finite(&format!("{field}[{i}]"), v[i])?;
     }
@@ -89,12 +109,17 @@ fn finite2(field: &str, v: Vec2) -> Result<Vec2, GeomError> {
 /// A ray `P(t) = R + tD`. The direction need not be normalised; every test
 /// uses it exactly as given, so `t` is in units of `|D|`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Ray {
-    origin: Vec3,
-    dir: Vec3,
+pub struct RayOf<F: Real> {
+    origin: F::V3,
+    dir: F::V3,
 }
 
-impl Ray {
+/// An f32 ray.
+pub type Ray = RayOf<f32>;
+/// An f64 ray.
+pub type Ray64 = RayOf<f64>;
+
+impl<F: Real> RayOf<F> {
     /// A ray from `origin` along `dir`; both finite, `dir` non-zero.
     ///
     /// ```
@@ -104,46 +129,53 @@ impl Ray {
     /// assert!(Ray::new(Vec3::ZERO, Vec3::ZERO).is_err());
     /// assert!(Ray::new(Vec3::new(f32::NAN, 0.0, 0.0), Vec3::X).is_err());
     /// ```
-    pub fn new(origin: Vec3, dir: Vec3) -> Result<Self, GeomError> {
-        let origin = finite3("ray.origin", origin)?;
-        let dir = finite3("ray.dir", dir)?;
-        if dir == Vec3::ZERO {
+    pub fn new(origin: F::V3, dir: F::V3) -> Result<Self, GeomError> {
+        let origin = finite3::<F>("ray.origin", origin)?;
+        let dir = finite3::<F>("ray.dir", dir)?;
+        if dir == F::V3::ZERO {
             return Err(GeomError::ZeroDirection);
         }
-        Ok(Ray { origin, dir })
+        Ok(RayOf { origin, dir })
     }
     /// `R`.
-    pub fn origin(&self) -> Vec3 {
+    #[inline]
+    pub fn origin(&self) -> F::V3 {
         self.origin
     }
     /// `D`.
-    pub fn dir(&self) -> Vec3 {
+    #[inline]
+    pub fn dir(&self) -> F::V3 {
         self.dir
     }
-    /// `R + tD` in f32.
-    pub fn at(&self, t: f32) -> Vec3 {
-        self.origin + t * self.dir
+    /// `R + tD` in this precision.
+    pub fn at(&self, t: F) -> F::V3 {
+        self.origin + self.dir * t
     }
 }
 
 /// The closed parameter interval `[tmin, tmax]` a query searches, as the
 /// lecture's `intersect(ray, hit, tmin)`. The default is `[0, +inf]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Interval {
-    tmin: f32,
-    tmax: f32,
+pub struct IntervalOf<F: Real> {
+    tmin: F,
+    tmax: F,
 }
 
-impl Default for Interval {
+/// An f32 interval.
+pub type Interval = IntervalOf<f32>;
+/// An f64 interval.
+pub type Interval64 = IntervalOf<f64>;
+
+impl<F: Real> Default for IntervalOf<F> {
     fn default() -> Self {
-        Interval {
-            tmin: 0.0,
-            tmax: f32::INFINITY,
+        IntervalOf {
+            tmin: F::ZERO,
+            tmax: F::INFINITY,
         }
     }
 }
 
-impl Interval {
+impl<F: Real> IntervalOf<F> {
     /// `[tmin, tmax]`: `tmin` finite, `tmax` finite or `+inf`, `tmin <= tmax`.
     ///
     /// ```
@@ -151,54 +183,66 @@ impl Interval {
     /// assert!(Interval::new(0.0, f32::INFINITY).is_ok());
     /// assert!(Interval::new(2.0, 1.0).is_err());
     /// ```
-    pub fn new(tmin: f32, tmax: f32) -> Result<Self, GeomError> {
-        let ok = tmin.is_finite() && !tmax.is_nan() && tmax != f32::NEG_INFINITY && tmin <= tmax;
+    pub fn new(tmin: F, tmax: F) -> Result<Self, GeomError> {
+        let ok = tmin.is_finite() && !tmax.is_nan() && tmax != F::NEG_INFINITY && tmin <= tmax;
         if ok {
-            Ok(Interval { tmin, tmax })
+            Ok(IntervalOf { tmin, tmax })
         } else {
-            Err(GeomError::BadInterval { tmin, tmax })
+            Err(GeomError::BadInterval {
+                tmin: Shown(tmin.to_f64()),
+                tmax: Shown(tmax.to_f64()),
+            })
         }
     }
     /// Lower end (finite).
-    pub fn tmin(&self) -> f32 {
+    #[inline]
+    pub fn tmin(&self) -> F {
         self.tmin
     }
     /// Upper end (finite or `+inf`).
-    pub fn tmax(&self) -> f32 {
+    #[inline]
+    pub fn tmax(&self) -> F {
         self.tmax
     }
 }
 
 /// A closed axis-aligned box `[min, max]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Aabb {
-    min: Vec3,
-    max: Vec3,
+pub struct AabbOf<F: Real> {
+    min: F::V3,
+    max: F::V3,
 }
 
-impl Aabb {
+/// An f32 box.
+pub type Aabb = AabbOf<f32>;
+/// An f64 box.
+pub type Aabb64 = AabbOf<f64>;
+
+impl<F: Real> AabbOf<F> {
     /// The box `[min, max]`; finite, `min <= max` on every axis (a flat or
     /// point box is allowed).
-    pub fn new(min: Vec3, max: Vec3) -> Result<Self, GeomError> {
-        let min = finite3("box.min", min)?;
-        let max = finite3("box.max", max)?;
+    pub fn new(min: F::V3, max: F::V3) -> Result<Self, GeomError> {
+        let min = finite3::<F>("box.min", min)?;
+        let max = finite3::<F>("box.max", max)?;
         for axis in 0..3 {
             if min[axis] > max[axis] {
                 return Err(GeomError::InvertedBox {
                     axis,
-                    min: min[axis],
-                    max: max[axis],
+                    min: Shown(min[axis].to_f64()),
+                    max: Shown(max[axis].to_f64()),
                 });
             }
         }
-        Ok(Aabb { min, max })
+        Ok(AabbOf { min, max })
     }
     /// Lower corner.
-    pub fn min(&self) -> Vec3 {
+    #[inline]
+    pub fn min(&self) -> F::V3 {
         self.min
     }
     /// Upper corner.
-    pub fn max(&self) -> Vec3 {
+    #[inline]
+    pub fn max(&self) -> F::V3 {
         self.max
     }
 }
@@ -206,12 +250,15 @@ impl Aabb {
 /// A sphere: the points at distance `radius` from `center` (a surface, not a
 /// ball). A zero radius is allowed: the sphere is then one point.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sphere {
-    center: Vec3,
-    radius: f32,
+pub struct SphereOf<F: Real> {
+    center: F::V3,
+    radius: F,
 }
 
-impl Sphere {
+/// An f32 sphere.
+pub type Sphere = SphereOf<f32>;
+
+impl<F: Real> SphereOf<F> {
     /// The sphere of `center` and `radius`: finite, `radius >= 0`.
     ///
     /// ```
@@ -220,20 +267,22 @@ impl Sphere {
     /// assert!(Sphere::new(Vec3::ZERO, 1.0).is_ok());
     /// assert!(Sphere::new(Vec3::ZERO, -1.0).is_err());
     /// ```
-    pub fn new(center: Vec3, radius: f32) -> Result<Self, GeomError> {
-        let center = finite3("sphere.center", center)?;
+    pub fn new(center: F::V3, radius: F) -> Result<Self, GeomError> {
+        let center = finite3::<F>("sphere.center", center)?;
         let radius = finite("sphere.radius", radius)?;
-        if radius < 0.0 {
-            return Err(GeomError::NegativeRadius(radius));
+        if radius < F::ZERO {
+            return Err(GeomError::NegativeRadius(Shown(radius.to_f64())));
         }
-        Ok(Sphere { center, radius })
+        Ok(SphereOf { center, radius })
     }
     /// The centre.
-    pub fn center(&self) -> Vec3 {
+    #[inline]
+    pub fn center(&self) -> F::V3 {
         self.center
     }
     /// The radius.
-    pub fn radius(&self) -> f32 {
+    #[inline]
+    pub fn radius(&self) -> F {
         self.radius
     }
 }
@@ -242,12 +291,15 @@ impl Sphere {
 /// `Plane { normal … offset … }`). The normal need not be unit length; it
 /// orients the plane and scales `offset` with it.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Plane {
-    normal: Vec3,
-    offset: f32,
+pub struct PlaneOf<F: Real> {
+    normal: F::V3,
+    offset: F,
 }
 
-impl Plane {
+/// An f32 plane.
+pub type Plane = PlaneOf<f32>;
+
+impl<F: Real> PlaneOf<F> {
     /// The plane `normal · P = offset`: finite, `normal` non-zero.
     ///
     /// ```
@@ -256,20 +308,22 @@ impl Plane {
     /// assert!(Plane::new(Vec3::Y, -1.0).is_ok());
     /// assert!(Plane::new(Vec3::ZERO, 0.0).is_err());
     /// ```
-    pub fn new(normal: Vec3, offset: f32) -> Result<Self, GeomError> {
-        let normal = finite3("plane.normal", normal)?;
+    pub fn new(normal: F::V3, offset: F) -> Result<Self, GeomError> {
+        let normal = finite3::<F>("plane.normal", normal)?;
         let offset = finite("plane.offset", offset)?;
-        if normal == Vec3::ZERO {
+        if normal == F::V3::ZERO {
             return Err(GeomError::ZeroNormal);
         }
-        Ok(Plane { normal, offset })
+        Ok(PlaneOf { normal, offset })
     }
     /// The normal, as given.
-    pub fn normal(&self) -> Vec3 {
+    #[inline]
+    pub fn normal(&self) -> F::V3 {
         self.normal
     }
     /// The offset, as given.
-    pub fn offset(&self) -> f32 {
+    #[inline]
+    pub fn offset(&self) -> F {
         self.offset
     }
 }
@@ -277,23 +331,29 @@ impl Plane {
 /// A triangle `a, b, c`. Degenerate (zero-area) triangles are valid input;
 /// the tests report them as `degenerate` rather than rejecting them.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Triangle {
-    v: [Vec3; 3],
+pub struct TriangleOf<F: Real> {
+    v: [F::V3; 3],
 }
 
-impl Triangle {
+/// An f32 triangle.
+pub type Triangle = TriangleOf<f32>;
+/// An f64 triangle.
+pub type Triangle64 = TriangleOf<f64>;
+
+impl<F: Real> TriangleOf<F> {
     /// The triangle with vertices `a`, `b`, `c`, all finite.
-    pub fn new(a: Vec3, b: Vec3, c: Vec3) -> Result<Self, GeomError> {
-        Ok(Triangle {
+    pub fn new(a: F::V3, b: F::V3, c: F::V3) -> Result<Self, GeomError> {
+        Ok(TriangleOf {
             v: [
-                finite3("triangle[0]", a)?,
-                finite3("triangle[1]", b)?,
-                finite3("triangle[2]", c)?,
+                finite3::<F>("triangle[0]", a)?,
+                finite3::<F>("triangle[1]", b)?,
+                finite3::<F>("triangle[2]", c)?,
             ],
         })
     }
     /// The vertices in order.
-    pub fn vertices(&self) -> [Vec3; 3] {
+    #[inline]
+    pub fn vertices(&self) -> [F::V3; 3] {
         self.v
     }
 }
@@ -302,25 +362,31 @@ impl Triangle {
 /// Repeated and collinear vertices, horizontal edges and self-intersections
 /// are all allowed.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Polygon2 {
-    v: Vec<Vec2>,
+pub struct Polygon2Of<F: Real> {
+    v: Vec<F::V2>,
 }
 
-impl Polygon2 {
+/// An f32 2D polygon.
+pub type Polygon2 = Polygon2Of<f32>;
+/// An f64 2D polygon.
+pub type Polygon2_64 = Polygon2Of<f64>;
+
+impl<F: Real> Polygon2Of<F> {
     /// A polygon of at least three finite vertices.
-    pub fn new(vertices: Vec<Vec2>) -> Result<Self, GeomError> {
+    pub fn new(vertices: Vec<F::V2>) -> Result<Self, GeomError> {
         check_count(vertices.len())?;
         for (i, p) in vertices.iter().enumerate() {
-            finite2(&format!("polygon[{i}]"), *p)?;
+            finite2::<F>(&format!("polygon[{i}]"), *p)?;
         }
-        Ok(Polygon2 { v: vertices })
+        Ok(Polygon2Of { v: vertices })
     }
     /// The vertices in order.
-    pub fn vertices(&self) -> &[Vec2] {
+    #[inline]
+    pub fn vertices(&self) -> &[F::V2] {
         &self.v
     }
     /// The edges `(v[i], v[i+1 mod n])`.
-    pub fn edges(&self) -> impl Iterator<Item = (Vec2, Vec2)> + '_ {
+    pub fn edges(&self) -> impl Iterator<Item = (F::V2, F::V2)> + '_ {
         let n = self.v.len();
         (0..n).map(move |i| (self.v[i], self.v[(i + 1) % n]))
     }
@@ -329,21 +395,27 @@ impl Polygon2 {
 /// A closed 3D polygon, meant to be planar; see [`crate::query::ray_polygon`]
 /// for the plane a non-planar one is given.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Polygon3 {
-    v: Vec<Vec3>,
+pub struct Polygon3Of<F: Real> {
+    v: Vec<F::V3>,
 }
 
-impl Polygon3 {
+/// An f32 3D polygon.
+pub type Polygon3 = Polygon3Of<f32>;
+/// An f64 3D polygon.
+pub type Polygon3_64 = Polygon3Of<f64>;
+
+impl<F: Real> Polygon3Of<F> {
     /// A polygon of at least three finite vertices.
-    pub fn new(vertices: Vec<Vec3>) -> Result<Self, GeomError> {
+    pub fn new(vertices: Vec<F::V3>) -> Result<Self, GeomError> {
         check_count(vertices.len())?;
         for (i, p) in vertices.iter().enumerate() {
-            finite3(&format!("polygon[{i}]"), *p)?;
+            finite3::<F>(&format!("polygon[{i}]"), *p)?;
         }
-        Ok(Polygon3 { v: vertices })
+        Ok(Polygon3Of { v: vertices })
     }
     /// The vertices in order.
-    pub fn vertices(&self) -> &[Vec3] {
+    #[inline]
+    pub fn vertices(&self) -> &[F::V3] {
         &self.v
     }
 }

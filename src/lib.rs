@@ -24,6 +24,7 @@
 //! assert_eq!(exact.winding, Some(1));
 //! ```
 
+pub mod arith;
 pub mod bound;
 pub mod case;
 pub mod check;
@@ -32,8 +33,8 @@ pub mod geom;
 pub mod query;
 
 use query::{
-    ExactVerdict, F32Verdict, PointInput, Test, TriangleInput, barycentric, crossing, plucker,
-    ray_polygon, slab, winding,
+    Conventions, ExactVerdict, F32Verdict, PointInput, Robust, Test, TriangleInput, barycentric,
+    crossing, plucker, ray_polygon, slab, winding,
 };
 
 /// One query of any test: the registry of tests.
@@ -115,9 +116,38 @@ impl Query {
         with_test!(self, |T, _i| <T as Test>::NAME)
     }
 
-    /// Decides the query exactly.
+    /// Decides the query exactly by the fast exact (robust) form, `t` as
+    /// a reduced fraction, under the default conventions.
     pub fn exact(&self) -> ExactVerdict {
-        with_test!(self, |T, i| <T as Test>::exact(i))
+        self.exact_with(&Conventions::default())
+    }
+
+    /// [`Query::exact`] under the given conventions.
+    pub fn exact_with(&self, c: &Conventions) -> ExactVerdict {
+        with_test!(self, |T, i| <T as Test>::exact(i, c))
+    }
+
+    /// The robust verdict: the exact decision, `t` as the nearest f32
+    /// (no fractions: the cheapest exact answer).
+    pub fn robust(&self) -> Robust {
+        self.robust_with(&Conventions::default())
+    }
+
+    /// [`Query::robust`] under the given conventions.
+    pub fn robust_with(&self, c: &Conventions) -> Robust {
+        with_test!(self, |T, i| <T as Test>::robust(i, c))
+    }
+
+    /// Decides the query by the independent rug (GMP) reference oracle.
+    #[cfg(feature = "rug")]
+    pub fn reference(&self) -> ExactVerdict {
+        self.reference_with(&Conventions::default())
+    }
+
+    /// [`Query::reference`] under the given conventions.
+    #[cfg(feature = "rug")]
+    pub fn reference_with(&self, c: &Conventions) -> ExactVerdict {
+        with_test!(self, |T, i| <T as Test>::reference(i, c))
     }
 
     /// Runs every f32 form of the test, primary first.

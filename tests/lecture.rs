@@ -4,10 +4,11 @@
 
 use glam::{Vec2, Vec3};
 use rayproof::Query;
+use rayproof::arith::Fraction;
 use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
 use rayproof::query::{
-    ExactVerdict, Location, PointInput, TriangleInput, barycentric, crossing, plucker, ray_polygon,
-    slab, winding,
+    Cull, ExactVerdict, Location, PointInput, Tie, TriangleInput, barycentric, crossing, plucker,
+    ray_polygon, slab, winding,
 };
 use rug::Rational;
 use serde_json::Value;
@@ -71,6 +72,10 @@ fn r(n: i64, d: i64) -> Rational {
     Rational::from((n, d))
 }
 
+fn fr(n: i64, d: i64) -> Fraction {
+    Fraction::from_rug(&r(n, d))
+}
+
 const UNIT_TRI: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
 const UNIT_SQUARE: [[f32; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
 const UNIT_SQUARE_3D: [[f32; 3]; 4] = [
@@ -109,7 +114,7 @@ const INT_PENTAGRAM: [[f32; 2]; 5] = [
 fn star_pentagon_centre_is_outside_by_crossing_parity_with_two_crossings() {
     for star in [pentagram(), INT_PENTAGRAM.to_vec()] {
         let input = point_input([0.0, 0.0], &star);
-        let e = crossing::exact_full(&input);
+        let e = crossing::exact_full(&input, Tie::LeftDown);
         assert_eq!(e.counts.crossings, 2, "{star:?}");
         assert!(!e.on_boundary);
         assert_eq!(crossing::textbook(&input).crossings, 2);
@@ -312,7 +317,7 @@ fn point_on_an_edge_is_decided_as_if_nudged_left_and_down_in_f32_and_exact() {
         assert_eq!(crossings_both(&input), count, "{p:?}");
         assert_eq!(winding::exact(&input), i64::from(inside), "{p:?}");
         assert_eq!(winding::textbook(&input), i64::from(inside), "{p:?}");
-        let e = crossing::exact_full(&input);
+        let e = crossing::exact_full(&input, Tie::LeftDown);
         assert!(e.on_boundary);
         assert_eq!(
             e.at_vertex,
@@ -583,7 +588,7 @@ fn ray_through_a_triangle_vertex_hits_both_exact_tests_located_vertex() {
         let input = tri_input([v[0], v[1], -1.0], [0.0, 0.0, 1.0], UNIT_TRI);
         let e = both_triangle_tests(&input);
         assert!(e.hit, "{v:?}");
-        assert_eq!(e.t, Some(r(1, 1)));
+        assert_eq!(e.t, Some(fr(1, 1)));
         assert_eq!(e.location, Some(Location::Vertex), "{v:?}");
         // Small integers: the f32 arithmetic is exact and hits too.
         assert_eq!(barycentric::textbook(&input), Some(1.0), "{v:?}");
@@ -605,7 +610,7 @@ fn ray_through_a_triangle_edge_point_hits_both_exact_tests_located_edge() {
         let input = tri_input(o, d, UNIT_TRI);
         let e = both_triangle_tests(&input);
         assert!(e.hit, "{p:?}");
-        assert_eq!(e.t, Some(r(1, 1)), "{p:?}");
+        assert_eq!(e.t, Some(fr(1, 1)), "{p:?}");
         assert_eq!(e.location, Some(Location::Edge), "{p:?}");
         let h = barycentric::exact(&input).unwrap();
         let alpha = Rational::from(1) - &h.beta - &h.gamma;
@@ -684,7 +689,7 @@ fn triangle_spec_example_hits_the_interior_at_t_one() {
     let input = tri_input([0.2, 0.2, -1.0], [0.0, 0.0, 1.0], UNIT_TRI);
     let e = both_triangle_tests(&input);
     assert!(e.hit);
-    assert_eq!(e.t, Some(r(1, 1)));
+    assert_eq!(e.t, Some(fr(1, 1)));
     assert_eq!(e.location, Some(Location::Interior));
     assert_eq!(barycentric::textbook(&input), Some(1.0));
     assert_eq!(plucker::textbook(&input), Some(1.0));
@@ -713,7 +718,7 @@ fn ray_polygon_square_hit_in_the_interior() {
         let input = rp_input([0.5, 0.5, -1.0], [0.0, 0.0, 1.0], &UNIT_SQUARE_3D, rule);
         let e = ray_polygon::exact_verdict(&input);
         assert!(e.hit);
-        assert_eq!(e.t, Some(r(1, 1)));
+        assert_eq!(e.t, Some(fr(1, 1)));
         assert_eq!(e.location, Some(Location::Interior));
         match rule {
             ray_polygon::Rule::Crossing => assert_eq!(e.crossings, Some(1)),
@@ -723,7 +728,7 @@ fn ray_polygon_square_hit_in_the_interior() {
         assert!(f.hit);
         assert_eq!(f.t, Some(1.0));
         assert!(f.agrees(&e));
-        let plane = ray_polygon::exact_plane(&input).unwrap();
+        let plane = ray_polygon::exact_plane(&input, Cull::None).unwrap();
         assert_eq!(plane.axis, 2, "normal along z: z is dropped");
     }
 }
@@ -747,7 +752,7 @@ fn ray_polygon_through_a_vertex_is_located_vertex_and_decided_by_the_2d_tie_rule
         let e = ray_polygon::exact_verdict(&input);
         assert_eq!(e.location, Some(Location::Vertex), "({x}, {y})");
         assert_eq!(e.hit, hit, "({x}, {y})");
-        assert_eq!(e.t, hit.then(|| r(1, 1)));
+        assert_eq!(e.t, hit.then(|| fr(1, 1)));
         let f = ray_polygon::textbook(&input);
         assert_eq!(f.hit, hit, "f32 ({x}, {y})");
     }
@@ -790,13 +795,13 @@ fn ray_polygon_in_an_x_const_plane_drops_the_x_axis_and_hits() {
             ([5.0, 0.25, 0.5], [-1.0, 0.0, 0.0], 3),
         ] {
             let input = rp_input(o, d, &poly, ray_polygon::Rule::Winding);
-            let plane = ray_polygon::exact_plane(&input).unwrap();
+            let plane = ray_polygon::exact_plane(&input, Cull::None).unwrap();
             assert_eq!(plane.axis, 0, "dominant axis x");
             assert_eq!(plane.flipped, flipped);
             assert_eq!(plane.point2, [r(1, 4), r(1, 2)], "kept (y, z)");
             let e = ray_polygon::exact_verdict(&input);
             assert!(e.hit);
-            assert_eq!(e.t, Some(r(t, 1)));
+            assert_eq!(e.t, Some(fr(t, 1)));
             assert_eq!(e.location, Some(Location::Interior));
             assert_eq!(
                 e.winding,
@@ -831,7 +836,9 @@ fn ray_polygon_behind_the_ray_or_past_tmax_misses() {
     let e = ray_polygon::exact_verdict(&behind);
     assert_eq!((e.hit, e.t, e.location), (false, None, None));
     assert_eq!(
-        ray_polygon::exact_plane(&behind).unwrap_err(),
+        ray_polygon::exact_plane(&behind, Cull::None)
+            .unwrap_err()
+            .location,
         None,
         "plane hit at t = -1, outside [0, inf]"
     );
@@ -848,7 +855,7 @@ fn ray_polygon_behind_the_ray_or_past_tmax_misses() {
     short.interval = Interval::new(-2.0, 1.0).unwrap();
     assert_eq!(
         ray_polygon::exact_verdict(&short).t,
-        Some(r(1, 1)),
+        Some(fr(1, 1)),
         "the interval is closed"
     );
     assert_eq!(ray_polygon::textbook(&short).t, Some(1.0));
@@ -912,7 +919,7 @@ fn ray_polygon_star_centre_misses_by_crossing_and_hits_by_winding() {
         (e.hit, e.winding, e.location),
         (true, Some(2), Some(Location::Interior))
     );
-    assert_eq!(e.t, Some(r(3, 1)));
+    assert_eq!(e.t, Some(fr(3, 1)));
     let f = ray_polygon::textbook(&winding_input);
     assert_eq!((f.hit, f.winding, f.t), (true, Some(2), Some(3.0)));
 }

@@ -15,11 +15,14 @@ use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::TestRunner;
 use rayproof::Query;
+use rayproof::arith::Fraction;
 use rayproof::exact::{QVec2, QVec3, axpy3, cross3, dot3, orient2, q, q2, q3, sub3};
 use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
 use rayproof::query::barycentric::Solve;
+use rayproof::query::ray_polygon::PlaneMiss;
 use rayproof::query::{
-    Location, PointInput, TriangleInput, barycentric, crossing, plucker, ray_polygon, slab, winding,
+    Cull, Location, PointInput, Tie, TriangleInput, barycentric, crossing, plucker, ray_polygon,
+    slab, winding,
 };
 use rug::Rational;
 use std::cmp::Ordering;
@@ -372,7 +375,7 @@ fn check_aim(case: &TriCase) -> Result<(), TestCaseError> {
     };
     let [a, b, c] = case.input.triangle.vertices().map(q3);
     match barycentric::exact_solve(&at) {
-        Solve::Solved { beta, gamma, t } => {
+        Solve::Solved { beta, gamma, t, .. } => {
             prop_assert_eq!(t, 1);
             prop_assert_eq!(beta, rat(w.0.into(), 8));
             prop_assert_eq!(gamma, rat(w.1.into(), 8));
@@ -760,7 +763,7 @@ fn generic_barycentric_margin(i: &TriangleInput) -> Option<(bool, Rational, f64)
         .map(|v| norm_q(v))
         .fold(0.0, f64::max);
     let bound = 8.0 * 2f64.powi(-24) * m.powi(3) / abs_f64(&det_a);
-    let Solve::Solved { beta, gamma, t } = barycentric::exact_solve(i) else {
+    let Solve::Solved { beta, gamma, t, .. } = barycentric::exact_solve(i) else {
         return None;
     };
     let alpha = Rational::from(1) - &beta - &gamma;
@@ -879,7 +882,7 @@ fn generic_ray_polygon_margin(i: &ray_polygon::Input) -> Option<ray_polygon::Exa
         interval: Interval::new(-1e30, f32::INFINITY).unwrap(),
         ..i.clone()
     };
-    let plane = ray_polygon::exact_plane(&whole_line).ok()?;
+    let plane = ray_polygon::exact_plane(&whole_line, Cull::None).ok()?;
     let v: Vec<QVec3> = i.polygon.vertices().iter().map(|p| q3(*p)).collect();
     let mut n: QVec3 = Default::default();
     for k in 0..v.len() {
@@ -939,7 +942,7 @@ proptest! {
             // The hit point is the barycentric combination, exactly.
             let h = barycentric::exact(i).unwrap();
             let [va, vb, vc] = i.triangle.vertices().map(q3);
-            let on_ray = axpy3(&q3(i.ray.origin()), t, &q3(i.ray.dir()));
+            let on_ray = axpy3(&q3(i.ray.origin()), &t.to_rug(), &q3(i.ray.dir()));
             let in_plane = axpy3(&axpy3(&va, &h.beta, &sub3(&vb, &va)), &h.gamma, &sub3(&vc, &va));
             prop_assert_eq!(on_ray, in_plane);
             prop_assert_eq!(Some(h.location), barycentric::location(&h.beta, &h.gamma));
@@ -966,15 +969,15 @@ proptest! {
                 rule,
             };
             let rp = ray_polygon::exact_verdict(&rp_in);
-            let plane = ray_polygon::exact_plane(&rp_in);
+            let plane = ray_polygon::exact_plane(&rp_in, Cull::None);
             prop_assert_eq!(rp.location, bary.location);
             match (&solve, &plane) {
                 (Solve::Solved { t, .. }, Ok(plane)) => prop_assert_eq!(t, &plane.t),
-                (Solve::Solved { t, .. }, Err(None)) => {
+                (Solve::Solved { t, .. }, Err(PlaneMiss { location: None, .. })) => {
                     let (lo, hi) = (q(i.interval.tmin()), q(i.interval.tmax()));
                     prop_assert!(*t < lo || (i.interval.tmax().is_finite() && *t > hi));
                 }
-                (Solve::Parallel, Err(Some(Location::Parallel))) | (Solve::Degenerate, Err(Some(Location::Degenerate))) => {}
+                (Solve::Parallel, Err(PlaneMiss { location: Some(Location::Parallel), .. })) | (Solve::Degenerate, Err(PlaneMiss { location: Some(Location::Degenerate), .. })) => {}
                 other => prop_assert!(false, "plane solutions differ: {:?}", other),
             }
             match bary.location {
@@ -1007,7 +1010,7 @@ proptest! {
     #[test]
     fn simple_polygon_crossing_parity_equals_nonzero_winding((poly, p, claim) in with_point(simple_polygon())) {
         let input = point_input(&poly, p);
-        let e = crossing::exact_full(&input);
+        let e = crossing::exact_full(&input, Tie::LeftDown);
         check_claim(&e, claim)?;
         let odd = e.counts.crossings % 2 == 1;
         prop_assert_eq!(odd, e.counts.winding != 0);
@@ -1028,7 +1031,7 @@ proptest! {
     #[test]
     fn any_polygon_crossing_count_parity_equals_winding_parity((poly, p, claim) in with_point(any_polygon())) {
         let input = point_input(&poly, p);
-        let e = crossing::exact_full(&input);
+        let e = crossing::exact_full(&input, Tie::LeftDown);
         check_claim(&e, claim)?;
         prop_assert_eq!((e.counts.crossings % 2) as i64, e.counts.winding.rem_euclid(2));
         prop_assert!(e.counts.winding.unsigned_abs() <= e.counts.crossings);
@@ -1088,7 +1091,7 @@ proptest! {
         let f = plucker::textbook(&i);
         prop_assert_eq!(f.is_some(), hit);
         if let Some(ft) = f {
-            prop_assert_eq!(exact.t.as_ref(), Some(&t));
+            prop_assert_eq!(exact.t.as_ref(), Some(&Fraction::from_rug(&t)));
             let te = t.to_f64();
             prop_assert!((f64::from(ft) - te).abs() <= 1e-3 * (1.0 + te.abs()), "{} vs {}", ft, te);
         }
@@ -1103,7 +1106,7 @@ proptest! {
         if min_dist2(&p, &poly) <= 1e-6 {
             return Err(TestCaseError::reject("near an edge"));
         }
-        let e = crossing::exact_full(&i);
+        let e = crossing::exact_full(&i, Tie::LeftDown);
         prop_assert!(!e.on_boundary);
         prop_assert_eq!(crossing::textbook(&i), e.counts);
         prop_assert_eq!(winding::textbook(&i), e.counts.winding);
@@ -1223,7 +1226,7 @@ fn generators_hit_every_boundary_kind_often() {
 
     let simple = sample(&with_point(simple_polygon()), N);
     let counts = tally(&simple, |(poly, p, _)| {
-        let e = crossing::exact_full(&point_input(poly, *p));
+        let e = crossing::exact_full(&point_input(poly, *p), Tie::LeftDown);
         let on_vertex_line = poly.v.iter().any(|v| v[1] == p[1]);
         match (
             e.at_vertex,

@@ -7,7 +7,8 @@ use super::margin::margin;
 use crate::case::query_value;
 use crate::check::{exact_value, t_ulps};
 use crate::query::{
-    ExactVerdict, F32Verdict, Location, TriangleInput, barycentric, crossing, plucker, slab,
+    Cull, ExactVerdict, F32Verdict, Location, Tie, TriangleInput, barycentric, crossing, plucker,
+    slab,
 };
 use crate::{FormVerdict, Query};
 use rayon::prelude::*;
@@ -313,7 +314,7 @@ pub fn describe_exact(e: &ExactVerdict) -> String {
         .unwrap_or_default();
     match (&e.t, e.winding) {
         (_, Some(w)) => format!("{what}{loc} (winding {w})"),
-        (Some(t), _) => format!("{what}{loc} at t = {}", crate::exact::fraction(t)),
+        (Some(t), _) => format!("{what}{loc} at t = {t}"),
         _ => format!("{what}{loc}"),
     }
 }
@@ -321,6 +322,16 @@ pub fn describe_exact(e: &ExactVerdict) -> String {
 /// The exact cross-checks for one query: any message returned is a bug.
 pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<String> {
     let mut problems = Vec::new();
+    let reference = query.reference();
+    if reference != *exact {
+        problems.push(format!(
+            "fast exact ({}; {:?}) != rug reference ({}; {:?})",
+            describe_exact(exact),
+            exact,
+            describe_exact(&reference),
+            reference
+        ));
+    }
     match query {
         Query::Slab(i) => {
             let a = slab::exact(i);
@@ -341,7 +352,7 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
             }
         }
         Query::Crossing(i) | Query::Winding(i) => {
-            let e = crossing::exact_full(i);
+            let e = crossing::exact_full(i, Tie::LeftDown);
             let c = e.counts;
             if c.crossings % 2 != c.winding.rem_euclid(2) as u64 {
                 problems.push(format!(
@@ -356,7 +367,7 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
                 .iter()
                 .map(|&v| crate::exact::q2(v))
                 .collect();
-            let perturbed = crossing::perturbed_counts(&p, &v);
+            let perturbed = crossing::perturbed_counts(&p, &v, Tie::LeftDown);
             if perturbed != Some(c) {
                 problems.push(format!(
                     "the tie rules give {} crossings (winding {}), the explicitly perturbed point {:?}",
@@ -390,9 +401,11 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
             }
         }
         Query::RayPolygon(i) => {
-            if let Ok(plane) = crate::query::ray_polygon::exact_plane(i) {
-                let c = crossing::exact_counts(&plane.point2, &plane.polygon2).counts;
-                let perturbed = crossing::perturbed_counts(&plane.point2, &plane.polygon2);
+            if let Ok(plane) = crate::query::ray_polygon::exact_plane(i, Cull::None) {
+                let c =
+                    crossing::exact_counts(&plane.point2, &plane.polygon2, Tie::LeftDown).counts;
+                let perturbed =
+                    crossing::perturbed_counts(&plane.point2, &plane.polygon2, Tie::LeftDown);
                 if perturbed != Some(c) {
                     problems.push(format!(
                         "in the projection the tie rules give {} crossings (winding {}), the explicitly perturbed point {:?}",

@@ -89,7 +89,7 @@ fn slab_margin(i: &slab::Input) -> f64 {
 
 fn triangle_margin(i: &crate::query::TriangleInput) -> f64 {
     match barycentric::exact_solve(i) {
-        barycentric::Solve::Solved { beta, gamma, t } => {
+        barycentric::Solve::Solved { beta, gamma, t, .. } => {
             let alpha = Rational::from(1) - &beta - &gamma;
             let bary = [beta, gamma, alpha]
                 .iter()
@@ -142,7 +142,7 @@ fn polygon_margin(p: &QVec2, v: &[QVec2], scale: f64) -> f64 {
 }
 
 fn ray_polygon_margin(i: &ray_polygon::Input) -> f64 {
-    match ray_polygon::exact_plane(i) {
+    match ray_polygon::exact_plane(i, crate::query::Cull::None) {
         Ok(plane) => {
             let scale = plane
                 .polygon2

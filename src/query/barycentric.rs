@@ -42,10 +42,12 @@
 //! ```
 
 use super::{
-    ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval,
+    Conventions, Cull, ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput,
+    TriangleInputOf, in_interval,
 };
+use crate::arith::{Fraction, Real};
 use crate::bound::{Range, all, cross_products_normal, f64x3, permanent3, sum_of_products};
-use crate::exact::{QVec3, cross3, dot3, q3, sub3};
+use crate::exact::{QVec3, cross3, dot3, interval_of, q3_of, sub3};
 use glam::Vec3;
 use rug::Rational;
 
@@ -54,6 +56,8 @@ use rug::Rational;
 pub enum Solve<T> {
     /// `|A| ≠ 0`: the unique solution.
     Solved {
+        /// `|A| = det[a−b, a−c, D]` (`= D · n`, negative on the front face).
+        det: T,
         /// Weight of `b`.
         beta: T,
         /// Weight of `c`.
@@ -85,11 +89,11 @@ fn det(u: &QVec3, v: &QVec3, w: &QVec3) -> Rational {
     dot3(u, &cross3(v, w))
 }
 
-/// Solves the system exactly.
-pub fn exact_solve(input: &TriangleInput) -> Solve<Rational> {
-    let [a, b, c] = input.triangle.vertices().map(q3);
-    let o = q3(input.ray.origin());
-    let d = q3(input.ray.dir());
+/// Solves the system exactly (the rug reference).
+pub fn exact_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
+    let [a, b, c] = input.triangle.vertices().map(q3_of::<F>);
+    let o = q3_of::<F>(input.ray.origin());
+    let d = q3_of::<F>(input.ray.dir());
     let ab = sub3(&a, &b);
     let ac = sub3(&a, &c);
     let ao = sub3(&a, &o);
@@ -105,7 +109,12 @@ pub fn exact_solve(input: &TriangleInput) -> Solve<Rational> {
     let beta = dot3(&ao, &ac_x_d) / &det_a;
     let gamma = det(&ab, &ao, &d) / &det_a;
     let t = det(&ab, &ac, &ao) / &det_a;
-    Solve::Solved { beta, gamma, t }
+    Solve::Solved {
+        det: det_a,
+        beta,
+        gamma,
+        t,
+    }
 }
 
 /// The location of the plane point with barycentrics `beta, gamma`, when it
@@ -123,17 +132,17 @@ pub fn location(beta: &Rational, gamma: &Rational) -> Option<Location> {
     })
 }
 
-/// The exact test: the hit, or `None` for a miss.
-pub fn exact(input: &TriangleInput) -> Option<ExactHit> {
+/// The exact test (the rug reference): the hit, or `None` for a miss.
+pub fn exact<F: Real>(input: &TriangleInputOf<F>) -> Option<ExactHit> {
     decide(exact_solve(input), input)
 }
 
-fn decide(solve: Solve<Rational>, input: &TriangleInput) -> Option<ExactHit> {
-    let Solve::Solved { beta, gamma, t } = solve else {
+fn decide<F: Real>(solve: Solve<Rational>, input: &TriangleInputOf<F>) -> Option<ExactHit> {
+    let Solve::Solved { beta, gamma, t, .. } = solve else {
         return None;
     };
     let location = location(&beta, &gamma)?;
-    let (tmin, tmax) = exact_interval(&input.interval);
+    let (tmin, tmax) = interval_of(&input.interval);
     in_interval(&t, &tmin, &tmax).then_some(ExactHit {
         t,
         beta,
@@ -183,6 +192,7 @@ pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
         };
     }
     Solve::Solved {
+        det: det_a,
         beta: det[1] / det_a,
         gamma: det[2] / det_a,
         t: det[3] / det_a,
@@ -256,7 +266,7 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
 
 /// The slides' f32 test: `Some(t)` on a hit.
 pub fn textbook(input: &TriangleInput) -> Option<f32> {
-    let Solve::Solved { beta, gamma, t } = f32_solve(input) else {
+    let Solve::Solved { beta, gamma, t, .. } = f32_solve(input) else {
         return None;
     };
     let inside = beta >= 0.0 && gamma >= 0.0 && beta + gamma <= 1.0;
@@ -264,23 +274,52 @@ pub fn textbook(input: &TriangleInput) -> Option<f32> {
     (inside && in_range).then_some(t)
 }
 
-/// The exact verdict: the hit, or a miss located `parallel` or
-/// `degenerate` when `|A| = 0`.
-pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
+/// The rug reference's verdict: the hit, or a miss located `parallel` or
+/// `degenerate` when `|A| = 0`; with `cull: back`, a back face (`|A| > 0`)
+/// is a miss located nowhere.
+pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
     let solve = exact_solve(input);
-    let miss_location = match solve {
-        Solve::Parallel => Some(Location::Parallel),
-        Solve::Degenerate => Some(Location::Degenerate),
-        Solve::Solved { .. } => None,
+    let (miss_location, front_face) = match &solve {
+        Solve::Parallel => (Some(Location::Parallel), None),
+        Solve::Degenerate => (Some(Location::Degenerate), None),
+        Solve::Solved { det, .. } => (None, Some(det.is_negative())),
     };
-    let hit = decide(solve, input);
+    let culled = cull == Cull::Back && front_face == Some(false);
+    let hit = if culled { None } else { decide(solve, input) };
     ExactVerdict {
         hit: hit.is_some(),
         location: hit.as_ref().map(|h| h.location).or(miss_location),
-        t: hit.map(|h| h.t),
-        winding: None,
-        crossings: None,
+        t: hit.map(|h| Fraction::from_rug(&h.t)),
+        front_face,
+        ..ExactVerdict::default()
     }
+}
+
+/// The rug reference's verdict, two-sided.
+pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
+    reference_of(input, Cull::None)
+}
+
+/// The robust form (see [`super::triangle`]): the exact verdict of the
+/// closed triangle at near-f32 speed, `t` the f32 nearest to the exact
+/// `t`, and which face the ray meets.
+///
+/// ```
+/// use rayproof::geom::{Interval, Ray, Triangle};
+/// use rayproof::query::{barycentric, Location, TriangleInput};
+/// use glam::Vec3;
+/// let input = TriangleInput {
+///     ray: Ray::new(Vec3::new(0.5, 0.5, -1.0), Vec3::Z).unwrap(), // the hypotenuse's midpoint
+///     interval: Interval::default(),
+///     triangle: Triangle::new(Vec3::ZERO, Vec3::X, Vec3::Y).unwrap(),
+/// };
+/// let v = barycentric::robust(&input);
+/// assert!(v.hit);
+/// assert_eq!((v.t, v.location, v.front_face), (Some(1.0), Some(Location::Edge), Some(false)));
+/// ```
+#[inline]
+pub fn robust(input: &TriangleInput) -> crate::query::Robust {
+    super::triangle::robust_f32(input, Cull::None)
 }
 
 /// Decides a [`TriangleInput`] by Cramer's rule.
@@ -289,8 +328,15 @@ pub struct Barycentric;
 impl Test for Barycentric {
     type Input = TriangleInput;
     const NAME: &'static str = "barycentric";
-    fn exact(input: &TriangleInput) -> ExactVerdict {
-        exact_verdict(input)
+    fn robust(input: &TriangleInput, c: &Conventions) -> crate::query::Robust {
+        super::triangle::robust_f32(input, c.cull)
+    }
+    fn exact(input: &TriangleInput, c: &Conventions) -> ExactVerdict {
+        super::triangle::exact_verdict(input, c.cull)
+    }
+    #[cfg(feature = "rug")]
+    fn reference(input: &TriangleInput, c: &Conventions) -> ExactVerdict {
+        reference_of(input, c.cull)
     }
     fn forms() -> &'static [Form<TriangleInput>] {
         &[Form {

@@ -48,9 +48,12 @@
 //! assert_eq!(crossing::textbook(&input).crossings, 1);
 //! ```
 
-use super::{ExactVerdict, F32Verdict, Form, Location, PointInput, Test};
+use super::{
+    Conventions, ExactVerdict, F32Verdict, Form, Location, PointInput, PointInputOf, Test, Tie,
+};
+use crate::arith::Real;
 use crate::bound::{Range, UNDERFLOW, gamma};
-use crate::exact::{QVec2, orient2, q2};
+use crate::exact::{QVec2, orient2, q2_of};
 use glam::Vec2;
 use rug::Rational;
 use std::cmp::Ordering;
@@ -76,9 +79,11 @@ pub struct ExactCounts {
     pub at_vertex: bool,
 }
 
-/// Counts crossings exactly for `p` against the closed polygon `vertices`.
-pub fn exact_counts(p: &QVec2, vertices: &[QVec2]) -> ExactCounts {
+/// Counts crossings exactly for `p` against the closed polygon `vertices`
+/// under the tie rule `tie` (the rug reference).
+pub fn exact_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> ExactCounts {
     let n = vertices.len();
+    let right_up = tie == Tie::RightUp;
     let mut counts = Counts {
         crossings: 0,
         winding: 0,
@@ -95,16 +100,21 @@ pub fn exact_counts(p: &QVec2, vertices: &[QVec2]) -> ExactCounts {
         if o.is_zero() && within(&a[0], &b[0], &p[0]) && within(&a[1], &b[1], &p[1]) {
             on_boundary = true;
         }
-        let a_above = a[1] >= p[1];
-        let b_above = b[1] >= p[1];
+        let (a_above, b_above) = if right_up {
+            (a[1] > p[1], b[1] > p[1])
+        } else {
+            (a[1] >= p[1], b[1] >= p[1])
+        };
         if a_above == b_above {
             continue;
         }
         let sign = o.cmp0();
-        if b_above && sign != Ordering::Less {
+        let on_edge_counts = !right_up;
+        if b_above && (sign == Ordering::Greater || (sign == Ordering::Equal && on_edge_counts)) {
             counts.crossings += 1;
             counts.winding += 1;
-        } else if a_above && sign != Ordering::Greater {
+        } else if a_above && (sign == Ordering::Less || (sign == Ordering::Equal && on_edge_counts))
+        {
             counts.crossings += 1;
             counts.winding -= 1;
         }
@@ -117,32 +127,34 @@ pub fn exact_counts(p: &QVec2, vertices: &[QVec2]) -> ExactCounts {
 }
 
 /// An independent oracle for the tie rules: the counts of the point
-/// `p' = p + (−δ, −ε)` for explicit rationals `δ` and `ε` small enough that
-/// no vertex height lies in `[p.y − ε, p.y)` and no counted intersection
-/// moves across `p'.x`, decided with strict comparisons only (nothing is
-/// tied at `p'`). The symbolic rules of [`exact_counts`] claim to be exactly
-/// this perturbation, so the two must agree everywhere, on the boundary
-/// too. Returns `None` if a tie appears at `p'` anyway (which would mean
-/// `δ`, `ε` were chosen too large).
-pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2]) -> Option<Counts> {
+/// `p' = p + s(δ, ε)` (`s = −1` for `left_down`, `+1` for `right_up`) for
+/// explicit rationals `δ` and `ε` small enough that no vertex height lies
+/// between `p.y` and `p'.y` and no intersection moves across `p'.x`,
+/// decided with strict comparisons only (nothing is tied at `p'`). The
+/// symbolic rules of [`exact_counts`] claim to be exactly this
+/// perturbation, so the two must agree everywhere, on the boundary too.
+/// Returns `None` if a tie appears at `p'` anyway (which would mean `δ`,
+/// `ε` were chosen too large).
+pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Counts> {
     let n = vertices.len();
     let edges = || (0..n).map(|i| (&vertices[i], &vertices[(i + 1) % n]));
-    // ε below the smallest drop to a vertex under the ray.
+    // ε below the smallest distance from p.y to another vertex height.
     let mut gap_y: Option<Rational> = None;
     for v in vertices {
-        if v[1] < p[1] {
-            let d = Rational::from(&p[1] - &v[1]);
+        if v[1] != p[1] {
+            let d = Rational::from(&p[1] - &v[1]).abs();
             if gap_y.as_ref().is_none_or(|g| d < *g) {
                 gap_y = Some(d);
             }
         }
     }
-    // For each edge crossing the line y = p.y (by the vertex rule): the
-    // gap g = x − p.x of its intersection and its slope dx/dy.
+    // For each non-horizontal edge spanning the line y = p.y: the gap
+    // g = x − p.x of its intersection and its slope dx/dy.
     let mut min_g: Option<Rational> = None;
     let mut max_s = Rational::new();
     for (a, b) in edges() {
-        if (a[1] >= p[1]) == (b[1] >= p[1]) {
+        let (lo, hi) = if a[1] <= b[1] { (a, b) } else { (b, a) };
+        if a[1] == b[1] || lo[1] > p[1] || hi[1] < p[1] {
             continue;
         }
         let dy = Rational::from(&b[1] - &a[1]);
@@ -169,8 +181,11 @@ pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2]) -> Option<Counts> {
     if let Some(g) = gap_y {
         eps = eps.min(g / 2);
     }
-    let y = Rational::from(&p[1] - &eps);
-    let x = Rational::from(&p[0] - &delta);
+    let (y, x) = if tie == Tie::RightUp {
+        (Rational::from(&p[1] + &eps), Rational::from(&p[0] + &delta))
+    } else {
+        (Rational::from(&p[1] - &eps), Rational::from(&p[0] - &delta))
+    };
     let mut counts = Counts {
         crossings: 0,
         winding: 0,
@@ -302,22 +317,185 @@ pub fn f32_certified_near(
     true
 }
 
+/// The sign of the 2D orientation `(a − p) × (b − p)` (positive when
+/// `p, a, b` turn counter-clockwise), exactly: in f64 with the bound
+/// `γ₄ (|t₁| + |t₂|)` on its two products (two input roundings, the
+/// product, the difference), else in integers over the six coordinates'
+/// common exponent (`2w + 4` bits: `i128` up to `w = 62`).
+#[inline]
+pub fn orient_sign(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
+    use crate::arith::filter::{SLACK, TINY, gamma, sign};
+    let t1 = (a[0] - p[0]) * (b[1] - p[1]);
+    let t2 = (a[1] - p[1]) * (b[0] - p[0]);
+    let bound = gamma(4) * SLACK * (t1.abs() + t2.abs()) + TINY;
+    if let Some(s) = sign(t1 - t2, bound) {
+        return s;
+    }
+    orient_sign_exact(p, a, b)
+}
+
+/// [`orient_sign`]'s exact stage alone.
+pub fn orient_sign_exact(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
+    use crate::arith::{Int, Scaled};
+    fn eval<N: Int>(s: &Scaled<6>) -> i8 {
+        let (px, py) = (s.get::<N>(0), s.get::<N>(1));
+        let (ax, ay) = (s.get::<N>(2) - px, s.get::<N>(3) - py);
+        let (bx, by) = (s.get::<N>(4) - px, s.get::<N>(5) - py);
+        (ax * by - ay * bx).signum()
+    }
+    let s = Scaled::new([p[0], p[1], a[0], a[1], b[0], b[1]]);
+    // f64 inputs beyond Wide<32> (w > 1022) do not occur: w ≤ 2098 needs
+    // 4200 bits, so widen the last resort to the reference when present.
+    crate::with_width!(2 * s.w() + 4, |N| eval::<N>(&s), else orient_sign_reference(p, a, b))
+}
+
+#[cfg(feature = "rug")]
+fn orient_sign_reference(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
+    let q = |x: f64| rug::Rational::from_f64(x).unwrap_or_default();
+    let o = orient2(
+        &[q(p[0]), q(p[1])],
+        &[q(a[0]), q(a[1])],
+        &[q(b[0]), q(b[1])],
+    );
+    o.cmp0() as i8
+}
+
+#[cfg(not(feature = "rug"))]
+fn orient_sign_reference(_: [f64; 2], _: [f64; 2], _: [f64; 2]) -> i8 {
+    panic!("an orientation of f64 inputs spread over more than 1000 binades needs the rug feature")
+}
+
+/// The crossing rules, written once over *oracles*: `side(i)` gives the
+/// signs of `vᵢ − p` per coordinate and `orient(i, j)` the sign of the
+/// orientation `(vᵢ − p) × (vⱼ − p)`, each `None` when it cannot be
+/// decided (a filter); the counts are then `None` too. The exact
+/// oracles of [`robust_counts`] and of the robust ray_polygon test (whose
+/// point is the rational plane hit) never decline.
+pub fn count_with(
+    n: usize,
+    tie: Tie,
+    mut side: impl FnMut(usize) -> Option<[i8; 2]>,
+    mut orient: impl FnMut(usize, usize) -> Option<i8>,
+) -> Option<ExactCounts> {
+    let mut counts = Counts {
+        crossings: 0,
+        winding: 0,
+    };
+    let (mut on_boundary, mut at_vertex) = (false, false);
+    if n == 0 {
+        return Some(ExactCounts {
+            counts,
+            on_boundary,
+            at_vertex,
+        });
+    }
+    let right_up = tie == Tie::RightUp;
+    // Above the ray by the tie rule: a vertex level with p is above
+    // (left_down) or below (right_up).
+    let above = |s: [i8; 2]| if right_up { s[1] > 0 } else { s[1] >= 0 };
+    let mut ia = n - 1;
+    let mut sa = side(ia)?;
+    for ib in 0..n {
+        let sb = side(ib)?;
+        if sb == [0, 0] {
+            at_vertex = true;
+        }
+        let (a_above, b_above) = (above(sa), above(sb));
+        let crossing = a_above != b_above;
+        // p in the closed bounding box of the edge: on no axis are both
+        // endpoints strictly on the same side of it.
+        let apart = |k: usize| (sa[k] > 0 && sb[k] > 0) || (sa[k] < 0 && sb[k] < 0);
+        let in_box = !apart(0) && !apart(1);
+        if crossing || in_box {
+            let sign = orient(ia, ib)?;
+            if sign == 0 && in_box {
+                on_boundary = true;
+            }
+            if crossing {
+                // Upward edges count with p to their left, downward ones
+                // with p to their right; on the edge, by the tie rule.
+                let counted = if b_above {
+                    sign > 0 || (sign == 0 && !right_up)
+                } else {
+                    sign < 0 || (sign == 0 && !right_up)
+                };
+                if counted {
+                    counts.crossings += 1;
+                    counts.winding += if b_above { 1 } else { -1 };
+                }
+            }
+        }
+        (ia, sa) = (ib, sb);
+    }
+    Some(ExactCounts {
+        counts,
+        on_boundary,
+        at_vertex,
+    })
+}
+
+fn signum(x: f64) -> i8 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+/// The crossing counts of `p` against the polygon whose `i`-th of `n`
+/// vertices is `vertex(i)`, decided exactly under the tie rule `tie`: the
+/// robust form of the crossing and winding tests. The coordinate
+/// comparisons are exact float comparisons; each orientation is
+/// [`orient_sign`], computed only for edges that cross the ray or whose
+/// bounding box holds `p`.
+pub fn robust_counts(
+    p: [f64; 2],
+    n: usize,
+    vertex: impl Fn(usize) -> [f64; 2],
+    tie: Tie,
+) -> ExactCounts {
+    count_with(
+        n,
+        tie,
+        |i| {
+            let v = vertex(i);
+            Some([signum(v[0] - p[0]), signum(v[1] - p[1])])
+        },
+        |i, j| Some(orient_sign(p, vertex(i), vertex(j))),
+    )
+    .expect("exact oracles never decline")
+}
+
+/// [`robust_counts`] for a point query of any precision.
+pub fn robust_of<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
+    let v = input.polygon().vertices();
+    let f = |q: F::V2| crate::arith::real::v2_f64::<F>(q);
+    robust_counts(f(input.point()), v.len(), |i| f(v[i]), tie)
+}
+
 /// [`f32_certified`] for a point query.
 pub fn textbook_certified(input: &PointInput) -> bool {
     let v = input.polygon().vertices();
     f32_certified(input.point(), v.len(), |i| v[i])
 }
 
-/// Exact crossing counts for a point query.
+/// Exact crossing counts for a point query (the rug reference, default tie rule).
 pub fn exact(input: &PointInput) -> Counts {
-    exact_full(input).counts
+    exact_full(input, Tie::LeftDown).counts
 }
 
-/// Exact crossing counts plus the boundary facts.
-pub fn exact_full(input: &PointInput) -> ExactCounts {
-    let p = q2(input.point());
-    let vertices: Vec<QVec2> = input.polygon().vertices().iter().map(|&v| q2(v)).collect();
-    exact_counts(&p, &vertices)
+/// Exact crossing counts plus the boundary facts (the rug reference).
+pub fn exact_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
+    let p = q2_of::<F>(input.point());
+    let vertices: Vec<QVec2> = input
+        .polygon()
+        .vertices()
+        .iter()
+        .map(|&v| q2_of::<F>(v))
+        .collect();
+    exact_counts(&p, &vertices, tie)
 }
 
 /// The textbook f32 crossing count.
@@ -342,19 +520,41 @@ pub fn location(e: &ExactCounts, inside: bool) -> Location {
 /// Decides a [`PointInput`] by crossing parity.
 pub struct Crossing;
 
+/// The verdict of crossing counts (`winding`: by the nonzero rule,
+/// reporting the winding number; else by parity, reporting the count).
+pub fn verdict_of(e: &ExactCounts, winding: bool) -> super::Robust {
+    let hit = if winding {
+        e.counts.winding != 0
+    } else {
+        e.counts.crossings % 2 == 1
+    };
+    super::Robust {
+        hit,
+        location: Some(location(e, hit)),
+        winding: winding.then_some(e.counts.winding),
+        crossings: (!winding).then_some(e.counts.crossings),
+        ..super::Robust::default()
+    }
+}
+
+/// The robust form: the exact crossing count and location, by
+/// [`robust_counts`] under the default tie rule.
+pub fn robust(input: &PointInput) -> super::Robust {
+    verdict_of(&robust_of(input, Tie::LeftDown), false)
+}
+
 impl Test for Crossing {
     type Input = PointInput;
     const NAME: &'static str = "crossing";
-    fn exact(input: &PointInput) -> ExactVerdict {
-        let e = exact_full(input);
-        let hit = e.counts.crossings % 2 == 1;
-        ExactVerdict {
-            hit,
-            t: None,
-            location: Some(location(&e, hit)),
-            winding: None,
-            crossings: Some(e.counts.crossings),
-        }
+    fn robust(input: &PointInput, c: &Conventions) -> super::Robust {
+        verdict_of(&robust_of(input, c.tie), false)
+    }
+    fn exact(input: &PointInput, c: &Conventions) -> ExactVerdict {
+        ExactVerdict::from_robust(&Self::robust(input, c), None, None)
+    }
+    #[cfg(feature = "rug")]
+    fn reference(input: &PointInput, c: &Conventions) -> ExactVerdict {
+        ExactVerdict::from_robust(&verdict_of(&exact_full(input, c.tie), false), None, None)
     }
     fn forms() -> &'static [Form<PointInput>] {
         &[Form {

@@ -14,8 +14,10 @@ pub mod plucker;
 pub mod ray_polygon;
 pub mod slab;
 pub mod sphere;
+pub mod triangle;
 pub mod winding;
 
+use crate::arith::{Fraction, Real};
 use rug::Rational;
 use serde::{Deserialize, Serialize};
 
@@ -63,19 +65,26 @@ impl Location {
     }
 }
 
-/// The exact answer to a query, common to all tests.
-#[derive(Debug, Clone, PartialEq)]
+/// The exact answer to a query, common to all tests: what the fast exact
+/// (robust) forms and the rug reference both produce, and what `check`
+/// prints.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct ExactVerdict {
     /// Hit (3D tests) or inside by the rule (2D tests).
     pub hit: bool,
     /// The exact ray parameter of the hit (the entry for slab), reduced.
-    pub t: Option<Rational>,
+    pub t: Option<Fraction>,
     /// Where the hit lies; see each module for the values it gives.
     pub location: Option<Location>,
     /// The winding number (winding test, and ray_polygon under the winding rule).
     pub winding: Option<i64>,
     /// The number of crossings counted (crossing test, ray_polygon under the crossing rule).
     pub crossings: Option<u64>,
+    /// Triangles and polygons, when the ray meets the plane: whether it
+    /// meets the front face (`D · n < 0`).
+    pub front_face: Option<bool>,
+    /// Slab: the exact exit parameter `tfar` of a hit.
+    pub t_exit: Option<Fraction>,
 }
 
 /// An f32 answer to a query, common to all tests.
@@ -94,12 +103,34 @@ pub struct F32Verdict {
 impl ExactVerdict {
     /// A miss with nothing more to say (fields are filled in as known).
     pub fn miss() -> Self {
+        ExactVerdict::default()
+    }
+
+    /// The decision a robust form makes, with the exact `t` and `t_exit`
+    /// as fractions where the verdict has them.
+    pub fn from_robust<P>(r: &RobustOf<P>, t: Option<Fraction>, t_exit: Option<Fraction>) -> Self {
         ExactVerdict {
-            hit: false,
-            t: None,
-            location: None,
-            winding: None,
-            crossings: None,
+            hit: r.hit,
+            t,
+            location: r.location,
+            winding: r.winding,
+            crossings: r.crossings,
+            front_face: r.front_face,
+            t_exit,
+        }
+    }
+
+    /// The same verdict as the robust form's shape: `t` and `t_exit`
+    /// correctly rounded to `P`.
+    pub fn rounded<P: Real>(&self) -> RobustOf<P> {
+        RobustOf {
+            hit: self.hit,
+            t: self.t.as_ref().map(Fraction::round::<P>),
+            location: self.location,
+            winding: self.winding,
+            crossings: self.crossings,
+            front_face: self.front_face,
+            t_exit: self.t_exit.as_ref().map(Fraction::round::<P>),
         }
     }
 }
@@ -115,17 +146,83 @@ impl F32Verdict {
         }
     }
 
-    /// Whether this answer decides the query as `exact` does: the same hit or
-    /// miss and, where both give one, the same winding number. (For the
-    /// crossing test, the same hit is the same parity.)
-    pub fn agrees(&self, exact: &ExactVerdict) -> bool {
-        self.hit == exact.hit
-            && match (self.winding, exact.winding) {
+    /// Whether this answer decides the query as an exact verdict with
+    /// `hit` and `winding` does: the same hit or miss and, where both give
+    /// one, the same winding number. (For the crossing test, the same hit
+    /// is the same parity.)
+    pub fn agrees_with(&self, hit: bool, winding: Option<i64>) -> bool {
+        self.hit == hit
+            && match (self.winding, winding) {
                 (Some(a), Some(b)) => a == b,
                 _ => true,
             }
     }
+
+    /// [`F32Verdict::agrees_with`] an exact verdict.
+    pub fn agrees(&self, exact: &ExactVerdict) -> bool {
+        self.agrees_with(exact.hit, exact.winding)
+    }
 }
+
+/// Which side of a triangle or polygon counts (a case's `cull`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Cull {
+    /// Two-sided: both faces are hit (the default).
+    #[default]
+    None,
+    /// One-sided: only the front face, where `D · n < 0`, is hit.
+    Back,
+}
+
+/// How a 2D point exactly on an edge or level with a vertex is decided (a
+/// case's `tie`): as the point nudged by an infinitesimal perturbation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tie {
+    /// Nudged by `(−δ, −ε)`, `0 < ε ≪ δ`: a vertex on the ray counts as
+    /// above it, a point on an edge as left of it (the default).
+    #[default]
+    LeftDown,
+    /// Nudged by `(+δ, +ε)`: a vertex on the ray counts as below it, a
+    /// point on an edge as right of it — what PNPOLY-style code decides.
+    RightUp,
+}
+
+/// The conventions under which an exact verdict is decided.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Conventions {
+    /// Triangles and polygons: one- or two-sided.
+    pub cull: Cull,
+    /// 2D tests and ray_polygon's 2D step: the tie rule.
+    pub tie: Tie,
+}
+
+/// The exact verdict as a robust form gives it: every decision exact and
+/// the ray parameters as the nearest floats of precision `P` (ties to
+/// even). Fields a test does not decide are `None`.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RobustOf<P> {
+    /// Hit (3D tests) or inside by the rule (2D tests).
+    pub hit: bool,
+    /// The exact `t` of the hit (the entry for slab), correctly rounded.
+    pub t: Option<P>,
+    /// Where the hit lies (or why a miss is a miss: `parallel`,
+    /// `degenerate`), as [`ExactVerdict::location`].
+    pub location: Option<Location>,
+    /// The winding number (winding test, ray_polygon under the winding rule).
+    pub winding: Option<i64>,
+    /// The number of crossings counted (crossing, ray_polygon under crossing).
+    pub crossings: Option<u64>,
+    /// Triangles and polygons, when the ray meets the plane: whether it
+    /// meets the front face (`D · n < 0`).
+    pub front_face: Option<bool>,
+    /// Slab: the exit parameter `tfar`, correctly rounded.
+    pub t_exit: Option<P>,
+}
+
+/// A robust verdict with t as the nearest f32.
+pub type Robust = RobustOf<f32>;
 
 /// An f32 form of a test: a name, the function, and its certificate.
 pub struct Form<I> {
@@ -144,15 +241,22 @@ pub fn no_bound<I>(_: &I) -> bool {
     false
 }
 
-/// One lecture test as the harness sees it: one statement, decided exactly
-/// and by one or more f32 forms (the first is the form the slides give).
+/// One lecture test as the harness sees it: one statement, decided
+/// exactly by a fast robust form and by the rug reference, and by one or
+/// more f32 forms (the first is the form the slides give).
 pub trait Test {
     /// The query's input.
     type Input;
     /// The name used in case files: `slab`, `crossing`, ….
     const NAME: &'static str;
-    /// Decides the query exactly.
-    fn exact(input: &Self::Input) -> ExactVerdict;
+    /// The robust form: the exact decision, `t` the nearest f32.
+    fn robust(input: &Self::Input, conventions: &Conventions) -> Robust;
+    /// The exact verdict by the fast exact arithmetic, with `t` as a
+    /// reduced fraction.
+    fn exact(input: &Self::Input, conventions: &Conventions) -> ExactVerdict;
+    /// The exact verdict by the independent rug (GMP) reference.
+    #[cfg(feature = "rug")]
+    fn reference(input: &Self::Input, conventions: &Conventions) -> ExactVerdict;
     /// The f32 forms, primary first.
     fn forms() -> &'static [Form<Self::Input>];
 }
@@ -177,24 +281,30 @@ pub(crate) fn in_interval(t: &Rational, tmin: &Rational, tmax: &Option<Rational>
 
 /// A ray against a triangle: the input of the barycentric and Plücker tests.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TriangleInput {
+pub struct TriangleInputOf<F: Real> {
     /// The ray.
-    pub ray: crate::geom::Ray,
+    pub ray: crate::geom::RayOf<F>,
     /// The parameter interval searched.
-    pub interval: crate::geom::Interval,
+    pub interval: crate::geom::IntervalOf<F>,
     /// The triangle.
-    pub triangle: crate::geom::Triangle,
+    pub triangle: crate::geom::TriangleOf<F>,
 }
+
+/// An f32 ray–triangle query.
+pub type TriangleInput = TriangleInputOf<f32>;
 
 /// A 2D point against a polygon: the input of the crossing and winding
-/// tests. Built by [`PointInput::new`], so the point is finite.
+/// tests. Built by [`PointInputOf::new`], so the point is finite.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PointInput {
-    point: glam::Vec2,
-    polygon: crate::geom::Polygon2,
+pub struct PointInputOf<F: Real> {
+    point: F::V2,
+    polygon: crate::geom::Polygon2Of<F>,
 }
 
-impl PointInput {
+/// An f32 point-in-polygon query.
+pub type PointInput = PointInputOf<f32>;
+
+impl<F: Real> PointInputOf<F> {
     /// The query of `point` (finite) against `polygon`.
     ///
     /// ```
@@ -206,19 +316,21 @@ impl PointInput {
     /// assert!(PointInput::new(Vec2::new(f32::NAN, 0.0), tri).is_err());
     /// ```
     pub fn new(
-        point: glam::Vec2,
-        polygon: crate::geom::Polygon2,
+        point: F::V2,
+        polygon: crate::geom::Polygon2Of<F>,
     ) -> Result<Self, crate::geom::GeomError> {
-        crate::geom::finite("point[0]", point.x)?;
-        crate::geom::finite("point[1]", point.y)?;
-        Ok(PointInput { point, polygon })
+        crate::geom::finite("point[0]", point[0])?;
+        crate::geom::finite("point[1]", point[1])?;
+        Ok(PointInputOf { point, polygon })
     }
     /// The point.
-    pub fn point(&self) -> glam::Vec2 {
+    #[inline]
+    pub fn point(&self) -> F::V2 {
         self.point
     }
     /// The polygon.
-    pub fn polygon(&self) -> &crate::geom::Polygon2 {
+    #[inline]
+    pub fn polygon(&self) -> &crate::geom::Polygon2Of<F> {
         &self.polygon
     }
 }

@@ -90,10 +90,9 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
     };
     ExactVerdict {
         hit: t.is_some(),
-        t,
+        t: t.as_ref().map(crate::arith::Fraction::from_rug),
         location,
-        winding: None,
-        crossings: None,
+        ..ExactVerdict::default()
     }
 }
 

@@ -31,10 +31,12 @@
 //! widens it, a known weakness of the Plücker form.
 
 use super::{
-    ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput, exact_interval, in_interval,
+    Conventions, Cull, ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput,
+    TriangleInputOf, in_interval,
 };
+use crate::arith::{Fraction, Real};
 use crate::bound::{cross_products_normal, f64x3, permanent3, sum_of_products};
-use crate::exact::{cross3, dot3, q3, sub3};
+use crate::exact::{cross3, dot3, interval_of, q3_of, sub3};
 use glam::Vec3;
 use rug::Rational;
 use std::cmp::Ordering;
@@ -48,11 +50,11 @@ pub struct ExactSides {
     pub degenerate: bool,
 }
 
-/// The three exact side products.
-pub fn exact_sides(input: &TriangleInput) -> ExactSides {
-    let v = input.triangle.vertices().map(q3);
-    let o = q3(input.ray.origin());
-    let d = q3(input.ray.dir());
+/// The three exact side products (the rug reference).
+pub fn exact_sides<F: Real>(input: &TriangleInputOf<F>) -> ExactSides {
+    let v = input.triangle.vertices().map(q3_of::<F>);
+    let o = q3_of::<F>(input.ray.origin());
+    let d = q3_of::<F>(input.ray.dir());
     let moment = cross3(&o, &d);
     let side =
         |p: usize, r: usize| dot3(&d, &cross3(&v[p], &v[r])) + dot3(&sub3(&v[r], &v[p]), &moment);
@@ -70,8 +72,9 @@ fn signs_hit(signs: [Ordering; 3]) -> bool {
     any_pos != any_neg
 }
 
-/// The exact test.
-pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
+/// The rug reference's verdict; with `cull: back` a back face
+/// (`s₀ + s₁ + s₂ = n · D > 0`) is a miss located nowhere.
+pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
     let sides = exact_sides(input);
     let mut verdict = ExactVerdict::miss();
     let sum = Rational::from(&sides.s[0] + &sides.s[1]) + &sides.s[2];
@@ -83,26 +86,42 @@ pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
         verdict.location = Some(Location::Parallel);
         return verdict;
     }
+    verdict.front_face = Some(sum.is_negative());
+    if cull == Cull::Back && sum.is_positive() {
+        return verdict;
+    }
     let signs = sides.s.each_ref().map(|s| s.cmp0());
     if !signs_hit(signs) {
         return verdict;
     }
-    let [a, b, c] = input.triangle.vertices().map(q3);
+    let [a, b, c] = input.triangle.vertices().map(q3_of::<F>);
     let n = cross3(&sub3(&b, &a), &sub3(&c, &a));
-    let t = dot3(&n, &sub3(&a, &q3(input.ray.origin()))) / sum;
-    let (tmin, tmax) = exact_interval(&input.interval);
+    let t = dot3(&n, &sub3(&a, &q3_of::<F>(input.ray.origin()))) / sum;
+    let (tmin, tmax) = interval_of(&input.interval);
     if !in_interval(&t, &tmin, &tmax) {
         return verdict;
     }
     let zeros = signs.iter().filter(|s| **s == Ordering::Equal).count();
     verdict.hit = true;
-    verdict.t = Some(t);
+    verdict.t = Some(Fraction::from_rug(&t));
     verdict.location = Some(match zeros {
         0 => Location::Interior,
         1 => Location::Edge,
         _ => Location::Vertex,
     });
     verdict
+}
+
+/// The rug reference's verdict, two-sided.
+pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
+    reference_of(input, Cull::None)
+}
+
+/// The robust form: the same exact decision as [`super::barycentric::robust`]
+/// (the statement is the same; see [`super::triangle`]).
+#[inline]
+pub fn robust(input: &TriangleInput) -> crate::query::Robust {
+    super::triangle::robust_f32(input, Cull::None)
 }
 
 /// The f32 side products.
@@ -187,8 +206,15 @@ pub struct Plucker;
 impl Test for Plucker {
     type Input = TriangleInput;
     const NAME: &'static str = "plucker";
-    fn exact(input: &TriangleInput) -> ExactVerdict {
-        exact_verdict(input)
+    fn robust(input: &TriangleInput, c: &Conventions) -> crate::query::Robust {
+        super::triangle::robust_f32(input, c.cull)
+    }
+    fn exact(input: &TriangleInput, c: &Conventions) -> ExactVerdict {
+        super::triangle::exact_verdict(input, c.cull)
+    }
+    #[cfg(feature = "rug")]
+    fn reference(input: &TriangleInput, c: &Conventions) -> ExactVerdict {
+        reference_of(input, c.cull)
     }
     fn forms() -> &'static [Form<TriangleInput>] {
         &[Form {

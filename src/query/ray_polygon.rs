@@ -35,13 +35,16 @@
 //! certified.
 
 use super::crossing::{self, Counts};
-use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval};
+use super::{Cull, ExactVerdict, F32Verdict, Form, Location, RobustOf, Test, in_interval};
+use crate::arith::Real;
+use crate::arith::{Fraction, Int, IntRatio, Scale};
 use crate::bound::{F64_SLACK, Range, U, UNDERFLOW, f64x3, gamma};
-use crate::exact::{QVec2, QVec3, axpy3, cross3, dot3, q3, sub3};
-use crate::geom::{Interval, Polygon3, Ray};
+use crate::exact::{QVec2, QVec3, axpy3, cross3, dot3, interval_of, q3_of, sub3};
+use crate::geom::{IntervalOf, Polygon3Of, RayOf};
 use glam::{Vec2, Vec3};
 use rug::Rational;
 use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
 
 /// Which 2D test decides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -71,16 +74,19 @@ impl Rule {
 
 /// A ray against a 3D polygon.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Input {
+pub struct InputOf<F: Real> {
     /// The ray.
-    pub ray: Ray,
+    pub ray: RayOf<F>,
     /// The parameter interval searched.
-    pub interval: Interval,
+    pub interval: IntervalOf<F>,
     /// The polygon.
-    pub polygon: Polygon3,
+    pub polygon: Polygon3Of<F>,
     /// The 2D rule.
     pub rule: Rule,
 }
+
+/// An f32 ray–polygon query.
+pub type Input = InputOf<f32>;
 
 /// The axis of the largest `|nₖ|`, lowest on a tie.
 fn dominant_axis<T: PartialOrd>(abs: [T; 3]) -> usize {
@@ -113,15 +119,31 @@ pub struct ExactPlaneHit {
     pub polygon2: Vec<QVec2>,
     /// Whether `n_axis < 0` (the projection reverses orientation).
     pub flipped: bool,
+    /// Whether the ray meets the front face (`n · D < 0`).
+    pub front: bool,
 }
 
-/// Ray–plane intersection and projection, exactly. `Err` carries the miss
-/// location (`parallel`, `degenerate`) or `None` for a plane hit outside the
-/// interval.
-pub fn exact_plane(input: &Input) -> Result<ExactPlaneHit, Option<Location>> {
-    let v: Vec<QVec3> = input.polygon.vertices().iter().map(|&p| q3(p)).collect();
-    let o = q3(input.ray.origin());
-    let d = q3(input.ray.dir());
+/// Why the exact plane step found no hit: where the miss lies (`parallel`,
+/// `degenerate`, or none for a plane hit outside the interval or a culled
+/// back face) and, when the ray meets the plane, whether from the front.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaneMiss {
+    /// `parallel`, `degenerate`, or `None`.
+    pub location: Option<Location>,
+    /// `n · D < 0`, when `n · D ≠ 0`.
+    pub front_face: Option<bool>,
+}
+
+/// Ray–plane intersection and projection, exactly (the rug reference).
+pub fn exact_plane<F: Real>(input: &InputOf<F>, cull: Cull) -> Result<ExactPlaneHit, PlaneMiss> {
+    let v: Vec<QVec3> = input
+        .polygon
+        .vertices()
+        .iter()
+        .map(|&p| q3_of::<F>(p))
+        .collect();
+    let o = q3_of::<F>(input.ray.origin());
+    let d = q3_of::<F>(input.ray.dir());
     let mut n: QVec3 = Default::default();
     for i in 0..v.len() {
         let c = cross3(&v[i], &v[(i + 1) % v.len()]);
@@ -129,17 +151,25 @@ pub fn exact_plane(input: &Input) -> Result<ExactPlaneHit, Option<Location>> {
             n[k] += &c[k];
         }
     }
+    let miss = |location, front_face| PlaneMiss {
+        location,
+        front_face,
+    };
     if n.iter().all(|x| x.is_zero()) {
-        return Err(Some(Location::Degenerate));
+        return Err(miss(Some(Location::Degenerate), None));
     }
     let denom = dot3(&n, &d);
     if denom.is_zero() {
-        return Err(Some(Location::Parallel));
+        return Err(miss(Some(Location::Parallel), None));
+    }
+    let front = denom.is_negative();
+    if cull == Cull::Back && !front {
+        return Err(miss(None, Some(false)));
     }
     let t = dot3(&n, &sub3(&v[0], &o)) / denom;
-    let (tmin, tmax) = exact_interval(&input.interval);
+    let (tmin, tmax) = interval_of(&input.interval);
     if !in_interval(&t, &tmin, &tmax) {
-        return Err(None);
+        return Err(miss(None, Some(front)));
     }
     let point = axpy3(&o, &t, &d);
     let axis = dominant_axis(n.each_ref().map(|x| Rational::from(x.abs_ref())));
@@ -153,21 +183,24 @@ pub fn exact_plane(input: &Input) -> Result<ExactPlaneHit, Option<Location>> {
         point2,
         polygon2,
         flipped: n[axis].is_negative(),
+        front,
     })
 }
 
-/// The exact test.
-pub fn exact_verdict(input: &Input) -> ExactVerdict {
+/// The rug reference's verdict under the given conventions.
+pub fn reference_of<F: Real>(input: &InputOf<F>, conventions: &super::Conventions) -> ExactVerdict {
     let mut verdict = ExactVerdict::miss();
-    let plane = match exact_plane(input) {
+    let plane = match exact_plane(input, conventions.cull) {
         Ok(p) => p,
-        Err(location) => {
-            verdict.location = location;
+        Err(m) => {
+            verdict.location = m.location;
+            verdict.front_face = m.front_face;
             return verdict;
         }
     };
-    let e = crossing::exact_counts(&plane.point2, &plane.polygon2);
+    let e = crossing::exact_counts(&plane.point2, &plane.polygon2, conventions.tie);
     let inside = input.rule.inside(&e.counts);
+    verdict.front_face = Some(plane.front);
     verdict.location = if e.at_vertex {
         Some(Location::Vertex)
     } else if e.on_boundary {
@@ -186,9 +219,14 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
     );
     verdict.hit = inside;
     if inside {
-        verdict.t = Some(plane.t);
+        verdict.t = Some(Fraction::from_rug(&plane.t));
     }
     verdict
+}
+
+/// The rug reference's verdict under the default conventions.
+pub fn exact_verdict(input: &Input) -> ExactVerdict {
+    reference_of(input, &super::Conventions::default())
 }
 
 fn fill_counts(
@@ -327,14 +365,331 @@ pub fn textbook_certified(input: &Input) -> bool {
     })
 }
 
+// ------------------------------------------------------------ robust form
+
+/// A ray–polygon query in f64 coordinates (f32 inputs convert exactly):
+/// the polygon as its vertex count and an accessor, so that no copy of it
+/// is made.
+#[derive(Clone, Copy)]
+pub struct Query<V: Fn(usize) -> [f64; 3]> {
+    /// `R`.
+    pub origin: [f64; 3],
+    /// `D`.
+    pub dir: [f64; 3],
+    /// The number of vertices (at least 3).
+    pub n: usize,
+    /// Vertex `i`.
+    pub vertex: V,
+    /// `tmin` (finite).
+    pub tmin: f64,
+    /// `tmax` (finite or `+∞`).
+    pub tmax: f64,
+    /// The 2D rule.
+    pub rule: Rule,
+    /// One- or two-sided, and the 2D tie rule.
+    pub conventions: super::Conventions,
+}
+
+/// The robust verdict and the exact `t` of a hit when asked.
+type Decided<P> = (RobustOf<P>, Option<Fraction>);
+
+/// The verdict of a decided plane hit and 2D count: shared by both stages.
+fn verdict_of<P: Real>(
+    rule: Rule,
+    e: &crossing::ExactCounts,
+    flipped: bool,
+    front: bool,
+    t: impl FnOnce() -> P,
+) -> RobustOf<P> {
+    let inside = rule.inside(&e.counts);
+    let mut r = RobustOf::<P> {
+        front_face: Some(front),
+        ..RobustOf::default()
+    };
+    fill_counts(&mut r.winding, &mut r.crossings, rule, e.counts, flipped);
+    r.location = if e.at_vertex {
+        Some(Location::Vertex)
+    } else if e.on_boundary {
+        Some(Location::Edge)
+    } else if inside {
+        Some(Location::Interior)
+    } else {
+        None
+    };
+    if inside {
+        r.hit = true;
+        r.t = Some(t());
+    }
+    r
+}
+
+/// The f64 filter (module doc: the same enclosures as the f32
+/// certificate, in f64). `None` when some decision is left to the exact stage.
+fn filter<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Query<V>) -> Option<RobustOf<P>> {
+    use crate::arith::filter::{SLACK, TINY, U as U64, gamma as g64, sign};
+    use crate::arith::vec::{cross, dot, sub};
+    let m = q.n;
+    let (o, d) = (q.origin, q.dir);
+    // Newell normal and its per-component bound: each term a product
+    // (rounded for f64 inputs), a difference and up to m − 1 sums.
+    let mut nrm = [0.0f64; 3];
+    let mut perm = [0.0f64; 3];
+    let mut a = (q.vertex)(m - 1);
+    for i in 0..m {
+        let b = (q.vertex)(i);
+        let c = cross(a, b);
+        for k in 0..3 {
+            let (x, y) = ((k + 1) % 3, (k + 2) % 3);
+            nrm[k] += c[k];
+            perm[k] += (a[x] * b[y]).abs() + (b[x] * a[y]).abs();
+        }
+        a = b;
+    }
+    let en = perm.map(|p| g64(m as u32 + 2) * p * SLACK + TINY * 2.0 * m as f64);
+    let axis = dominant_axis(nrm.map(f64::abs));
+    let low = nrm[axis].abs() - en[axis];
+    if !(low > 0.0 && (0..3).all(|c| c == axis || nrm[c].abs() + en[c] < low)) {
+        return None;
+    }
+    let den = dot(nrm, d);
+    let den_err = ((0..3).map(|k| d[k].abs() * en[k]).sum::<f64>()
+        + g64(3) * (0..3).map(|k| (nrm[k] * d[k]).abs()).sum::<f64>())
+        * SLACK
+        + TINY;
+    let front = sign(den, den_err)? < 0;
+    if q.conventions.cull == Cull::Back && !front {
+        return Some(RobustOf {
+            front_face: Some(false),
+            ..RobustOf::default()
+        });
+    }
+    let w = sub((q.vertex)(0), o);
+    let num = dot(nrm, w);
+    let num_err = ((0..3).map(|k| w[k].abs() * en[k]).sum::<f64>() * (1.0 + 2.0 * U64)
+        + g64(4) * (0..3).map(|k| (nrm[k] * w[k]).abs()).sum::<f64>())
+        * SLACK
+        + TINY;
+    let t = num / den;
+    let gap = den.abs() - den_err;
+    let t_err =
+        (num_err / gap + num.abs() * den_err / (gap * den.abs()) + 2.0 * U64 * t.abs()) * SLACK;
+    if !(t.is_finite() && t_err.is_finite()) {
+        return None;
+    }
+    let below = t + t_err < q.tmin;
+    let above = q.tmax != f64::INFINITY && t - t_err > q.tmax;
+    if below || above {
+        return Some(RobustOf {
+            front_face: Some(front),
+            ..RobustOf::default()
+        });
+    }
+    if t - t_err < q.tmin || (q.tmax != f64::INFINITY && t + t_err > q.tmax) {
+        return None;
+    }
+    // The plane point, projected, and its error radius per coordinate.
+    let (i, j) = kept(axis);
+    let p = [o[i] + t * d[i], o[j] + t * d[j]];
+    let r = [
+        (d[i].abs() * t_err + g64(2) * (o[i].abs() + (t * d[i]).abs())) * SLACK + TINY,
+        (d[j].abs() * t_err + g64(2) * (o[j].abs() + (t * d[j]).abs())) * SLACK + TINY,
+    ];
+    let v2 = |k: usize| {
+        let v = (q.vertex)(k);
+        [v[i], v[j]]
+    };
+    let side = |k: usize| {
+        let v = v2(k);
+        Some([
+            sign(v[0] - p[0], r[0] * SLACK)?,
+            sign(v[1] - p[1], r[1] * SLACK)?,
+        ])
+    };
+    let orient = |ka: usize, kb: usize| {
+        let (a, b) = (v2(ka), v2(kb));
+        let t1 = (a[0] - p[0]) * (b[1] - p[1]);
+        let t2 = (a[1] - p[1]) * (b[0] - p[0]);
+        let bound = (g64(4) * (t1.abs() + t2.abs())
+            + (b[0] - a[0]).abs() * r[1]
+            + (b[1] - a[1]).abs() * r[0])
+            * SLACK
+            + TINY;
+        sign(t1 - t2, bound)
+    };
+    let e = crossing::count_with(m, q.conventions.tie, side, orient)?;
+    let known_t = crate::arith::certain_round::<P>(t, t_err);
+    if q.rule.inside(&e.counts) && known_t.is_none() {
+        return None;
+    }
+    Some(verdict_of(q.rule, &e, nrm[axis] < 0.0, front, || {
+        known_t.expect("checked above")
+    }))
+}
+
+fn exact_run<N: Int, P: Real, V: Fn(usize) -> [f64; 3]>(
+    q: &Query<V>,
+    s: &Scale,
+    fraction: bool,
+) -> Decided<P> {
+    use crate::arith::vec::{add, cross, dot, is_zero, sub};
+    let m = q.n;
+    let v = |k: usize| s.int3::<N>((q.vertex)(k));
+    let mut nrm = [N::ZERO; 3];
+    for k in 0..m {
+        nrm = add(nrm, cross(v(k), v((k + 1) % m)));
+    }
+    if is_zero(nrm) {
+        return (
+            RobustOf {
+                location: Some(Location::Degenerate),
+                ..RobustOf::default()
+            },
+            None,
+        );
+    }
+    let (o, d) = (s.int3::<N>(q.origin), s.int3::<N>(q.dir));
+    let mut den = dot(nrm, d);
+    if den.is_zero() {
+        return (
+            RobustOf {
+                location: Some(Location::Parallel),
+                ..RobustOf::default()
+            },
+            None,
+        );
+    }
+    let front = den.signum() < 0;
+    let miss = RobustOf::<P> {
+        front_face: Some(front),
+        ..RobustOf::default()
+    };
+    if q.conventions.cull == Cull::Back && !front {
+        return (miss, None);
+    }
+    let mut num = dot(nrm, sub(v(0), o));
+    if front {
+        (num, den) = (-num, -den);
+    }
+    let t = IntRatio::new(num, den);
+    let tr = t.ratio();
+    let inside = tr.cmp_float(q.tmin) != Ordering::Less
+        && (q.tmax == f64::INFINITY || tr.cmp_float(q.tmax) != Ordering::Greater);
+    if !inside {
+        return (miss, None);
+    }
+    // |n_k| compared exactly; the lowest axis on a tie.
+    let abs = |x: N| if x.signum() < 0 { -x } else { x };
+    let mut axis = 0;
+    for c in 1..3 {
+        if (abs(nrm[c]) - abs(nrm[axis])).signum() > 0 {
+            axis = c;
+        }
+    }
+    let (i, j) = kept(axis);
+    // The plane point is NP / den (den > 0).
+    let np = [o[i] * den + num * d[i], o[j] * den + num * d[j]];
+    let v2 = |k: usize| {
+        let x = v(k);
+        [x[i], x[j]]
+    };
+    let side = |k: usize| {
+        let x = v2(k);
+        Some([(x[0] * den - np[0]).signum(), (x[1] * den - np[1]).signum()])
+    };
+    let orient = |ka: usize, kb: usize| {
+        let (a, b) = (v2(ka), v2(kb));
+        let ab = a[0] * b[1] - a[1] * b[0];
+        let e = [b[0] - a[0], b[1] - a[1]];
+        Some((den * ab + (e[0] * np[1] - e[1] * np[0])).signum())
+    };
+    let e = crossing::count_with(m, q.conventions.tie, side, orient).expect("exact oracles");
+    let r = verdict_of(q.rule, &e, nrm[axis].signum() < 0, front, || {
+        tr.round::<P>()
+    });
+    let f = (fraction && r.hit).then(|| Fraction::from_ints(num, den));
+    (r, f)
+}
+
+fn exact_stage<P: Real, V: Fn(usize) -> [f64; 3]>(
+    q: &Query<V>,
+    fraction: bool,
+) -> Option<Decided<P>> {
+    let s = Scale::of(
+        q.origin
+            .into_iter()
+            .chain(q.dir)
+            .chain((0..q.n).flat_map(|k| (q.vertex)(k))),
+    );
+    // Module doc of the robust form: 5w + L + 8 bits, L = ⌈log2 n⌉ + 1.
+    let l = usize::BITS - q.n.leading_zeros() + 1;
+    crate::with_width!(5 * s.w() + l + 8, |N| Some(exact_run::<N, P, V>(q, &s, fraction)), else None)
+}
+
+/// The ray–polygon test decided exactly, `t` correctly rounded to `P`:
+/// the f64 filter, then the exact stage for what it leaves undecided.
+/// `None` only for f64 inputs spread beyond the widest integer type.
+///
+/// The exact stage works on integers over the query's common exponent
+/// (`|X| < 2^w`): the Newell normal below `2^(2w+L)` (`L = ⌈log2 n⌉ + 1`),
+/// `n · D` and `n · (v₀ − R)` below `2^(3w+L+3)`, the plane point as
+/// `NP / den` with `NP` below `2^(4w+L+4)`, its coordinate comparisons
+/// `v·den − NP`, and the projected orientation as
+/// `den · (a × b) + (b − a) × NP` (`= den · orient(P, a, b)`, degree 5)
+/// below `2^(5w+L+7)`.
+pub fn robust_query<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Query<V>) -> Option<RobustOf<P>> {
+    filter::<P, V>(q).or_else(|| exact_stage::<P, V>(q, false).map(|x| x.0))
+}
+
+/// The exact stage alone (no filter), with the exact `t` of a hit as a
+/// fraction when `fraction`.
+pub fn robust_exact<P: Real, V: Fn(usize) -> [f64; 3]>(
+    q: &Query<V>,
+    fraction: bool,
+) -> Option<Decided<P>> {
+    exact_stage::<P, V>(q, fraction)
+}
+
+/// The robust query of an input of any precision.
+pub fn query_of<F: Real>(
+    input: &InputOf<F>,
+    conventions: super::Conventions,
+) -> Query<impl Fn(usize) -> [f64; 3] + '_> {
+    use crate::arith::real::v3_f64;
+    let v = input.polygon.vertices();
+    Query {
+        origin: v3_f64::<F>(input.ray.origin()),
+        dir: v3_f64::<F>(input.ray.dir()),
+        n: v.len(),
+        vertex: move |k| v3_f64::<F>(v[k]),
+        tmin: input.interval.tmin().to_f64(),
+        tmax: input.interval.tmax().to_f64(),
+        rule: input.rule,
+        conventions,
+    }
+}
+
+/// The robust form under the default conventions: the exact verdict,
+/// `t` the f32 nearest to the exact plane parameter.
+pub fn robust(input: &Input) -> crate::query::Robust {
+    robust_query::<f32, _>(&query_of(input, super::Conventions::default()))
+        .expect("f32 inputs always fit the exact stage")
+}
+
 /// Decides an [`Input`] by plane hit and 2D test.
 pub struct RayPolygon;
 
 impl Test for RayPolygon {
     type Input = Input;
     const NAME: &'static str = "ray_polygon";
-    fn exact(input: &Input) -> ExactVerdict {
-        exact_verdict(input)
+    fn robust(input: &Input, c: &super::Conventions) -> crate::query::Robust {
+        robust_query::<f32, _>(&query_of(input, *c)).expect("f32 inputs always fit")
+    }
+    fn exact(input: &Input, c: &super::Conventions) -> ExactVerdict {
+        exact_verdict_of(input, c)
+    }
+    #[cfg(feature = "rug")]
+    fn reference(input: &Input, c: &super::Conventions) -> ExactVerdict {
+        reference_of(input, c)
     }
     fn forms() -> &'static [Form<Input>] {
         &[Form {
@@ -343,4 +698,27 @@ impl Test for RayPolygon {
             certified: textbook_certified,
         }]
     }
+}
+
+/// The exact verdict of an input of any precision by the fast exact
+/// arithmetic, `t` as a fraction.
+pub fn exact_verdict_of<F: Real>(input: &InputOf<F>, c: &super::Conventions) -> ExactVerdict {
+    let q = query_of(input, *c);
+    match robust_query::<F, _>(&q) {
+        Some(r) if !r.hit => ExactVerdict::from_robust(&r, None, None),
+        _ => match robust_exact::<F, _>(&q, true) {
+            Some((r, t)) => ExactVerdict::from_robust(&r, t, None),
+            None => fallback(input, c),
+        },
+    }
+}
+
+#[cfg(feature = "rug")]
+fn fallback<F: Real>(input: &InputOf<F>, c: &super::Conventions) -> ExactVerdict {
+    reference_of(input, c)
+}
+
+#[cfg(not(feature = "rug"))]
+fn fallback<F: Real>(_: &InputOf<F>, _: &super::Conventions) -> ExactVerdict {
+    panic!("f64 inputs spread over more than 400 binades need the rug feature")
 }

@@ -59,23 +59,28 @@
 //! assert_eq!(slab::textbook(&input).unwrap().tnear, 1.0);
 //! ```
 
-use super::{ExactVerdict, F32Verdict, Form, Location, Test, exact_interval, in_interval};
+use super::{ExactVerdict, F32Verdict, Form, Location, RobustOf, Test, in_interval};
+use crate::arith::Real;
+use crate::arith::{Fraction, Int, IntRatio, Scaled};
 use crate::bound::{Range, UNDERFLOW, gamma};
-use crate::exact::q3;
-use crate::geom::{Aabb, Interval, Ray};
+use crate::exact::{interval_of, q3_of};
+use crate::geom::{Aabb, AabbOf, Interval, IntervalOf, Ray, RayOf};
 use glam::Vec3;
 use rug::Rational;
 
 /// A slab query.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Input {
+pub struct InputOf<F: Real> {
     /// The ray.
-    pub ray: Ray,
+    pub ray: RayOf<F>,
     /// The parameter interval searched.
-    pub interval: Interval,
+    pub interval: IntervalOf<F>,
     /// The box.
-    pub aabb: Aabb,
+    pub aabb: AabbOf<F>,
 }
+
+/// An f32 slab query.
+pub type Input = InputOf<f32>;
 
 /// An exact hit: entry and exit parameters, and where the entry lies.
 #[derive(Debug, Clone, PartialEq)]
@@ -97,13 +102,13 @@ pub struct Hit {
     pub tfar: f32,
 }
 
-/// The slab test in exact rational arithmetic.
-pub fn exact(input: &Input) -> Option<ExactHit> {
-    let (tmin, tmax) = exact_interval(&input.interval);
-    let o = q3(input.ray.origin());
-    let d = q3(input.ray.dir());
-    let lo = q3(input.aabb.min());
-    let hi = q3(input.aabb.max());
+/// The slab test in exact rational arithmetic (the rug reference).
+pub fn exact<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
+    let (tmin, tmax) = interval_of(&input.interval);
+    let o = q3_of::<F>(input.ray.origin());
+    let d = q3_of::<F>(input.ray.dir());
+    let lo = q3_of::<F>(input.aabb.min());
+    let hi = q3_of::<F>(input.aabb.max());
     let mut tnear = tmin;
     let mut tfar = tmax;
     for i in 0..3 {
@@ -178,12 +183,12 @@ fn point_in_box(
 /// the intersection points inside the closed box, plus `tmin` and `tmax`
 /// when their points are inside; the smallest and largest kept `t` are the
 /// entry and exit.
-pub fn exact_naive(input: &Input) -> Option<ExactHit> {
-    let (tmin, tmax) = exact_interval(&input.interval);
-    let o = q3(input.ray.origin());
-    let d = q3(input.ray.dir());
-    let lo = q3(input.aabb.min());
-    let hi = q3(input.aabb.max());
+pub fn exact_naive<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
+    let (tmin, tmax) = interval_of(&input.interval);
+    let o = q3_of::<F>(input.ray.origin());
+    let d = q3_of::<F>(input.ray.dir());
+    let lo = q3_of::<F>(input.aabb.min());
+    let hi = q3_of::<F>(input.aabb.max());
     let mut candidates: Vec<Rational> = Vec::with_capacity(8);
     candidates.push(tmin.clone());
     if let Some(m) = &tmax {
@@ -432,6 +437,287 @@ pub fn fast_certified(input: &Input) -> bool {
     ends.decided().is_some()
 }
 
+// ------------------------------------------------------------ robust form
+
+/// A slab query in f64 coordinates (f32 inputs convert exactly).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Query {
+    /// `R`.
+    pub origin: [f64; 3],
+    /// `D`.
+    pub dir: [f64; 3],
+    /// The box's lower corner.
+    pub min: [f64; 3],
+    /// The box's upper corner.
+    pub max: [f64; 3],
+    /// `tmin` (finite).
+    pub tmin: f64,
+    /// `tmax` (finite or `+∞`).
+    pub tmax: f64,
+}
+
+impl Query {
+    /// The query of a slab input of any precision.
+    pub fn of<F: Real>(input: &InputOf<F>) -> Query {
+        use crate::arith::real::v3_f64;
+        Query {
+            origin: v3_f64::<F>(input.ray.origin()),
+            dir: v3_f64::<F>(input.ray.dir()),
+            min: v3_f64::<F>(input.aabb.min()),
+            max: v3_f64::<F>(input.aabb.max()),
+            tmin: input.interval.tmin().to_f64(),
+            tmax: input.interval.tmax().to_f64(),
+        }
+    }
+}
+
+/// The entry and exit of a hit, and how many face planes the entry lies on.
+#[derive(Debug, Clone, Copy)]
+struct Decision<E> {
+    near: E,
+    far: E,
+    planes: usize,
+}
+
+/// The slab algorithm over any representation `E` of a parameter, given
+/// its slab ends and an order `cmp` that may decline (`None`) to compare:
+/// written once for the filter (enclosures) and the exact stage (exact
+/// ratios). `Some(None)` is a miss; `None` means a comparison was declined.
+fn decide_slab<E: Copy>(
+    q: &Query,
+    param: impl Fn(f64) -> E,
+    plane: impl Fn(usize, f64) -> E,
+    cmp: impl Fn(&E, &E) -> Option<std::cmp::Ordering>,
+) -> Option<Option<Decision<E>>> {
+    use std::cmp::Ordering::{Equal, Greater, Less};
+    let mut near = param(q.tmin);
+    let mut far = (q.tmax != f64::INFINITY).then(|| param(q.tmax));
+    let mut ends = [None; 3];
+    for (i, slot) in ends.iter_mut().enumerate() {
+        if q.dir[i] == 0.0 {
+            if q.origin[i] < q.min[i] || q.origin[i] > q.max[i] {
+                return Some(None);
+            }
+            continue;
+        }
+        let (lo, hi) = (plane(i, q.min[i]), plane(i, q.max[i]));
+        let (entry, exit) = if cmp(&lo, &hi)? == Greater {
+            (hi, lo)
+        } else {
+            (lo, hi)
+        };
+        *slot = Some((lo, hi));
+        if cmp(&entry, &near)? == Greater {
+            near = entry;
+        }
+        if far.is_none() || cmp(&exit, far.as_ref()?)? == Less {
+            far = Some(exit);
+        }
+    }
+    // D ≠ 0, so some axis bounded the exit.
+    let far = far?;
+    if cmp(&near, &far)? == Greater {
+        return Some(None);
+    }
+    let mut planes = 0;
+    for (i, end) in ends.iter().enumerate() {
+        let on = match end {
+            None => q.origin[i] == q.min[i] || q.origin[i] == q.max[i],
+            Some((lo, hi)) => cmp(&near, lo)? == Equal || cmp(&near, hi)? == Equal,
+        };
+        planes += usize::from(on);
+    }
+    Some(Some(Decision { near, far, planes }))
+}
+
+fn location_of(planes: usize) -> Location {
+    match planes {
+        0 => Location::Interior,
+        1 => Location::Face,
+        2 => Location::Edge,
+        _ => Location::Corner,
+    }
+}
+
+/// An enclosure `t̂ ± err` of a parameter (`err = 0`: exactly `t̂`).
+#[derive(Debug, Clone, Copy)]
+struct Enclosed {
+    t: f64,
+    err: f64,
+}
+
+fn filter<P: Real>(q: &Query) -> Option<RobustOf<P>> {
+    use crate::arith::filter::{SLACK, TINY, U};
+    use std::cmp::Ordering;
+    // t = (X − R) / D: two roundings, γ₃ |t̂| after the division, plus an
+    // underflow step for f64 inputs.
+    let plane = |i: usize, x: f64| {
+        let t = (x - q.origin[i]) / q.dir[i];
+        Enclosed {
+            t,
+            err: 3.0 * U * SLACK * t.abs() + TINY,
+        }
+    };
+    let param = |t: f64| Enclosed { t, err: 0.0 };
+    let cmp = |a: &Enclosed, b: &Enclosed| -> Option<Ordering> {
+        if !(a.t.is_finite() && b.t.is_finite()) {
+            return None;
+        }
+        if a.err == 0.0 && b.err == 0.0 {
+            return a.t.partial_cmp(&b.t);
+        }
+        if a.t + a.err < b.t - b.err {
+            Some(Ordering::Less)
+        } else if a.t - a.err > b.t + b.err {
+            Some(Ordering::Greater)
+        } else {
+            None
+        }
+    };
+    let decided = decide_slab(q, param, plane, cmp)?;
+    let Some(d) = decided else {
+        return Some(RobustOf::default());
+    };
+    let round = |e: Enclosed| {
+        if e.err == 0.0 {
+            Some(P::from_f64(e.t))
+        } else {
+            crate::arith::certain_round::<P>(e.t, e.err)
+        }
+    };
+    Some(RobustOf {
+        hit: true,
+        t: Some(round(d.near)?),
+        t_exit: Some(round(d.far)?),
+        location: Some(location_of(d.planes)),
+        ..RobustOf::default()
+    })
+}
+
+/// An exact parameter: a float (`tmin`, `tmax`) or a slab end `num / den`
+/// with `den > 0`.
+#[derive(Debug, Clone, Copy)]
+enum Exact<N> {
+    Param(f64),
+    Plane(N, N),
+}
+
+fn exact_cmp<N: Int>(a: &Exact<N>, b: &Exact<N>) -> std::cmp::Ordering {
+    match (a, b) {
+        (Exact::Param(x), Exact::Param(y)) => x.partial_cmp(y).expect("finite parameters"),
+        (Exact::Plane(n, d), Exact::Param(y)) => IntRatio::new(*n, *d).ratio().cmp_float(*y),
+        (Exact::Param(x), Exact::Plane(n, d)) => {
+            IntRatio::new(*n, *d).ratio().cmp_float(*x).reverse()
+        }
+        // Both denominators positive: compare cross products.
+        (Exact::Plane(n1, d1), Exact::Plane(n2, d2)) => {
+            let diff = *n1 * *d2 - *n2 * *d1;
+            diff.signum().cmp(&0)
+        }
+    }
+}
+
+fn exact_round<N: Int, P: Real>(e: &Exact<N>) -> P {
+    match e {
+        Exact::Param(x) => P::from_f64(*x),
+        Exact::Plane(n, d) => IntRatio::new(*n, *d).ratio().round::<P>(),
+    }
+}
+
+fn exact_fraction<N: Int>(e: &Exact<N>) -> Fraction {
+    match e {
+        Exact::Param(x) => Fraction::from_float(*x),
+        Exact::Plane(n, d) => Fraction::from_ints(*n, *d),
+    }
+}
+
+/// The robust verdict and, when `fractions`, the exact entry and exit.
+type ExactResult<P> = (RobustOf<P>, Option<(Fraction, Fraction)>);
+
+fn exact_stage<P: Real>(q: &Query, fractions: bool) -> Option<ExactResult<P>> {
+    fn run<N: Int, P: Real>(q: &Query, s: &Scaled<12>, fractions: bool) -> ExactResult<P> {
+        let o = s.get3::<N>(0);
+        let d = s.get3::<N>(3);
+        let plane = |i: usize, x: f64| {
+            let k = if x == q.min[i] { 6 } else { 9 };
+            let (num, den) = (s.get::<N>(k + i) - o[i], d[i]);
+            if den.signum() < 0 {
+                Exact::Plane(-num, -den)
+            } else {
+                Exact::Plane(num, den)
+            }
+        };
+        let decided = decide_slab(q, Exact::Param, plane, |a, b| Some(exact_cmp(a, b)))
+            .expect("exact comparisons never decline");
+        match decided {
+            None => (RobustOf::default(), None),
+            Some(d) => (
+                RobustOf {
+                    hit: true,
+                    t: Some(exact_round::<N, P>(&d.near)),
+                    t_exit: Some(exact_round::<N, P>(&d.far)),
+                    location: Some(location_of(d.planes)),
+                    ..RobustOf::default()
+                },
+                fractions.then(|| (exact_fraction(&d.near), exact_fraction(&d.far))),
+            ),
+        }
+    }
+    let s = Scaled::new([
+        q.origin[0],
+        q.origin[1],
+        q.origin[2],
+        q.dir[0],
+        q.dir[1],
+        q.dir[2],
+        q.min[0],
+        q.min[1],
+        q.min[2],
+        q.max[0],
+        q.max[1],
+        q.max[2],
+    ]);
+    // Differences below 2^(w+1), cross products of two ends below 2^(2w+2).
+    crate::with_width!(2 * s.w() + 3, |N| Some(run::<N, P>(q, &s, fractions)), else None)
+}
+
+/// The slab test decided exactly, `tnear` and `tfar` correctly rounded to
+/// `P`: the f64 filter, then the exact stage for what it cannot decide.
+/// `None` only for f64 inputs spread beyond the widest integer type.
+#[inline]
+pub fn robust_query<P: Real>(q: &Query) -> Option<RobustOf<P>> {
+    filter::<P>(q).or_else(|| exact_stage::<P>(q, false).map(|x| x.0))
+}
+
+/// The exact stage alone (no filter), with the exact `tnear`, `tfar` as
+/// fractions when `fractions`.
+pub fn robust_exact<P: Real>(q: &Query, fractions: bool) -> Option<ExactResult<P>> {
+    exact_stage::<P>(q, fractions)
+}
+
+/// The robust form: the exact verdict of the closed box, `tnear` (in
+/// [`RobustOf::t`]) and `tfar` (in [`RobustOf::t_exit`]) the f32 nearest
+/// to the exact values.
+///
+/// ```
+/// use rayproof::geom::{Aabb, Interval, Ray};
+/// use rayproof::query::{slab, Location};
+/// use glam::Vec3;
+/// let input = slab::Input {
+///     ray: Ray::new(Vec3::new(0.0, 1.0, 0.0), Vec3::X).unwrap(), // along the top face
+///     interval: Interval::default(),
+///     aabb: Aabb::new(Vec3::new(1.0, -1.0, -1.0), Vec3::new(2.0, 1.0, 1.0)).unwrap(),
+/// };
+/// let v = slab::robust(&input);
+/// assert!(v.hit);
+/// assert_eq!((v.t, v.t_exit), (Some(1.0), Some(2.0)));
+/// assert_eq!(v.location, Some(Location::Edge));
+/// ```
+#[inline]
+pub fn robust(input: &Input) -> crate::query::Robust {
+    robust_query::<f32>(&Query::of(input)).expect("f32 inputs always fit the exact stage")
+}
+
 /// Decides [`Input`] exactly and with the textbook and fast f32 forms.
 pub struct Slab;
 
@@ -439,21 +725,52 @@ fn verdict(hit: Option<Hit>) -> F32Verdict {
     F32Verdict::hit_at(hit.map(|h| h.tnear))
 }
 
-/// The exact verdict of a hit record, shared by both exact forms.
+/// The exact verdict of a rug hit record, shared by both rug forms.
 pub fn exact_verdict(hit: Option<ExactHit>) -> ExactVerdict {
     ExactVerdict {
         hit: hit.is_some(),
         location: hit.as_ref().map(|h| h.location),
-        t: hit.map(|h| h.tnear),
-        winding: None,
-        crossings: None,
+        t: hit.as_ref().map(|h| Fraction::from_rug(&h.tnear)),
+        t_exit: hit.as_ref().map(|h| Fraction::from_rug(&h.tfar)),
+        ..ExactVerdict::default()
     }
+}
+
+/// The exact verdict of an input of any precision by the fast exact
+/// arithmetic, `t` and `t_exit` as fractions.
+pub fn exact_verdict_of<F: Real>(input: &InputOf<F>) -> ExactVerdict {
+    let q = Query::of(input);
+    match robust_query::<F>(&q) {
+        Some(r) if !r.hit => ExactVerdict::from_robust(&r, None, None),
+        _ => match robust_exact::<F>(&q, true) {
+            Some((r, Some((t, t_exit)))) => ExactVerdict::from_robust(&r, Some(t), Some(t_exit)),
+            Some((r, None)) => ExactVerdict::from_robust(&r, None, None),
+            None => fallback(input),
+        },
+    }
+}
+
+#[cfg(feature = "rug")]
+fn fallback<F: Real>(input: &InputOf<F>) -> ExactVerdict {
+    exact_verdict(exact(input))
+}
+
+#[cfg(not(feature = "rug"))]
+fn fallback<F: Real>(_: &InputOf<F>) -> ExactVerdict {
+    panic!("f64 inputs spread over more than 1000 binades need the rug feature")
 }
 
 impl Test for Slab {
     type Input = Input;
     const NAME: &'static str = "slab";
-    fn exact(input: &Input) -> ExactVerdict {
+    fn robust(input: &Input, _: &super::Conventions) -> crate::query::Robust {
+        robust(input)
+    }
+    fn exact(input: &Input, _: &super::Conventions) -> ExactVerdict {
+        exact_verdict_of(input)
+    }
+    #[cfg(feature = "rug")]
+    fn reference(input: &Input, _: &super::Conventions) -> ExactVerdict {
         exact_verdict(exact(input))
     }
     fn forms() -> &'static [Form<Input>] {

@@ -421,9 +421,8 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
     ExactVerdict {
         hit: hit.is_some(),
         location: hit.as_ref().map(|h| h.location),
-        t: hit.and_then(|h| h.t.as_rational().cloned()),
-        winding: None,
-        crossings: None,
+        t: hit.and_then(|h| h.t.as_rational().map(crate::arith::Fraction::from_rug)),
+        ..ExactVerdict::default()
     }
 }
 

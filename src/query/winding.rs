@@ -26,7 +26,7 @@
 //!   and the answer is arbitrary. No bound in terms of distance is claimed.
 
 use super::crossing;
-use super::{ExactVerdict, F32Verdict, Form, PointInput, Test};
+use super::{Conventions, ExactVerdict, F32Verdict, Form, PointInput, Robust, Test, Tie};
 use glam::Vec2;
 
 /// The textbook f32 signed-crossing count.
@@ -34,9 +34,14 @@ pub fn textbook(input: &PointInput) -> i64 {
     crossing::textbook(input).winding
 }
 
-/// The exact winding number under the tie rules.
+/// The exact winding number under the default tie rules (the rug reference).
 pub fn exact(input: &PointInput) -> i64 {
     crossing::exact(input).winding
+}
+
+/// The robust form: the exact winding number and location.
+pub fn robust(input: &PointInput) -> Robust {
+    crossing::verdict_of(&crossing::robust_of(input, Tie::LeftDown), true)
 }
 
 /// The winding number of the polygon whose `i`-th of `n` vertices is
@@ -77,16 +82,16 @@ pub struct Winding;
 impl Test for Winding {
     type Input = PointInput;
     const NAME: &'static str = "winding";
-    fn exact(input: &PointInput) -> ExactVerdict {
-        let e = crossing::exact_full(input);
-        let hit = e.counts.winding != 0;
-        ExactVerdict {
-            hit,
-            t: None,
-            location: Some(crossing::location(&e, hit)),
-            winding: Some(e.counts.winding),
-            crossings: None,
-        }
+    fn robust(input: &PointInput, c: &Conventions) -> Robust {
+        crossing::verdict_of(&crossing::robust_of(input, c.tie), true)
+    }
+    fn exact(input: &PointInput, c: &Conventions) -> ExactVerdict {
+        ExactVerdict::from_robust(&Self::robust(input, c), None, None)
+    }
+    #[cfg(feature = "rug")]
+    fn reference(input: &PointInput, c: &Conventions) -> ExactVerdict {
+        let e = crossing::exact_full(input, c.tie);
+        ExactVerdict::from_robust(&crossing::verdict_of(&e, true), None, None)
     }
     fn forms() -> &'static [Form<PointInput>] {
         &[

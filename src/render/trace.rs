@@ -371,7 +371,7 @@ impl<'w> Tracer<'w> {
                     }
                     TriangleTest::Plucker => {
                         let v = plucker::exact_verdict(&input);
-                        Some((Surd::rational(v.t?), v.location?)).filter(|_| v.hit)
+                        Some((Surd::rational(v.t?.to_rug()), v.location?)).filter(|_| v.hit)
                     }
                 }
             }
@@ -380,7 +380,7 @@ impl<'w> Tracer<'w> {
                 input.ray = ray;
                 input.interval = interval;
                 let v = ray_polygon::exact_verdict(input);
-                Some((Surd::rational(v.t?), v.location?)).filter(|_| v.hit)
+                Some((Surd::rational(v.t?.to_rug()), v.location?)).filter(|_| v.hit)
             }
             Shape::Box(aabb) => slab::exact(&slab::Input {
                 ray,

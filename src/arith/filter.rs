@@ -1,0 +1,78 @@
+//! The filter stage's error bounds: f64 evaluation of f32 (or f64) inputs.
+//!
+//! A robust form first evaluates its quantities in f64 and encloses each
+//! true value by the classical forward bound for a sum of products
+//! (Higham, *Accuracy and Stability of Numerical Algorithms*, §3.1): a
+//! quantity whose every term passes through at most `n` roundings is
+//! within `γₙ · P` of the computed value, `γₙ = n u / (1 − n u)`,
+//! `u = 2^-53`, where `P` is the same expression evaluated on absolute
+//! values (the *permanent*). The static forms of the bounds replace `P` by
+//! `T · M^d` (`T` terms of degree `d`, `M` the largest input magnitude),
+//! a few operations per query; each constant is derived next to the
+//! expression it bounds.
+//!
+//! With f32 inputs nothing underflows or overflows in f64: every product
+//! of up to seven f32 values is a multiple of `2^-1043` and below `2^900`.
+//! f64 inputs can do both, so every bound carries an absolute
+//! [`TINY`] term for underflow, and a non-finite value or bound sends the
+//! query to the exact stage.
+
+/// The unit roundoff of f64, `2^-53`.
+pub const U: f64 = 1.0 / 9_007_199_254_740_992.0;
+
+/// `γₙ = n u / (1 − n u)`, the relative error of `n` chained f64 roundings.
+pub const fn gamma(n: u32) -> f64 {
+    let nu = n as f64 * U;
+    nu / (1.0 - nu)
+}
+
+/// Relative slack for the rounding of the bound computation itself (a
+/// bound is a product of at most eight f64 values).
+pub const SLACK: f64 = 1.0 + 16.0 * U;
+
+/// An absolute error per f64 operation whose result may be subnormal:
+/// half the smallest subnormal, rounded up to it, times a safety factor.
+pub const TINY: f64 = 64.0 * 5e-324;
+
+/// Whether the sign of `x`, known to within `bound`, is certain; the sign
+/// then (`-1` or `1`; a filter never certifies zero).
+#[inline(always)]
+pub fn sign(x: f64, bound: f64) -> Option<i8> {
+    if x > bound {
+        Some(1)
+    } else if x < -bound {
+        Some(-1)
+    } else {
+        None
+    }
+}
+
+/// The largest absolute component of some vectors.
+#[inline(always)]
+pub fn max_abs<const N: usize>(vs: &[[f64; 3]; N]) -> f64 {
+    let mut m = 0.0f64;
+    for v in vs {
+        m = m.max(v[0].abs()).max(v[1].abs()).max(v[2].abs());
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gamma_grows_linearly_in_the_unit_roundoff() {
+        assert!(gamma(1) > U && gamma(1) < 1.000_001 * U);
+        assert!(gamma(7) > 7.0 * U && gamma(7) < 7.000_001 * U);
+        const { assert!(TINY > 0.0 && TINY < 1e-300) };
+    }
+
+    #[test]
+    fn a_sign_inside_the_bound_is_not_certified() {
+        assert_eq!(sign(1.0, 0.5), Some(1));
+        assert_eq!(sign(-1.0, 0.5), Some(-1));
+        assert_eq!(sign(0.0, 0.0), None);
+        assert_eq!(sign(0.4, 0.5), None);
+    }
+}

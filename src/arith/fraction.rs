@@ -1,0 +1,253 @@
+//! Exact rational values as verdicts print them: reduced fractions `p/q`.
+//!
+//! A [`Fraction`] is what an exact verdict's `t` is. The fast exact stage
+//! builds one from its integer numerator and denominator only when a
+//! verdict asks for it (a command that prints `p/q`); the rug reference
+//! oracle converts its `rug::Rational`s to this type so that the two can
+//! be compared. Pure Rust (`num-bigint`), so it exists in builds without
+//! GMP.
+
+use super::real::Real;
+use super::round::Ratio;
+use super::scaled::split;
+use super::wide::{Int, MAX_LIMBS};
+use num_bigint::{BigInt, BigUint, Sign};
+use num_integer::Integer;
+use std::cmp::Ordering;
+use std::fmt;
+
+/// A rational number in lowest terms, with a positive denominator.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct Fraction {
+    num: BigInt,
+    den: BigUint,
+}
+
+impl Fraction {
+    /// `num / den` reduced; `None` when `den` is zero.
+    pub fn new(num: BigInt, den: BigInt) -> Option<Fraction> {
+        if den.sign() == Sign::NoSign {
+            return None;
+        }
+        let negative = (num.sign() == Sign::Minus) != (den.sign() == Sign::Minus);
+        let (n, d) = (num.magnitude().clone(), den.magnitude().clone());
+        let g = n.gcd(&d);
+        let (n, d) = if g > BigUint::from(1u32) {
+            (n / &g, d / &g)
+        } else {
+            (n, d)
+        };
+        let sign = if n == BigUint::ZERO {
+            Sign::NoSign
+        } else if negative {
+            Sign::Minus
+        } else {
+            Sign::Plus
+        };
+        Some(Fraction {
+            num: BigInt::from_biguint(sign, n),
+            den: d,
+        })
+    }
+
+    /// The integer `n`.
+    pub fn from_int(n: i64) -> Fraction {
+        Fraction {
+            num: BigInt::from(n),
+            den: BigUint::from(1u32),
+        }
+    }
+
+    /// The exact value of a finite float.
+    ///
+    /// ```
+    /// use rayproof::arith::Fraction;
+    /// assert_eq!(Fraction::from_float(0.1f32 as f64).to_string(), "13421773/134217728");
+    /// assert_eq!(Fraction::from_float(-3.0).to_string(), "-3/1");
+    /// ```
+    pub fn from_float(x: f64) -> Fraction {
+        let Some((m, e, negative)) = split(x) else {
+            return Fraction::from_int(0);
+        };
+        let m = BigInt::from(m);
+        let m = if negative { -m } else { m };
+        if e >= 0 {
+            Fraction {
+                num: m << e as usize,
+                den: BigUint::from(1u32),
+            }
+        } else {
+            Fraction {
+                num: m,
+                den: BigUint::from(1u32) << (-e) as usize,
+            }
+        }
+    }
+
+    /// `num / den` for exact-stage integers (`den ≠ 0`).
+    pub fn from_ints<N: Int>(num: N, den: N) -> Fraction {
+        let big = |x: N| {
+            let mut limbs = [0u64; MAX_LIMBS];
+            let n = x.magnitude(&mut limbs);
+            let sign = match x.signum() {
+                -1 => Sign::Minus,
+                0 => Sign::NoSign,
+                _ => Sign::Plus,
+            };
+            BigInt::from_biguint(sign, BigUint::from_slice(&to_u32(&limbs[..n])))
+        };
+        Fraction::new(big(num), big(den)).expect("the exact stage never divides by zero")
+    }
+
+    /// Reads `"p/q"` or `"p"` (decimal integers, optional sign on `p`).
+    pub fn parse(s: &str) -> Option<Fraction> {
+        let (p, q) = s.split_once('/').unwrap_or((s, "1"));
+        let p: BigInt = p.trim().parse().ok()?;
+        let q: BigInt = q.trim().parse().ok()?;
+        Fraction::new(p, q)
+    }
+
+    /// The numerator.
+    pub fn numer(&self) -> &BigInt {
+        &self.num
+    }
+
+    /// The (positive) denominator.
+    pub fn denom(&self) -> &BigUint {
+        &self.den
+    }
+
+    /// The sign: `-1`, `0` or `1`.
+    pub fn signum(&self) -> i8 {
+        match self.num.sign() {
+            Sign::Minus => -1,
+            Sign::NoSign => 0,
+            Sign::Plus => 1,
+        }
+    }
+
+    fn with_ratio<T>(&self, f: impl FnOnce(Ratio) -> T) -> T {
+        let num = to_u64(&self.num.magnitude().to_u32_digits());
+        let den = to_u64(&self.den.to_u32_digits());
+        f(Ratio {
+            negative: self.num.sign() == Sign::Minus,
+            num: &num,
+            den: &den,
+        })
+    }
+
+    /// The nearest float of precision `F`, ties to even (±∞ on overflow).
+    ///
+    /// ```
+    /// use rayproof::arith::Fraction;
+    /// let third = Fraction::parse("1/3").unwrap();
+    /// assert_eq!(third.round::<f32>(), 1.0f32 / 3.0);
+    /// assert_eq!(third.round::<f64>(), 1.0f64 / 3.0);
+    /// ```
+    pub fn round<F: Real>(&self) -> F {
+        self.with_ratio(|r| r.round::<F>())
+    }
+
+    /// Compares with a finite float, exactly.
+    pub fn cmp_float(&self, x: f64) -> Ordering {
+        self.with_ratio(|r| r.cmp_float(x))
+    }
+
+    /// An f64 approximation.
+    pub fn approx(&self) -> f64 {
+        self.with_ratio(|r| r.approx())
+    }
+}
+
+impl PartialOrd for Fraction {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Fraction {
+    fn cmp(&self, other: &Self) -> Ordering {
+        let a = &self.num * BigInt::from(other.den.clone());
+        let b = &other.num * BigInt::from(self.den.clone());
+        a.cmp(&b)
+    }
+}
+
+impl fmt::Display for Fraction {
+    /// `p/q`, the denominator always written.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}/{}", self.num, self.den)
+    }
+}
+
+fn to_u32(limbs: &[u64]) -> Vec<u32> {
+    limbs
+        .iter()
+        .flat_map(|&l| [l as u32, (l >> 32) as u32])
+        .collect()
+}
+
+fn to_u64(digits: &[u32]) -> Vec<u64> {
+    let v: Vec<u64> = digits
+        .chunks(2)
+        .map(|c| u64::from(c[0]) | c.get(1).map_or(0, |&h| u64::from(h) << 32))
+        .collect();
+    if v.is_empty() { vec![0] } else { v }
+}
+
+#[cfg(feature = "rug")]
+mod rug_conv {
+    use super::Fraction;
+    use num_bigint::BigInt;
+
+    impl Fraction {
+        /// The value of a rug rational (the reference oracle's results).
+        pub fn from_rug(r: &rug::Rational) -> Fraction {
+            let p: BigInt = r.numer().to_string().parse().expect("an integer");
+            let q: BigInt = r.denom().to_string().parse().expect("an integer");
+            Fraction::new(p, q).expect("a rug denominator is positive")
+        }
+
+        /// The value as a rug rational.
+        pub fn to_rug(&self) -> rug::Rational {
+            let p = rug::Integer::from_str_radix(&self.numer().to_string(), 10).expect("int");
+            let q = rug::Integer::from_str_radix(&self.denom().to_string(), 10).expect("int");
+            rug::Rational::from((p, q))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fractions_reduce_and_keep_the_sign_on_the_numerator() {
+        let f = Fraction::new(BigInt::from(6), BigInt::from(-4)).unwrap();
+        assert_eq!(f.to_string(), "-3/2");
+        assert_eq!(Fraction::parse("-3/2"), Some(f.clone()));
+        assert_eq!(Fraction::parse("0/5").unwrap().to_string(), "0/1");
+        assert_eq!(Fraction::parse("1/0"), None);
+        assert!(Fraction::parse("-3/2").unwrap() < Fraction::from_int(-1));
+        assert_eq!(f.round::<f32>(), -1.5);
+        assert_eq!(f.cmp_float(-1.5), Ordering::Equal);
+    }
+
+    #[test]
+    fn exact_stage_integers_become_the_reduced_fraction() {
+        assert_eq!(Fraction::from_ints::<i128>(-10, 4).to_string(), "-5/2");
+        let big = crate::arith::Wide::<4>::from_parts(1, false, 130);
+        let two = crate::arith::Wide::<4>::from_parts(1, false, 1);
+        let f = Fraction::from_ints(big, two);
+        assert_eq!(f, Fraction::from_float(2f64.powi(129)));
+    }
+
+    #[cfg(feature = "rug")]
+    #[test]
+    fn rug_rationals_convert_both_ways() {
+        let r = rug::Rational::from((-22, 7));
+        let f = Fraction::from_rug(&r);
+        assert_eq!(f.to_string(), "-22/7");
+        assert_eq!(f.to_rug(), r);
+    }
+}

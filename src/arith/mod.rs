@@ -1,0 +1,105 @@
+//! Number types: the floating-point precisions forms compute in, and the
+//! fast exact arithmetic of the robust forms.
+//!
+//! # Two kinds of number, each written against once
+//!
+//! * [`Real`] (`f32`, `f64`): the precision of an f32 or f64 *form*. A
+//!   textbook form is written once over `F: Real` and instantiated in both
+//!   precisions; the f32 instance computes exactly what the slides write.
+//! * [`Int`] (`i128`, [`Wide<L>`]): the exact stage of a *robust* form. An
+//!   exact formula (an edge function, a determinant, an orientation) is
+//!   written once over `N: Int` and instantiated at the narrowest width
+//!   its bit bound allows ([`with_width!`]).
+//!
+//! # Why integers over a common exponent, not floating-point expansions
+//!
+//! Every quantity a test decides on is a polynomial of low degree in its
+//! inputs. Shewchuk's expansions (two-sum, two-product) represent such
+//! values exactly as sums of f64 components, but their length grows with
+//! every product (a 3×3 determinant of differences needs up to 192
+//! components before compression), which forces either heap buffers or
+//! hand-written fixed-size code for each predicate, and their
+//! `two_product` needs FMA (absent from the x86-64 baseline) or Dekker's
+//! 17-flop split. With f32 (or f64) inputs there is a simpler exact
+//! representation: scaled by the query's smallest exponent, every
+//! coordinate is an integer ([`Scaled`]), and a degree-`d` polynomial of
+//! `w`-bit integers with `T` terms is an integer below `T · 2^(d(w+1))`.
+//! Fixed-width two's-complement arithmetic at that width is exact, costs
+//! a known number of machine multiplications, allocates nothing, and is
+//! generic over the width. A query spread over a few binades (the
+//! overwhelmingly common case, and the exact zeros of rays through
+//! vertices and edges) has `w ≤ 40`, where a degree-3 determinant fits
+//! `i128`: a handful of 64×64→128-bit multiplications. The extremes of the
+//! f32 range (`w ≤ 277`, subnormals included) need `Wide<16>`, still
+//! exact, at a cost that grows with the width.
+//!
+//! The error-free transformations that matter are thus: (1) the exact
+//! split of a float into odd integer significand and exponent
+//! ([`scaled::split`]); (2) integer `+ − ×`, exact below the stated bit
+//! bound; (3) the exact comparison of a ratio `num/den` with a float
+//! `m · 2^e` as the sign of `num − m·den·2^e` ([`Ratio::cmp_float`]),
+//! which is all that correct rounding needs ([`Ratio::round`]).
+//!
+//! # Adaptive evaluation
+//!
+//! A robust form evaluates in f64 first, with an error bound per quantity
+//! ([`filter`]); only the decisions the bound cannot make go to the exact
+//! stage. A filter never certifies an exact zero, so rays through vertices
+//! and edges always take the exact stage: for them it is a few dozen
+//! integer multiplications, tens of nanoseconds.
+//!
+//! The rug (GMP) implementations of each test stay as the independent
+//! reference oracle: different formulas over a different arithmetic,
+//! cross-checked against the fast exact forms in the tests, the fuzz
+//! targets and the campaign.
+
+pub mod filter;
+pub mod fraction;
+pub mod real;
+pub mod round;
+pub mod scaled;
+pub mod vec;
+pub mod wide;
+
+pub use fraction::Fraction;
+pub use real::{Real, Vec2Like, Vec3Like};
+pub use round::{Ratio, certain_round};
+pub use scaled::{Scale, Scaled, split};
+pub use wide::{Int, MAX_LIMBS, Wide};
+
+/// The exact ratio `num / den` of two exact-stage integers, with its
+/// magnitudes held on the stack, ready to compare or round.
+pub struct IntRatio {
+    negative: bool,
+    num: [u64; MAX_LIMBS],
+    nl: usize,
+    den: [u64; MAX_LIMBS],
+    dl: usize,
+}
+
+impl IntRatio {
+    /// `num / den`; `den` must not be zero.
+    #[inline]
+    pub fn new<N: Int>(num: N, den: N) -> IntRatio {
+        let mut r = IntRatio {
+            negative: (num.signum() < 0) != (den.signum() < 0),
+            num: [0; MAX_LIMBS],
+            nl: 0,
+            den: [0; MAX_LIMBS],
+            dl: 0,
+        };
+        r.nl = num.magnitude(&mut r.num).max(1);
+        r.dl = den.magnitude(&mut r.den).max(1);
+        r
+    }
+
+    /// The borrowed [`Ratio`].
+    #[inline]
+    pub fn ratio(&self) -> Ratio<'_> {
+        Ratio {
+            negative: self.negative,
+            num: &self.num[..self.nl],
+            den: &self.den[..self.dl],
+        }
+    }
+}

@@ -1,0 +1,209 @@
+//! Exact integers from floating-point inputs, by a common exponent.
+//!
+//! Every finite float (f32 or f64; an f32 is handled as the f64 it converts
+//! to exactly) is `±m · 2^e` with an odd integer `m` (or zero). For the
+//! coordinates of one query let `E` be the smallest such `e` and `w` the
+//! number of bits from `2^E` up to the highest set bit of any of them:
+//! then every coordinate is `X · 2^E` with an integer `|X| < 2^w`, and a
+//! homogeneous polynomial of degree `d` in the coordinates is `2^(dE)`
+//! times the same polynomial in the integers `X`. Its sign, and the ratio
+//! of two such polynomials of equal degree (a ray parameter `t`), are
+//! therefore decided exactly by integer arithmetic on the `X`, at a width
+//! that [`Scaled::w`] and the polynomial's degree bound.
+//!
+//! For f32 inputs `w ≤ 277` (from `2^-149` up to `2^127`'s bit); inputs
+//! spread over a few binades, as almost every query is, give `w ≤ 40`,
+//! where a degree-3 quantity fits the machine's `i128`.
+
+use super::wide::Int;
+
+/// `x = ±m · 2^e` with `m` odd: `(m, e, negative)`, or `None` for `±0`.
+/// `x` must be finite.
+#[inline]
+pub fn split(x: f64) -> Option<(u64, i32, bool)> {
+    if x == 0.0 {
+        return None;
+    }
+    let bits = x.to_bits();
+    let negative = bits >> 63 != 0;
+    let exp = ((bits >> 52) & 0x7ff) as i32;
+    let frac = bits & ((1u64 << 52) - 1);
+    let (m, e) = if exp == 0 {
+        (frac, -1074)
+    } else {
+        (frac | (1u64 << 52), exp - 1075)
+    };
+    let tz = m.trailing_zeros();
+    Some((m >> tz, e + tz as i32, negative))
+}
+
+/// The coordinates of one query as integers over a common exponent.
+#[derive(Debug, Clone, Copy)]
+pub struct Scaled<const K: usize> {
+    parts: [(u64, i32, bool); K],
+    exponent: i32,
+    w: u32,
+}
+
+impl<const K: usize> Scaled<K> {
+    /// The scaling of `values` (all finite).
+    #[inline]
+    pub fn new(values: [f64; K]) -> Self {
+        let mut parts = [(0u64, 0i32, false); K];
+        let mut lo = i32::MAX;
+        let mut hi = i32::MIN;
+        for (p, &x) in parts.iter_mut().zip(values.iter()) {
+            if let Some((m, e, neg)) = split(x) {
+                *p = (m, e, neg);
+                lo = lo.min(e);
+                hi = hi.max(e + (63 - m.leading_zeros() as i32));
+            }
+        }
+        let (exponent, w) = if lo == i32::MAX {
+            (0, 0)
+        } else {
+            (lo, (hi - lo + 1) as u32)
+        };
+        Scaled { parts, exponent, w }
+    }
+
+    /// Bits of the largest integer: every `|X| < 2^w`.
+    #[inline]
+    pub fn w(&self) -> u32 {
+        self.w
+    }
+
+    /// The common exponent `E`: value `i` is `X_i · 2^E`.
+    #[inline]
+    pub fn exponent(&self) -> i32 {
+        self.exponent
+    }
+
+    /// Value `i` as the integer `X_i`.
+    #[inline]
+    pub fn get<N: Int>(&self, i: usize) -> N {
+        let (m, e, neg) = self.parts[i];
+        if m == 0 {
+            N::ZERO
+        } else {
+            N::from_parts(m, neg, (e - self.exponent) as u32)
+        }
+    }
+
+    /// Values `i, i+1, i+2` as integers.
+    #[inline]
+    pub fn get3<N: Int>(&self, i: usize) -> [N; 3] {
+        [self.get(i), self.get(i + 1), self.get(i + 2)]
+    }
+}
+
+/// The common exponent of any number of values, streamed (no storage):
+/// [`Scale::int`] splits a value again when it is needed.
+#[derive(Debug, Clone, Copy)]
+pub struct Scale {
+    exponent: i32,
+    w: u32,
+}
+
+impl Scale {
+    /// The scaling of `values` (all finite).
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Scale {
+        let (mut lo, mut hi) = (i32::MAX, i32::MIN);
+        for x in values {
+            if let Some((m, e, _)) = split(x) {
+                lo = lo.min(e);
+                hi = hi.max(e + (63 - m.leading_zeros() as i32));
+            }
+        }
+        if lo == i32::MAX {
+            Scale { exponent: 0, w: 0 }
+        } else {
+            Scale {
+                exponent: lo,
+                w: (hi - lo + 1) as u32,
+            }
+        }
+    }
+
+    /// Bits of the largest integer.
+    pub fn w(&self) -> u32 {
+        self.w
+    }
+
+    /// `x` (one of the values scaled) as the integer `x · 2^-E`.
+    #[inline]
+    pub fn int<N: Int>(&self, x: f64) -> N {
+        match split(x) {
+            None => N::ZERO,
+            Some((m, e, neg)) => N::from_parts(m, neg, (e - self.exponent) as u32),
+        }
+    }
+
+    /// A 3-vector of scaled values as integers.
+    #[inline]
+    pub fn int3<N: Int>(&self, v: [f64; 3]) -> [N; 3] {
+        [self.int(v[0]), self.int(v[1]), self.int(v[2])]
+    }
+}
+
+/// Runs `$body` with `$N` bound to the narrowest exact integer type of at
+/// least `$bits` bits (`i128`, then `Wide<4>`, `Wide<8>`, `Wide<16>`,
+/// `Wide<24>`, `Wide<32>`), or evaluates `$else` when none is wide enough.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! with_width {
+    ($bits:expr, |$N:ident| $body:expr, else $fallback:expr) => {{
+        let bits: u32 = $bits;
+        if bits <= 128 {
+            type $N = i128;
+            $body
+        } else if bits <= 256 {
+            type $N = $crate::arith::Wide<4>;
+            $body
+        } else if bits <= 512 {
+            type $N = $crate::arith::Wide<8>;
+            $body
+        } else if bits <= 1024 {
+            type $N = $crate::arith::Wide<16>;
+            $body
+        } else if bits <= 1536 {
+            type $N = $crate::arith::Wide<24>;
+            $body
+        } else if bits <= 2048 {
+            type $N = $crate::arith::Wide<32>;
+            $body
+        } else {
+            $fallback
+        }
+    }};
+}
+pub use with_width;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_finds_the_odd_mantissa_of_every_kind_of_float() {
+        assert_eq!(split(0.0), None);
+        assert_eq!(split(-0.0), None);
+        assert_eq!(split(1.0), Some((1, 0, false)));
+        assert_eq!(split(-6.0), Some((3, 1, true)));
+        assert_eq!(split(0.1f32 as f64), Some((13421773, -27, false)));
+        assert_eq!(split(f64::from(f32::from_bits(1))), Some((1, -149, false)));
+        assert_eq!(split(f64::from_bits(1)), Some((1, -1074, false)));
+        let (m, e, _) = split(f64::from(f32::MAX)).unwrap();
+        assert_eq!((m, e), ((1 << 24) - 1, 104));
+    }
+
+    #[test]
+    fn a_query_spanning_the_whole_f32_range_needs_277_bits() {
+        let s = Scaled::new([f64::from(f32::from_bits(1)), f64::from(f32::MAX), 0.0]);
+        assert_eq!(s.exponent(), -149);
+        assert_eq!(s.w(), 277);
+        let s = Scaled::new([0.5, 3.0, -0.25]);
+        assert_eq!((s.exponent(), s.w()), (-2, 4));
+        assert_eq!(s.get::<i128>(1), 12);
+        assert_eq!(s.get::<i128>(2), -1);
+    }
+}

@@ -1,0 +1,349 @@
+//! The closed ray–triangle test decided robustly: the robust form of both
+//! [`super::barycentric`] and [`super::plucker`], which state the same
+//! decision (a hit on the **closed** triangle; `|A| = D · n = 0` a miss,
+//! located `degenerate` when `n = 0`, else `parallel`).
+//!
+//! # The formula (a third one)
+//!
+//! With the vertices taken relative to the ray origin, `A = a − R`,
+//! `B = b − R`, `C = c − R`, the three edge functions
+//!
+//! ```text
+//! e_a = D · (B × C),   e_b = D · (C × A),   e_c = D · (A × B)
+//! ```
+//!
+//! are the signed volumes of the ray direction with each edge seen from
+//! `R` (the Plücker side products of the edges, up to sign). Their sum is
+//! `D · n` with `n = (b − a) × (c − a) = A×B + B×C + C×A`, and
+//! `α, β, γ = e_a, e_b, e_c / (D · n)` are the barycentric coordinates of
+//! the ray's plane hit. The hit parameter is `t = A · (B × C) / (D · n)`.
+//! So the closed triangle is hit iff `D · n ≠ 0`, no `e` has the sign
+//! opposite to `D · n`, and `tmin ≤ t ≤ tmax`; the location is `interior`,
+//! `edge` or `vertex` by the number of zero `e`s. With `cull: back` the hit
+//! must also meet the front face, `D · n < 0`; a back face is then a miss
+//! (location none). This formulation shares no code with Cramer's rule
+//! (the barycentric reference) or the Plücker lines of the edges (the
+//! Plücker reference); the three are cross-checked everywhere.
+//!
+//! # Filter stage (f64)
+//!
+//! `ẽ = fl(D · (B̃ × C̃))` with `B̃ = fl(b − R)`: each of the six terms
+//! `Dᵢ Bⱼ Cₖ` passes two input roundings, the product, the cross
+//! product's subtraction, the product with `Dᵢ` and at most two sums:
+//! seven roundings, so `|ẽ − e| ≤ γ₇ · 6 · |D|∞ · M²` with `M` the largest
+//! `|Aᵢ|, |Bᵢ|, |Cᵢ|` ([`E_BOUND`]). The volume `A · (B × C)` has one more
+//! input rounding: `γ₈ · 6 · M³` ([`V_BOUND`]). The sum of the three `ẽ`
+//! adds their three errors and `γ₂ Σ|ẽ|`. A decision whose value is
+//! farther from zero (or from `tmin`, `tmax`, or an f32 rounding midpoint
+//! for `t`) than its bound is certain; the others go to the exact stage.
+//!
+//! # Exact stage
+//!
+//! The 15 coordinates as integers over a common exponent
+//! ([`crate::arith::Scaled`], `|X| < 2^w`): differences below `2^(w+1)`,
+//! cross products below `2^(2w+3)`, each `e` below `2^(3w+5)`, their sum
+//! below `2^(3w+7)`, so everything fits `3w + 8` bits: `i128` up to
+//! `w = 40`, [`crate::arith::Wide`] beyond (`w ≤ 277` for any f32 input).
+
+use super::{Cull, Location, RobustOf};
+use crate::arith::filter::{SLACK, TINY, gamma, max_abs, sign};
+use crate::arith::vec::{add, cross, dot, is_zero, sub};
+use crate::arith::{Fraction, Int, IntRatio, Real, Scaled, certain_round};
+use std::cmp::Ordering;
+
+/// `|ẽ − e| ≤ E_BOUND · |D|∞ · M²` (module doc).
+pub const E_BOUND: f64 = 6.0 * gamma(7) * SLACK;
+/// `|Ṽ − V| ≤ V_BOUND · M³` (module doc).
+pub const V_BOUND: f64 = 6.0 * gamma(8) * SLACK;
+
+/// A ray–triangle query in f64 coordinates (f32 inputs convert exactly).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Query {
+    /// `R`.
+    pub origin: [f64; 3],
+    /// `D`.
+    pub dir: [f64; 3],
+    /// `a, b, c`.
+    pub vertices: [[f64; 3]; 3],
+    /// `tmin` (finite).
+    pub tmin: f64,
+    /// `tmax` (finite or `+∞`).
+    pub tmax: f64,
+    /// One- or two-sided.
+    pub cull: Cull,
+}
+
+/// The exact quantities, as integers over the query's common exponent.
+struct Exact<N> {
+    e: [N; 3],
+    sum: N,
+    volume: N,
+    degenerate: bool,
+}
+
+impl Query {
+    fn scaled(&self) -> Scaled<15> {
+        let [a, b, c] = self.vertices;
+        let (o, d) = (self.origin, self.dir);
+        Scaled::new([
+            o[0], o[1], o[2], d[0], d[1], d[2], a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1],
+            c[2],
+        ])
+    }
+}
+
+fn exact_parts<N: Int>(s: &Scaled<15>) -> Exact<N> {
+    let o = s.get3::<N>(0);
+    let d = s.get3::<N>(3);
+    let a = sub(s.get3::<N>(6), o);
+    let b = sub(s.get3::<N>(9), o);
+    let c = sub(s.get3::<N>(12), o);
+    let (bc, ca, ab) = (cross(b, c), cross(c, a), cross(a, b));
+    let e = [dot(d, bc), dot(d, ca), dot(d, ab)];
+    Exact {
+        e,
+        sum: e[0] + e[1] + e[2],
+        volume: dot(a, bc),
+        degenerate: is_zero(add(add(bc, ca), ab)),
+    }
+}
+
+/// What the exact stage decided, and the exact `t` when asked.
+struct ExactOutcome<P> {
+    robust: RobustOf<P>,
+    fraction: Option<Fraction>,
+}
+
+fn decide_exact<N: Int, P: Real>(
+    q: &Query,
+    x: Exact<N>,
+    known_t: Option<P>,
+    fraction: bool,
+) -> ExactOutcome<P> {
+    let mut r = RobustOf::<P>::default();
+    let s = x.sum.signum();
+    if s == 0 {
+        r.location = Some(if x.degenerate {
+            Location::Degenerate
+        } else {
+            Location::Parallel
+        });
+        return ExactOutcome {
+            robust: r,
+            fraction: None,
+        };
+    }
+    r.front_face = Some(s < 0);
+    if q.cull == Cull::Back && s > 0 {
+        return ExactOutcome {
+            robust: r,
+            fraction: None,
+        };
+    }
+    let signs = x.e.map(|e| e.signum());
+    if signs.contains(&-s) {
+        return ExactOutcome {
+            robust: r,
+            fraction: None,
+        };
+    }
+    let ratio = IntRatio::new(x.volume, x.sum);
+    let t = ratio.ratio();
+    let inside = t.cmp_float(q.tmin) != Ordering::Less
+        && (q.tmax == f64::INFINITY || t.cmp_float(q.tmax) != Ordering::Greater);
+    if !inside {
+        return ExactOutcome {
+            robust: r,
+            fraction: None,
+        };
+    }
+    let zeros = signs.iter().filter(|&&x| x == 0).count();
+    r.hit = true;
+    r.location = Some(match zeros {
+        0 => Location::Interior,
+        1 => Location::Edge,
+        _ => Location::Vertex,
+    });
+    r.t = Some(known_t.unwrap_or_else(|| t.round::<P>()));
+    ExactOutcome {
+        robust: r,
+        fraction: fraction.then(|| Fraction::from_ints(x.volume, x.sum)),
+    }
+}
+
+/// Runs the exact stage at the width the query needs.
+fn exact_stage<P: Real>(q: &Query, known_t: Option<P>, fraction: bool) -> Option<ExactOutcome<P>> {
+    let s = q.scaled();
+    crate::with_width!(3 * s.w() + 8, |N| Some(decide_exact::<N, P>(
+        q,
+        exact_parts::<N>(&s),
+        known_t,
+        fraction
+    )), else None)
+}
+
+/// The filter's view: decided, or which parts are left to the exact stage.
+enum Filtered<P> {
+    /// Everything decided.
+    Done(RobustOf<P>),
+    /// Undecided; `t` is the certified rounding when the filter found it.
+    Exact(Option<P>),
+}
+
+#[inline(always)]
+fn filter<P: Real>(q: &Query) -> Filtered<P> {
+    let o = q.origin;
+    let d = q.dir;
+    let a = sub(q.vertices[0], o);
+    let b = sub(q.vertices[1], o);
+    let c = sub(q.vertices[2], o);
+    let bc = cross(b, c);
+    let e = [dot(d, bc), dot(d, cross(c, a)), dot(d, cross(a, b))];
+    let m = max_abs(&[a, b, c]);
+    let md = max_abs(&[d]);
+    let eb = E_BOUND * md * m * m + TINY * (1.0 + md);
+    let sum = e[0] + e[1] + e[2];
+    let sb = (3.0 * eb + gamma(2) * (e[0].abs() + e[1].abs() + e[2].abs())) * SLACK;
+    if !(eb.is_finite() && sb.is_finite() && sum.is_finite()) {
+        return Filtered::Exact(None);
+    }
+    let Some(s) = sign(sum, sb) else {
+        return Filtered::Exact(None);
+    };
+    let front = Some(s < 0);
+    if q.cull == Cull::Back && s > 0 {
+        return Filtered::Done(RobustOf {
+            front_face: front,
+            ..RobustOf::default()
+        });
+    }
+    let signs = [sign(e[0], eb), sign(e[1], eb), sign(e[2], eb)];
+    if signs.contains(&Some(-s)) {
+        return Filtered::Done(RobustOf {
+            front_face: front,
+            ..RobustOf::default()
+        });
+    }
+    // t = V / sum, with |V − Ṽ| ≤ vb and |sum − s̃| ≤ sb < |s̃|.
+    let v = dot(a, bc);
+    let vb = V_BOUND * m * m * m + TINY * (1.0 + m);
+    let t = v / sum;
+    let gap = sum.abs() - sb;
+    let err =
+        (vb / gap + v.abs() * sb / (gap * sum.abs()) + 2.0 * crate::arith::filter::U * t.abs())
+            * SLACK;
+    let known_t = certain_round::<P>(t, err);
+    let inside_min = if t - err >= q.tmin {
+        Some(true)
+    } else if t + err < q.tmin {
+        Some(false)
+    } else {
+        None
+    };
+    let inside_max = if q.tmax == f64::INFINITY || t + err <= q.tmax {
+        Some(true)
+    } else if t - err > q.tmax {
+        Some(false)
+    } else {
+        None
+    };
+    if inside_min == Some(false) || inside_max == Some(false) {
+        return Filtered::Done(RobustOf {
+            front_face: front,
+            ..RobustOf::default()
+        });
+    }
+    if inside_min.is_none() || inside_max.is_none() || !signs.iter().all(|x| *x == Some(s)) {
+        return Filtered::Exact(known_t);
+    }
+    match known_t {
+        Some(t) => Filtered::Done(RobustOf {
+            hit: true,
+            t: Some(t),
+            location: Some(Location::Interior),
+            front_face: front,
+            ..RobustOf::default()
+        }),
+        None => Filtered::Exact(None),
+    }
+}
+
+/// Decides the query exactly, `t` correctly rounded to `P`: the f64
+/// filter first, the exact stage only for what it leaves undecided.
+/// `None` only for f64 inputs spread over more than 680 binades, beyond
+/// the widest exact integer type.
+#[inline]
+pub fn robust<P: Real>(q: &Query) -> Option<RobustOf<P>> {
+    match filter::<P>(q) {
+        Filtered::Done(r) => Some(r),
+        Filtered::Exact(known_t) => exact_stage(q, known_t, false).map(|x| x.robust),
+    }
+}
+
+/// The exact stage alone, without the filter (for benchmarks and
+/// cross-checks), optionally with the exact `t` as a fraction.
+pub fn exact<P: Real>(q: &Query, fraction: bool) -> Option<(RobustOf<P>, Option<Fraction>)> {
+    exact_stage(q, None, fraction).map(|x| (x.robust, x.fraction))
+}
+
+/// The robust verdict and, on a hit, the exact `t` as a reduced fraction
+/// (what `check` and `judge` print): the filter decides, the exact stage
+/// supplies the fraction.
+pub fn robust_with_fraction<P: Real>(q: &Query) -> Option<(RobustOf<P>, Option<Fraction>)> {
+    match filter::<P>(q) {
+        Filtered::Done(r) if !r.hit => Some((r, None)),
+        Filtered::Done(r) => exact_stage(q, r.t, true).map(|x| (x.robust, x.fraction)),
+        Filtered::Exact(known_t) => exact_stage(q, known_t, true).map(|x| (x.robust, x.fraction)),
+    }
+}
+
+/// The robust query of a triangle input of any precision.
+#[inline]
+pub fn query_of<F: Real>(input: &super::TriangleInputOf<F>, cull: Cull) -> Query {
+    use crate::arith::real::v3_f64;
+    let [a, b, c] = input.triangle.vertices();
+    Query {
+        origin: v3_f64::<F>(input.ray.origin()),
+        dir: v3_f64::<F>(input.ray.dir()),
+        vertices: [v3_f64::<F>(a), v3_f64::<F>(b), v3_f64::<F>(c)],
+        tmin: input.interval.tmin().to_f64(),
+        tmax: input.interval.tmax().to_f64(),
+        cull,
+    }
+}
+
+/// The robust form of an f32 triangle input: the exact verdict, `t` the
+/// nearest f32.
+#[inline]
+pub fn robust_f32(input: &super::TriangleInput, cull: Cull) -> super::Robust {
+    robust::<f32>(&query_of(input, cull)).expect("f32 inputs always fit the exact stage")
+}
+
+/// The exact verdict of a triangle input of any precision (the fast exact
+/// arithmetic), `t` as a fraction.
+pub fn exact_verdict<F: Real>(
+    input: &super::TriangleInputOf<F>,
+    cull: Cull,
+) -> super::ExactVerdict {
+    let q = query_of(input, cull);
+    let (r, t) = robust_with_fraction::<F>(&q).unwrap_or_else(|| reference_fallback(input, cull));
+    super::ExactVerdict::from_robust(&r, t, None)
+}
+
+#[cfg(feature = "rug")]
+fn reference_fallback<F: Real>(
+    input: &super::TriangleInputOf<F>,
+    cull: Cull,
+) -> (RobustOf<F>, Option<Fraction>) {
+    let v = super::barycentric::reference_of(input, cull);
+    let r = v.rounded::<F>();
+    (r, v.t)
+}
+
+#[cfg(not(feature = "rug"))]
+fn reference_fallback<F: Real>(
+    _: &super::TriangleInputOf<F>,
+    _: Cull,
+) -> (RobustOf<F>, Option<Fraction>) {
+    panic!("f64 inputs spread over more than 680 binades need the rug feature")
+}
