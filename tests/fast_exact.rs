@@ -73,7 +73,9 @@ fn coord() -> BoxedStrategy<f32> {
 }
 
 fn v3() -> BoxedStrategy<Vec3> {
-    [coord(), coord(), coord()].prop_map(Vec3::from_array).boxed()
+    [coord(), coord(), coord()]
+        .prop_map(Vec3::from_array)
+        .boxed()
 }
 
 fn v2() -> BoxedStrategy<Vec2> {
@@ -108,7 +110,13 @@ fn agree(q: &Query) -> Result<(), TestCaseError> {
         let reference = q.reference_with(&c);
         let fast = q.exact_with(&c);
         prop_assert_eq!(&fast, &reference, "{:?} under {:?}", q, c);
-        prop_assert_eq!(q.robust_with(&c), reference.rounded::<f32>(), "{:?} under {:?}", q, c);
+        prop_assert_eq!(
+            q.robust_with(&c),
+            reference.rounded::<f32>(),
+            "{:?} under {:?}",
+            q,
+            c
+        );
     }
     Ok(())
 }
@@ -219,7 +227,9 @@ fn coord64() -> BoxedStrategy<f64> {
 }
 
 fn d3() -> BoxedStrategy<DVec3> {
-    [coord64(), coord64(), coord64()].prop_map(DVec3::from_array).boxed()
+    [coord64(), coord64(), coord64()]
+        .prop_map(DVec3::from_array)
+        .boxed()
 }
 
 proptest! {

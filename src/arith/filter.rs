@@ -30,9 +30,21 @@ pub const fn gamma(n: u32) -> f64 {
 /// bound is a product of at most eight f64 values).
 pub const SLACK: f64 = 1.0 + 16.0 * U;
 
-/// An absolute error per f64 operation whose result may be subnormal:
-/// half the smallest subnormal, rounded up to it, times a safety factor.
-pub const TINY: f64 = 64.0 * 5e-324;
+/// An absolute error allowance per f64 operation for underflow (f64
+/// inputs only: with f32 inputs nothing underflows). The true bound is
+/// half the smallest subnormal per operation; this is `2^-960`, far larger
+/// and still far below any value an f32 input produces (`2^-447` and up),
+/// chosen *normal* because arithmetic on subnormals is slow on x86 (a
+/// microcode assist per operation), which would make every filter pay.
+pub const TINY: f64 = 1.0
+    / (1u128 << 120) as f64
+    / (1u128 << 120) as f64
+    / (1u128 << 120) as f64
+    / (1u128 << 120) as f64
+    / (1u128 << 120) as f64
+    / (1u128 << 120) as f64
+    / (1u128 << 120) as f64
+    / (1u128 << 120) as f64;
 
 /// Whether the sign of `x`, known to within `bound`, is certain; the sign
 /// then (`-1` or `1`; a filter never certifies zero).
@@ -65,7 +77,8 @@ mod tests {
     fn gamma_grows_linearly_in_the_unit_roundoff() {
         assert!(gamma(1) > U && gamma(1) < 1.000_001 * U);
         assert!(gamma(7) > 7.0 * U && gamma(7) < 7.000_001 * U);
-        const { assert!(TINY > 0.0 && TINY < 1e-300) };
+        const { assert!(TINY > 0.0 && TINY < 1e-280 && TINY > f64::MIN_POSITIVE) };
+        assert_eq!(TINY, 2f64.powi(-960));
     }
 
     #[test]

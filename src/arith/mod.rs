@@ -103,3 +103,74 @@ impl IntRatio {
         }
     }
 }
+
+/// An f64 estimate of `num / den` and a bound on its error, or `None` when
+/// the estimate would leave the f64 range. The relative error is below
+/// `2^-51`: each operand's approximation within `2^-52`, the division
+/// correctly rounded, the scaling exact.
+#[inline]
+fn estimate<N: Int>(num: N, den: N) -> Option<(f64, f64)> {
+    let (fnum, enum_) = num.approx();
+    if fnum == 0.0 {
+        return Some((0.0, 0.0));
+    }
+    let (fden, eden) = den.approx();
+    let e = enum_ - eden;
+    if !(-1000..=1000).contains(&e) {
+        return None;
+    }
+    let t = fnum / fden * wide::pow2(e);
+    Some((t, t.abs() * (4.0 * filter::U)))
+}
+
+/// Compares `num / den` (`den ≠ 0`) with the float `x` (finite or ±∞), exactly:
+/// signs first, an f64 estimate when it is conclusive, exact limbs
+/// ([`Ratio::cmp_float`]) only when the ratio is within an estimate's
+/// error of `x`.
+#[inline]
+pub fn ratio_cmp<N: Int>(num: N, den: N, x: f64) -> std::cmp::Ordering {
+    use std::cmp::Ordering;
+    let s = num.signum() * den.signum();
+    let sx: i8 = if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
+    };
+    if s != sx || s == 0 {
+        return s.cmp(&sx);
+    }
+    if x.is_infinite() {
+        return if x > 0.0 {
+            Ordering::Less
+        } else {
+            Ordering::Greater
+        };
+    }
+    if let Some((t, err)) = estimate(num, den) {
+        if t - err > x {
+            return Ordering::Greater;
+        }
+        if t + err < x {
+            return Ordering::Less;
+        }
+    }
+    IntRatio::new(num, den).ratio().cmp_float(x)
+}
+
+/// The float of precision `P` nearest to `num / den` (`den ≠ 0`), ties to
+/// even: the f64 estimate when every value within its error rounds alike
+/// ([`certain_round`]), else the exact search of [`Ratio::round`].
+#[inline]
+pub fn ratio_round<N: Int, P: Real>(num: N, den: N) -> P {
+    if num.is_zero() {
+        return P::ZERO;
+    }
+    if let Some((t, err)) = estimate(num, den)
+        && let Some(r) = certain_round::<P>(t, err)
+    {
+        return r;
+    }
+    IntRatio::new(num, den).ratio().round::<P>()
+}

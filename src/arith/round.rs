@@ -245,35 +245,17 @@ impl Ratio<'_> {
 
 /// Whether a value known only as `estimate ± error` (f64) rounds to the
 /// same float of precision `F` for every value in that range, and if so
-/// which: the filter stage's certified rounding.
+/// which: the filter stage's certified rounding. Rounding is monotonic, so
+/// this holds iff both ends of the range round (by the hardware's
+/// correctly rounded conversion) to the same float; the ends are computed
+/// with one more rounding, covered by widening `error` by `2u |estimate|`.
+/// A range that holds a rounding midpoint has ends on both sides of it, so
+/// ties are never certified.
+#[inline]
 pub fn certain_round<F: Real>(estimate: f64, error: f64) -> Option<F> {
-    if !(estimate.is_finite() && error.is_finite()) {
-        return None;
-    }
-    let negative = estimate < 0.0;
-    let (lo, hi) = if negative {
-        (-estimate - error, -estimate + error)
-    } else {
-        (estimate - error, estimate + error)
-    };
-    if lo <= 0.0 {
-        return None;
-    }
-    let c = F::from_f64(if negative { -estimate } else { estimate });
-    let c = if c.is_finite() { c } else { F::MAX };
-    let value = |d: Dyadic| (d.m as f64) * pow2(d.e);
-    // Strictly inside (below, above): ties are left to the exact stage.
-    let above = mid_up(c);
-    if hi >= value(above) {
-        return None;
-    }
-    if c > F::ZERO && lo <= value(mid_up(c.next_down())) {
-        return None;
-    }
-    if c == F::ZERO && lo <= 0.0 {
-        return None;
-    }
-    Some(if negative { -c } else { c })
+    let r = error + estimate.abs() * (2.0 * super::filter::U);
+    let (lo, hi) = (F::from_f64(estimate - r), F::from_f64(estimate + r));
+    (lo.to_bits64() == hi.to_bits64() && r.is_finite() && lo.is_finite()).then_some(lo)
 }
 
 #[cfg(test)]
@@ -402,6 +384,9 @@ mod tests {
         let mid = 1.0 + f64::from(f32::EPSILON) / 2.0;
         assert_eq!(certain_round::<f32>(mid, 1e-12), None);
         assert_eq!(certain_round::<f32>(-0.1, 1e-15), Some(-0.1f32));
-        assert_eq!(certain_round::<f32>(0.0, 1e-15), None);
+        // A range across zero rounds to -0 at one end and +0 at the other.
+        assert_eq!(certain_round::<f32>(0.0, 1e-300), None);
+        // f64 targets are never certified by an f64 estimate.
+        assert_eq!(certain_round::<f64>(1.0, 1e-300), None);
     }
 }

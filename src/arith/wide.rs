@@ -36,6 +36,9 @@ pub trait Int:
     /// Writes `|self|` as little-endian limbs into `out`; returns how many
     /// are significant (0 for zero).
     fn magnitude(&self, out: &mut [u64; MAX_LIMBS]) -> usize;
+    /// An approximation `f · 2^e` of the value, `|f|` in `[1, 2)` (or
+    /// `f = 0`), within a relative `2^-52`.
+    fn approx(&self) -> (f64, i32);
     /// Whether zero.
     fn is_zero(&self) -> bool {
         self.signum() == 0
@@ -61,6 +64,17 @@ impl Int for i128 {
         out[0] = m as u64;
         out[1] = (m >> 64) as u64;
         significant(&out[..2])
+    }
+    #[inline]
+    fn approx(&self) -> (f64, i32) {
+        // |x| < 2^127: the conversion is correctly rounded and finite.
+        let x = *self as f64;
+        if x == 0.0 {
+            (0.0, 0)
+        } else {
+            let (m, e) = frexp(x.abs());
+            (if x < 0.0 { -m } else { m }, e)
+        }
     }
 }
 
@@ -133,29 +147,23 @@ impl<const L: usize> Neg for Wide<L> {
 
 impl<const L: usize> Mul for Wide<L> {
     type Output = Self;
-    /// The product modulo `2^(64L)`, computed on the magnitudes so that
-    /// the work is proportional to their significant limbs.
+    /// The product modulo `2^(64L)`: two's-complement multiplication is
+    /// unsigned multiplication modulo `2^(64L)`, so no sign handling.
     #[inline]
     fn mul(self, rhs: Self) -> Self {
-        let negative = self.is_negative() != rhs.is_negative();
-        let (a, b) = (self.abs_limbs(), rhs.abs_limbs());
-        let (la, lb) = (significant(&a), significant(&b));
+        let (a, b) = (self.0, rhs.0);
         let mut r = [0u64; L];
-        for i in 0..la {
+        for i in 0..L {
             let ai = u128::from(a[i]);
             let mut carry: u128 = 0;
-            for j in 0..lb.min(L - i) {
+            for j in 0..L - i {
                 // ai·bj + r + carry ≤ (2^64−1)² + 2(2^64−1) < 2^128.
                 let t = u128::from(r[i + j]) + ai * u128::from(b[j]) + carry;
                 r[i + j] = t as u64;
                 carry = t >> 64;
             }
-            if i + lb < L {
-                r[i + lb] = carry as u64;
-            }
         }
-        let r = Wide(r);
-        if negative { -r } else { r }
+        Wide(r)
     }
 }
 
@@ -189,6 +197,10 @@ impl<const L: usize> Int for Wide<L> {
         let a = self.abs_limbs();
         out[..L].copy_from_slice(&a);
         significant(&a)
+    }
+    fn approx(&self) -> (f64, i32) {
+        let (m, e) = approx(&self.abs_limbs());
+        (if self.is_negative() { -m } else { m }, e)
     }
 }
 
@@ -270,7 +282,7 @@ pub fn approx(limbs: &[u64]) -> (f64, i32) {
 }
 
 /// `x = m · 2^e` with `m` in `[1, 2)`, for finite `x > 0`.
-fn frexp(x: f64) -> (f64, i32) {
+pub fn frexp(x: f64) -> (f64, i32) {
     let bits = x.to_bits();
     let exp = ((bits >> 52) & 0x7ff) as i32;
     debug_assert!(exp > 0, "frexp of a subnormal or zero");

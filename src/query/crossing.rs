@@ -322,19 +322,25 @@ pub fn f32_certified_near(
 /// `γ₄ (|t₁| + |t₂|)` on its two products (two input roundings, the
 /// product, the difference), else in integers over the six coordinates'
 /// common exponent (`2w + 4` bits: `i128` up to `w = 62`).
-#[inline]
+#[inline(always)]
 pub fn orient_sign(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
-    use crate::arith::filter::{SLACK, TINY, gamma, sign};
+    use crate::arith::filter::{SLACK, TINY, gamma};
     let t1 = (a[0] - p[0]) * (b[1] - p[1]);
     let t2 = (a[1] - p[1]) * (b[0] - p[0]);
     let bound = gamma(4) * SLACK * (t1.abs() + t2.abs()) + TINY;
-    if let Some(s) = sign(t1 - t2, bound) {
-        return s;
+    let det = t1 - t2;
+    if det > bound {
+        1
+    } else if det < -bound {
+        -1
+    } else {
+        orient_sign_exact(p, a, b)
     }
-    orient_sign_exact(p, a, b)
 }
 
 /// [`orient_sign`]'s exact stage alone.
+#[cold]
+#[inline(never)]
 pub fn orient_sign_exact(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
     use crate::arith::{Int, Scaled};
     fn eval<N: Int>(s: &Scaled<6>) -> i8 {
@@ -365,16 +371,23 @@ fn orient_sign_reference(_: [f64; 2], _: [f64; 2], _: [f64; 2]) -> i8 {
     panic!("an orientation of f64 inputs spread over more than 1000 binades needs the rug feature")
 }
 
-/// The crossing rules, written once over *oracles*: `side(i)` gives the
-/// signs of `vᵢ − p` per coordinate and `orient(i, j)` the sign of the
-/// orientation `(vᵢ − p) × (vⱼ − p)`, each `None` when it cannot be
-/// decided (a filter); the counts are then `None` too. The exact
-/// oracles of [`robust_counts`] and of the robust ray_polygon test (whose
-/// point is the rational plane hit) never decline.
+/// The crossing rules, written once over *oracles*: `side_y(i)` and
+/// `side_x(i)` give the sign of `vᵢ − p` in `y` and in `x`, and
+/// `orient(i, j)` the sign of the orientation `(vᵢ − p) × (vⱼ − p)`, each
+/// `None` when it cannot be decided (a filter); the counts are then `None`
+/// too. The exact oracles of [`robust_counts`] and of the robust
+/// ray_polygon test (whose point is the rational plane hit) never decline.
+///
+/// Only an edge whose `y` range holds `p.y` can cross the ray or hold `p`;
+/// of those, one entirely right of `p` is crossed (whatever the tie rule:
+/// its intersection is strictly right of `p`), one entirely left is not,
+/// and only the rest need the orientation.
+#[inline(always)]
 pub fn count_with(
     n: usize,
     tie: Tie,
-    mut side: impl FnMut(usize) -> Option<[i8; 2]>,
+    mut side_y: impl FnMut(usize) -> Option<i8>,
+    mut side_x: impl FnMut(usize) -> Option<i8>,
     mut orient: impl FnMut(usize, usize) -> Option<i8>,
 ) -> Option<ExactCounts> {
     let mut counts = Counts {
@@ -392,40 +405,54 @@ pub fn count_with(
     let right_up = tie == Tie::RightUp;
     // Above the ray by the tie rule: a vertex level with p is above
     // (left_down) or below (right_up).
-    let above = |s: [i8; 2]| if right_up { s[1] > 0 } else { s[1] >= 0 };
+    let above = |s: i8| if right_up { s > 0 } else { s >= 0 };
     let mut ia = n - 1;
-    let mut sa = side(ia)?;
+    let mut ya = side_y(ia)?;
     for ib in 0..n {
-        let sb = side(ib)?;
-        if sb == [0, 0] {
+        let yb = side_y(ib)?;
+        let (a, b) = (ia, ib);
+        ia = ib;
+        let y_apart = (ya > 0 && yb > 0) || (ya < 0 && yb < 0);
+        let (a_above, b_above) = (above(ya), above(yb));
+        ya = yb;
+        if y_apart {
+            continue;
+        }
+        let crossing = a_above != b_above;
+        let (xa, xb) = (side_x(a)?, side_x(b)?);
+        if xb == 0 && yb == 0 {
             at_vertex = true;
         }
-        let (a_above, b_above) = (above(sa), above(sb));
-        let crossing = a_above != b_above;
-        // p in the closed bounding box of the edge: on no axis are both
-        // endpoints strictly on the same side of it.
-        let apart = |k: usize| (sa[k] > 0 && sb[k] > 0) || (sa[k] < 0 && sb[k] < 0);
-        let in_box = !apart(0) && !apart(1);
-        if crossing || in_box {
-            let sign = orient(ia, ib)?;
-            if sign == 0 && in_box {
-                on_boundary = true;
-            }
+        let count = |counts: &mut Counts| {
+            counts.crossings += 1;
+            counts.winding += if b_above { 1 } else { -1 };
+        };
+        if xa > 0 && xb > 0 {
             if crossing {
-                // Upward edges count with p to their left, downward ones
-                // with p to their right; on the edge, by the tie rule.
-                let counted = if b_above {
-                    sign > 0 || (sign == 0 && !right_up)
-                } else {
-                    sign < 0 || (sign == 0 && !right_up)
-                };
-                if counted {
-                    counts.crossings += 1;
-                    counts.winding += if b_above { 1 } else { -1 };
-                }
+                count(&mut counts);
+            }
+            continue;
+        }
+        if xa < 0 && xb < 0 {
+            continue;
+        }
+        // p is in the edge's closed bounding box.
+        let sign = orient(a, b)?;
+        if sign == 0 {
+            on_boundary = true;
+        }
+        if crossing {
+            // Upward edges count with p to their left, downward ones
+            // with p to their right; on the edge, by the tie rule.
+            let counted = if b_above {
+                sign > 0 || (sign == 0 && !right_up)
+            } else {
+                sign < 0 || (sign == 0 && !right_up)
+            };
+            if counted {
+                count(&mut counts);
             }
         }
-        (ia, sa) = (ib, sb);
     }
     Some(ExactCounts {
         counts,
@@ -434,14 +461,9 @@ pub fn count_with(
     })
 }
 
-fn signum(x: f64) -> i8 {
-    if x > 0.0 {
-        1
-    } else if x < 0.0 {
-        -1
-    } else {
-        0
-    }
+#[inline(always)]
+fn cmp_sign(v: f64, p: f64) -> i8 {
+    i8::from(v > p) - i8::from(v < p)
 }
 
 /// The crossing counts of `p` against the polygon whose `i`-th of `n`
@@ -450,6 +472,7 @@ fn signum(x: f64) -> i8 {
 /// comparisons are exact float comparisons; each orientation is
 /// [`orient_sign`], computed only for edges that cross the ray or whose
 /// bounding box holds `p`.
+#[inline]
 pub fn robust_counts(
     p: [f64; 2],
     n: usize,
@@ -459,10 +482,8 @@ pub fn robust_counts(
     count_with(
         n,
         tie,
-        |i| {
-            let v = vertex(i);
-            Some([signum(v[0] - p[0]), signum(v[1] - p[1])])
-        },
+        |i| Some(cmp_sign(vertex(i)[1], p[1])),
+        |i| Some(cmp_sign(vertex(i)[0], p[0])),
         |i, j| Some(orient_sign(p, vertex(i), vertex(j))),
     )
     .expect("exact oracles never decline")

@@ -37,7 +37,7 @@
 use super::crossing::{self, Counts};
 use super::{Cull, ExactVerdict, F32Verdict, Form, Location, RobustOf, Test, in_interval};
 use crate::arith::Real;
-use crate::arith::{Fraction, Int, IntRatio, Scale};
+use crate::arith::{Fraction, Int, Scale, ratio_cmp, ratio_round};
 use crate::bound::{F64_SLACK, Range, U, UNDERFLOW, f64x3, gamma};
 use crate::exact::{QVec2, QVec3, axpy3, cross3, dot3, interval_of, q3_of, sub3};
 use crate::geom::{IntervalOf, Polygon3Of, RayOf};
@@ -498,13 +498,8 @@ fn filter<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Query<V>) -> Option<RobustOf<P>
         let v = (q.vertex)(k);
         [v[i], v[j]]
     };
-    let side = |k: usize| {
-        let v = v2(k);
-        Some([
-            sign(v[0] - p[0], r[0] * SLACK)?,
-            sign(v[1] - p[1], r[1] * SLACK)?,
-        ])
-    };
+    let side_x = |k: usize| sign(v2(k)[0] - p[0], r[0] * SLACK);
+    let side_y = |k: usize| sign(v2(k)[1] - p[1], r[1] * SLACK);
     let orient = |ka: usize, kb: usize| {
         let (a, b) = (v2(ka), v2(kb));
         let t1 = (a[0] - p[0]) * (b[1] - p[1]);
@@ -516,7 +511,7 @@ fn filter<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Query<V>) -> Option<RobustOf<P>
             + TINY;
         sign(t1 - t2, bound)
     };
-    let e = crossing::count_with(m, q.conventions.tie, side, orient)?;
+    let e = crossing::count_with(m, q.conventions.tie, side_y, side_x, orient)?;
     let known_t = crate::arith::certain_round::<P>(t, t_err);
     if q.rule.inside(&e.counts) && known_t.is_none() {
         return None;
@@ -570,10 +565,8 @@ fn exact_run<N: Int, P: Real, V: Fn(usize) -> [f64; 3]>(
     if front {
         (num, den) = (-num, -den);
     }
-    let t = IntRatio::new(num, den);
-    let tr = t.ratio();
-    let inside = tr.cmp_float(q.tmin) != Ordering::Less
-        && (q.tmax == f64::INFINITY || tr.cmp_float(q.tmax) != Ordering::Greater);
+    let inside = ratio_cmp(num, den, q.tmin) != Ordering::Less
+        && (q.tmax == f64::INFINITY || ratio_cmp(num, den, q.tmax) != Ordering::Greater);
     if !inside {
         return (miss, None);
     }
@@ -592,19 +585,18 @@ fn exact_run<N: Int, P: Real, V: Fn(usize) -> [f64; 3]>(
         let x = v(k);
         [x[i], x[j]]
     };
-    let side = |k: usize| {
-        let x = v2(k);
-        Some([(x[0] * den - np[0]).signum(), (x[1] * den - np[1]).signum()])
-    };
+    let side_x = |k: usize| Some((v2(k)[0] * den - np[0]).signum());
+    let side_y = |k: usize| Some((v2(k)[1] * den - np[1]).signum());
     let orient = |ka: usize, kb: usize| {
         let (a, b) = (v2(ka), v2(kb));
         let ab = a[0] * b[1] - a[1] * b[0];
         let e = [b[0] - a[0], b[1] - a[1]];
         Some((den * ab + (e[0] * np[1] - e[1] * np[0])).signum())
     };
-    let e = crossing::count_with(m, q.conventions.tie, side, orient).expect("exact oracles");
+    let e =
+        crossing::count_with(m, q.conventions.tie, side_y, side_x, orient).expect("exact oracles");
     let r = verdict_of(q.rule, &e, nrm[axis].signum() < 0, front, || {
-        tr.round::<P>()
+        ratio_round::<N, P>(num, den)
     });
     let f = (fraction && r.hit).then(|| Fraction::from_ints(num, den));
     (r, f)

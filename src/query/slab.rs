@@ -61,12 +61,13 @@
 
 use super::{ExactVerdict, F32Verdict, Form, Location, RobustOf, Test, in_interval};
 use crate::arith::Real;
-use crate::arith::{Fraction, Int, IntRatio, Scaled};
+use crate::arith::{Fraction, Int, Scaled, ratio_cmp, ratio_round};
 use crate::bound::{Range, UNDERFLOW, gamma};
 use crate::exact::{interval_of, q3_of};
 use crate::geom::{Aabb, AabbOf, Interval, IntervalOf, Ray, RayOf};
 use glam::Vec3;
 use rug::Rational;
+use std::cmp::Ordering;
 
 /// A slab query.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -471,63 +472,235 @@ impl Query {
     }
 }
 
+/// Where a slab end comes from: a parameter (`tmin`, `tmax`, exact) or
+/// the face plane `t = (X − R) / D` of an axis (its `min` or `max` face).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Source {
+    Param,
+    Plane { axis: u8, max: bool },
+}
+
+/// A slab end as the robust form sees it: an enclosure `t ± err` from the
+/// f64 filter (`err = 0` for a parameter, `+∞` to force the exact stage)
+/// and its source, from which the exact stage decides what the enclosure
+/// cannot. Small and `Copy`, so the hot path moves little.
+#[derive(Debug, Clone, Copy)]
+struct End {
+    t: f64,
+    err: f64,
+    source: Source,
+}
+
+impl Query {
+    /// The exact values `(X, R, D)` of a plane end.
+    fn plane_values(&self, axis: u8, max: bool) -> (f64, f64, f64) {
+        let k = usize::from(axis);
+        let x = if max { self.max[k] } else { self.min[k] };
+        (x, self.origin[k], self.dir[k])
+    }
+}
+
+/// The exact operations on a plane end `(X − R) / D`, whatever integer
+/// width it needs.
+trait ExactRatio {
+    fn cmp_float(&self, y: f64) -> Ordering;
+    fn round32(&self) -> f32;
+    fn round64(&self) -> f64;
+    fn fraction(&self) -> Fraction;
+}
+
+/// `f` of the exact ratio `(X − R) / D` as integers over the three
+/// values' common exponent, `den > 0`.
+fn with_exact<T>((x, o, d): (f64, f64, f64), f: impl Fn(&dyn ExactRatio) -> T) -> T {
+    struct R<N>(N, N);
+    impl<N: Int> ExactRatio for R<N> {
+        fn cmp_float(&self, y: f64) -> Ordering {
+            ratio_cmp(self.0, self.1, y)
+        }
+        fn round32(&self) -> f32 {
+            ratio_round::<N, f32>(self.0, self.1)
+        }
+        fn round64(&self) -> f64 {
+            ratio_round::<N, f64>(self.0, self.1)
+        }
+        fn fraction(&self) -> Fraction {
+            Fraction::from_ints(self.0, self.1)
+        }
+    }
+    let s = Scaled::new([x, o, d]);
+    // |X − R| < 2^(w+1): the ratio code needs no more.
+    crate::with_width!(s.w() + 2, |N| {
+        let (num, den) = (s.get::<N>(0) - s.get::<N>(1), s.get::<N>(2));
+        if den.signum() < 0 {
+            f(&R(-num, -den))
+        } else {
+            f(&R(num, den))
+        }
+    }, else unreachable!("a difference of two floats fits 2048 bits"))
+}
+
+impl End {
+    fn param(t: f64) -> End {
+        End {
+            t,
+            err: 0.0,
+            source: Source::Param,
+        }
+    }
+
+    /// `(x − o) / d` as `(x − o) · (1/d)`: the difference, the reciprocal
+    /// and the product round once each, so `|t̂ − t| ≤ γ₃ |t| ≤ 3.01 u |t̂|`,
+    /// plus an underflow step for f64 inputs. `forced` makes the error
+    /// infinite (the exact stage alone).
+    #[inline(always)]
+    fn plane(t: f64, axis: usize, max: bool, forced: bool) -> End {
+        use crate::arith::filter::{SLACK, TINY, U};
+        let err = if forced {
+            f64::INFINITY
+        } else {
+            3.0 * U * SLACK * t.abs() + TINY
+        };
+        End {
+            t,
+            err,
+            source: Source::Plane {
+                axis: axis as u8,
+                max,
+            },
+        }
+    }
+
+    /// The nearest float of precision `P` to the exact end.
+    fn round<P: Real>(&self, q: &Query) -> P {
+        match self.source {
+            Source::Param => P::from_f64(self.t),
+            Source::Plane { axis, max } => {
+                if let Some(r) = crate::arith::certain_round::<P>(self.t, self.err) {
+                    return r;
+                }
+                with_exact(q.plane_values(axis, max), |r| {
+                    if P::PRECISION == 24 {
+                        P::from_f64(f64::from(r.round32()))
+                    } else {
+                        P::from_f64(r.round64())
+                    }
+                })
+            }
+        }
+    }
+
+    /// The exact end as a fraction.
+    fn fraction(&self, q: &Query) -> Fraction {
+        match self.source {
+            Source::Param => Fraction::from_float(self.t),
+            Source::Plane { axis, max } => with_exact(q.plane_values(axis, max), |r| r.fraction()),
+        }
+    }
+}
+
+/// Compares two ends: by their enclosures when these are apart, else
+/// exactly — a parameter against a plane end by [`ratio_cmp`], two plane
+/// ends by the sign of `(xa − oa) db − (xb − ob) da` (times the sign of
+/// `da db`) in integers over their common exponent (`2w + 4` bits).
+#[inline(always)]
+fn cmp(q: &Query, a: &End, b: &End) -> Ordering {
+    if a.t + a.err < b.t - b.err {
+        Ordering::Less
+    } else if a.t - a.err > b.t + b.err {
+        Ordering::Greater
+    } else {
+        cmp_exact(q, a, b)
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn cmp_exact(q: &Query, a: &End, b: &End) -> Ordering {
+    match (a.source, b.source) {
+        (Source::Param, Source::Param) => a.t.partial_cmp(&b.t).expect("finite parameters"),
+        (Source::Plane { axis, max }, Source::Param) => {
+            with_exact(q.plane_values(axis, max), |r| r.cmp_float(b.t))
+        }
+        (Source::Param, Source::Plane { axis, max }) => {
+            with_exact(q.plane_values(axis, max), |r| r.cmp_float(a.t)).reverse()
+        }
+        (Source::Plane { axis: ka, max: ma }, Source::Plane { axis: kb, max: mb }) => {
+            let (xa, oa, da) = q.plane_values(ka, ma);
+            let (xb, ob, db) = q.plane_values(kb, mb);
+            if (xa, oa, da) == (xb, ob, db) {
+                return Ordering::Equal;
+            }
+            fn sign<N: Int>(s: &Scaled<6>) -> i8 {
+                let [xa, oa, da, xb, ob, db] = std::array::from_fn(|i| s.get::<N>(i));
+                ((xa - oa) * db - (xb - ob) * da).signum()
+            }
+            let s = Scaled::new([xa, oa, da, xb, ob, db]);
+            let det = crate::with_width!(2 * s.w() + 4, |N| sign::<N>(&s), else unreachable!("f32 and f64 inputs fit"));
+            let same = (da > 0.0) == (db > 0.0);
+            (if same { det } else { -det }).cmp(&0)
+        }
+    }
+}
+
 /// The entry and exit of a hit, and how many face planes the entry lies on.
 #[derive(Debug, Clone, Copy)]
-struct Decision<E> {
-    near: E,
-    far: E,
+struct Decision {
+    near: End,
+    far: End,
     planes: usize,
 }
 
-/// The slab algorithm over any representation `E` of a parameter, given
-/// its slab ends and an order `cmp` that may decline (`None`) to compare:
-/// written once for the filter (enclosures) and the exact stage (exact
-/// ratios). `Some(None)` is a miss; `None` means a comparison was declined.
-fn decide_slab<E: Copy>(
-    q: &Query,
-    param: impl Fn(f64) -> E,
-    plane: impl Fn(usize, f64) -> E,
-    cmp: impl Fn(&E, &E) -> Option<std::cmp::Ordering>,
-) -> Option<Option<Decision<E>>> {
-    use std::cmp::Ordering::{Equal, Greater, Less};
-    let mut near = param(q.tmin);
-    let mut far = (q.tmax != f64::INFINITY).then(|| param(q.tmax));
-    let mut ends = [None; 3];
-    for (i, slot) in ends.iter_mut().enumerate() {
-        if q.dir[i] == 0.0 {
-            if q.origin[i] < q.min[i] || q.origin[i] > q.max[i] {
-                return Some(None);
+/// The slab algorithm, decided exactly: the same steps as [`exact`] (the
+/// rug reference) over [`End`]s, whose comparisons [`cmp`] makes by the
+/// f64 enclosures where they are apart and exactly where they are not.
+/// `forced` skips the enclosures (the exact stage alone).
+#[inline(always)]
+fn decide(q: &Query, forced: bool) -> Option<Decision> {
+    let mut near = End::param(q.tmin);
+    let mut far = End::param(q.tmax);
+    // Whether each axis is parallel (D = 0), and its two face ends.
+    let mut ends = [(End::param(0.0), End::param(0.0)); 3];
+    let mut parallel = [false; 3];
+    for i in 0..3 {
+        let (o, d) = (q.origin[i], q.dir[i]);
+        if d == 0.0 {
+            if (o < q.min[i]) | (o > q.max[i]) {
+                return None;
             }
+            parallel[i] = true;
             continue;
         }
-        let (lo, hi) = (plane(i, q.min[i]), plane(i, q.max[i]));
-        let (entry, exit) = if cmp(&lo, &hi)? == Greater {
-            (hi, lo)
-        } else {
-            (lo, hi)
-        };
-        *slot = Some((lo, hi));
-        if cmp(&entry, &near)? == Greater {
+        let inv = 1.0 / d;
+        let lo = End::plane((q.min[i] - o) * inv, i, false, forced);
+        let hi = End::plane((q.max[i] - o) * inv, i, true, forced);
+        // The entry is the min face when D > 0 (equal ends for a flat box).
+        let (entry, exit) = if d > 0.0 { (lo, hi) } else { (hi, lo) };
+        ends[i] = (lo, hi);
+        if cmp(q, &entry, &near) == Ordering::Greater {
             near = entry;
         }
-        if far.is_none() || cmp(&exit, far.as_ref()?)? == Less {
-            far = Some(exit);
+        // tmax = +∞ is above every exit.
+        if cmp(q, &exit, &far) == Ordering::Less {
+            far = exit;
         }
     }
-    // D ≠ 0, so some axis bounded the exit.
-    let far = far?;
-    if cmp(&near, &far)? == Greater {
-        return Some(None);
+    if cmp(q, &near, &far) == Ordering::Greater {
+        return None;
     }
     let mut planes = 0;
-    for (i, end) in ends.iter().enumerate() {
-        let on = match end {
-            None => q.origin[i] == q.min[i] || q.origin[i] == q.max[i],
-            Some((lo, hi)) => cmp(&near, lo)? == Equal || cmp(&near, hi)? == Equal,
+    for i in 0..3 {
+        let on = if parallel[i] {
+            (q.origin[i] == q.min[i]) | (q.origin[i] == q.max[i])
+        } else {
+            let (lo, hi) = ends[i];
+            near.source == lo.source
+                || near.source == hi.source
+                || cmp(q, &near, &lo) == Ordering::Equal
+                || cmp(q, &near, &hi) == Ordering::Equal
         };
         planes += usize::from(on);
     }
-    Some(Some(Decision { near, far, planes }))
+    Some(Decision { near, far, planes })
 }
 
 fn location_of(planes: usize) -> Location {
@@ -539,160 +712,141 @@ fn location_of(planes: usize) -> Location {
     }
 }
 
-/// An enclosure `t̂ ± err` of a parameter (`err = 0`: exactly `t̂`).
-#[derive(Debug, Clone, Copy)]
-struct Enclosed {
-    t: f64,
-    err: f64,
+/// The robust verdict and, when asked, the exact entry and exit.
+type ExactResult<P> = (RobustOf<P>, Option<(Fraction, Fraction)>);
+
+#[inline(always)]
+fn run<P: Real>(q: &Query, forced: bool, fractions: bool) -> ExactResult<P> {
+    match decide(q, forced) {
+        None => (RobustOf::default(), None),
+        Some(d) => (
+            RobustOf {
+                hit: true,
+                t: Some(d.near.round::<P>(q)),
+                t_exit: Some(d.far.round::<P>(q)),
+                location: Some(location_of(d.planes)),
+                ..RobustOf::default()
+            },
+            fractions.then(|| (d.near.fraction(q), d.far.fraction(q))),
+        ),
+    }
 }
 
+/// The filter stage, branch-light: every slab end as an enclosure
+/// `t̂ ± γ₃|t̂|` (see [`End::plane`]), the entry and exit as the largest
+/// and smallest ends (min/max, no branches), and the verdict only when the
+/// enclosures leave no doubt — which end is the entry and which the exit,
+/// and whether the entry is before the exit. Anything else goes to
+/// [`decide`], which compares exactly where it must.
+#[inline(always)]
 fn filter<P: Real>(q: &Query) -> Option<RobustOf<P>> {
     use crate::arith::filter::{SLACK, TINY, U};
-    use std::cmp::Ordering;
-    // t = (X − R) / D: two roundings, γ₃ |t̂| after the division, plus an
-    // underflow step for f64 inputs.
-    let plane = |i: usize, x: f64| {
-        let t = (x - q.origin[i]) / q.dir[i];
-        Enclosed {
-            t,
-            err: 3.0 * U * SLACK * t.abs() + TINY,
+    let k = 3.0 * U * SLACK;
+    let max = |a: f64, b: f64| if a > b { a } else { b };
+    let min = |a: f64, b: f64| if a < b { a } else { b };
+    // Each axis' entry and exit enclosures; a parallel axis offers
+    // (−∞, +∞) and no bound.
+    let mut en = [f64::NEG_INFINITY; 3];
+    let mut ex = [f64::INFINITY; 3];
+    let mut on_parallel = 0usize;
+    for i in 0..3 {
+        let (o, d) = (q.origin[i], q.dir[i]);
+        if d == 0.0 {
+            if (o < q.min[i]) | (o > q.max[i]) {
+                return Some(RobustOf::default());
+            }
+            on_parallel += usize::from((o == q.min[i]) | (o == q.max[i]));
+            continue;
         }
-    };
-    let param = |t: f64| Enclosed { t, err: 0.0 };
-    let cmp = |a: &Enclosed, b: &Enclosed| -> Option<Ordering> {
-        if !(a.t.is_finite() && b.t.is_finite()) {
-            return None;
-        }
-        if a.err == 0.0 && b.err == 0.0 {
-            return a.t.partial_cmp(&b.t);
-        }
-        if a.t + a.err < b.t - b.err {
-            Some(Ordering::Less)
-        } else if a.t - a.err > b.t + b.err {
-            Some(Ordering::Greater)
+        let inv = 1.0 / d;
+        let (t1, t2) = ((q.min[i] - o) * inv, (q.max[i] - o) * inv);
+        en[i] = min(t1, t2);
+        ex[i] = max(t1, t2);
+    }
+    let err = |t: f64| {
+        if t.is_finite() {
+            k * t.abs() + TINY
         } else {
-            None
+            0.0
         }
     };
-    let decided = decide_slab(q, param, plane, cmp)?;
-    let Some(d) = decided else {
+    let (ee, xe) = (en.map(err), ex.map(err));
+    // The entry lies in [near_lo, near_hi], the exit in [far_lo, far_hi].
+    let near_lo = max(
+        q.tmin,
+        max(en[0] - ee[0], max(en[1] - ee[1], en[2] - ee[2])),
+    );
+    let near_hi = max(
+        q.tmin,
+        max(en[0] + ee[0], max(en[1] + ee[1], en[2] + ee[2])),
+    );
+    let far_lo = min(
+        q.tmax,
+        min(ex[0] - xe[0], min(ex[1] - xe[1], ex[2] - xe[2])),
+    );
+    let far_hi = min(
+        q.tmax,
+        min(ex[0] + xe[0], min(ex[1] + xe[1], ex[2] + xe[2])),
+    );
+    if near_lo > far_hi {
         return Some(RobustOf::default());
-    };
-    let round = |e: Enclosed| {
-        if e.err == 0.0 {
-            Some(P::from_f64(e.t))
+    }
+    // (NaN cannot occur: every value above is finite or a placeholder.)
+    if near_hi >= far_lo {
+        return None;
+    }
+    // A certain hit. The entry is known if exactly one candidate's
+    // enclosure reaches the largest lower bound (then it is above all the
+    // others), and so P(tnear) lies on no other face plane: the other
+    // entries are below it, every exit above it. Likewise the exit.
+    let reach_near = usize::from(q.tmin >= near_lo)
+        + usize::from(en[0] + ee[0] >= near_lo)
+        + usize::from(en[1] + ee[1] >= near_lo)
+        + usize::from(en[2] + ee[2] >= near_lo);
+    let reach_far = usize::from(q.tmax <= far_hi)
+        + usize::from(ex[0] - xe[0] <= far_hi)
+        + usize::from(ex[1] - xe[1] <= far_hi)
+        + usize::from(ex[2] - xe[2] <= far_hi);
+    if (reach_near != 1) | (reach_far != 1) {
+        return None;
+    }
+    let near_param = q.tmin >= near_lo;
+    let far_param = q.tmax <= far_hi;
+    let round = |t: f64, param: bool| {
+        if param {
+            Some(P::from_f64(t))
         } else {
-            crate::arith::certain_round::<P>(e.t, e.err)
+            crate::arith::certain_round::<P>(t, err(t))
         }
     };
+    let near = max(q.tmin, max(en[0], max(en[1], en[2])));
+    let far = min(q.tmax, min(ex[0], min(ex[1], ex[2])));
     Some(RobustOf {
         hit: true,
-        t: Some(round(d.near)?),
-        t_exit: Some(round(d.far)?),
-        location: Some(location_of(d.planes)),
+        t: Some(round(near, near_param)?),
+        t_exit: Some(round(far, far_param)?),
+        location: Some(location_of(usize::from(!near_param) + on_parallel)),
         ..RobustOf::default()
     })
 }
 
-/// An exact parameter: a float (`tmin`, `tmax`) or a slab end `num / den`
-/// with `den > 0`.
-#[derive(Debug, Clone, Copy)]
-enum Exact<N> {
-    Param(f64),
-    Plane(N, N),
-}
-
-fn exact_cmp<N: Int>(a: &Exact<N>, b: &Exact<N>) -> std::cmp::Ordering {
-    match (a, b) {
-        (Exact::Param(x), Exact::Param(y)) => x.partial_cmp(y).expect("finite parameters"),
-        (Exact::Plane(n, d), Exact::Param(y)) => IntRatio::new(*n, *d).ratio().cmp_float(*y),
-        (Exact::Param(x), Exact::Plane(n, d)) => {
-            IntRatio::new(*n, *d).ratio().cmp_float(*x).reverse()
-        }
-        // Both denominators positive: compare cross products.
-        (Exact::Plane(n1, d1), Exact::Plane(n2, d2)) => {
-            let diff = *n1 * *d2 - *n2 * *d1;
-            diff.signum().cmp(&0)
-        }
-    }
-}
-
-fn exact_round<N: Int, P: Real>(e: &Exact<N>) -> P {
-    match e {
-        Exact::Param(x) => P::from_f64(*x),
-        Exact::Plane(n, d) => IntRatio::new(*n, *d).ratio().round::<P>(),
-    }
-}
-
-fn exact_fraction<N: Int>(e: &Exact<N>) -> Fraction {
-    match e {
-        Exact::Param(x) => Fraction::from_float(*x),
-        Exact::Plane(n, d) => Fraction::from_ints(*n, *d),
-    }
-}
-
-/// The robust verdict and, when `fractions`, the exact entry and exit.
-type ExactResult<P> = (RobustOf<P>, Option<(Fraction, Fraction)>);
-
-fn exact_stage<P: Real>(q: &Query, fractions: bool) -> Option<ExactResult<P>> {
-    fn run<N: Int, P: Real>(q: &Query, s: &Scaled<12>, fractions: bool) -> ExactResult<P> {
-        let o = s.get3::<N>(0);
-        let d = s.get3::<N>(3);
-        let plane = |i: usize, x: f64| {
-            let k = if x == q.min[i] { 6 } else { 9 };
-            let (num, den) = (s.get::<N>(k + i) - o[i], d[i]);
-            if den.signum() < 0 {
-                Exact::Plane(-num, -den)
-            } else {
-                Exact::Plane(num, den)
-            }
-        };
-        let decided = decide_slab(q, Exact::Param, plane, |a, b| Some(exact_cmp(a, b)))
-            .expect("exact comparisons never decline");
-        match decided {
-            None => (RobustOf::default(), None),
-            Some(d) => (
-                RobustOf {
-                    hit: true,
-                    t: Some(exact_round::<N, P>(&d.near)),
-                    t_exit: Some(exact_round::<N, P>(&d.far)),
-                    location: Some(location_of(d.planes)),
-                    ..RobustOf::default()
-                },
-                fractions.then(|| (exact_fraction(&d.near), exact_fraction(&d.far))),
-            ),
-        }
-    }
-    let s = Scaled::new([
-        q.origin[0],
-        q.origin[1],
-        q.origin[2],
-        q.dir[0],
-        q.dir[1],
-        q.dir[2],
-        q.min[0],
-        q.min[1],
-        q.min[2],
-        q.max[0],
-        q.max[1],
-        q.max[2],
-    ]);
-    // Differences below 2^(w+1), cross products of two ends below 2^(2w+2).
-    crate::with_width!(2 * s.w() + 3, |N| Some(run::<N, P>(q, &s, fractions)), else None)
-}
-
 /// The slab test decided exactly, `tnear` and `tfar` correctly rounded to
-/// `P`: the f64 filter, then the exact stage for what it cannot decide.
-/// `None` only for f64 inputs spread beyond the widest integer type.
+/// `P`: each comparison by the f64 filter where its enclosures decide,
+/// else exactly. Always `Some` (the signature matches the other tests').
 #[inline]
 pub fn robust_query<P: Real>(q: &Query) -> Option<RobustOf<P>> {
-    filter::<P>(q).or_else(|| exact_stage::<P>(q, false).map(|x| x.0))
+    #[cold]
+    #[inline(never)]
+    fn exact<P: Real>(q: &Query) -> RobustOf<P> {
+        run::<P>(q, false, false).0
+    }
+    Some(filter::<P>(q).unwrap_or_else(|| exact::<P>(q)))
 }
 
-/// The exact stage alone (no filter), with the exact `tnear`, `tfar` as
-/// fractions when `fractions`.
+/// The exact stage alone (every comparison exact, no filter), with the
+/// exact `tnear`, `tfar` as fractions when `fractions`.
 pub fn robust_exact<P: Real>(q: &Query, fractions: bool) -> Option<ExactResult<P>> {
-    exact_stage::<P>(q, fractions)
+    Some(run::<P>(q, true, fractions))
 }
 
 /// The robust form: the exact verdict of the closed box, `tnear` (in
@@ -739,25 +893,10 @@ pub fn exact_verdict(hit: Option<ExactHit>) -> ExactVerdict {
 /// The exact verdict of an input of any precision by the fast exact
 /// arithmetic, `t` and `t_exit` as fractions.
 pub fn exact_verdict_of<F: Real>(input: &InputOf<F>) -> ExactVerdict {
-    let q = Query::of(input);
-    match robust_query::<F>(&q) {
-        Some(r) if !r.hit => ExactVerdict::from_robust(&r, None, None),
-        _ => match robust_exact::<F>(&q, true) {
-            Some((r, Some((t, t_exit)))) => ExactVerdict::from_robust(&r, Some(t), Some(t_exit)),
-            Some((r, None)) => ExactVerdict::from_robust(&r, None, None),
-            None => fallback(input),
-        },
+    match run::<F>(&Query::of(input), false, true) {
+        (r, Some((t, t_exit))) => ExactVerdict::from_robust(&r, Some(t), Some(t_exit)),
+        (r, None) => ExactVerdict::from_robust(&r, None, None),
     }
-}
-
-#[cfg(feature = "rug")]
-fn fallback<F: Real>(input: &InputOf<F>) -> ExactVerdict {
-    exact_verdict(exact(input))
-}
-
-#[cfg(not(feature = "rug"))]
-fn fallback<F: Real>(_: &InputOf<F>) -> ExactVerdict {
-    panic!("f64 inputs spread over more than 1000 binades need the rug feature")
 }
 
 impl Test for Slab {

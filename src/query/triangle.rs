@@ -46,9 +46,9 @@
 //! `w = 40`, [`crate::arith::Wide`] beyond (`w ≤ 277` for any f32 input).
 
 use super::{Cull, Location, RobustOf};
-use crate::arith::filter::{SLACK, TINY, gamma, max_abs, sign};
+use crate::arith::filter::{SLACK, TINY, gamma};
 use crate::arith::vec::{add, cross, dot, is_zero, sub};
-use crate::arith::{Fraction, Int, IntRatio, Real, Scaled, certain_round};
+use crate::arith::{Fraction, Int, Real, Scaled, certain_round, ratio_cmp, ratio_round};
 use std::cmp::Ordering;
 
 /// `|ẽ − e| ≤ E_BOUND · |D|∞ · M²` (module doc).
@@ -147,10 +147,8 @@ fn decide_exact<N: Int, P: Real>(
             fraction: None,
         };
     }
-    let ratio = IntRatio::new(x.volume, x.sum);
-    let t = ratio.ratio();
-    let inside = t.cmp_float(q.tmin) != Ordering::Less
-        && (q.tmax == f64::INFINITY || t.cmp_float(q.tmax) != Ordering::Greater);
+    let inside = ratio_cmp(x.volume, x.sum, q.tmin) != Ordering::Less
+        && (q.tmax == f64::INFINITY || ratio_cmp(x.volume, x.sum, q.tmax) != Ordering::Greater);
     if !inside {
         return ExactOutcome {
             robust: r,
@@ -164,7 +162,7 @@ fn decide_exact<N: Int, P: Real>(
         1 => Location::Edge,
         _ => Location::Vertex,
     });
-    r.t = Some(known_t.unwrap_or_else(|| t.round::<P>()));
+    r.t = Some(known_t.unwrap_or_else(|| ratio_round::<N, P>(x.volume, x.sum)));
     ExactOutcome {
         robust: r,
         fraction: fraction.then(|| Fraction::from_ints(x.volume, x.sum)),
@@ -190,6 +188,12 @@ enum Filtered<P> {
     Exact(Option<P>),
 }
 
+/// `max(a, b)` for finite values, one instruction.
+#[inline(always)]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
 #[inline(always)]
 fn filter<P: Real>(q: &Query) -> Filtered<P> {
     let o = q.origin;
@@ -199,61 +203,54 @@ fn filter<P: Real>(q: &Query) -> Filtered<P> {
     let c = sub(q.vertices[2], o);
     let bc = cross(b, c);
     let e = [dot(d, bc), dot(d, cross(c, a)), dot(d, cross(a, b))];
-    let m = max_abs(&[a, b, c]);
-    let md = max_abs(&[d]);
+    let mut m = 0.0f64;
+    for v in [a, b, c] {
+        m = fmax(fmax(fmax(m, v[0].abs()), v[1].abs()), v[2].abs());
+    }
+    let md = fmax(fmax(d[0].abs(), d[1].abs()), d[2].abs());
     let eb = E_BOUND * md * m * m + TINY * (1.0 + md);
     let sum = e[0] + e[1] + e[2];
     let sb = (3.0 * eb + gamma(2) * (e[0].abs() + e[1].abs() + e[2].abs())) * SLACK;
-    if !(eb.is_finite() && sb.is_finite() && sum.is_finite()) {
+    // Comparisons are combined with `&` and `|`, not `&&` and `||`: on
+    // random rays each would be an unpredictable branch.
+    let positive = sum > sb;
+    // NaN or an infinite bound (f64 inputs only) fails both comparisons.
+    if !(positive | (sum < -sb)) {
         return Filtered::Exact(None);
     }
-    let Some(s) = sign(sum, sb) else {
+    let sg = if positive { 1.0 } else { -1.0 };
+    let (e0, e1, e2) = (e[0] * sg, e[1] * sg, e[2] * sg);
+    let front = Some(!positive);
+    let miss = Filtered::Done(RobustOf {
+        front_face: front,
+        ..RobustOf::default()
+    });
+    // A certain sign opposite to the sum's is a certain miss, as is a
+    // back face under culling.
+    let culled = (q.cull == Cull::Back) & positive;
+    if culled | (e0 < -eb) | (e1 < -eb) | (e2 < -eb) {
+        return miss;
+    }
+    // t = V / sum, with |V − Ṽ| ≤ vb and |sum − s̃| ≤ sb ≤ |s̃| / 2: then
+    // |t − t̂| ≤ (vb + |t̂| sb) / (|s̃| − sb) plus the two roundings of
+    // t̂ = Ṽ · fl(1/s̃), and 1/(|s̃| − sb) ≤ (1/|s̃|)(1 + 2 sb/|s̃|).
+    let r = 1.0 / sum;
+    let ra = r.abs();
+    if sb * ra > 0.5 {
         return Filtered::Exact(None);
-    };
-    let front = Some(s < 0);
-    if q.cull == Cull::Back && s > 0 {
-        return Filtered::Done(RobustOf {
-            front_face: front,
-            ..RobustOf::default()
-        });
     }
-    let signs = [sign(e[0], eb), sign(e[1], eb), sign(e[2], eb)];
-    if signs.contains(&Some(-s)) {
-        return Filtered::Done(RobustOf {
-            front_face: front,
-            ..RobustOf::default()
-        });
-    }
-    // t = V / sum, with |V − Ṽ| ≤ vb and |sum − s̃| ≤ sb < |s̃|.
     let v = dot(a, bc);
     let vb = V_BOUND * m * m * m + TINY * (1.0 + m);
-    let t = v / sum;
-    let gap = sum.abs() - sb;
-    let err =
-        (vb / gap + v.abs() * sb / (gap * sum.abs()) + 2.0 * crate::arith::filter::U * t.abs())
-            * SLACK;
-    let known_t = certain_round::<P>(t, err);
-    let inside_min = if t - err >= q.tmin {
-        Some(true)
-    } else if t + err < q.tmin {
-        Some(false)
-    } else {
-        None
-    };
-    let inside_max = if q.tmax == f64::INFINITY || t + err <= q.tmax {
-        Some(true)
-    } else if t - err > q.tmax {
-        Some(false)
-    } else {
-        None
-    };
-    if inside_min == Some(false) || inside_max == Some(false) {
-        return Filtered::Done(RobustOf {
-            front_face: front,
-            ..RobustOf::default()
-        });
+    let t = v * r;
+    let err = ((vb + t.abs() * sb) * ra * (1.0 + 2.0 * sb * ra)
+        + 3.0 * crate::arith::filter::U * t.abs())
+        * SLACK;
+    if (t + err < q.tmin) | (t - err > q.tmax) {
+        return miss;
     }
-    if inside_min.is_none() || inside_max.is_none() || !signs.iter().all(|x| *x == Some(s)) {
+    let known_t = certain_round::<P>(t, err);
+    let all_certain = (e0 > eb) & (e1 > eb) & (e2 > eb);
+    if !all_certain | (t - err < q.tmin) | (t + err > q.tmax) {
         return Filtered::Exact(known_t);
     }
     match known_t {
@@ -316,7 +313,19 @@ pub fn query_of<F: Real>(input: &super::TriangleInputOf<F>, cull: Cull) -> Query
 /// nearest f32.
 #[inline]
 pub fn robust_f32(input: &super::TriangleInput, cull: Cull) -> super::Robust {
-    robust::<f32>(&query_of(input, cull)).expect("f32 inputs always fit the exact stage")
+    // The query is rebuilt in the cold path, so that the hot one keeps it
+    // in registers.
+    #[cold]
+    #[inline(never)]
+    fn exact(input: &super::TriangleInput, cull: Cull, known_t: Option<f32>) -> super::Robust {
+        exact_stage(&query_of(input, cull), known_t, false)
+            .expect("f32 inputs always fit the exact stage")
+            .robust
+    }
+    match filter::<f32>(&query_of(input, cull)) {
+        Filtered::Done(r) => r,
+        Filtered::Exact(known_t) => exact(input, cull, known_t),
+    }
 }
 
 /// The exact verdict of a triangle input of any precision (the fast exact

@@ -1,0 +1,725 @@
+//! What accuracy costs, measured side by side with the crates users pick
+//! instead, on the same inputs in one run.
+//!
+//! For every test, two groups of [`BATCH`] inputs: `TEST-generic` (random
+//! rays towards random primitives, as `benches/cost.rs` always used) and
+//! `TEST-hard` (the campaign's hard classes mixed: rays exactly through
+//! vertices and edges, shared mesh edges, near-boundary nudges, parallel
+//! rays). Each benchmark runs the whole batch; the throughput is the batch
+//! size, so criterion reports time per query.
+//!
+//! rayproof's forms: `textbook` (the slides, f32), `fast` (slab), `f32_certified`
+//! (the f32 form and its certificate), `robust` (the exact verdict: f64
+//! filter, exact stage when needed), `exact_stage` (the fast exact
+//! arithmetic alone, no filter), `rug` (the GMP reference).
+//!
+//! Peers (with `--features peers`): parry3d 0.31 `Aabb` and `Triangle`
+//! ray casts in f32 and f64 (`parry3d-f64`), geo 0.34's
+//! `coordinate_position`, and exact decisions built on the `robust`
+//! crate's adaptive `orient2d` / `orient3d` (Shewchuk's predicates). Every
+//! exact peer is checked, before timing, to decide the batch exactly as
+//! rayproof's exact forms do, so the comparison is of the same answer.
+//!
+//! ```text
+//! cargo bench --features peers --bench peers      # profile bench: codegen-units = 1
+//! python3 scripts/bench-table.py                  # the table and the frontier plot
+//! ```
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{
+    BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main, measurement::WallTime,
+};
+use glam::{Vec2, Vec3};
+use rayproof::Query;
+use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
+use rayproof::harness::generate;
+use rayproof::query::ray_polygon::{self, Rule};
+use rayproof::query::slab::{self, FastRay};
+use rayproof::query::{
+    PointInput, TriangleInput, barycentric, crossing, plucker, triangle, winding,
+};
+
+/// Inputs per batch; every benchmark iteration runs all of them.
+const BATCH: usize = 256;
+/// Vertices of the 2D polygons of the generic crossing and winding inputs.
+const POLY2_VERTICES: usize = 8;
+/// Vertices of the 3D polygon of the generic ray_polygon inputs.
+const POLY3_VERTICES: usize = 6;
+/// One generic slab input in this many has an axis-parallel ray.
+const SPECIAL_EVERY: usize = 16;
+
+/// A 64-bit LCG (Knuth's MMIX constants), the high bits used for output.
+struct Lcg(u64);
+
+impl Lcg {
+    fn new(seed: u64) -> Self {
+        Lcg(seed ^ 0x9E37_79B9_7F4A_7C15)
+    }
+    fn next_u32(&mut self) -> u32 {
+        self.0 = self
+            .0
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (self.0 >> 32) as u32
+    }
+    /// Uniform in `[lo, hi)`, from 24 random bits.
+    fn range(&mut self, lo: f32, hi: f32) -> f32 {
+        let u = (self.next_u32() >> 8) as f32 / (1u32 << 24) as f32;
+        lo + (hi - lo) * u
+    }
+    fn vec3(&mut self, lo: f32, hi: f32) -> Vec3 {
+        Vec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
+    }
+    fn vec2(&mut self, lo: f32, hi: f32) -> Vec2 {
+        Vec2::new(self.range(lo, hi), self.range(lo, hi))
+    }
+}
+
+/// A ray from a random origin in `[-4, 4]³` towards `target` jittered by up
+/// to `spread`, so that a fair share of the rays hit.
+fn ray_towards(rng: &mut Lcg, target: Vec3, spread: f32) -> Ray {
+    loop {
+        let origin = rng.vec3(-4.0, 4.0);
+        let dir = target + rng.vec3(-spread, spread) - origin;
+        if let Ok(ray) = Ray::new(origin, dir) {
+            return ray;
+        }
+    }
+}
+
+fn slab_generic() -> Vec<slab::Input> {
+    let mut rng = Lcg::new(1);
+    (0..BATCH)
+        .map(|k| {
+            let min = rng.vec3(-1.0, 1.0);
+            let max = min + rng.vec3(0.1, 2.0);
+            let aabb = Aabb::new(min, max).unwrap();
+            let mut ray = ray_towards(&mut rng, (min + max) * 0.5, 1.5);
+            if k % SPECIAL_EVERY == 0 {
+                let mut dir = ray.dir();
+                dir[k / SPECIAL_EVERY % 3] = 0.0;
+                ray = Ray::new(ray.origin(), dir).unwrap_or(ray);
+            }
+            slab::Input {
+                ray,
+                interval: Interval::default(),
+                aabb,
+            }
+        })
+        .collect()
+}
+
+fn point_generic() -> Vec<PointInput> {
+    let mut rng = Lcg::new(2);
+    (0..BATCH)
+        .map(|_| {
+            let centre = rng.vec2(-1.0, 1.0);
+            let vertices = (0..POLY2_VERTICES)
+                .map(|i| {
+                    let angle = std::f32::consts::TAU * (i as f32 + rng.range(-0.3, 0.3))
+                        / POLY2_VERTICES as f32;
+                    centre + rng.range(0.3, 1.0) * Vec2::from_angle(angle)
+                })
+                .collect();
+            PointInput::new(
+                centre + rng.vec2(-1.0, 1.0),
+                Polygon2::new(vertices).unwrap(),
+            )
+            .unwrap()
+        })
+        .collect()
+}
+
+fn triangle_generic() -> Vec<TriangleInput> {
+    let mut rng = Lcg::new(3);
+    (0..BATCH)
+        .map(|_| {
+            let [a, b, c] = [
+                rng.vec3(-1.0, 1.0),
+                rng.vec3(-1.0, 1.0),
+                rng.vec3(-1.0, 1.0),
+            ];
+            TriangleInput {
+                ray: ray_towards(&mut rng, (a + b + c) / 3.0, 0.5),
+                interval: Interval::default(),
+                triangle: Triangle::new(a, b, c).unwrap(),
+            }
+        })
+        .collect()
+}
+
+fn ray_polygon_generic() -> Vec<ray_polygon::Input> {
+    let mut rng = Lcg::new(4);
+    (0..BATCH)
+        .map(|_| {
+            let centre = rng.vec3(-1.0, 1.0);
+            let normal = loop {
+                let n = rng.vec3(-1.0, 1.0);
+                if n.length() > 0.1 {
+                    break n.normalize();
+                }
+            };
+            let u = normal.any_orthonormal_vector();
+            let v = normal.cross(u);
+            let radius = rng.range(0.3, 1.0);
+            let vertices = (0..POLY3_VERTICES)
+                .map(|i| {
+                    let (s, c) =
+                        (std::f32::consts::TAU * i as f32 / POLY3_VERTICES as f32).sin_cos();
+                    centre + radius * (c * u + s * v)
+                })
+                .collect();
+            ray_polygon::Input {
+                ray: ray_towards(&mut rng, centre, 0.8),
+                interval: Interval::default(),
+                polygon: Polygon3::new(vertices).unwrap(),
+                rule: Rule::Crossing,
+            }
+        })
+        .collect()
+}
+
+/// The hard classes of each test whose inputs the `hard` groups mix.
+pub const HARD_CLASSES: [(&str, &[&str]); 4] = [
+    (
+        "slab",
+        &["corner", "edge", "face", "near_boundary", "along_face"],
+    ),
+    (
+        "barycentric",
+        &[
+            "vertex",
+            "edge",
+            "near_boundary",
+            "parallel",
+            "mesh_edge",
+            "mesh_fan",
+        ],
+    ),
+    (
+        "crossing",
+        &["on_edge", "on_vertex", "near_edge", "vertex_line"],
+    ),
+    (
+        "ray_polygon",
+        &["vertex", "edge", "near_boundary", "parallel"],
+    ),
+];
+
+/// `BATCH` queries of the hard classes of `test`, round robin, every
+/// member of a mesh group kept.
+fn hard(test: &str) -> Vec<Query> {
+    let classes = HARD_CLASSES
+        .iter()
+        .find(|(t, _)| *t == test)
+        .expect("a test with hard classes")
+        .1;
+    let mut out = Vec::new();
+    let mut index = 0;
+    while out.len() < BATCH {
+        for class in classes {
+            if let Some(g) = generate::generate(test, class, 7, index) {
+                out.extend(g.queries);
+            }
+        }
+        index += 1;
+    }
+    out.truncate(BATCH);
+    out
+}
+
+fn slab_hard() -> Vec<slab::Input> {
+    hard("slab")
+        .into_iter()
+        .map(|q| match q {
+            Query::Slab(i) => i,
+            _ => unreachable!(),
+        })
+        .collect()
+}
+
+fn triangle_hard() -> Vec<TriangleInput> {
+    hard("barycentric")
+        .into_iter()
+        .map(|q| match q {
+            Query::Barycentric(i) => i,
+            _ => unreachable!(),
+        })
+        .collect()
+}
+
+fn point_hard() -> Vec<PointInput> {
+    hard("crossing")
+        .into_iter()
+        .map(|q| match q {
+            Query::Crossing(i) => i,
+            _ => unreachable!(),
+        })
+        .collect()
+}
+
+fn ray_polygon_hard() -> Vec<ray_polygon::Input> {
+    hard("ray_polygon")
+        .into_iter()
+        .map(|q| match q {
+            Query::RayPolygon(i) => i,
+            _ => unreachable!(),
+        })
+        .collect()
+}
+
+/// Times `f` over the whole batch `inputs` as benchmark `name` of `group`.
+fn bench_batch<I, R>(
+    group: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    inputs: &[I],
+    f: impl Fn(&I) -> R,
+) {
+    group.bench_function(name, |b| {
+        b.iter(|| {
+            for input in inputs {
+                black_box(f(black_box(input)));
+            }
+        })
+    });
+}
+
+fn group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
+    let mut g = c.benchmark_group(name);
+    g.throughput(Throughput::Elements(BATCH as u64));
+    g
+}
+
+/// How the batch decides, printed so that a reader can see the mix.
+fn report_mix(name: &str, hits: usize, textbook_wrong: usize) {
+    eprintln!(
+        "{name}: {BATCH} inputs, {hits} exact hits, {textbook_wrong} where the f32 textbook form is wrong"
+    );
+}
+
+fn slab_benches(c: &mut Criterion, mix: &str, inputs: &[slab::Input]) {
+    let fast_inputs: Vec<(FastRay, Aabb)> = inputs
+        .iter()
+        .map(|i| (FastRay::new(&i.ray, &i.interval), i.aabb))
+        .collect();
+    let hits = inputs.iter().filter(|i| slab::robust(i).hit).count();
+    let wrong = inputs
+        .iter()
+        .filter(|i| slab::robust(i).hit != slab::textbook(i).is_some())
+        .count();
+    report_mix(&format!("slab-{mix}"), hits, wrong);
+    #[cfg(feature = "peers")]
+    peers::check_slab(inputs);
+    let mut g = group(c, &format!("slab-{mix}"));
+    bench_batch(&mut g, "textbook", inputs, slab::textbook);
+    bench_batch(&mut g, "fast", &fast_inputs, |(ray, aabb)| {
+        slab::fast(ray, aabb)
+    });
+    bench_batch(&mut g, "f32_certified", inputs, |i| {
+        (slab::textbook(i), slab::textbook_certified(i))
+    });
+    bench_batch(&mut g, "robust", inputs, slab::robust);
+    bench_batch(&mut g, "exact_stage", inputs, |i| {
+        slab::robust_exact::<f32>(&slab::Query::of(i), false)
+    });
+    bench_batch(&mut g, "rug", inputs, slab::exact);
+    #[cfg(feature = "peers")]
+    peers::slab(&mut g, inputs);
+    g.finish();
+}
+
+fn triangle_benches(c: &mut Criterion, mix: &str, inputs: &[TriangleInput]) {
+    let hits = inputs.iter().filter(|i| barycentric::robust(i).hit).count();
+    let wrong = inputs
+        .iter()
+        .filter(|i| barycentric::robust(i).hit != barycentric::textbook(i).is_some())
+        .count();
+    report_mix(&format!("triangle-{mix}"), hits, wrong);
+    #[cfg(feature = "peers")]
+    peers::check_triangle(inputs);
+    let mut g = group(c, &format!("triangle-{mix}"));
+    bench_batch(&mut g, "barycentric", inputs, barycentric::textbook);
+    bench_batch(&mut g, "plucker", inputs, plucker::textbook);
+    bench_batch(&mut g, "barycentric_certified", inputs, |i| {
+        (barycentric::textbook(i), barycentric::textbook_certified(i))
+    });
+    bench_batch(&mut g, "plucker_certified", inputs, |i| {
+        (plucker::textbook(i), plucker::textbook_certified(i))
+    });
+    bench_batch(&mut g, "robust", inputs, barycentric::robust);
+    bench_batch(&mut g, "exact_stage", inputs, |i| {
+        triangle::exact::<f32>(&triangle::query_of(i, Default::default()), false)
+    });
+    bench_batch(&mut g, "rug_barycentric", inputs, barycentric::exact);
+    bench_batch(&mut g, "rug_plucker", inputs, plucker::exact_verdict);
+    #[cfg(feature = "peers")]
+    peers::triangle(&mut g, inputs);
+    g.finish();
+}
+
+fn point_benches(c: &mut Criterion, mix: &str, inputs: &[PointInput]) {
+    let hits = inputs.iter().filter(|i| crossing::robust(i).hit).count();
+    let wrong = inputs
+        .iter()
+        .filter(|i| crossing::robust(i).hit != (crossing::textbook(i).crossings % 2 == 1))
+        .count();
+    report_mix(&format!("point-{mix}"), hits, wrong);
+    #[cfg(feature = "peers")]
+    peers::check_point(inputs);
+    let mut g = group(c, &format!("point-{mix}"));
+    bench_batch(&mut g, "crossing", inputs, crossing::textbook);
+    bench_batch(&mut g, "winding", inputs, winding::textbook);
+    bench_batch(&mut g, "angle_sum", inputs, winding::angle_sum);
+    bench_batch(&mut g, "crossing_certified", inputs, |i| {
+        (crossing::textbook(i), crossing::textbook_certified(i))
+    });
+    bench_batch(&mut g, "robust", inputs, crossing::robust);
+    bench_batch(&mut g, "exact_stage", inputs, |i| {
+        let v = i.polygon().vertices();
+        let p = i.point();
+        let f = |v: Vec2| [f64::from(v.x), f64::from(v.y)];
+        let mut n = 0u64;
+        for k in 0..v.len() {
+            n += crossing::orient_sign_exact(f(p), f(v[k]), f(v[(k + 1) % v.len()])) as u64;
+        }
+        n
+    });
+    bench_batch(&mut g, "rug", inputs, crossing::exact);
+    #[cfg(feature = "peers")]
+    peers::point(&mut g, inputs);
+    g.finish();
+}
+
+fn ray_polygon_benches(c: &mut Criterion, mix: &str, inputs: &[ray_polygon::Input]) {
+    let hits = inputs.iter().filter(|i| ray_polygon::robust(i).hit).count();
+    let wrong = inputs
+        .iter()
+        .filter(|i| ray_polygon::robust(i).hit != ray_polygon::textbook(i).hit)
+        .count();
+    report_mix(&format!("ray_polygon-{mix}"), hits, wrong);
+    let mut g = group(c, &format!("ray_polygon-{mix}"));
+    bench_batch(&mut g, "textbook", inputs, ray_polygon::textbook);
+    bench_batch(&mut g, "f32_certified", inputs, |i| {
+        (ray_polygon::textbook(i), ray_polygon::textbook_certified(i))
+    });
+    bench_batch(&mut g, "robust", inputs, ray_polygon::robust);
+    bench_batch(&mut g, "exact_stage", inputs, |i| {
+        ray_polygon::robust_exact::<f32, _>(&ray_polygon::query_of(i, Default::default()), false)
+    });
+    bench_batch(&mut g, "rug", inputs, ray_polygon::exact_verdict);
+    g.finish();
+}
+
+fn bench_slab(c: &mut Criterion) {
+    slab_benches(c, "generic", &slab_generic());
+    slab_benches(c, "hard", &slab_hard());
+}
+
+fn bench_triangle(c: &mut Criterion) {
+    triangle_benches(c, "generic", &triangle_generic());
+    triangle_benches(c, "hard", &triangle_hard());
+}
+
+fn bench_point(c: &mut Criterion) {
+    point_benches(c, "generic", &point_generic());
+    point_benches(c, "hard", &point_hard());
+}
+
+fn bench_ray_polygon(c: &mut Criterion) {
+    ray_polygon_benches(c, "generic", &ray_polygon_generic());
+    ray_polygon_benches(c, "hard", &ray_polygon_hard());
+}
+
+#[cfg(feature = "peers")]
+mod peers {
+    //! The peer crates, and exact decisions built on the `robust` crate.
+
+    use super::{BenchmarkGroup, WallTime, bench_batch};
+    use glam::Vec3;
+    use parry3d::query::RayCast;
+    use parry3d_f64::query::RayCast as RayCast64;
+    use rayproof::query::{PointInput, TriangleInput, crossing, slab};
+    use robust::{Coord, Coord3D, orient2d, orient3d};
+
+    fn pv(v: Vec3) -> parry3d::math::Vector {
+        parry3d::math::Vector::new(v.x, v.y, v.z)
+    }
+
+    fn pv64(v: Vec3) -> parry3d_f64::math::Vector {
+        parry3d_f64::math::Vector::new(f64::from(v.x), f64::from(v.y), f64::from(v.z))
+    }
+
+    fn c3(v: [f64; 3]) -> Coord3D<f64> {
+        Coord3D {
+            x: v[0],
+            y: v[1],
+            z: v[2],
+        }
+    }
+
+    fn f3(v: Vec3) -> [f64; 3] {
+        [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
+    }
+
+    /// The exact hit decision of the closed triangle from four `orient3d`
+    /// calls: the ray's line against each edge (`R`, `R + D`, edge) and the
+    /// origin's side of the plane. Exact when `R + D` is exact in f64,
+    /// which [`check_triangle`] confirms for the batch.
+    pub fn triangle_orient3d(i: &TriangleInput) -> bool {
+        let [a, b, c] = i.triangle.vertices().map(f3);
+        let o = f3(i.ray.origin());
+        let d = f3(i.ray.dir());
+        let q = [o[0] + d[0], o[1] + d[1], o[2] + d[2]];
+        let s = [
+            orient3d(c3(o), c3(q), c3(a), c3(b)),
+            orient3d(c3(o), c3(q), c3(b), c3(c)),
+            orient3d(c3(o), c3(q), c3(c), c3(a)),
+        ];
+        let pos = s.iter().any(|&x| x > 0.0);
+        let neg = s.iter().any(|&x| x < 0.0);
+        if pos == neg {
+            return false; // mixed signs, or all zero (coplanar)
+        }
+        // The edge signs share the sign of −n·D; t ≥ 0 iff the origin is
+        // on the side of the plane the ray comes from (or on it).
+        let side = orient3d(c3(a), c3(b), c3(c), c3(o));
+        side == 0.0 || (side > 0.0) == neg
+    }
+
+    /// The exact slab decision (default interval `[0, ∞]`) from `orient2d`:
+    /// slab ends `(X − R)/D` compared by the sign of
+    /// `(Xa − Ra) Db − (Xb − Rb) Da`, as `orient2d` of `(Xa, Xb)`,
+    /// `(Ra + Da, Rb + Db)`, `(Ra, Rb)`. Exact when `R + D` is exact in f64.
+    pub fn slab_orient2d(i: &slab::Input) -> bool {
+        let o = f3(i.ray.origin());
+        let d = f3(i.ray.dir());
+        let (lo, hi) = (f3(i.aabb.min()), f3(i.aabb.max()));
+        // An end: (plane value X, axis k); t = (X − o_k) / d_k.
+        let cmp = |(xa, a): (f64, usize), (xb, b): (f64, usize)| -> f64 {
+            // sign(ta − tb) = sign((xa − oa) db − (xb − ob) da) · sign(da db)
+            let det = orient2d(
+                Coord { x: xa, y: xb },
+                Coord {
+                    x: o[a] + d[a],
+                    y: o[b] + d[b],
+                },
+                Coord { x: o[a], y: o[b] },
+            );
+            det * (d[a] * d[b]).signum()
+        };
+        let mut near: Option<(f64, usize)> = None;
+        let mut far: Option<(f64, usize)> = None;
+        for k in 0..3 {
+            if d[k] == 0.0 {
+                if o[k] < lo[k] || o[k] > hi[k] {
+                    return false;
+                }
+                continue;
+            }
+            let (entry, exit) = if d[k] > 0.0 {
+                (lo[k], hi[k])
+            } else {
+                (hi[k], lo[k])
+            };
+            if near.is_none_or(|n| cmp((entry, k), n) > 0.0) {
+                near = Some((entry, k));
+            }
+            if far.is_none_or(|f| cmp((exit, k), f) < 0.0) {
+                far = Some((exit, k));
+            }
+        }
+        let (Some(n), Some((xf, kf))) = (near, far) else {
+            return false;
+        };
+        // The exit must be at t ≥ 0 and not before the entry.
+        if (xf - o[kf]) * d[kf].signum() < 0.0 {
+            return false;
+        }
+        cmp(n, (xf, kf)) <= 0.0
+    }
+
+    /// Exact crossing parity from `orient2d`, with rayproof's tie rules (a
+    /// vertex on the ray counts as above; a point on an edge as left).
+    pub fn crossing_orient2d(i: &PointInput) -> bool {
+        let p = i.point();
+        let v = i.polygon().vertices();
+        let pc = Coord {
+            x: f64::from(p.x),
+            y: f64::from(p.y),
+        };
+        let mut odd = false;
+        let mut a = v[v.len() - 1];
+        for &b in v {
+            let (a_above, b_above) = (a.y >= p.y, b.y >= p.y);
+            if a_above != b_above {
+                let o = orient2d(
+                    Coord {
+                        x: f64::from(a.x),
+                        y: f64::from(a.y),
+                    },
+                    Coord {
+                        x: f64::from(b.x),
+                        y: f64::from(b.y),
+                    },
+                    pc,
+                );
+                if (b_above && o >= 0.0) || (a_above && o <= 0.0) {
+                    odd = !odd;
+                }
+            }
+            a = b;
+        }
+        odd
+    }
+
+    fn exact_sum(o: Vec3, d: Vec3) -> bool {
+        (0..3).all(|k| {
+            let s = f64::from(o[k]) + f64::from(d[k]);
+            s - f64::from(o[k]) == f64::from(d[k])
+        })
+    }
+
+    /// The orient3d decision is rayproof's exact decision on every input
+    /// of the batch where `R + D` is exact in f64 (where it is not, the
+    /// peer decides for a ray through the rounded `R + D`; it is still
+    /// timed on the same inputs). Prints the share checked.
+    pub fn check_triangle(inputs: &[TriangleInput]) {
+        let exact: Vec<&TriangleInput> = inputs
+            .iter()
+            .filter(|i| exact_sum(i.ray.origin(), i.ray.dir()))
+            .collect();
+        for i in &exact {
+            assert_eq!(
+                triangle_orient3d(i),
+                rayproof::query::barycentric::robust(i).hit,
+                "{i:?}"
+            );
+        }
+        eprintln!(
+            "  orient3d decision = rayproof's exact decision on the {} of {} inputs where R + D is exact",
+            exact.len(),
+            inputs.len()
+        );
+    }
+
+    /// As [`check_triangle`], for the orient2d slab decision.
+    pub fn check_slab(inputs: &[slab::Input]) {
+        let exact: Vec<&slab::Input> = inputs
+            .iter()
+            .filter(|i| exact_sum(i.ray.origin(), i.ray.dir()))
+            .collect();
+        for i in &exact {
+            assert_eq!(slab_orient2d(i), slab::robust(i).hit, "{i:?}");
+        }
+        eprintln!(
+            "  orient2d decision = rayproof's exact decision on the {} of {} inputs where R + D is exact",
+            exact.len(),
+            inputs.len()
+        );
+    }
+
+    /// The orient2d crossing decision is rayproof's on every input.
+    pub fn check_point(inputs: &[PointInput]) {
+        for i in inputs {
+            assert_eq!(crossing_orient2d(i), crossing::robust(i).hit, "{i:?}");
+        }
+        eprintln!(
+            "  orient2d decision = rayproof's exact decision on all {} inputs",
+            inputs.len()
+        );
+    }
+
+    pub fn slab(g: &mut BenchmarkGroup<'_, WallTime>, inputs: &[slab::Input]) {
+        let f32s: Vec<(parry3d::query::Ray, parry3d::bounding_volume::Aabb)> = inputs
+            .iter()
+            .map(|i| {
+                (
+                    parry3d::query::Ray::new(pv(i.ray.origin()), pv(i.ray.dir())),
+                    parry3d::bounding_volume::Aabb::new(pv(i.aabb.min()), pv(i.aabb.max())),
+                )
+            })
+            .collect();
+        let f64s: Vec<(parry3d_f64::query::Ray, parry3d_f64::bounding_volume::Aabb)> = inputs
+            .iter()
+            .map(|i| {
+                (
+                    parry3d_f64::query::Ray::new(pv64(i.ray.origin()), pv64(i.ray.dir())),
+                    parry3d_f64::bounding_volume::Aabb::new(pv64(i.aabb.min()), pv64(i.aabb.max())),
+                )
+            })
+            .collect();
+        bench_batch(g, "parry3d", &f32s, |(r, b)| {
+            b.cast_local_ray(r, f32::MAX, true)
+        });
+        bench_batch(g, "parry3d_f64", &f64s, |(r, b)| {
+            b.cast_local_ray(r, f64::MAX, true)
+        });
+        bench_batch(g, "orient2d_exact", inputs, slab_orient2d);
+    }
+
+    pub fn triangle(g: &mut BenchmarkGroup<'_, WallTime>, inputs: &[TriangleInput]) {
+        let f32s: Vec<(parry3d::query::Ray, parry3d::shape::Triangle)> = inputs
+            .iter()
+            .map(|i| {
+                let [a, b, c] = i.triangle.vertices();
+                (
+                    parry3d::query::Ray::new(pv(i.ray.origin()), pv(i.ray.dir())),
+                    parry3d::shape::Triangle::new(pv(a), pv(b), pv(c)),
+                )
+            })
+            .collect();
+        let f64s: Vec<(parry3d_f64::query::Ray, parry3d_f64::shape::Triangle)> = inputs
+            .iter()
+            .map(|i| {
+                let [a, b, c] = i.triangle.vertices();
+                (
+                    parry3d_f64::query::Ray::new(pv64(i.ray.origin()), pv64(i.ray.dir())),
+                    parry3d_f64::shape::Triangle::new(pv64(a), pv64(b), pv64(c)),
+                )
+            })
+            .collect();
+        bench_batch(g, "parry3d", &f32s, |(r, t)| {
+            t.cast_local_ray(r, f32::MAX, true)
+        });
+        bench_batch(g, "parry3d_f64", &f64s, |(r, t)| {
+            t.cast_local_ray(r, f64::MAX, true)
+        });
+        bench_batch(g, "orient3d_exact", inputs, triangle_orient3d);
+    }
+
+    pub fn point(g: &mut BenchmarkGroup<'_, WallTime>, inputs: &[PointInput]) {
+        use geo::{Coord as GCoord, CoordinatePosition, LineString, Polygon};
+        let f32s: Vec<(Polygon<f32>, GCoord<f32>)> = inputs
+            .iter()
+            .map(|i| {
+                let ring: Vec<(f32, f32)> =
+                    i.polygon().vertices().iter().map(|v| (v.x, v.y)).collect();
+                (
+                    Polygon::new(LineString::from(ring), vec![]),
+                    GCoord {
+                        x: i.point().x,
+                        y: i.point().y,
+                    },
+                )
+            })
+            .collect();
+        bench_batch(g, "geo", &f32s, |(poly, p)| poly.coordinate_position(p));
+        bench_batch(g, "orient2d_exact", inputs, crossing_orient2d);
+    }
+}
+
+fn config() -> Criterion {
+    Criterion::default()
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500))
+}
+
+criterion_group! {
+    name = peers;
+    config = config();
+    targets = bench_slab, bench_triangle, bench_point, bench_ray_polygon
+}
+criterion_main!(peers);
