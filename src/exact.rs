@@ -97,14 +97,112 @@ pub fn axpy3(a: &QVec3, t: &Rational, b: &QVec3) -> QVec3 {
     ]
 }
 
+/// A point or vector with integer coordinates (over a common power-of-two
+/// denominator, see [`dyadic_integers`]).
+pub type ZVec3 = [Integer; 3];
+
+/// Finite floats as integers times one power of two: `xᵢ = Xᵢ · 2^e`,
+/// exactly (`e` the smallest exponent of an odd significand). Every float
+/// is dyadic, so polynomials of the `xᵢ` are computed exactly in integers
+/// (no gcd per operation, as rational arithmetic needs), and only a final
+/// quotient is a rational.
+pub fn dyadic_integers<const N: usize>(xs: [f64; N]) -> ([Integer; N], i32) {
+    let (ints, k) = dyadic(&xs);
+    let mut it = ints.into_iter();
+    (std::array::from_fn(|_| it.next().expect("N values")), k)
+}
+
+/// [`dyadic_integers`] of any number of values.
+pub fn dyadic_integer_vec(xs: &[f64]) -> Vec<Integer> {
+    dyadic(xs).0
+}
+
+/// The integers `Xᵢ = xᵢ · 2^-e` and `e`.
+fn dyadic(xs: &[f64]) -> (Vec<Integer>, i32) {
+    let parts: Vec<Option<(u64, i32, bool)>> = xs.iter().map(|&x| crate::arith::split(x)).collect();
+    let lo = parts.iter().flatten().map(|p| p.1).min().unwrap_or(0);
+    let ints = parts
+        .iter()
+        .map(|p| match *p {
+            None => Integer::new(),
+            Some((m, e, neg)) => {
+                let x = Integer::from(m) << (e - lo) as u32;
+                if neg { -x } else { x }
+            }
+        })
+        .collect();
+    (ints, lo)
+}
+
+/// `a - b` in integers.
+pub fn sub3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
+    [
+        Integer::from(&a[0] - &b[0]),
+        Integer::from(&a[1] - &b[1]),
+        Integer::from(&a[2] - &b[2]),
+    ]
+}
+
+/// `a × b` in integers.
+pub fn cross3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
+    [
+        Integer::from(&a[1] * &b[2]) - Integer::from(&a[2] * &b[1]),
+        Integer::from(&a[2] * &b[0]) - Integer::from(&a[0] * &b[2]),
+        Integer::from(&a[0] * &b[1]) - Integer::from(&a[1] * &b[0]),
+    ]
+}
+
+/// `a · b` in integers.
+pub fn dot3i(a: &ZVec3, b: &ZVec3) -> Integer {
+    Integer::from(&a[0] * &b[0]) + Integer::from(&a[1] * &b[1]) + Integer::from(&a[2] * &b[2])
+}
+
 /// The 2D orientation `(b - a) × (c - a)`: positive when `a, b, c` turn
 /// counter-clockwise, zero when collinear.
 pub fn orient2(a: &QVec2, b: &QVec2, c: &QVec2) -> Rational {
-    let bx = Rational::from(&b[0] - &a[0]);
-    let by = Rational::from(&b[1] - &a[1]);
-    let cx = Rational::from(&c[0] - &a[0]);
-    let cy = Rational::from(&c[1] - &a[1]);
-    bx * cy - by * cx
+    orient2_of(a, b, c)
+}
+
+/// An exact rug number type (`Rational`, or `Integer` for dyadic inputs
+/// over a common denominator): what the 2D reference is written over.
+pub trait RugNum: Clone + Ord {
+    /// `self − o`.
+    fn minus(&self, o: &Self) -> Self;
+    /// `self · o`.
+    fn times(&self, o: &Self) -> Self;
+    /// The sign.
+    fn sign(&self) -> Ordering;
+}
+
+impl RugNum for Rational {
+    fn minus(&self, o: &Self) -> Self {
+        Rational::from(self - o)
+    }
+    fn times(&self, o: &Self) -> Self {
+        Rational::from(self * o)
+    }
+    fn sign(&self) -> Ordering {
+        self.cmp0()
+    }
+}
+
+impl RugNum for Integer {
+    fn minus(&self, o: &Self) -> Self {
+        Integer::from(self - o)
+    }
+    fn times(&self, o: &Self) -> Self {
+        Integer::from(self * o)
+    }
+    fn sign(&self) -> Ordering {
+        self.cmp0()
+    }
+}
+
+/// [`orient2`] over any [`RugNum`].
+pub fn orient2_of<T: RugNum>(a: &[T; 2], b: &[T; 2], c: &[T; 2]) -> T {
+    let (bx, by) = (b[0].minus(&a[0]), b[1].minus(&a[1]));
+    let (cx, cy) = (c[0].minus(&a[0]), c[1].minus(&a[1]));
+    bx.times(&cy).minus(&by.times(&cx))
 }
 
 /// The f32 nearest to `r`, ties to even, overflowing to ±infinity, exactly

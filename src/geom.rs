@@ -92,16 +92,22 @@ pub fn finite<F: Real>(field: &str, value: F) -> Result<F, GeomError> {
     }
 }
 
-fn finite3<F: Real>(field: &str, v: F::V3) -> Result<F::V3, GeomError> {
-    for i in 0..3 {
-        finite(&format!("{field}[{i}]"), v[i])?;
+/// Checks that `value` is finite, naming the field `name()` otherwise (the
+/// name is only built for an error).
+fn finite_named<F: Real>(name: impl FnOnce() -> String, value: F) -> Result<F, GeomError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(GeomError::NonFinite {
+            field: name(),
+            value: Shown(value.to_f64()),
+        })
     }
-    Ok(v)
 }
 
-fn finite2<F: Real>(field: &str, v: F::V2) -> Result<F::V2, GeomError> {
-    for i in 0..2 {
-        finite(&format!("{field}[{i}]"), v[i])?;
+fn finite3<F: Real>(field: &str, v: F::V3) -> Result<F::V3, GeomError> {
+    for i in 0..3 {
+        finite_named(|| format!("{field}[{i}]"), v[i])?;
     }
     Ok(v)
 }
@@ -376,7 +382,9 @@ impl<F: Real> Polygon2Of<F> {
     pub fn new(vertices: Vec<F::V2>) -> Result<Self, GeomError> {
         check_count(vertices.len())?;
         for (i, p) in vertices.iter().enumerate() {
-            finite2::<F>(&format!("polygon[{i}]"), *p)?;
+            for k in 0..2 {
+                finite_named(|| format!("polygon[{i}][{k}]"), p[k])?;
+            }
         }
         Ok(Polygon2Of { v: vertices })
     }
@@ -409,7 +417,9 @@ impl<F: Real> Polygon3Of<F> {
     pub fn new(vertices: Vec<F::V3>) -> Result<Self, GeomError> {
         check_count(vertices.len())?;
         for (i, p) in vertices.iter().enumerate() {
-            finite3::<F>(&format!("polygon[{i}]"), *p)?;
+            for k in 0..3 {
+                finite_named(|| format!("polygon[{i}][{k}]"), p[k])?;
+            }
         }
         Ok(Polygon3Of { v: vertices })
     }

@@ -645,6 +645,8 @@ fn with_point(poly: BoxedStrategy<Poly>) -> BoxedStrategy<(Poly, [f32; 2], Claim
         (Just(p), point)
     })
     .prop_map(|(p, (pt, c))| (p, pt, c))
+    // Points computed from huge coordinates can overflow: not an input.
+    .prop_filter("a finite point", |(_, pt, _)| pt.iter().all(|x| x.is_finite()))
     .boxed()
 }
 

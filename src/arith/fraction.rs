@@ -198,14 +198,27 @@ fn to_u64(digits: &[u32]) -> Vec<u64> {
 #[cfg(feature = "rug")]
 mod rug_conv {
     use super::Fraction;
-    use num_bigint::BigInt;
+    use num_bigint::{BigInt, BigUint, Sign};
 
     impl Fraction {
-        /// The value of a rug rational (the reference oracle's results).
+        /// The value of a rug rational (the reference oracle's results),
+        /// converted limb by limb (a rug rational is already reduced).
         pub fn from_rug(r: &rug::Rational) -> Fraction {
-            let p: BigInt = r.numer().to_string().parse().expect("an integer");
-            let q: BigInt = r.denom().to_string().parse().expect("an integer");
-            Fraction::new(p, q).expect("a rug denominator is positive")
+            use rug::integer::Order;
+            let big = |x: &rug::Integer| {
+                let mut digits = vec![0u32; x.significant_digits::<u32>()];
+                x.write_digits(&mut digits, Order::Lsf);
+                BigUint::from_slice(&digits)
+            };
+            let sign = match r.numer().cmp0() {
+                std::cmp::Ordering::Less => Sign::Minus,
+                std::cmp::Ordering::Equal => Sign::NoSign,
+                std::cmp::Ordering::Greater => Sign::Plus,
+            };
+            Fraction {
+                num: BigInt::from_biguint(sign, big(r.numer())),
+                den: big(r.denom()),
+            }
         }
 
         /// The value as a rug rational.

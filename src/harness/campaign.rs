@@ -3,12 +3,12 @@
 //! oracles cross-checked against each other on the same cases.
 
 use super::generate::{self, Generated};
-use super::margin::margin;
+use super::margin::{self, margin};
 use crate::case::query_value;
-use crate::check::{exact_value, t_ulps};
+use crate::check::exact_value;
 use crate::query::{
-    Cull, ExactVerdict, F32Verdict, Location, Tie, TriangleInput, barycentric, crossing, plucker,
-    slab,
+    Conventions, Cull, ExactVerdict, F32Verdict, Location, Robust, Tie, TriangleInput, barycentric,
+    crossing, plucker, slab,
 };
 use crate::{FormVerdict, Query};
 use rayon::prelude::*;
@@ -119,6 +119,15 @@ impl Cell {
             self.add_sample(s.clone());
         }
     }
+
+    /// [`Cell::merge`], taking the other cell's samples instead of copying them.
+    fn merge_owned(&mut self, mut o: Cell) {
+        let samples = std::mem::take(&mut o.samples);
+        self.merge(&o);
+        self.samples.extend(samples);
+        self.samples.sort_by_key(Sample::key);
+        self.samples.truncate(SAMPLES_PER_CELL);
+    }
 }
 
 /// Watertightness of one f32 form (or the exact test) over mesh groups.
@@ -189,6 +198,14 @@ pub struct Report {
     pub cells: BTreeMap<String, Cell>,
     /// `test/class` → form (or `exact`) → watertightness.
     pub watertight: BTreeMap<String, BTreeMap<String, Watertight>>,
+    /// Queries with a disagreement (or a failed invariant) whose robust
+    /// decision was checked against the rug reference.
+    #[serde(default)]
+    pub reference_checks: u64,
+    /// Queries cross-checked in full against the rug reference (every
+    /// [`REFERENCE_EVERY`]-th case).
+    #[serde(default)]
+    pub reference_full: u64,
     /// How many oracle failures were found.
     pub failures_total: u64,
     /// The first [`FAILURES_KEPT`] of them, by test, class, index.
@@ -210,6 +227,8 @@ impl Report {
             }
         }
         self.failures_total += o.failures_total;
+        self.reference_checks += o.reference_checks;
+        self.reference_full += o.reference_full;
         self.failures.extend(o.failures.iter().cloned());
         self.failures
             .sort_by(|a, b| (&a.test, &a.class, a.index).cmp(&(&b.test, &b.class, b.index)));
@@ -260,8 +279,12 @@ pub type Progress<'a> = &'a (dyn Fn(&str, u64, u64) + Sync);
 /// The partial result of some cases: merged into the report.
 #[derive(Default)]
 struct Partial {
-    cells: BTreeMap<String, Cell>,
-    watertight: BTreeMap<String, BTreeMap<String, Watertight>>,
+    reference_checks: u64,
+    reference_full: u64,
+    /// `(form, class)` → counts (the test is fixed within a run).
+    cells: BTreeMap<(&'static str, &'static str), Cell>,
+    /// `class` → form (or `exact`) → watertightness.
+    watertight: BTreeMap<&'static str, BTreeMap<&'static str, Watertight>>,
     failures: Vec<Failure>,
     failures_total: u64,
     queries: u64,
@@ -270,7 +293,7 @@ struct Partial {
 impl Partial {
     fn merge(mut self, o: Partial) -> Partial {
         for (k, c) in o.cells {
-            self.cells.entry(k).or_default().merge(&c);
+            self.cells.entry(k).or_default().merge_owned(c);
         }
         for (k, forms) in o.watertight {
             let mine = self.watertight.entry(k).or_default();
@@ -283,6 +306,8 @@ impl Partial {
         self.failures.truncate(FAILURES_KEPT);
         self.failures_total += o.failures_total;
         self.queries += o.queries;
+        self.reference_checks += o.reference_checks;
+        self.reference_full += o.reference_full;
         self
     }
 }
@@ -322,16 +347,7 @@ pub fn describe_exact(e: &ExactVerdict) -> String {
 /// The exact cross-checks for one query: any message returned is a bug.
 pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<String> {
     let mut problems = Vec::new();
-    let reference = query.reference();
-    if reference != *exact {
-        problems.push(format!(
-            "fast exact ({}; {:?}) != rug reference ({}; {:?})",
-            describe_exact(exact),
-            exact,
-            describe_exact(&reference),
-            reference
-        ));
-    }
+
     match query {
         Query::Slab(i) => {
             let a = slab::exact(i);
@@ -367,12 +383,15 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
                 .iter()
                 .map(|&v| crate::exact::q2(v))
                 .collect();
-            let perturbed = crossing::perturbed_counts(&p, &v, Tie::LeftDown);
-            if perturbed != Some(c) {
-                problems.push(format!(
-                    "the tie rules give {} crossings (winding {}), the explicitly perturbed point {:?}",
-                    c.crossings, c.winding, perturbed
-                ));
+            for tie in [Tie::LeftDown, Tie::RightUp] {
+                let rules = crossing::exact_counts(&p, &v, tie).counts;
+                let perturbed = crossing::perturbed_counts(&p, &v, tie);
+                if perturbed != Some(rules) {
+                    problems.push(format!(
+                        "the {tie:?} tie rules give {} crossings (winding {}), the explicitly perturbed point {:?}",
+                        rules.crossings, rules.winding, perturbed
+                    ));
+                }
             }
             if simple && (c.crossings % 2 == 1) != (c.winding != 0) {
                 problems.push(format!(
@@ -437,38 +456,114 @@ pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<S
     problems
 }
 
-/// Every invariant a query must satisfy, whatever its input: the exact
-/// oracles agree ([`oracle_checks`]), and no f32 form is certified by its
-/// error bound yet disagrees with the exact answer. Returns the violations
-/// (empty when all hold). This is what the campaign, the fuzz targets and
-/// the corpus replay assert.
-pub fn invariant_violations(
-    query: &Query,
-    exact: &ExactVerdict,
-    forms: &[FormVerdict],
-    simple: bool,
-) -> Vec<String> {
-    let mut problems = oracle_checks(query, exact, simple);
-    for f in forms {
-        if f.certified && !f.verdict.agrees(exact) {
+/// The conventions every rug cross-check is made under: the defaults,
+/// back-face culling, and the right/up tie rule.
+pub const CHECKED_CONVENTIONS: [Conventions; 3] = [
+    Conventions {
+        cull: Cull::None,
+        tie: Tie::LeftDown,
+    },
+    Conventions {
+        cull: Cull::Back,
+        tie: Tie::LeftDown,
+    },
+    Conventions {
+        cull: Cull::None,
+        tie: Tie::RightUp,
+    },
+];
+
+/// The cross-checks against the rug reference (expensive): under every
+/// convention the fast exact verdict (fractions included) and the robust
+/// verdict (rounded) equal the reference's, and the reference oracles
+/// agree with each other ([`oracle_checks`]). Any message is a bug.
+pub fn reference_checks(query: &Query, simple: bool) -> Vec<String> {
+    let mut problems = Vec::new();
+    let mut default_reference = None;
+    for c in CHECKED_CONVENTIONS {
+        let reference = query.reference_with(&c);
+        let exact = query.exact_with(&c);
+        if exact != reference {
             problems.push(format!(
-                "f32 {} is certified by its error bound but says {} where exact says {}",
-                f.form,
-                describe(&f.verdict),
-                describe_exact(exact)
+                "fast exact ({}) != rug reference ({}) under {c:?}: {exact:?} vs {reference:?}",
+                describe_exact(&exact),
+                describe_exact(&reference),
             ));
         }
+        let robust = query.robust_with(&c);
+        if robust != reference.rounded::<f32>() {
+            problems.push(format!(
+                "robust {robust:?} != rug reference rounded {:?} under {c:?}",
+                reference.rounded::<f32>()
+            ));
+        }
+        default_reference.get_or_insert(reference);
     }
+    let reference = default_reference.expect("at least one convention");
+    problems.extend(oracle_checks(query, &reference, simple));
     problems
 }
 
-/// [`invariant_violations`] of a query, computing its verdicts.
-pub fn check_invariants(query: &Query, simple: bool) -> Vec<String> {
-    invariant_violations(query, &query.exact(), &query.run_forms(), simple)
+/// The cheap invariant: no f32 form is certified by its error bound yet
+/// disagrees with the exact decision.
+pub fn certificate_checks(robust: &Robust, forms: &[FormVerdict]) -> Vec<String> {
+    forms
+        .iter()
+        .filter(|f| f.certified && !f.verdict.agrees_with(robust.hit, robust.winding))
+        .map(|f| {
+            format!(
+                "f32 {} is certified by its error bound but says {} where exact says {}",
+                f.form,
+                describe(&f.verdict),
+                describe_robust(robust)
+            )
+        })
+        .collect()
 }
 
+/// Every invariant a query must satisfy, whatever its input: the fast
+/// exact forms equal the rug reference, the reference oracles agree, and
+/// no certified f32 answer is wrong. Returns the violations (empty when
+/// all hold). This is what the fuzz targets and the corpus replay assert
+/// on every query, and the campaign on every disagreement and a sample.
+pub fn check_invariants(query: &Query, simple: bool) -> Vec<String> {
+    let mut problems = reference_checks(query, simple);
+    problems.extend(certificate_checks(&query.robust(), &query.run_forms()));
+    problems
+}
+
+/// A robust verdict in words.
+pub fn describe_robust(r: &Robust) -> String {
+    let what = if r.hit { "hit" } else { "miss" };
+    let loc = r
+        .location
+        .map(|l| format!(" ({})", l.name()))
+        .unwrap_or_default();
+    match (r.t, r.winding) {
+        (_, Some(w)) => format!("{what}{loc} (winding {w})"),
+        (Some(t), _) => format!("{what}{loc} at t ≈ {t}"),
+        _ => format!("{what}{loc}"),
+    }
+}
+
+/// `t_ulps` of an f32 answer against a robust verdict: the distance from
+/// the f32 `t` to the f32 nearest the exact `t`, when both hit.
+pub fn t_ulps_robust(f: &F32Verdict, r: &Robust) -> Option<u64> {
+    match (f.t, r.t) {
+        (Some(t), Some(exact)) if f.hit && r.hit => Some(crate::arith::Real::ulps(t, exact)),
+        _ => None,
+    }
+}
+
+/// One case in this many is cross-checked in full against the rug
+/// reference in the campaign ([`reference_checks`]: every convention,
+/// fractions, the reference oracles against each other); every other
+/// query where an f32 form disagrees has its decision checked against the
+/// reference under the default conventions.
+pub const REFERENCE_EVERY: u64 = 256;
+
 /// Runs one case of one class: every query of the generated group.
-fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) {
+fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut Partial) {
     let Some(Generated {
         queries,
         simple,
@@ -489,24 +584,44 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
     let mut group_hits: BTreeMap<&'static str, usize> = BTreeMap::new();
     let mut exact_hits = 0;
     for (member, query) in queries.iter().enumerate() {
-        let exact = query.exact();
+        let robust = query.robust();
         let forms: Vec<FormVerdict> = query.run_forms();
         part.queries += 1;
-        let name = format!("{test}/{class}/{index}")
-            + &if group {
-                format!("/{member}")
-            } else {
-                String::new()
-            };
-        let mut problems = invariant_violations(query, &exact, &forms, simple);
+        let name = || {
+            format!("{test}/{class}/{index}")
+                + &if group {
+                    format!("/{member}")
+                } else {
+                    String::new()
+                }
+        };
+        let mut problems = certificate_checks(&robust, &forms);
         if let Some(c) = claim
-            && exact.location != Some(c)
+            && robust.location != Some(c)
         {
             problems.push(format!(
                 "the class claims location {} but the exact oracle says {}",
                 c.name(),
-                describe_exact(&exact)
+                describe_robust(&robust)
             ));
+        }
+        let disagreement = forms
+            .iter()
+            .any(|f| !f.verdict.agrees_with(robust.hit, robust.winding));
+        // The margin of a disagreement, computed with its reference check.
+        let mut disagreement_margin = None;
+        if index.is_multiple_of(REFERENCE_EVERY) {
+            part.reference_full += 1;
+            problems.extend(reference_checks(query, simple));
+        } else if disagreement || !problems.is_empty() {
+            part.reference_checks += 1;
+            let (reference, m) = margin::reference_and_margin(query, &robust);
+            disagreement_margin = Some(m);
+            if reference != robust {
+                problems.push(format!(
+                    "robust {robust:?} != rug reference rounded {reference:?}"
+                ));
+            }
         }
         for what in problems {
             part.failures_total += 1;
@@ -515,19 +630,16 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
                 class: class.into(),
                 index,
                 what,
-                case: case_value(query, vec![("name", json!(name))]),
+                case: case_value(query, vec![("name", json!(name()))]),
             });
         }
-        let mut m: Option<f64> = None;
+        let mut m: Option<f64> = disagreement_margin;
         for f in &forms {
-            let cell = part
-                .cells
-                .entry(format!("{test}/{}/{class}", f.form))
-                .or_default();
+            let cell = part.cells.entry((f.form, class)).or_default();
             let v = &f.verdict;
             cell.cases += 1;
-            let agree = v.agrees(&exact);
-            let tu = t_ulps(v, &exact);
+            let agree = v.agrees_with(robust.hit, robust.winding);
+            let tu = t_ulps_robust(v, &robust);
             cell.certified += u64::from(f.certified);
             if let Some(u) = tu {
                 cell.t_ulps_hist[bucket(&T_ULPS_BUCKETS, u)] += 1;
@@ -535,9 +647,9 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
             }
             if agree {
                 cell.agree += 1;
-            } else if v.hit && !exact.hit {
+            } else if v.hit && !robust.hit {
                 cell.false_hit += 1;
-            } else if !v.hit && exact.hit {
+            } else if !v.hit && robust.hit {
                 cell.false_miss += 1;
             } else {
                 cell.wrong_winding += 1;
@@ -561,6 +673,7 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
                     member,
                 );
                 if cell.samples.len() < SAMPLES_PER_CELL || worst_kept.is_some_and(|w| key < w) {
+                    let exact = query.exact();
                     let note = format!(
                         "campaign seed {seed}: f32 {} says {}, exact says {}{}",
                         f.form,
@@ -584,7 +697,7 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
                         case: case_value(
                             query,
                             vec![
-                                ("name", json!(format!("{name}/{}", f.form))),
+                                ("name", json!(format!("{}/{}", name(), f.form))),
                                 ("note", json!(note)),
                                 ("expect", expect),
                             ],
@@ -600,17 +713,14 @@ fn run_case(test: &str, class: &str, seed: u64, index: u64, part: &mut Partial) 
             for f in &forms {
                 group_hits.entry(f.form).or_default();
             }
-            exact_hits += usize::from(exact.hit);
+            exact_hits += usize::from(robust.hit);
         }
     }
     if group {
-        let w = part
-            .watertight
-            .entry(format!("{test}/{class}"))
-            .or_default();
-        w.entry("exact".into()).or_default().record(exact_hits);
+        let w = part.watertight.entry(class).or_default();
+        w.entry("exact").or_default().record(exact_hits);
         for (form, hits) in group_hits {
-            w.entry(form.into()).or_default().record(hits);
+            w.entry(form).or_default().record(hits);
         }
     }
 }
@@ -648,11 +758,19 @@ pub fn run(plan: &Plan, progress: Progress) -> Report {
             if end <= done {
                 break;
             }
-            let part = (done..end)
+            // One task per class and slice of 64 cases: few partial
+            // results to merge.
+            let slices: Vec<(u64, u64, &'static str)> = (done..end)
+                .step_by(64)
+                .flat_map(|j| classes.iter().map(move |c| (j, (j + 64).min(end), *c)))
+                .collect();
+            let part = slices
                 .into_par_iter()
-                .flat_map_iter(|j| classes.iter().map(move |c| (j, *c)))
-                .fold(Partial::default, |mut part, (j, class)| {
-                    run_case(test, class, plan.seed, j * n + k, &mut part);
+                .map(|(from, to, class)| {
+                    let mut part = Partial::default();
+                    for j in from..to {
+                        run_case(test, class, plan.seed, j * n + k, &mut part);
+                    }
                     part
                 })
                 .reduce(Partial::default, Partial::merge);
@@ -674,8 +792,21 @@ pub fn run(plan: &Plan, progress: Progress) -> Report {
         let failures_total = total.failures_total;
         let failures = std::mem::take(&mut total.failures);
         let part_report = Report {
-            cells: total.cells,
-            watertight: total.watertight,
+            reference_checks: total.reference_checks,
+            reference_full: total.reference_full,
+            cells: total
+                .cells
+                .into_iter()
+                .map(|((form, class), c)| (format!("{test}/{form}/{class}"), c))
+                .collect(),
+            watertight: total
+                .watertight
+                .into_iter()
+                .map(|(class, forms)| {
+                    let forms = forms.into_iter().map(|(f, w)| (f.to_string(), w)).collect();
+                    (format!("{test}/{class}"), forms)
+                })
+                .collect(),
             failures_total,
             failures,
             ..Report::default()

@@ -30,16 +30,23 @@ pub fn margin(query: &Query) -> f64 {
     match query {
         Query::Slab(i) => slab_margin(i),
         Query::Crossing(i) | Query::Winding(i) => {
+            let scale = f64::from(
+                i.polygon()
+                    .vertices()
+                    .iter()
+                    .fold(i.point().abs().max_element(), |m, v| {
+                        m.max(v.abs().max_element())
+                    }),
+            );
+            let f = |v: glam::Vec2| [f64::from(v.x), f64::from(v.y)];
+            let vf: Vec<[f64; 2]> = i.polygon().vertices().iter().map(|&v| f(v)).collect();
+            let d = polygon_distance_f64(f(i.point()), &vf);
+            if d > scale * 2f64.powi(-40) {
+                return d / scale / ROUNDING;
+            }
             let p = q2(i.point());
             let v: Vec<QVec2> = i.polygon().vertices().iter().map(|&v| q2(v)).collect();
-            let scale = i
-                .polygon()
-                .vertices()
-                .iter()
-                .fold(i.point().abs().max_element(), |m, v| {
-                    m.max(v.abs().max_element())
-                });
-            polygon_margin(&p, &v, f64::from(scale))
+            polygon_margin_exact(&p, &v, scale)
         }
         Query::Barycentric(i) | Query::Plucker(i) => triangle_margin(i),
         Query::RayPolygon(i) => ray_polygon_margin(i),
@@ -88,14 +95,21 @@ fn slab_margin(i: &slab::Input) -> f64 {
 }
 
 fn triangle_margin(i: &crate::query::TriangleInput) -> f64 {
-    match barycentric::exact_solve(i) {
+    triangle_margin_of(&barycentric::exact_solve(i), i)
+}
+
+fn triangle_margin_of(
+    solve: &barycentric::Solve<Rational>,
+    i: &crate::query::TriangleInput,
+) -> f64 {
+    match solve {
         barycentric::Solve::Solved { beta, gamma, t, .. } => {
-            let alpha = Rational::from(1) - &beta - &gamma;
-            let bary = [beta, gamma, alpha]
+            let alpha = Rational::from(1) - beta - gamma;
+            let bary = [beta, gamma, &alpha]
                 .iter()
                 .map(|x| rel(x, 1.0))
                 .fold(f64::INFINITY, f64::min);
-            bary.min(interval_margin(&t, &i.interval))
+            bary.min(interval_margin(t, &i.interval))
         }
         _ => 0.0,
     }
@@ -115,9 +129,43 @@ fn interval_margin(t: &Rational, interval: &crate::geom::Interval) -> f64 {
     m
 }
 
+/// The distance from `p` to the closest edge of the polygon, relative to
+/// `scale`: in f64 (an exact distance, converted to f64 in the end, would
+/// differ in the last bits), and exactly in rational arithmetic when the
+/// f64 value is too close to zero to be trusted to be non-zero.
+fn polygon_margin(p: &QVec2, v: &[QVec2], scale: f64) -> f64 {
+    let f = |x: &QVec2| [x[0].to_f64(), x[1].to_f64()];
+    let (pf, vf): ([f64; 2], Vec<[f64; 2]>) = (f(p), v.iter().map(f).collect());
+    let d = polygon_distance_f64(pf, &vf);
+    // Above 2^-40 of the scale, rounding in f64 (and of the rational
+    // coordinates to f64) cannot have made a zero distance positive.
+    if d > scale * 2f64.powi(-40) {
+        return d / scale / ROUNDING;
+    }
+    polygon_margin_exact(p, v, scale)
+}
+
+fn polygon_distance_f64(p: [f64; 2], v: &[[f64; 2]]) -> f64 {
+    let mut best = f64::INFINITY;
+    for k in 0..v.len() {
+        let (a, b) = (v[k], v[(k + 1) % v.len()]);
+        let ab = [b[0] - a[0], b[1] - a[1]];
+        let ap = [p[0] - a[0], p[1] - a[1]];
+        let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+        let u = if len2 == 0.0 {
+            0.0
+        } else {
+            ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0)
+        };
+        let (dx, dy) = (u * ab[0] - ap[0], u * ab[1] - ap[1]);
+        best = best.min(dx * dx + dy * dy);
+    }
+    best.sqrt()
+}
+
 /// The exact distance from `p` to the closest edge of the polygon, relative
 /// to `scale`.
-fn polygon_margin(p: &QVec2, v: &[QVec2], scale: f64) -> f64 {
+fn polygon_margin_exact(p: &QVec2, v: &[QVec2], scale: f64) -> f64 {
     let mut best: Option<Rational> = None;
     for k in 0..v.len() {
         let (a, b) = (&v[k], &v[(k + 1) % v.len()]);
@@ -142,7 +190,14 @@ fn polygon_margin(p: &QVec2, v: &[QVec2], scale: f64) -> f64 {
 }
 
 fn ray_polygon_margin(i: &ray_polygon::Input) -> f64 {
-    match ray_polygon::exact_plane(i, crate::query::Cull::None) {
+    ray_polygon_margin_of(&ray_polygon::exact_plane(i, crate::query::Cull::None), i)
+}
+
+fn ray_polygon_margin_of(
+    plane: &Result<ray_polygon::ExactPlaneHit, ray_polygon::PlaneMiss>,
+    i: &ray_polygon::Input,
+) -> f64 {
+    match plane {
         Ok(plane) => {
             let scale = plane
                 .polygon2
@@ -155,5 +210,57 @@ fn ray_polygon_margin(i: &ray_polygon::Input) -> f64 {
                 .min(interval_margin(&plane.t, &i.interval))
         }
         Err(_) => 0.0,
+    }
+}
+
+/// The rug reference's decision under the default conventions (`t`
+/// rounded to f32) and the margin of a query, sharing the rug work where
+/// the two use the same exact quantities: what the campaign computes for
+/// every query where an f32 form disagrees. For a Plücker query the
+/// reference decision is Cramer's (the same statement, the cheaper rug
+/// formula; the full cross-checks compare both references).
+pub fn reference_and_margin(
+    query: &Query,
+    robust: &crate::query::Robust,
+) -> (crate::query::Robust, f64) {
+    use crate::query::{Conventions, Cull, Location};
+    // A decision exactly on the boundary has margin 0: a point on an edge,
+    // a ray through a triangle's edge or vertex. (The reference check
+    // still runs; its result must say the same.)
+    let on_boundary = matches!(
+        (query, robust.location),
+        (
+            Query::Crossing(_) | Query::Winding(_),
+            Some(Location::Boundary)
+        ) | (
+            Query::Barycentric(_) | Query::Plucker(_) | Query::RayPolygon(_),
+            Some(Location::Edge | Location::Vertex)
+        )
+    );
+    match query {
+        Query::Barycentric(i) | Query::Plucker(i) => {
+            let solve = barycentric::exact_solve(i);
+            let m = if on_boundary {
+                0.0
+            } else {
+                triangle_margin_of(&solve, i)
+            };
+            (
+                barycentric::reference_from(solve, i, Cull::None).rounded(),
+                m,
+            )
+        }
+        Query::RayPolygon(i) => {
+            let plane = ray_polygon::exact_plane(i, Cull::None);
+            let m = if on_boundary {
+                0.0
+            } else {
+                ray_polygon_margin_of(&plane, i)
+            };
+            let r = ray_polygon::reference_from(plane, i, &Conventions::default()).rounded();
+            (r, m)
+        }
+        _ if on_boundary => (query.reference().rounded(), 0.0),
+        _ => (query.reference().rounded(), margin(query)),
     }
 }

@@ -115,7 +115,10 @@ pub fn markdown(r: &Report) -> String {
     }
     let _ = writeln!(
         s,
-        "\n## Exact oracles\n\n{} cross-check failures.",
+        "\n## Exact oracles\n\nEvery decision above is the fast exact (robust) form's. Cross-checked against the independent rug reference: in full (three conventions, fractions, the reference oracles against each other) on every {}th case, {} queries; the decision of every other query where an f32 form disagrees, {} queries. {} cross-check failures.",
+        super::campaign::REFERENCE_EVERY,
+        r.reference_full,
+        r.reference_checks,
         r.failures_total
     );
     for f in &r.failures {

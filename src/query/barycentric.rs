@@ -47,9 +47,9 @@ use super::{
 };
 use crate::arith::{Fraction, Real};
 use crate::bound::{Range, all, cross_products_normal, f64x3, permanent3, sum_of_products};
-use crate::exact::{QVec3, cross3, dot3, interval_of, q3_of, sub3};
+use crate::exact::{ZVec3, cross3i, dot3i, dyadic_integers, interval_of, sub3i};
 use glam::Vec3;
-use rug::Rational;
+use rug::{Integer, Rational};
 
 /// The solution of the system, or why there is none.
 #[derive(Debug, Clone, PartialEq)]
@@ -85,30 +85,48 @@ pub struct ExactHit {
 }
 
 /// `u · (v × w)`: the determinant of the columns `u, v, w`.
-fn det(u: &QVec3, v: &QVec3, w: &QVec3) -> Rational {
-    dot3(u, &cross3(v, w))
+fn det(u: &ZVec3, v: &ZVec3, w: &ZVec3) -> Integer {
+    dot3i(u, &cross3i(v, w))
 }
 
-/// Solves the system exactly (the rug reference).
+/// Solves the system exactly (the rug reference), by Cramer's rule. The
+/// coordinates are dyadic, so divided by a common power of two `2^e` they
+/// are integers: the four determinants are integers (scaled by `2^-3e`,
+/// which cancels in each quotient), and only the quotients are rationals.
 pub fn exact_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
-    let [a, b, c] = input.triangle.vertices().map(q3_of::<F>);
-    let o = q3_of::<F>(input.ray.origin());
-    let d = q3_of::<F>(input.ray.dir());
-    let ab = sub3(&a, &b);
-    let ac = sub3(&a, &c);
-    let ao = sub3(&a, &o);
-    let ac_x_d = cross3(&ac, &d);
-    let det_a = dot3(&ab, &ac_x_d);
+    let [a, b, c] = input
+        .triangle
+        .vertices()
+        .map(|v| crate::arith::real::v3_f64::<F>(v));
+    let o = crate::arith::real::v3_f64::<F>(input.ray.origin());
+    let d = crate::arith::real::v3_f64::<F>(input.ray.dir());
+    let (x, e) = dyadic_integers([
+        a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2], o[0], o[1], o[2], d[0], d[1], d[2],
+    ]);
+    let [a0, a1, a2, b0, b1, b2, c0, c1, c2, o0, o1, o2, d0, d1, d2] = x;
+    let (a, b, c) = ([a0, a1, a2], [b0, b1, b2], [c0, c1, c2]);
+    let (o, d) = ([o0, o1, o2], [d0, d1, d2]);
+    let ab = sub3i(&a, &b);
+    let ac = sub3i(&a, &c);
+    let ao = sub3i(&a, &o);
+    let ac_x_d = cross3i(&ac, &d);
+    let det_a = dot3i(&ab, &ac_x_d);
     if det_a.is_zero() {
-        return if cross3(&ab, &ac).iter().all(|x| x.is_zero()) {
+        return if cross3i(&ab, &ac).iter().all(|x| x.is_zero()) {
             Solve::Degenerate
         } else {
             Solve::Parallel
         };
     }
-    let beta = dot3(&ao, &ac_x_d) / &det_a;
-    let gamma = det(&ab, &ao, &d) / &det_a;
-    let t = det(&ab, &ac, &ao) / &det_a;
+    let beta = Rational::from((dot3i(&ao, &ac_x_d), det_a.clone()));
+    let gamma = Rational::from((det(&ab, &ao, &d), det_a.clone()));
+    let t = Rational::from((det(&ab, &ac, &ao), det_a.clone()));
+    let mut det_a = Rational::from(det_a);
+    if e >= 0 {
+        det_a <<= (3 * e) as u32;
+    } else {
+        det_a >>= (-3 * e) as u32;
+    }
     Solve::Solved {
         det: det_a,
         beta,
@@ -278,7 +296,16 @@ pub fn textbook(input: &TriangleInput) -> Option<f32> {
 /// `degenerate` when `|A| = 0`; with `cull: back`, a back face (`|A| > 0`)
 /// is a miss located nowhere.
 pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
-    let solve = exact_solve(input);
+    reference_from(exact_solve(input), input, cull)
+}
+
+/// [`reference_of`] from the solved system (for callers that also need
+/// the solution, as the campaign's margins do).
+pub fn reference_from<F: Real>(
+    solve: Solve<Rational>,
+    input: &TriangleInputOf<F>,
+    cull: Cull,
+) -> ExactVerdict {
     let (miss_location, front_face) = match &solve {
         Solve::Parallel => (Some(Location::Parallel), None),
         Solve::Degenerate => (Some(Location::Degenerate), None),

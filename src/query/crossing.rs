@@ -53,7 +53,7 @@ use super::{
 };
 use crate::arith::Real;
 use crate::bound::{Range, UNDERFLOW, gamma};
-use crate::exact::{QVec2, orient2, q2_of};
+use crate::exact::{QVec2, RugNum, orient2, orient2_of};
 use glam::Vec2;
 use rug::Rational;
 use std::cmp::Ordering;
@@ -80,8 +80,9 @@ pub struct ExactCounts {
 }
 
 /// Counts crossings exactly for `p` against the closed polygon `vertices`
-/// under the tie rule `tie` (the rug reference).
-pub fn exact_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> ExactCounts {
+/// under the tie rule `tie` (the rug reference), over rationals or, for
+/// dyadic inputs over a common denominator, integers.
+pub fn exact_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> ExactCounts {
     let n = vertices.len();
     let right_up = tie == Tie::RightUp;
     let mut counts = Counts {
@@ -93,11 +94,12 @@ pub fn exact_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> ExactCounts {
     for i in 0..n {
         let a = &vertices[i];
         let b = &vertices[(i + 1) % n];
-        let o = orient2(p, a, b);
+        let o = orient2_of(p, a, b);
         if a == p {
             at_vertex = true;
         }
-        if o.is_zero() && within(&a[0], &b[0], &p[0]) && within(&a[1], &b[1], &p[1]) {
+        if o.sign() == Ordering::Equal && within(&a[0], &b[0], &p[0]) && within(&a[1], &b[1], &p[1])
+        {
             on_boundary = true;
         }
         let (a_above, b_above) = if right_up {
@@ -108,7 +110,7 @@ pub fn exact_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> ExactCounts {
         if a_above == b_above {
             continue;
         }
-        let sign = o.cmp0();
+        let sign = o.sign();
         let on_edge_counts = !right_up;
         if b_above && (sign == Ordering::Greater || (sign == Ordering::Equal && on_edge_counts)) {
             counts.crossings += 1;
@@ -213,7 +215,7 @@ pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Count
     Some(counts)
 }
 
-fn within(a: &Rational, b: &Rational, x: &Rational) -> bool {
+fn within<T: Ord>(a: &T, b: &T, x: &T) -> bool {
     let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
     lo <= x && x <= hi
 }
@@ -507,14 +509,20 @@ pub fn exact(input: &PointInput) -> Counts {
     exact_full(input, Tie::LeftDown).counts
 }
 
-/// Exact crossing counts plus the boundary facts (the rug reference).
+/// Exact crossing counts plus the boundary facts (the rug reference), in
+/// integers over the coordinates' common power-of-two denominator.
 pub fn exact_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
-    let p = q2_of::<F>(input.point());
-    let vertices: Vec<QVec2> = input
-        .polygon()
-        .vertices()
-        .iter()
-        .map(|&v| q2_of::<F>(v))
+    let v = input.polygon().vertices();
+    let mut values = Vec::with_capacity(2 * v.len() + 2);
+    values.extend(crate::arith::real::v2_f64::<F>(input.point()));
+    for &q in v {
+        values.extend(crate::arith::real::v2_f64::<F>(q));
+    }
+    let ints = crate::exact::dyadic_integer_vec(&values);
+    let p = [ints[0].clone(), ints[1].clone()];
+    let vertices: Vec<[rug::Integer; 2]> = ints[2..]
+        .chunks(2)
+        .map(|c| [c[0].clone(), c[1].clone()])
         .collect();
     exact_counts(&p, &vertices, tie)
 }

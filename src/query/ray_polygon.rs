@@ -189,8 +189,18 @@ pub fn exact_plane<F: Real>(input: &InputOf<F>, cull: Cull) -> Result<ExactPlane
 
 /// The rug reference's verdict under the given conventions.
 pub fn reference_of<F: Real>(input: &InputOf<F>, conventions: &super::Conventions) -> ExactVerdict {
+    reference_from(exact_plane(input, conventions.cull), input, conventions)
+}
+
+/// [`reference_of`] from the plane step's result (for callers that also
+/// need it, as the campaign's margins do).
+pub fn reference_from<F: Real>(
+    plane: Result<ExactPlaneHit, PlaneMiss>,
+    input: &InputOf<F>,
+    conventions: &super::Conventions,
+) -> ExactVerdict {
     let mut verdict = ExactVerdict::miss();
-    let plane = match exact_plane(input, conventions.cull) {
+    let plane = match plane {
         Ok(p) => p,
         Err(m) => {
             verdict.location = m.location;
@@ -528,7 +538,21 @@ fn exact_run<N: Int, P: Real, V: Fn(usize) -> [f64; 3]>(
 ) -> Decided<P> {
     use crate::arith::vec::{add, cross, dot, is_zero, sub};
     let m = q.n;
-    let v = |k: usize| s.int3::<N>((q.vertex)(k));
+    // The vertices as integers, converted once (on the stack for small
+    // polygons).
+    const STACK: usize = 16;
+    let mut small = [[N::ZERO; 3]; STACK];
+    let mut large = Vec::new();
+    let ints: &[[N; 3]] = if m <= STACK {
+        for (k, slot) in small.iter_mut().enumerate().take(m) {
+            *slot = s.int3::<N>((q.vertex)(k));
+        }
+        &small[..m]
+    } else {
+        large.extend((0..m).map(|k| s.int3::<N>((q.vertex)(k))));
+        &large
+    };
+    let v = |k: usize| ints[k];
     let mut nrm = [N::ZERO; 3];
     for k in 0..m {
         nrm = add(nrm, cross(v(k), v((k + 1) % m)));
