@@ -100,6 +100,33 @@ impl Range {
         )
     }
 
+    /// `self · other`.
+    pub fn mul(&self, other: &Range) -> Option<Range> {
+        let c = [
+            self.lo * other.lo,
+            self.lo * other.hi,
+            self.hi * other.lo,
+            self.hi * other.hi,
+        ];
+        Range::widen(
+            c.iter().copied().fold(f64::INFINITY, f64::min),
+            c.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        )
+    }
+
+    /// `√self`; `None` unless the range is non-negative.
+    pub fn sqrt(&self) -> Option<Range> {
+        (self.lo >= 0.0).then(|| Range::widen(self.lo.sqrt(), self.hi.sqrt()))?
+    }
+
+    /// `−self`.
+    pub fn neg(&self) -> Range {
+        Range {
+            lo: -self.hi,
+            hi: -self.lo,
+        }
+    }
+
     /// `self + other`.
     pub fn add(&self, other: &Range) -> Option<Range> {
         Range::widen(self.lo + other.lo, self.hi + other.hi)

@@ -320,3 +320,42 @@ fn the_extremes_of_the_f32_range_are_decided_exactly() {
     assert_eq!(e, q.reference());
     assert_eq!(q.robust().t, Some(1.0));
 }
+
+// The renderer's sphere and plane robust forms: f64 filter, rug when it
+// cannot decide. They must give the rug decision and its rounded t.
+
+use rayproof::geom::{Plane, Sphere};
+use rayproof::query::{plane, sphere};
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 3000, ..config() })]
+
+    #[test]
+    fn robust_spheres_decide_as_the_rug_quadratic_does(
+        c in v3(), r in coord(), origin in v3(), aim in v3(), grazing in any::<bool>(), interval in interval(),
+    ) {
+        let Ok(sphere_) = Sphere::new(c, r.abs()) else {
+            return Err(TestCaseError::reject("invalid"));
+        };
+        // Grazing rays: aimed at a point at distance r from the centre.
+        let aim = if grazing { c + Vec3::new(r.abs(), 0.0, 0.0) } else { aim };
+        let Ok(ray) = Ray::new(origin, aim - origin) else {
+            return Err(TestCaseError::reject("zero direction"));
+        };
+        let input = sphere::Input { ray, interval, sphere: sphere_ };
+        let reference = sphere::exact(&input).map(|h| (h.t.round_to_f32(), h.location));
+        prop_assert_eq!(sphere::robust(&input), reference);
+    }
+
+    #[test]
+    fn robust_planes_decide_as_the_rug_quotient_does(
+        n in v3(), offset in coord(), origin in v3(), d in v3(), interval in interval(),
+    ) {
+        let (Ok(p), Ok(ray)) = (Plane::new(n, offset), Ray::new(origin, d)) else {
+            return Err(TestCaseError::reject("invalid"));
+        };
+        let input = plane::Input { ray, interval, plane: p };
+        let reference = plane::exact(&input).map(|t| rayproof::exact::round_to_f32(&t));
+        prop_assert_eq!(plane::robust(&input), reference);
+    }
+}

@@ -404,8 +404,15 @@ fn exact_closest_hit_finds_two_spheres_meeting_the_ray_at_the_same_irrational_po
         let ray = rayproof::geom::Ray::new(glam::Vec3::new(1.0, 1.0, -5.0), glam::Vec3::Z).unwrap();
         let (prim, t, _) = tracer.closest_exact(&ray, 0.0, f32::INFINITY).unwrap();
         assert_eq!(prim, 0);
-        assert!(!t.is_rational());
-        assert_eq!(t.round_to_f32(), (5.0f64 - 2f64.sqrt()) as f32);
+        assert_eq!(t, (5.0f64 - 2f64.sqrt()) as f32);
+        // The tie is at an irrational t, decided exactly.
+        let exact = rayproof::query::sphere::exact(&rayproof::query::sphere::Input {
+            ray,
+            interval: rayproof::geom::Interval::default(),
+            sphere: rayproof::geom::Sphere::new(glam::Vec3::ZERO, 2.0).unwrap(),
+        })
+        .unwrap();
+        assert!(!exact.t.is_rational());
     }
 }
 

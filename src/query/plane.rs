@@ -63,6 +63,44 @@ pub fn exact(input: &Input) -> Option<Rational> {
     in_interval(&t, &tmin, &tmax).then_some(t)
 }
 
+/// The robust form (the renderer's): the exact decision, `t` the f32
+/// nearest to the exact `t`. The f64 filter encloses `n · D` (`γ₃` of its
+/// absolute terms) and `offset − n · R` (`γ₄`), and decides when the
+/// quotient's enclosure is clear of `tmin`, `tmax` and of the rounding
+/// midpoints; else [`exact`] (rug) decides.
+pub fn robust(input: &Input) -> Option<f32> {
+    if let Some(decided) = filter(input) {
+        return decided;
+    }
+    exact(input).map(|t| crate::exact::round_to_f32(&t))
+}
+
+fn filter(input: &Input) -> Option<Option<f32>> {
+    use crate::arith::filter::{U, gamma};
+    use crate::bound::Range;
+    let f = |v: glam::Vec3| [f64::from(v.x), f64::from(v.y), f64::from(v.z)];
+    let (n, o, d) = (
+        f(input.plane.normal()),
+        f(input.ray.origin()),
+        f(input.ray.dir()),
+    );
+    let dot = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    let abs_dot =
+        |x: [f64; 3], y: [f64; 3]| (x[0] * y[0]).abs() + (x[1] * y[1]).abs() + (x[2] * y[2]).abs();
+    let off = f64::from(input.plane.offset());
+    let den = Range::around(dot(n, d), gamma(3) * abs_dot(n, d))?;
+    let num = Range::around(off - dot(n, o), gamma(4) * (off.abs() + abs_dot(n, o)))?;
+    den.sign().filter(|s| *s != 0)?;
+    let t = num.div(&den)?;
+    if t.within(&input.interval)? {
+        let mid = 0.5 * (t.lo + t.hi);
+        let half = 0.5 * (t.hi - t.lo) + 2.0 * U * mid.abs();
+        Some(Some(crate::arith::certain_round::<f32>(mid, half)?))
+    } else {
+        Some(None)
+    }
+}
+
 /// The f32 test: `Some(t)` on a hit.
 pub fn textbook(input: &Input) -> Option<f32> {
     let n = input.plane.normal();

@@ -396,6 +396,72 @@ pub fn exact(input: &Input) -> Option<ExactHit> {
     }
 }
 
+/// The robust form (the renderer's): the exact decision and `t` the f32
+/// nearest to the exact root, with where the hit lies. An f64 filter
+/// encloses `Δ`, the roots and their comparisons with `tmin`, `tmax` (each
+/// quantity a [`Range`] from the f64 value and its forward error bound:
+/// `D · D` two roundings, `D · (R − C)` four, `|R − C|² − r²` five, then
+/// the interval arithmetic of `Δ = b² − a c` and `(−b ± √Δ) / a`, each
+/// step widened by its rounding). What the enclosures cannot decide —
+/// rays within rounding of the silhouette, roots at `tmin` — is decided by
+/// [`exact`] (rug: the roots are irrational in general, compared exactly
+/// as [`Surd`]s).
+pub fn robust(input: &Input) -> Option<(f32, Location)> {
+    if let Some(decided) = filter(input) {
+        return decided;
+    }
+    exact(input).map(|h| (h.t.round_to_f32(), h.location))
+}
+
+fn filter(input: &Input) -> Option<Option<(f32, Location)>> {
+    use crate::arith::filter::{U, gamma};
+    use crate::bound::Range;
+    let f = |v: glam::Vec3| [f64::from(v.x), f64::from(v.y), f64::from(v.z)];
+    let (o, d, c) = (
+        f(input.ray.origin()),
+        f(input.ray.dir()),
+        f(input.sphere.center()),
+    );
+    let r = f64::from(input.sphere.radius());
+    let oc = [o[0] - c[0], o[1] - c[1], o[2] - c[2]];
+    let dot = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    let abs_dot =
+        |x: [f64; 3], y: [f64; 3]| (x[0] * y[0]).abs() + (x[1] * y[1]).abs() + (x[2] * y[2]).abs();
+    let a = Range::around(dot(d, d), gamma(2) * dot(d, d))?;
+    let b = Range::around(dot(d, oc), gamma(4) * abs_dot(d, oc))?;
+    let cc = dot(oc, oc) - r * r;
+    let c = Range::around(cc, gamma(5) * (dot(oc, oc) + r * r))?;
+    let disc = b.mul(&b)?.sub(&a.mul(&c)?)?;
+    match disc.sign() {
+        Some(-1) => return Some(None),
+        Some(1) => {}
+        _ => return None,
+    }
+    let root = disc.sqrt()?;
+    let near = b.neg().sub(&root)?.div(&a)?;
+    let far = b.neg().add(&root)?.div(&a)?;
+    let (tmin, tmax) = (
+        f64::from(input.interval.tmin()),
+        f64::from(input.interval.tmax()),
+    );
+    let inside = |t: &Range| -> Option<bool> {
+        let above_min = t.ge(tmin)?;
+        let below_max = if tmax.is_finite() { t.le(tmax)? } else { true };
+        Some(above_min && below_max)
+    };
+    let t = if inside(&near)? {
+        near
+    } else if inside(&far)? {
+        far
+    } else {
+        return Some(None);
+    };
+    let mid = 0.5 * (t.lo + t.hi);
+    let half = 0.5 * (t.hi - t.lo) + 2.0 * U * mid.abs();
+    let t = crate::arith::certain_round::<f32>(mid, half)?;
+    Some(Some((t, Location::Interior)))
+}
+
 /// The slides' f32 test: `Some(t)` of the nearest root in the interval.
 pub fn textbook(input: &Input) -> Option<f32> {
     let (o, d) = (input.ray.origin(), input.ray.dir());

@@ -24,7 +24,6 @@
 //! arithmetic too.
 
 use super::world::{Kind, Shape, World};
-use crate::exact::q;
 use crate::geom::{Interval, Ray};
 use crate::query::sphere::Surd;
 use crate::query::{
@@ -233,16 +232,6 @@ fn order_better(t: f32, p: u32, best: Option<(u32, f32)>) -> bool {
     best.is_none_or(|(bp, bt)| t < bt || (t == bt && p < bp))
 }
 
-/// The smallest f32 `>= t`.
-fn round_up(t: &Surd) -> f32 {
-    let r = t.round_to_f32();
-    if r.is_finite() && t.cmp_rational(&q(r)) == Ordering::Greater {
-        r.next_up()
-    } else {
-        r
-    }
-}
-
 impl<'w> Tracer<'w> {
     /// A tracer over `world`.
     pub fn new(world: &'w World, settings: TraceSettings) -> Self {
@@ -320,29 +309,29 @@ impl<'w> Tracer<'w> {
         }
     }
 
-    /// The exact test of one primitive: the exact `t` and where it lies.
+    /// The exact test of one primitive by its robust form: the f32
+    /// nearest to the exact `t`, and where the hit lies.
     pub fn test_exact(
         &mut self,
         prim: u32,
         ray: &Ray,
         interval: Interval,
-    ) -> Option<(Surd, Location)> {
+    ) -> Option<(f32, Location)> {
         let shape = self.world.prims[prim as usize].shape;
         self.stats.tests[kind_index(shape.kind())] += 1;
         let ray = self.local_ray(prim, ray)?;
         match shape {
-            Shape::Sphere(s) => sphere::exact(&sphere::Input {
+            Shape::Sphere(s) => sphere::robust(&sphere::Input {
                 ray,
                 interval,
                 sphere: s,
-            })
-            .map(|h| (h.t, h.location)),
-            Shape::Plane(p) => plane::exact(&plane::Input {
+            }),
+            Shape::Plane(p) => plane::robust(&plane::Input {
                 ray,
                 interval,
                 plane: p,
             })
-            .map(|t| (Surd::rational(t), Location::Interior)),
+            .map(|t| (t, Location::Interior)),
             Shape::Triangle(triangle) => {
                 let input = TriangleInput {
                     ray,
@@ -365,29 +354,70 @@ impl<'w> Tracer<'w> {
                         return None;
                     }
                 }
-                match self.settings.triangle {
-                    TriangleTest::Barycentric => {
-                        barycentric::exact(&input).map(|h| (Surd::rational(h.t), h.location))
-                    }
-                    TriangleTest::Plucker => {
-                        let v = plucker::exact_verdict(&input);
-                        Some((Surd::rational(v.t?.to_rug()), v.location?)).filter(|_| v.hit)
-                    }
-                }
+                // Barycentric and Plücker state the same decision: one
+                // robust form decides both.
+                let v = barycentric::robust(&input);
+                Some((v.t?, v.location?)).filter(|_| v.hit)
             }
             Shape::Polygon(k) => {
                 let input = &mut self.polys[k as usize];
                 input.ray = ray;
                 input.interval = interval;
-                let v = ray_polygon::exact_verdict(input);
-                Some((Surd::rational(v.t?.to_rug()), v.location?)).filter(|_| v.hit)
+                let v = ray_polygon::robust(input);
+                Some((v.t?, v.location?)).filter(|_| v.hit)
+            }
+            Shape::Box(aabb) => {
+                let v = slab::robust(&slab::Input {
+                    ray,
+                    interval,
+                    aabb,
+                });
+                Some((v.t?, v.location?)).filter(|_| v.hit)
+            }
+        }
+    }
+
+    /// The exact `t` of a primitive's hit, for the tie-break of two hits
+    /// whose `t` rounds to the same f32: by the rug reference forms (a
+    /// sphere's roots are irrational in general). Not counted in the
+    /// statistics.
+    fn exact_t(&self, prim: u32, ray: &Ray, interval: Interval) -> Option<Surd> {
+        let shape = self.world.prims[prim as usize].shape;
+        let ray = self.local_ray(prim, ray)?;
+        match shape {
+            Shape::Sphere(s) => sphere::exact(&sphere::Input {
+                ray,
+                interval,
+                sphere: s,
+            })
+            .map(|h| h.t),
+            Shape::Plane(p) => plane::exact(&plane::Input {
+                ray,
+                interval,
+                plane: p,
+            })
+            .map(Surd::rational),
+            Shape::Triangle(triangle) => barycentric::exact(&TriangleInput {
+                ray,
+                interval,
+                triangle,
+            })
+            .map(|h| Surd::rational(h.t)),
+            Shape::Polygon(k) => {
+                let input = ray_polygon::Input {
+                    ray,
+                    interval,
+                    ..self.polys[k as usize].clone()
+                };
+                let v = ray_polygon::exact_verdict(&input);
+                v.t.filter(|_| v.hit).map(|t| Surd::rational(t.to_rug()))
             }
             Shape::Box(aabb) => slab::exact(&slab::Input {
                 ray,
                 interval,
                 aabb,
             })
-            .map(|h| (Surd::rational(h.tnear), h.location)),
+            .map(|h| Surd::rational(h.tnear)),
         }
     }
 
@@ -477,7 +507,7 @@ impl<'w> Tracer<'w> {
                 .closest_exact(ray, tmin, tmax)
                 .map(|(prim, t, location)| Hit {
                     prim,
-                    t: t.round_to_f32(),
+                    t,
                     location: Some(location),
                 }),
         }
@@ -500,30 +530,40 @@ impl<'w> Tracer<'w> {
     }
 
     /// The exact closest hit: exact `t`s compared exactly, equal `t` to the
-    /// lowest index.
+    /// lowest index. Rounding is monotonic, so a smaller nearest-f32 `t`
+    /// is a smaller exact `t`; only hits whose `t` round alike are compared
+    /// exactly ([`Tracer::exact_t`]).
     pub fn closest_exact(
         &mut self,
         ray: &Ray,
         tmin: f32,
         tmax: f32,
-    ) -> Option<(u32, Surd, Location)> {
-        let mut best: Option<(u32, Surd, Location)> = None;
+    ) -> Option<(u32, f32, Location)> {
+        let mut best: Option<(u32, f32, Location)> = None;
         let mut bound = tmax;
         self.candidates(ray, tmin, &mut bound, |tr, p, bound| {
             let interval = Interval::new(tmin, *bound).unwrap_or_default();
             if let Some((t, location)) = tr.test_exact(p, ray, interval) {
-                let better = match &best {
+                let better = match best {
                     None => true,
-                    Some((bp, bt, _)) => match t.cmp(bt) {
-                        Ordering::Less => true,
-                        Ordering::Equal => p < *bp,
-                        Ordering::Greater => false,
-                    },
+                    Some((bp, bt, _)) if t == bt => {
+                        let search = Interval::new(tmin, tmax).unwrap_or_default();
+                        match (tr.exact_t(p, ray, search), tr.exact_t(bp, ray, search)) {
+                            (Some(a), Some(b)) => match a.cmp(&b) {
+                                Ordering::Less => true,
+                                Ordering::Equal => p < bp,
+                                Ordering::Greater => false,
+                            },
+                            _ => p < bp,
+                        }
+                    }
+                    Some((_, bt, _)) => t < bt,
                 };
                 if better {
-                    // Every primitive with exact t <= best is still reached:
-                    // the padded boxes are guaranteed up to any f32 >= t.
-                    *bound = round_up(&t);
+                    // Every primitive with exact t <= this one's is still
+                    // reached: the padded boxes are guaranteed up to any
+                    // f32 >= t, and the next f32 up is one.
+                    *bound = if t.is_finite() { t.next_up() } else { t };
                     best = Some((p, t, location));
                 }
             }
