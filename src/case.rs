@@ -434,6 +434,25 @@ pub fn num(x: f32) -> Value {
     }
 }
 
+/// An f64 as a JSON number, the shortest decimal that reads back as the
+/// same f64 (`-0.0` keeps its sign); non-finite values as in [`num`].
+pub fn num64(x: f64) -> Value {
+    if x.is_finite() {
+        let text = if x == 0.0 && x.is_sign_negative() {
+            "-0.0".to_string()
+        } else {
+            format!("{x:?}")
+        };
+        Value::Number(Number::from_str(&text).expect("f64 Debug is a JSON number"))
+    } else if x.is_nan() {
+        Value::String("nan".into())
+    } else if x > 0.0 {
+        Value::String("inf".into())
+    } else {
+        Value::String("-inf".into())
+    }
+}
+
 fn vec3_value(v: Vec3) -> Value {
     Value::Array(v.to_array().iter().map(|&x| num(x)).collect())
 }

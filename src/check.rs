@@ -8,8 +8,8 @@
 
 use crate::Query;
 use crate::arith::{Fraction, Real};
-use crate::case::{Case, num};
-use crate::query::{ExactVerdict, F32Verdict};
+use crate::case::{Case, num, num64};
+use crate::query::{Answer, ExactVerdict};
 use serde_json::{Map, Value, json};
 
 /// The exact verdict as the JSON object `check` prints.
@@ -42,26 +42,35 @@ pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
     Value::Object(m)
 }
 
-/// `t_ulps` of an f32 answer against the exact one: the distance from the
-/// f32 `t` to the f32 nearest the exact `t`, when both hit.
-pub fn t_ulps(f: &F32Verdict, e: &ExactVerdict) -> Option<u64> {
+/// `t_ulps` of a form's answer against the exact one: the distance from
+/// the form's `t` to the float nearest the exact `t`, in units in the last
+/// place of the form's `precision` (`"f32"` or `"f64"`), when both hit.
+pub fn t_ulps(f: &Answer, precision: &str, e: &ExactVerdict) -> Option<u64> {
     match (f.t, &e.t) {
-        (Some(t), Some(exact)) if f.hit && e.hit => Some(Real::ulps(t, exact.round::<f32>())),
+        (Some(t), Some(exact)) if f.hit && e.hit => Some(if precision == "f64" {
+            Real::ulps(t, exact.round::<f64>())
+        } else {
+            Real::ulps(t as f32, exact.round::<f32>())
+        }),
         _ => None,
     }
 }
 
-fn f32_value(
-    f: &F32Verdict,
-    certified: bool,
-    e: &ExactVerdict,
-    planar: bool,
-    with_agree: bool,
-) -> Value {
+fn f32_value(form: &crate::FormVerdict, e: &ExactVerdict, planar: bool, with_agree: bool) -> Value {
+    let (f, certified) = (&form.verdict, form.certified);
     let mut m = Map::new();
     m.insert("hit".into(), Value::Bool(f.hit));
     if !planar {
-        m.insert("t".into(), f.t.map_or(Value::Null, num));
+        m.insert(
+            "t".into(),
+            f.t.map_or(Value::Null, |t| {
+                if form.precision == "f64" {
+                    num64(t)
+                } else {
+                    num(t as f32)
+                }
+            }),
+        );
     }
     if let Some(w) = f.winding {
         m.insert("winding".into(), json!(w));
@@ -72,7 +81,7 @@ fn f32_value(
     m.insert("certified".into(), Value::Bool(certified));
     if with_agree {
         m.insert("agree".into(), Value::Bool(f.agrees(e)));
-        if let Some(u) = t_ulps(f, e) {
+        if let Some(u) = t_ulps(f, form.precision, e) {
             m.insert("t_ulps".into(), json!(u));
         }
     }
@@ -119,23 +128,15 @@ pub fn report(line: usize, case: &Case) -> Value {
     }
     m.insert("exact".into(), exact_value(&exact, planar));
     let primary = &forms[0].verdict;
-    m.insert(
-        "f32".into(),
-        f32_value(primary, forms[0].certified, &exact, planar, false),
-    );
+    m.insert("f32".into(), f32_value(&forms[0], &exact, planar, false));
     m.insert("agree".into(), Value::Bool(primary.agrees(&exact)));
-    if let Some(u) = t_ulps(primary, &exact) {
+    if let Some(u) = t_ulps(primary, forms[0].precision, &exact) {
         m.insert("t_ulps".into(), json!(u));
     }
     if forms.len() > 1 {
         let variants: Map<String, Value> = forms[1..]
             .iter()
-            .map(|f| {
-                (
-                    f.form.to_string(),
-                    f32_value(&f.verdict, f.certified, &exact, planar, true),
-                )
-            })
+            .map(|f| (f.form.to_string(), f32_value(f, &exact, planar, true)))
             .collect();
         m.insert("variants".into(), Value::Object(variants));
     }

@@ -33,7 +33,7 @@ pub mod geom;
 pub mod query;
 
 use query::{
-    Conventions, ExactVerdict, F32Verdict, PointInput, Robust, Test, TriangleInput, barycentric,
+    Answer, Conventions, ExactVerdict, PointInput, Robust, Test, TriangleInput, barycentric,
     crossing, plucker, ray_polygon, slab, winding,
 };
 
@@ -104,8 +104,10 @@ pub const TEST_NAMES: [&str; 6] = [
 pub struct FormVerdict {
     /// The form's name (`textbook`, `fast`, `angle_sum`).
     pub form: &'static str,
+    /// The form's precision, `"f32"` or `"f64"`.
+    pub precision: &'static str,
     /// Its answer.
-    pub verdict: F32Verdict,
+    pub verdict: Answer,
     /// Whether the form's error bound guarantees the answer.
     pub certified: bool,
 }
@@ -138,6 +140,11 @@ impl Query {
         with_test!(self, |T, i| <T as Test>::robust(i, c))
     }
 
+    /// The robust verdict with `t` as the nearest f64.
+    pub fn robust64_with(&self, c: &Conventions) -> query::RobustOf<f64> {
+        with_test!(self, |T, i| <T as Test>::robust64(i, c))
+    }
+
     /// Decides the query by the independent rug (GMP) reference oracle.
     #[cfg(feature = "rug")]
     pub fn reference(&self) -> ExactVerdict {
@@ -156,6 +163,7 @@ impl Query {
             .iter()
             .map(|f| FormVerdict {
                 form: f.name,
+                precision: f.precision,
                 verdict: (f.run)(i),
                 certified: (f.certified)(i),
             })

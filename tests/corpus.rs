@@ -50,7 +50,7 @@ fn verdict_line(where_: &str, case: &Case) -> String {
         s += &format!(
             " | {} {}{}{}",
             f.form,
-            rayproof::harness::campaign::describe(&f.verdict),
+            rayproof::harness::campaign::describe(&f),
             if f.verdict.agrees(&exact) {
                 ""
             } else {

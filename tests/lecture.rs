@@ -809,7 +809,10 @@ fn ray_polygon_in_an_x_const_plane_drops_the_x_axis_and_hits() {
                 "relative to the polygon's own orientation"
             );
             let f = ray_polygon::textbook(&input);
-            assert_eq!((f.hit, f.t, f.winding), (true, Some(t as f32), Some(1)));
+            assert_eq!(
+                (f.hit, f.t, f.winding),
+                (true, Some(t as f32 as f64), Some(1))
+            );
         }
         // Outside the wall's square in (y, z).
         let miss = rp_input(

@@ -7,7 +7,7 @@ use super::margin::{self, margin};
 use crate::case::query_value;
 use crate::check::exact_value;
 use crate::query::{
-    Conventions, Cull, ExactVerdict, F32Verdict, Location, Robust, Tie, TriangleInput, barycentric,
+    Answer, Conventions, Cull, ExactVerdict, Location, Robust, Tie, TriangleInput, barycentric,
     crossing, plucker, slab,
 };
 use crate::{FormVerdict, Query};
@@ -320,12 +320,15 @@ fn case_value(query: &Query, extra: Vec<(&str, Value)>) -> Value {
     Value::Object(m)
 }
 
-/// An f32 answer in words, for notes and failure messages.
-pub fn describe(v: &F32Verdict) -> String {
+/// A form's answer in words, for notes and failure messages: its `t` as
+/// its own precision prints it.
+pub fn describe(f: &FormVerdict) -> String {
+    let v = &f.verdict;
     let what = if v.hit { "hit" } else { "miss" };
     match (v.t, v.winding) {
         (_, Some(w)) => format!("{what} (winding {w})"),
-        (Some(t), _) => format!("{what} at t = {t}"),
+        (Some(t), _) if f.precision == "f64" => format!("{what} at t = {t}"),
+        (Some(t), _) => format!("{what} at t = {}", t as f32),
         _ => what.to_string(),
     }
 }
@@ -514,7 +517,7 @@ pub fn certificate_checks(robust: &Robust, forms: &[FormVerdict]) -> Vec<String>
             format!(
                 "f32 {} is certified by its error bound but says {} where exact says {}",
                 f.form,
-                describe(&f.verdict),
+                describe(f),
                 describe_robust(robust)
             )
         })
@@ -546,11 +549,11 @@ pub fn describe_robust(r: &Robust) -> String {
     }
 }
 
-/// `t_ulps` of an f32 answer against a robust verdict: the distance from
-/// the f32 `t` to the f32 nearest the exact `t`, when both hit.
-pub fn t_ulps_robust(f: &F32Verdict, r: &Robust) -> Option<u64> {
+/// `t_ulps` of an f32 form's answer against a robust verdict: the
+/// distance from its `t` to the f32 nearest the exact `t`, when both hit.
+pub fn t_ulps_robust(f: &Answer, r: &Robust) -> Option<u64> {
     match (f.t, r.t) {
-        (Some(t), Some(exact)) if f.hit && r.hit => Some(crate::arith::Real::ulps(t, exact)),
+        (Some(t), Some(exact)) if f.hit && r.hit => Some(crate::arith::Real::ulps(t as f32, exact)),
         _ => None,
     }
 }
@@ -677,7 +680,7 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
                     let note = format!(
                         "campaign seed {seed}: f32 {} says {}, exact says {}{}",
                         f.form,
-                        describe(v),
+                        describe(f),
                         describe_exact(&exact),
                         tu.map(|u| format!(", t off by {u} ulps"))
                             .unwrap_or_default()

@@ -42,8 +42,8 @@
 //! ```
 
 use super::{
-    Conventions, Cull, ExactVerdict, F32Verdict, Form, Location, Test, TriangleInput,
-    TriangleInputOf, in_interval,
+    Answer, Conventions, Cull, ExactVerdict, Form, Location, Test, TriangleInput, TriangleInputOf,
+    in_interval,
 };
 use crate::arith::{Fraction, Real};
 use crate::bound::{Range, all, cross_products_normal, f64x3, permanent3, sum_of_products};
@@ -358,6 +358,10 @@ impl Test for Barycentric {
     fn robust(input: &TriangleInput, c: &Conventions) -> crate::query::Robust {
         super::triangle::robust_f32(input, c.cull)
     }
+    fn robust64(input: &TriangleInput, c: &Conventions) -> crate::query::RobustOf<f64> {
+        super::triangle::robust::<f64>(&super::triangle::query_of(input, c.cull))
+            .expect("f32 inputs always fit the exact stage")
+    }
     fn exact(input: &TriangleInput, c: &Conventions) -> ExactVerdict {
         super::triangle::exact_verdict(input, c.cull)
     }
@@ -368,7 +372,8 @@ impl Test for Barycentric {
     fn forms() -> &'static [Form<TriangleInput>] {
         &[Form {
             name: "textbook",
-            run: |i| F32Verdict::hit_at(textbook(i)),
+            precision: "f32",
+            run: |i| Answer::hit_at(textbook(i)),
             certified: textbook_certified,
         }]
     }

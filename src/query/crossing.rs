@@ -49,7 +49,7 @@
 //! ```
 
 use super::{
-    Conventions, ExactVerdict, F32Verdict, Form, Location, PointInput, PointInputOf, Test, Tie,
+    Answer, Conventions, ExactVerdict, Form, Location, PointInput, PointInputOf, Test, Tie,
 };
 use crate::arith::Real;
 use crate::bound::{Range, UNDERFLOW, gamma};
@@ -578,6 +578,9 @@ impl Test for Crossing {
     fn robust(input: &PointInput, c: &Conventions) -> super::Robust {
         verdict_of(&robust_of(input, c.tie), false)
     }
+    fn robust64(input: &PointInput, c: &Conventions) -> super::RobustOf<f64> {
+        super::without_t(&Self::robust(input, c))
+    }
     fn exact(input: &PointInput, c: &Conventions) -> ExactVerdict {
         ExactVerdict::from_robust(&Self::robust(input, c), None, None)
     }
@@ -588,9 +591,10 @@ impl Test for Crossing {
     fn forms() -> &'static [Form<PointInput>] {
         &[Form {
             name: "textbook",
+            precision: "f32",
             run: |i| {
                 let c = textbook(i);
-                F32Verdict {
+                Answer {
                     hit: c.crossings % 2 == 1,
                     t: None,
                     winding: None,

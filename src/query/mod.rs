@@ -4,7 +4,7 @@
 //!
 //! Each module exposes typed functions (`slab::exact`, `slab::textbook`, …)
 //! returning rich records, plus a [`Test`] implementation that reduces them
-//! to the common [`ExactVerdict`] / [`F32Verdict`] the harness, the fuzz
+//! to the common [`ExactVerdict`] / [`Answer`] the harness, the fuzz
 //! targets and `check` compare.
 
 pub mod barycentric;
@@ -87,13 +87,14 @@ pub struct ExactVerdict {
     pub t_exit: Option<Fraction>,
 }
 
-/// An f32 answer to a query, common to all tests.
+/// What a form (f32 or f64) answers, common to all tests. `t` holds the
+/// form's own value (an f32 one converts exactly).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct F32Verdict {
+pub struct Answer {
     /// Hit (3D tests) or inside by the rule (2D tests).
     pub hit: bool,
-    /// The f32 ray parameter of the hit.
-    pub t: Option<f32>,
+    /// The form's ray parameter of the hit, in its precision.
+    pub t: Option<f64>,
     /// The winding number, where the test computes one.
     pub winding: Option<i64>,
     /// The number of crossings counted, where the test counts them.
@@ -135,12 +136,12 @@ impl ExactVerdict {
     }
 }
 
-impl F32Verdict {
-    /// A 3D answer.
-    pub fn hit_at(t: Option<f32>) -> Self {
-        F32Verdict {
+impl Answer {
+    /// A 3D answer from a form's `t` of any precision.
+    pub fn hit_at<F: Real>(t: Option<F>) -> Self {
+        Answer {
             hit: t.is_some(),
-            t,
+            t: t.map(Real::to_f64),
             winding: None,
             crossings: None,
         }
@@ -158,7 +159,7 @@ impl F32Verdict {
             }
     }
 
-    /// [`F32Verdict::agrees_with`] an exact verdict.
+    /// [`Answer::agrees_with`] an exact verdict.
     pub fn agrees(&self, exact: &ExactVerdict) -> bool {
         self.agrees_with(exact.hit, exact.winding)
     }
@@ -224,12 +225,28 @@ pub struct RobustOf<P> {
 /// A robust verdict with t as the nearest f32.
 pub type Robust = RobustOf<f32>;
 
-/// An f32 form of a test: a name, the function, and its certificate.
+/// A 2D robust verdict (no `t`) in another precision's shape.
+pub fn without_t<P, Q>(r: &RobustOf<P>) -> RobustOf<Q> {
+    RobustOf {
+        hit: r.hit,
+        t: None,
+        location: r.location,
+        winding: r.winding,
+        crossings: r.crossings,
+        front_face: r.front_face,
+        t_exit: None,
+    }
+}
+
+/// A form of a test: a name, the precision it computes in, the function,
+/// and its certificate.
 pub struct Form<I> {
     /// The name reports use, e.g. `textbook` or `fast`.
     pub name: &'static str,
+    /// `"f32"` or `"f64"`: the precision of its arithmetic (and of its `t`).
+    pub precision: &'static str,
     /// Runs the form.
-    pub run: fn(&I) -> F32Verdict,
+    pub run: fn(&I) -> Answer,
     /// Whether the form's documented error bound guarantees its answer for
     /// this input (see [`crate::bound`]); `false` where no bound is known.
     /// A certified answer that differs from the exact one is a bug.
@@ -251,6 +268,8 @@ pub trait Test {
     const NAME: &'static str;
     /// The robust form: the exact decision, `t` the nearest f32.
     fn robust(input: &Self::Input, conventions: &Conventions) -> Robust;
+    /// The robust form with `t` the nearest f64.
+    fn robust64(input: &Self::Input, conventions: &Conventions) -> RobustOf<f64>;
     /// The exact verdict by the fast exact arithmetic, with `t` as a
     /// reduced fraction.
     fn exact(input: &Self::Input, conventions: &Conventions) -> ExactVerdict;

@@ -35,7 +35,7 @@
 //! certified.
 
 use super::crossing::{self, Counts};
-use super::{Cull, ExactVerdict, F32Verdict, Form, Location, RobustOf, Test, in_interval};
+use super::{Answer, Cull, ExactVerdict, Form, Location, RobustOf, Test, in_interval};
 use crate::arith::Real;
 use crate::arith::{Fraction, Int, Scale, ratio_cmp, ratio_round};
 use crate::bound::{F64_SLACK, Range, U, UNDERFLOW, f64x3, gamma};
@@ -259,10 +259,10 @@ pub fn newell_normal(v: &[Vec3]) -> Vec3 {
 }
 
 /// The f32 test as the slides describe it.
-pub fn textbook(input: &Input) -> F32Verdict {
+pub fn textbook(input: &Input) -> Answer {
     let v = input.polygon.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
-    let mut verdict = F32Verdict::hit_at(None);
+    let mut verdict = Answer::hit_at::<f32>(None);
     let n = newell_normal(v);
     let denom = n.dot(d);
     if denom == 0.0 {
@@ -287,7 +287,7 @@ pub fn textbook(input: &Input) -> F32Verdict {
     );
     if input.rule.inside(&c) {
         verdict.hit = true;
-        verdict.t = Some(t);
+        verdict.t = Some(f64::from(t));
     }
     verdict
 }
@@ -700,6 +700,9 @@ impl Test for RayPolygon {
     fn robust(input: &Input, c: &super::Conventions) -> crate::query::Robust {
         robust_query::<f32, _>(&query_of(input, *c)).expect("f32 inputs always fit")
     }
+    fn robust64(input: &Input, c: &super::Conventions) -> RobustOf<f64> {
+        robust_query::<f64, _>(&query_of(input, *c)).expect("f32 inputs always fit")
+    }
     fn exact(input: &Input, c: &super::Conventions) -> ExactVerdict {
         exact_verdict_of(input, c)
     }
@@ -710,6 +713,7 @@ impl Test for RayPolygon {
     fn forms() -> &'static [Form<Input>] {
         &[Form {
             name: "textbook",
+            precision: "f32",
             run: textbook,
             certified: textbook_certified,
         }]

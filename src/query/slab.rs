@@ -59,7 +59,7 @@
 //! assert_eq!(slab::textbook(&input).unwrap().tnear, 1.0);
 //! ```
 
-use super::{ExactVerdict, F32Verdict, Form, Location, RobustOf, Test, in_interval};
+use super::{Answer, ExactVerdict, Form, Location, RobustOf, Test, in_interval};
 use crate::arith::Real;
 use crate::arith::{Fraction, Int, Scaled, ratio_cmp, ratio_round};
 use crate::bound::{Range, UNDERFLOW, gamma};
@@ -875,8 +875,8 @@ pub fn robust(input: &Input) -> crate::query::Robust {
 /// Decides [`Input`] exactly and with the textbook and fast f32 forms.
 pub struct Slab;
 
-fn verdict(hit: Option<Hit>) -> F32Verdict {
-    F32Verdict::hit_at(hit.map(|h| h.tnear))
+fn verdict(hit: Option<Hit>) -> Answer {
+    Answer::hit_at(hit.map(|h| h.tnear))
 }
 
 /// The exact verdict of a rug hit record, shared by both rug forms.
@@ -905,6 +905,9 @@ impl Test for Slab {
     fn robust(input: &Input, _: &super::Conventions) -> crate::query::Robust {
         robust(input)
     }
+    fn robust64(input: &Input, _: &super::Conventions) -> RobustOf<f64> {
+        robust_query::<f64>(&Query::of(input)).expect("always decided")
+    }
     fn exact(input: &Input, _: &super::Conventions) -> ExactVerdict {
         exact_verdict_of(input)
     }
@@ -916,11 +919,13 @@ impl Test for Slab {
         &[
             Form {
                 name: "textbook",
+                precision: "f32",
                 run: |i| verdict(textbook(i)),
                 certified: textbook_certified,
             },
             Form {
                 name: "fast",
+                precision: "f32",
                 run: |i| verdict(fast(&FastRay::new(&i.ray, &i.interval), &i.aabb)),
                 certified: fast_certified,
             },

@@ -26,7 +26,7 @@
 //!   and the answer is arbitrary. No bound in terms of distance is claimed.
 
 use super::crossing;
-use super::{Conventions, ExactVerdict, F32Verdict, Form, PointInput, Robust, Test, Tie};
+use super::{Answer, Conventions, ExactVerdict, Form, PointInput, Robust, Test, Tie};
 use glam::Vec2;
 
 /// The textbook f32 signed-crossing count.
@@ -67,8 +67,8 @@ pub fn angle_sum(input: &PointInput) -> i64 {
     angle_sum_with(input.point(), v.len(), |i| v[i])
 }
 
-fn verdict(winding: i64) -> F32Verdict {
-    F32Verdict {
+fn verdict(winding: i64) -> Answer {
+    Answer {
         hit: winding != 0,
         t: None,
         winding: Some(winding),
@@ -85,6 +85,9 @@ impl Test for Winding {
     fn robust(input: &PointInput, c: &Conventions) -> Robust {
         crossing::verdict_of(&crossing::robust_of(input, c.tie), true)
     }
+    fn robust64(input: &PointInput, c: &Conventions) -> super::RobustOf<f64> {
+        super::without_t(&Self::robust(input, c))
+    }
     fn exact(input: &PointInput, c: &Conventions) -> ExactVerdict {
         ExactVerdict::from_robust(&Self::robust(input, c), None, None)
     }
@@ -97,11 +100,13 @@ impl Test for Winding {
         &[
             Form {
                 name: "textbook",
+                precision: "f32",
                 run: |i| verdict(textbook(i)),
                 certified: crossing::textbook_certified,
             },
             Form {
                 name: "angle_sum",
+                precision: "f32",
                 run: |i| verdict(angle_sum(i)),
                 certified: super::no_bound,
             },

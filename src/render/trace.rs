@@ -298,7 +298,7 @@ impl<'w> Tracer<'w> {
                 let input = &mut self.polys[k as usize];
                 input.ray = ray;
                 input.interval = interval;
-                ray_polygon::textbook(input).t
+                ray_polygon::textbook(input).t.map(|t| t as f32)
             }
             Shape::Box(aabb) => slab::textbook(&slab::Input {
                 ray,
