@@ -1135,7 +1135,7 @@ proptest! {
         prop_assert_eq!(f.winding, e.winding);
         if let Some(ft) = f.t {
             let te = plane.t.to_f64();
-            prop_assert!((f64::from(ft) - te).abs() <= 1e-3 * (1.0 + te.abs()), "{} vs {}", ft, te);
+            prop_assert!((ft - te).abs() <= 1e-3 * (1.0 + te.abs()), "{} vs {}", ft, te);
         }
         prop_assert!(f.agrees(&e));
     }
