@@ -1,17 +1,23 @@
-//! The case-file format shared by the corpus, `check`, the campaign and the
-//! fuzz targets (`shared/spec/cases.md`).
+//! The case-file format shared by the corpus, `check`, `judge`, the
+//! campaign and the fuzz targets (`shared/spec/cases.md`).
 //!
 //! One JSON object per line (JSONL); a file holding a single JSON object or
-//! an array of objects is read the same way. Coordinates are f32: a JSON
-//! number means the f32 nearest to its decimal text, **rounded once,
-//! directly from the decimal** (the text is handed to Rust's correctly
-//! rounded `f32` parser, never through f64); a string holds a hexadecimal
-//! float (`"0x1.8p-3"`, rounded to nearest if it has more bits than f32) or
-//! raw bits (`"bits:0x3e400000"`). NaN, infinities and decimals that round
-//! to infinity are rejected, naming the field.
+//! an array of objects is read the same way. Coordinates are f32 unless the
+//! case says `"arith": "f64"`: a JSON number means the float nearest to its
+//! decimal text, **rounded once, directly from the decimal** (the text goes
+//! to Rust's correctly rounded parser of that precision, never through
+//! another precision); a string holds a hexadecimal float (`"0x1.8p-3"`,
+//! rounded to nearest if it has more bits, whatever its exponent) or raw
+//! bits (`"bits:0x3e400000"`: exactly 8 hex digits for f32, up to 16 for
+//! f64). NaN, infinities and values that round to infinity are rejected,
+//! naming the field; a value that rounds to zero reads as zero, in
+//! decimal and hex alike. A case may state `cull` (triangles,
+//! ray_polygon) and `tie` (2D tests, ray_polygon); a key given twice in an
+//! object is an error, and a UTF-8 byte-order mark before a file's first
+//! line is skipped.
 //!
-//! Writers emit the shortest decimal that reads back as the same f32, so a
-//! case survives a round trip bit for bit.
+//! Writers emit the shortest decimal that reads back as the same float
+//! (`-0` included), so a case survives a round trip bit for bit.
 //!
 //! ```
 //! use rayproof::case::{parse_line, write_case};
@@ -20,12 +26,10 @@
 //! assert_eq!(parse_line(&write_case(&case)).unwrap(), case);
 //! ```
 
-use crate::Query;
-use crate::exact::round_to_f32;
-use crate::geom::{Aabb, GeomError, Interval, Polygon2, Polygon3, Ray, Triangle};
-use crate::query::{PointInput, TriangleInput, ray_polygon, slab};
-use glam::{Vec2, Vec3};
-use rug::{Integer, Rational};
+use crate::arith::{Real, Vec2Like, Vec3Like};
+use crate::geom::{AabbOf, GeomError, IntervalOf, Polygon2Of, Polygon3Of, RayOf, TriangleOf};
+use crate::query::{Conventions, Cull, PointInputOf, Tie, TriangleInputOf, ray_polygon, slab};
+use crate::{Query, Query64, QueryOf};
 use serde_json::{Map, Number, Value};
 use std::str::FromStr;
 use thiserror::Error;
@@ -52,13 +56,15 @@ pub enum CaseError {
         /// What was found (abbreviated).
         found: String,
     },
-    /// A number could not be read as a finite f32.
-    #[error("field `{field}`: {text} is not a finite f32 ({reason})")]
+    /// A number could not be read as a finite float of the case's precision.
+    #[error("field `{field}`: {text} is not a finite {precision} ({reason})")]
     Number {
         /// The field.
         field: String,
         /// The text given.
         text: String,
+        /// `f32` or `f64`.
+        precision: &'static str,
         /// Why.
         reason: String,
     },
@@ -67,26 +73,50 @@ pub enum CaseError {
         "unknown query {0:?}; expected one of slab, crossing, winding, barycentric, plucker, ray_polygon"
     )]
     UnknownQuery(String),
+    /// A key appears twice in one object.
+    #[error("key `{0}` given twice in one object")]
+    DuplicateKey(String),
+    /// A convention the test does not have.
+    #[error("field `{field}` does not apply to a {query} case")]
+    NotApplicable {
+        /// The field.
+        field: String,
+        /// The test.
+        query: String,
+    },
+    /// An f64 case where only f32 cases are read.
+    #[error("an f64 case (`arith: \"f64\"`): this reader takes f32 cases only")]
+    F64Case,
     /// The geometry is invalid.
     #[error("{0}")]
     Geom(#[from] GeomError),
 }
 
-/// A query with the extra fields the case carried (`name`, `note`,
-/// `expect`, …), kept so that a rewritten case loses nothing.
+/// A query with its conventions and the extra fields the case carried
+/// (`name`, `note`, `expect`, `claim`, `group`, …), kept so that a
+/// rewritten case loses nothing. `Case` is an f32 case; [`Case64`] an f64
+/// one.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Case {
+pub struct CaseOf<F: Real> {
     /// The query.
-    pub query: Query,
+    pub query: QueryOf<F>,
+    /// The conventions the case states (`cull`, `tie`), defaults otherwise.
+    pub conventions: Conventions,
     /// Fields other than the query's own, in their original order.
     pub extra: Map<String, Value>,
 }
 
-impl Case {
-    /// A case with no extra fields.
-    pub fn new(query: Query) -> Self {
-        Case {
+/// An f32 case.
+pub type Case = CaseOf<f32>;
+/// An f64 case.
+pub type Case64 = CaseOf<f64>;
+
+impl<F: Real> CaseOf<F> {
+    /// A case with default conventions and no extra fields.
+    pub fn new(query: QueryOf<F>) -> Self {
+        CaseOf {
             query,
+            conventions: Conventions::default(),
             extra: Map::new(),
         }
     }
@@ -96,9 +126,57 @@ impl Case {
     }
 }
 
+/// A case of either precision, as `check` and `judge` read them.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AnyCase {
+    /// An f32 case (the default).
+    F32(Case),
+    /// An f64 case (`arith: "f64"`).
+    F64(Case64),
+}
+
+impl AnyCase {
+    /// The extra fields.
+    pub fn extra(&self) -> &Map<String, Value> {
+        match self {
+            AnyCase::F32(c) => &c.extra,
+            AnyCase::F64(c) => &c.extra,
+        }
+    }
+    /// The test's name.
+    pub fn test_name(&self) -> &'static str {
+        match self {
+            AnyCase::F32(c) => c.query.test_name(),
+            AnyCase::F64(c) => c.query.test_name(),
+        }
+    }
+    /// `f32` or `f64`.
+    pub fn precision(&self) -> &'static str {
+        match self {
+            AnyCase::F32(_) => "f32",
+            AnyCase::F64(_) => "f64",
+        }
+    }
+    /// The conventions.
+    pub fn conventions(&self) -> Conventions {
+        match self {
+            AnyCase::F32(c) => c.conventions,
+            AnyCase::F64(c) => c.conventions,
+        }
+    }
+    /// Whether the test is 2D (no `t`).
+    pub fn planar(&self) -> bool {
+        match self {
+            AnyCase::F32(c) => c.query.planar(),
+            AnyCase::F64(c) => c.query.planar(),
+        }
+    }
+}
+
 /// The fields a query owns (everything else is extra).
-const QUERY_FIELDS: [&str; 9] = [
-    "query", "ray", "box", "triangle", "polygon", "point", "tmin", "tmax", "rule",
+const QUERY_FIELDS: [&str; 12] = [
+    "query", "ray", "box", "triangle", "polygon", "point", "tmin", "tmax", "rule", "arith", "cull",
+    "tie",
 ];
 
 fn abbreviate(v: &Value) -> String {
@@ -118,32 +196,40 @@ fn shape(field: &str, expected: &str, found: &Value) -> CaseError {
     }
 }
 
-/// Reads one coordinate: a JSON number (correctly rounded from its decimal
-/// text), a hex-float string or a `bits:` string.
+/// Reads one coordinate as an f32 (see [`parse_num`]).
 pub fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
+    parse_num::<f32>(field, v)
+}
+
+/// Reads one coordinate of precision `F`: a JSON number (correctly rounded
+/// from its decimal text), a hex-float string or a `bits:` string.
+pub fn parse_num<F: Real>(field: &str, v: &Value) -> Result<F, CaseError> {
     let bad = |text: &str, reason: &str| CaseError::Number {
         field: field.to_string(),
         text: text.to_string(),
+        precision: F::NAME,
         reason: reason.to_string(),
     };
-    let x = match v {
+    let x: F = match v {
         // With serde_json's arbitrary_precision the number keeps its text.
         Value::Number(n) => {
             let text = n.to_string();
-            text.parse::<f32>()
-                .map_err(|e| bad(&text, &e.to_string()))?
+            parse_decimal::<F>(&text).ok_or_else(|| bad(&text, "not a decimal number"))?
         }
         Value::String(s) => {
             if let Some(hex) = s.strip_prefix("bits:") {
-                let digits = hex
-                    .strip_prefix("0x")
-                    .or_else(|| hex.strip_prefix("0X"))
-                    .unwrap_or(hex);
-                let bits = u32::from_str_radix(digits, 16)
-                    .map_err(|_| bad(s, "bits: wants up to 8 hex digits"))?;
-                f32::from_bits(bits)
+                parse_bits::<F>(hex).ok_or_else(|| {
+                    bad(
+                        s,
+                        if F::PRECISION == 24 {
+                            "bits: wants 0x and exactly 8 hex digits"
+                        } else {
+                            "bits: wants 0x and 1 to 16 hex digits"
+                        },
+                    )
+                })?
             } else {
-                parse_hex_float(s).ok_or_else(|| {
+                parse_hex::<F>(s).ok_or_else(|| {
                     bad(
                         s,
                         "not a hex float such as \"0x1.8p-3\" nor \"bits:0x3e400000\"",
@@ -171,9 +257,44 @@ pub fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
     }
 }
 
+fn parse_decimal<F: Real>(text: &str) -> Option<F> {
+    if F::PRECISION == 24 {
+        text.parse::<f32>().ok().map(F::from_f32)
+    } else {
+        text.parse::<f64>().ok().map(F::from_f64)
+    }
+}
+
+fn parse_bits<F: Real>(hex: &str) -> Option<F> {
+    let digits = hex.strip_prefix("0x").or_else(|| hex.strip_prefix("0X"))?;
+    let ok_len = if F::PRECISION == 24 {
+        digits.len() == 8
+    } else {
+        (1..=16).contains(&digits.len())
+    };
+    if !ok_len || !digits.chars().all(|c| c.is_ascii_hexdigit()) {
+        return None;
+    }
+    let bits = u64::from_str_radix(digits, 16).ok()?;
+    Some(if F::PRECISION == 24 {
+        F::from_f32(f32::from_bits(bits as u32))
+    } else {
+        F::from_f64(f64::from_bits(bits))
+    })
+}
+
 /// Parses `[-]0x<hex>[.<hex>][p[+-]<dec>]`, rounding to the nearest f32.
-/// Returns `None` on malformed text (infinity on overflow).
+/// Returns `None` on malformed text (infinity on overflow, zero on
+/// underflow, whatever the exponent's size).
 pub fn parse_hex_float(s: &str) -> Option<f32> {
+    parse_hex::<f32>(s)
+}
+
+/// [`parse_hex_float`] in any precision: the significant bits are kept
+/// exactly (64 of them and a sticky bit for the rest), the exponent
+/// saturates far outside every float's range, and the value is rounded
+/// once, to nearest, ties to even.
+pub fn parse_hex<F: Real>(s: &str) -> Option<F> {
     let (negative, rest) = match s.strip_prefix('-') {
         Some(r) => (true, r),
         None => (false, s.strip_prefix('+').unwrap_or(s)),
@@ -181,31 +302,128 @@ pub fn parse_hex_float(s: &str) -> Option<f32> {
     let rest = rest
         .strip_prefix("0x")
         .or_else(|| rest.strip_prefix("0X"))?;
-    let (mantissa, exp) = match rest.find(['p', 'P']) {
-        Some(i) => (&rest[..i], rest[i + 1..].parse::<i32>().ok()?),
-        None => (rest, 0),
+    let (mantissa, exp_text) = match rest.find(['p', 'P']) {
+        Some(i) => (&rest[..i], Some(&rest[i + 1..])),
+        None => (rest, None),
     };
     let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
     if int.is_empty() && frac.is_empty() {
         return None;
     }
-    let digits = format!("{int}{frac}");
-    if !digits.chars().all(|c| c.is_ascii_hexdigit())
-        || digits.len() > 4096
-        || exp.unsigned_abs() > 100_000
+    if !int
+        .chars()
+        .chain(frac.chars())
+        .all(|c| c.is_ascii_hexdigit())
     {
         return None;
     }
-    let m = Integer::from_str_radix(&digits, 16).ok()?;
-    let e = i64::from(exp) - 4 * frac.len() as i64;
-    let mut r = Rational::from(m);
-    if e >= 0 {
-        r <<= e as u32;
-    } else {
-        r >>= (-e) as u32;
+    // The exponent, saturated: beyond ±2^40 every float is 0 or ∞ anyway.
+    let exp: i64 = match exp_text {
+        None => 0,
+        Some(t) => {
+            let (sign, digits) = match t.strip_prefix('-') {
+                Some(d) => (-1i64, d),
+                None => (1, t.strip_prefix('+').unwrap_or(t)),
+            };
+            if digits.is_empty() || !digits.chars().all(|c| c.is_ascii_digit()) {
+                return None;
+            }
+            let mut e: i64 = 0;
+            for c in digits.bytes() {
+                e = (e * 10 + i64::from(c - b'0')).min(1 << 40);
+            }
+            sign * e
+        }
+    };
+    // The significand: its first 64 significant bits, and whether any
+    // later bit is set (sticky); `scale` counts the binary places.
+    let (mut m, mut sticky, mut bits_after) = (0u64, false, 0i64);
+    let mut seen_one = false;
+    let mut kept = 0u32;
+    let mut dropped_int = 0i64;
+    for (i, c) in int.chars().chain(frac.chars()).enumerate() {
+        let d = c.to_digit(16).expect("checked hex") as u64;
+        let in_frac = i >= int.len();
+        for b in (0..4).rev() {
+            let bit = (d >> b) & 1;
+            if !seen_one && bit == 0 {
+                if in_frac {
+                    bits_after += 1;
+                }
+                continue;
+            }
+            seen_one = true;
+            if kept < 64 {
+                m = (m << 1) | bit;
+                kept += 1;
+                if in_frac {
+                    bits_after += 1;
+                }
+            } else {
+                sticky |= bit == 1;
+                if !in_frac {
+                    dropped_int += 1;
+                }
+            }
+        }
     }
-    let x = round_to_f32(&r);
+    if m == 0 {
+        let z = F::ZERO;
+        return Some(if negative { -z } else { z });
+    }
+    // value = (m + sticky·ε) · 2^(exp − bits_after + dropped_int)
+    let e2 = exp - bits_after + dropped_int;
+    let x = round_scaled::<F>(m, sticky, e2);
     Some(if negative { -x } else { x })
+}
+
+/// The float nearest to `(m + s) · 2^e` where `s` is "a little more" when
+/// `sticky`, ties to even: IEEE rounding done on integers.
+fn round_scaled<F: Real>(m: u64, sticky: bool, e: i64) -> F {
+    let p = i64::from(F::PRECISION);
+    let (emin, emax) = if F::PRECISION == 24 {
+        (-126i64, 127i64)
+    } else {
+        (-1022, 1023)
+    };
+    let len = 64 - i64::from(m.leading_zeros());
+    // The value's binary exponent: 2^(len−1+e) ≤ value < 2^(len+e).
+    let top = len - 1 + e;
+    if top > emax {
+        return F::INFINITY;
+    }
+    // Quantum: the last place of the result, normal or subnormal.
+    let q = (top - (p - 1)).max(emin - (p - 1));
+    let shift = q - e;
+    let (mut kept, half, rest_nonzero) = if shift <= 0 {
+        // Exact: m · 2^(e−q) has at most p bits.
+        ((m as u128) << (-shift) as u32, false, sticky)
+    } else if shift > 64 {
+        (0u128, false, true)
+    } else {
+        let shift = shift as u32;
+        let kept = if shift == 64 { 0 } else { (m >> shift) as u128 };
+        let below = if shift == 64 {
+            m
+        } else {
+            m & ((1u64 << shift) - 1)
+        };
+        let half_bit = 1u64 << (shift - 1);
+        (
+            kept,
+            below & half_bit != 0,
+            (below & (half_bit - 1)) != 0 || sticky,
+        )
+    };
+    if half && (rest_nonzero || kept & 1 == 1) {
+        kept += 1;
+    }
+    if kept == 0 {
+        return F::ZERO;
+    }
+    // kept · 2^q with kept ≤ 2^p and q ≥ the subnormal quantum (−149 or
+    // −1074): exact in f64, and a float of F (or its overflow to ∞).
+    F::from_f64((kept as f64) * crate::arith::wide::pow2(q as i32))
 }
 
 fn get<'a>(obj: &'a Map<String, Value>, field: &str) -> Result<&'a Value, CaseError> {
@@ -226,74 +444,74 @@ fn array<'a>(field: &str, v: &'a Value, len: Option<usize>) -> Result<&'a Vec<Va
     }
 }
 
-fn vec3(field: &str, v: &Value) -> Result<Vec3, CaseError> {
+fn vec3<F: Real>(field: &str, v: &Value) -> Result<F::V3, CaseError> {
     let a = array(field, v, Some(3))?;
-    Ok(Vec3::new(
-        parse_coord(&format!("{field}[0]"), &a[0])?,
-        parse_coord(&format!("{field}[1]"), &a[1])?,
-        parse_coord(&format!("{field}[2]"), &a[2])?,
+    Ok(F::V3::new(
+        parse_num::<F>(&format!("{field}[0]"), &a[0])?,
+        parse_num::<F>(&format!("{field}[1]"), &a[1])?,
+        parse_num::<F>(&format!("{field}[2]"), &a[2])?,
     ))
 }
 
-fn vec2(field: &str, v: &Value) -> Result<Vec2, CaseError> {
+fn vec2<F: Real>(field: &str, v: &Value) -> Result<F::V2, CaseError> {
     let a = array(field, v, Some(2))?;
-    Ok(Vec2::new(
-        parse_coord(&format!("{field}[0]"), &a[0])?,
-        parse_coord(&format!("{field}[1]"), &a[1])?,
+    Ok(F::V2::new(
+        parse_num::<F>(&format!("{field}[0]"), &a[0])?,
+        parse_num::<F>(&format!("{field}[1]"), &a[1])?,
     ))
 }
 
-fn ray(obj: &Map<String, Value>) -> Result<Ray, CaseError> {
+fn ray<F: Real>(obj: &Map<String, Value>) -> Result<RayOf<F>, CaseError> {
     let r = get(obj, "ray")?;
     let r = r
         .as_object()
         .ok_or_else(|| shape("ray", "an object {\"origin\", \"dir\"}", r))?;
-    let origin = vec3(
+    let origin = vec3::<F>(
         "ray.origin",
         get(r, "origin").map_err(|_| CaseError::Missing("ray.origin".into()))?,
     )?;
-    let dir = vec3(
+    let dir = vec3::<F>(
         "ray.dir",
         get(r, "dir").map_err(|_| CaseError::Missing("ray.dir".into()))?,
     )?;
-    Ok(Ray::new(origin, dir)?)
+    Ok(RayOf::new(origin, dir)?)
 }
 
-fn interval(obj: &Map<String, Value>) -> Result<Interval, CaseError> {
+fn interval<F: Real>(obj: &Map<String, Value>) -> Result<IntervalOf<F>, CaseError> {
     let tmin = obj
         .get("tmin")
-        .map(|v| parse_coord("tmin", v))
+        .map(|v| parse_num::<F>("tmin", v))
         .transpose()?
-        .unwrap_or(0.0);
+        .unwrap_or(F::ZERO);
     let tmax = obj
         .get("tmax")
-        .map(|v| parse_coord("tmax", v))
+        .map(|v| parse_num::<F>("tmax", v))
         .transpose()?
-        .unwrap_or(f32::INFINITY);
-    Ok(Interval::new(tmin, tmax)?)
+        .unwrap_or(F::INFINITY);
+    Ok(IntervalOf::new(tmin, tmax)?)
 }
 
-fn polygon2(obj: &Map<String, Value>) -> Result<Polygon2, CaseError> {
+fn polygon2<F: Real>(obj: &Map<String, Value>) -> Result<Polygon2Of<F>, CaseError> {
     let a = array("polygon", get(obj, "polygon")?, None)?;
     let v = a
         .iter()
         .enumerate()
-        .map(|(i, p)| vec2(&format!("polygon[{i}]"), p))
+        .map(|(i, p)| vec2::<F>(&format!("polygon[{i}]"), p))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Polygon2::new(v)?)
+    Ok(Polygon2Of::new(v)?)
 }
 
-fn polygon3(obj: &Map<String, Value>) -> Result<Polygon3, CaseError> {
+fn polygon3<F: Real>(obj: &Map<String, Value>) -> Result<Polygon3Of<F>, CaseError> {
     let a = array("polygon", get(obj, "polygon")?, None)?;
     let v = a
         .iter()
         .enumerate()
-        .map(|(i, p)| vec3(&format!("polygon[{i}]"), p))
+        .map(|(i, p)| vec3::<F>(&format!("polygon[{i}]"), p))
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(Polygon3::new(v)?)
+    Ok(Polygon3Of::new(v)?)
 }
 
-fn triangle(obj: &Map<String, Value>) -> Result<Triangle, CaseError> {
+fn triangle<F: Real>(obj: &Map<String, Value>) -> Result<TriangleOf<F>, CaseError> {
     let a = array("triangle", get(obj, "triangle")?, Some(3)).map_err(|e| match e {
         CaseError::Shape { field, found, .. } => CaseError::Shape {
             field,
@@ -302,61 +520,53 @@ fn triangle(obj: &Map<String, Value>) -> Result<Triangle, CaseError> {
         },
         e => e,
     })?;
-    Ok(Triangle::new(
-        vec3("triangle[0]", &a[0])?,
-        vec3("triangle[1]", &a[1])?,
-        vec3("triangle[2]", &a[2])?,
+    Ok(TriangleOf::new(
+        vec3::<F>("triangle[0]", &a[0])?,
+        vec3::<F>("triangle[1]", &a[1])?,
+        vec3::<F>("triangle[2]", &a[2])?,
     )?)
 }
 
-fn point_input(obj: &Map<String, Value>) -> Result<PointInput, CaseError> {
-    Ok(PointInput::new(
-        vec2("point", get(obj, "point")?)?,
+fn point_input<F: Real>(obj: &Map<String, Value>) -> Result<PointInputOf<F>, CaseError> {
+    Ok(PointInputOf::new(
+        vec2::<F>("point", get(obj, "point")?)?,
         polygon2(obj)?,
     )?)
 }
 
-fn triangle_input(obj: &Map<String, Value>) -> Result<TriangleInput, CaseError> {
-    Ok(TriangleInput {
+fn triangle_input<F: Real>(obj: &Map<String, Value>) -> Result<TriangleInputOf<F>, CaseError> {
+    Ok(TriangleInputOf {
         ray: ray(obj)?,
         interval: interval(obj)?,
         triangle: triangle(obj)?,
     })
 }
 
-/// Reads a case from a parsed JSON value.
-pub fn from_value(v: &Value) -> Result<Case, CaseError> {
-    let obj = v
-        .as_object()
-        .ok_or_else(|| CaseError::NotObject(abbreviate(v)))?;
-    let kind = get(obj, "query")?;
-    let kind = kind
-        .as_str()
-        .ok_or_else(|| shape("query", "a string", kind))?;
-    let query = match kind {
+fn query_of<F: Real>(obj: &Map<String, Value>, kind: &str) -> Result<QueryOf<F>, CaseError> {
+    Ok(match kind {
         "slab" => {
             let b = get(obj, "box")?;
             let bo = b
                 .as_object()
                 .ok_or_else(|| shape("box", "an object {\"min\", \"max\"}", b))?;
-            let min = vec3(
+            let min = vec3::<F>(
                 "box.min",
                 get(bo, "min").map_err(|_| CaseError::Missing("box.min".into()))?,
             )?;
-            let max = vec3(
+            let max = vec3::<F>(
                 "box.max",
                 get(bo, "max").map_err(|_| CaseError::Missing("box.max".into()))?,
             )?;
-            Query::Slab(slab::Input {
+            QueryOf::Slab(slab::InputOf {
                 ray: ray(obj)?,
                 interval: interval(obj)?,
-                aabb: Aabb::new(min, max)?,
+                aabb: AabbOf::new(min, max)?,
             })
         }
-        "crossing" => Query::Crossing(point_input(obj)?),
-        "winding" => Query::Winding(point_input(obj)?),
-        "barycentric" => Query::Barycentric(triangle_input(obj)?),
-        "plucker" => Query::Plucker(triangle_input(obj)?),
+        "crossing" => QueryOf::Crossing(point_input(obj)?),
+        "winding" => QueryOf::Winding(point_input(obj)?),
+        "barycentric" => QueryOf::Barycentric(triangle_input(obj)?),
+        "plucker" => QueryOf::Plucker(triangle_input(obj)?),
         "ray_polygon" => {
             let rule = match obj.get("rule") {
                 None => ray_polygon::Rule::Crossing,
@@ -364,7 +574,7 @@ pub fn from_value(v: &Value) -> Result<Case, CaseError> {
                 Some(Value::String(s)) if s == "winding" => ray_polygon::Rule::Winding,
                 Some(other) => return Err(shape("rule", "\"crossing\" or \"winding\"", other)),
             };
-            Query::RayPolygon(ray_polygon::Input {
+            QueryOf::RayPolygon(ray_polygon::InputOf {
                 ray: ray(obj)?,
                 interval: interval(obj)?,
                 polygon: polygon3(obj)?,
@@ -372,56 +582,213 @@ pub fn from_value(v: &Value) -> Result<Case, CaseError> {
             })
         }
         other => return Err(CaseError::UnknownQuery(other.to_string())),
+    })
+}
+
+/// The conventions a case states, checked against its test.
+fn conventions(obj: &Map<String, Value>, kind: &str) -> Result<Conventions, CaseError> {
+    let mut c = Conventions::default();
+    let not_for = |field: &str| CaseError::NotApplicable {
+        field: field.to_string(),
+        query: kind.to_string(),
     };
-    let extra = obj
+    if let Some(v) = obj.get("cull") {
+        if !matches!(kind, "barycentric" | "plucker" | "ray_polygon") {
+            return Err(not_for("cull"));
+        }
+        c.cull = match v.as_str() {
+            Some("none") => Cull::None,
+            Some("back") => Cull::Back,
+            _ => return Err(shape("cull", "\"none\" or \"back\"", v)),
+        };
+    }
+    if let Some(v) = obj.get("tie") {
+        if !matches!(kind, "crossing" | "winding" | "ray_polygon") {
+            return Err(not_for("tie"));
+        }
+        c.tie = match v.as_str() {
+            Some("left_down") => Tie::LeftDown,
+            Some("right_up") => Tie::RightUp,
+            _ => return Err(shape("tie", "\"left_down\" or \"right_up\"", v)),
+        };
+    }
+    Ok(c)
+}
+
+/// Reads a case of either precision from a parsed JSON value.
+pub fn from_value_any(v: &Value) -> Result<AnyCase, CaseError> {
+    let obj = v
+        .as_object()
+        .ok_or_else(|| CaseError::NotObject(abbreviate(v)))?;
+    let kind = get(obj, "query")?;
+    let kind = kind
+        .as_str()
+        .ok_or_else(|| shape("query", "a string", kind))?;
+    let f64_case = match obj.get("arith") {
+        None => false,
+        Some(Value::String(s)) if s == "f32" => false,
+        Some(Value::String(s)) if s == "f64" => true,
+        Some(other) => return Err(shape("arith", "\"f32\" or \"f64\"", other)),
+    };
+    let conventions = conventions(obj, kind)?;
+    let extra: Map<String, Value> = obj
         .iter()
         .filter(|(k, _)| !QUERY_FIELDS.contains(&k.as_str()))
         .map(|(k, v)| (k.clone(), v.clone()))
         .collect();
-    Ok(Case { query, extra })
+    Ok(if f64_case {
+        AnyCase::F64(CaseOf {
+            query: query_of::<f64>(obj, kind)?,
+            conventions,
+            extra,
+        })
+    } else {
+        AnyCase::F32(CaseOf {
+            query: query_of::<f32>(obj, kind)?,
+            conventions,
+            extra,
+        })
+    })
 }
 
-/// Reads one case from one line (or one JSON text).
-pub fn parse_line(text: &str) -> Result<Case, CaseError> {
+/// Reads an f32 case from a parsed JSON value (an f64 case is an error).
+pub fn from_value(v: &Value) -> Result<Case, CaseError> {
+    match from_value_any(v)? {
+        AnyCase::F32(c) => Ok(c),
+        AnyCase::F64(_) => Err(CaseError::F64Case),
+    }
+}
+
+/// Parses one JSON text strictly: a key twice in one object is an error.
+pub fn parse_json(text: &str) -> Result<Value, CaseError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let v: Value = serde_json::from_str(text).map_err(|e| CaseError::Json(e.to_string()))?;
-    from_value(&v)
+    if let Some(k) = duplicate_key(text) {
+        return Err(CaseError::DuplicateKey(k));
+    }
+    Ok(v)
 }
 
-/// Reads a whole case file: JSONL, or one JSON object, or a JSON array of
-/// objects. Each item is numbered: its line in a JSONL file, its position
-/// (from 1) in an array. Blank lines and lines starting with `#` or `//`
-/// are skipped in JSONL.
-pub fn parse_file(text: &str) -> Vec<(usize, Result<Case, CaseError>)> {
+/// The first key that appears twice in one object of the (valid) JSON
+/// `text`, if any: a scan of the text, since a parsed `Value` keeps only
+/// the last.
+fn duplicate_key(text: &str) -> Option<String> {
+    // One frame per open container: Some(keys) for an object, None for an
+    // array; `expect_key` when the next string is an object key.
+    let mut frames: Vec<Option<Vec<String>>> = Vec::new();
+    let mut expect_key = false;
+    let bytes = text.as_bytes();
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'{' => {
+                frames.push(Some(Vec::new()));
+                expect_key = true;
+            }
+            b'[' => {
+                frames.push(None);
+                expect_key = false;
+            }
+            b'}' | b']' => {
+                frames.pop();
+                expect_key = false;
+            }
+            b',' => expect_key = matches!(frames.last(), Some(Some(_))),
+            b':' => expect_key = false,
+            b'"' => {
+                // Scan the string, decoding it only when it is a key.
+                let start = i + 1;
+                i += 1;
+                while i < bytes.len() && bytes[i] != b'"' {
+                    if bytes[i] == b'\\' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+                if expect_key {
+                    let raw = &text[start - 1..=i.min(bytes.len() - 1)];
+                    let key: String = serde_json::from_str(raw).unwrap_or_default();
+                    if let Some(Some(keys)) = frames.last_mut() {
+                        if keys.contains(&key) {
+                            return Some(key);
+                        }
+                        keys.push(key);
+                    }
+                    expect_key = false;
+                }
+            }
+            _ => {}
+        }
+        i += 1;
+    }
+    None
+}
+
+/// Reads one f32 case from one line (or one JSON text).
+pub fn parse_line(text: &str) -> Result<Case, CaseError> {
+    from_value(&parse_json(text)?)
+}
+
+/// Reads one case of either precision from one line (or one JSON text).
+pub fn parse_any(text: &str) -> Result<AnyCase, CaseError> {
+    from_value_any(&parse_json(text)?)
+}
+
+/// Whether a JSONL line holds no case: blank, or a `#` / `//` comment.
+pub fn is_blank_or_comment(line: &str) -> bool {
+    let l = line.trim();
+    l.is_empty() || l.starts_with('#') || l.starts_with("//")
+}
+
+/// Reads a whole case file of either precision: JSONL, or one JSON
+/// object, or a JSON array of objects. Each item is numbered: its line in
+/// a JSONL file, its position (from 1) in an array. Blank lines and lines
+/// starting with `#` or `//` are skipped in JSONL.
+pub fn parse_file_any(text: &str) -> Vec<(usize, Result<AnyCase, CaseError>)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let trimmed = text.trim_start();
     let whole =
         trimmed.starts_with('[') || (trimmed.starts_with('{') && text.trim().lines().count() > 1);
-    if whole && let Ok(v) = serde_json::from_str::<Value>(text) {
+    if whole && let Ok(v) = parse_json(text) {
         return match v {
             Value::Array(items) => items
                 .iter()
                 .enumerate()
-                .map(|(i, v)| (i + 1, from_value(v)))
+                .map(|(i, v)| (i + 1, from_value_any(v)))
                 .collect(),
             v => {
                 let line = text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1;
-                vec![(line, from_value(&v))]
+                vec![(line, from_value_any(&v))]
             }
         };
     }
     text.lines()
         .enumerate()
-        .filter(|(_, l)| {
-            let l = l.trim();
-            !l.is_empty() && !l.starts_with('#') && !l.starts_with("//")
+        .filter(|(_, l)| !is_blank_or_comment(l))
+        .map(|(i, l)| (i + 1, parse_any(l)))
+        .collect()
+}
+
+/// [`parse_file_any`], f32 cases only (an f64 case is an error item).
+pub fn parse_file(text: &str) -> Vec<(usize, Result<Case, CaseError>)> {
+    parse_file_any(text)
+        .into_iter()
+        .map(|(line, item)| {
+            (
+                line,
+                item.and_then(|c| match c {
+                    AnyCase::F32(c) => Ok(c),
+                    AnyCase::F64(_) => Err(CaseError::F64Case),
+                }),
+            )
         })
-        .map(|(i, l)| (i + 1, parse_line(l)))
         .collect()
 }
 
 /// An f32 as a JSON number, written as the shortest decimal that reads back
-/// as the same f32 (`format!("{}", x)`). Non-finite values (which no
-/// validated coordinate holds, but an f32 result can) become the strings
-/// `"inf"`, `"-inf"`, `"nan"`.
+/// as the same f32 (`format!("{}", x)`; `-0` keeps its sign). Non-finite
+/// values (which no validated coordinate holds, but an f32 result can)
+/// become the strings `"inf"`, `"-inf"`, `"nan"`.
 pub fn num(x: f32) -> Value {
     if x.is_finite() {
         Value::Number(Number::from_str(&format!("{x}")).expect("f32 Display is a JSON number"))
@@ -453,53 +820,66 @@ pub fn num64(x: f64) -> Value {
     }
 }
 
-fn vec3_value(v: Vec3) -> Value {
-    Value::Array(v.to_array().iter().map(|&x| num(x)).collect())
+/// A float of either precision as a JSON number in its own shortest form.
+pub fn num_of<F: Real>(x: F) -> Value {
+    if F::PRECISION == 24 {
+        num(x.to_f64() as f32)
+    } else {
+        num64(x.to_f64())
+    }
 }
 
-fn vec2_value(v: Vec2) -> Value {
-    Value::Array(v.to_array().iter().map(|&x| num(x)).collect())
+fn vec3_value<F: Real>(v: F::V3) -> Value {
+    Value::Array(v.to_array().iter().map(|&x| num_of(x)).collect())
 }
 
-fn ray_fields(m: &mut Map<String, Value>, ray: &Ray, interval: &Interval) {
+fn vec2_value<F: Real>(v: F::V2) -> Value {
+    Value::Array(v.to_array().iter().map(|&x| num_of(x)).collect())
+}
+
+fn ray_fields<F: Real>(m: &mut Map<String, Value>, ray: &RayOf<F>, interval: &IntervalOf<F>) {
     let mut r = Map::new();
-    r.insert("origin".into(), vec3_value(ray.origin()));
-    r.insert("dir".into(), vec3_value(ray.dir()));
+    r.insert("origin".into(), vec3_value::<F>(ray.origin()));
+    r.insert("dir".into(), vec3_value::<F>(ray.dir()));
     m.insert("ray".into(), Value::Object(r));
-    if interval.tmin() != 0.0 || interval.tmin().is_sign_negative() {
-        m.insert("tmin".into(), num(interval.tmin()));
+    if interval.tmin() != F::ZERO || interval.tmin().is_sign_negative() {
+        m.insert("tmin".into(), num_of(interval.tmin()));
     }
     if interval.tmax().is_finite() {
-        m.insert("tmax".into(), num(interval.tmax()));
+        m.insert("tmax".into(), num_of(interval.tmax()));
     }
 }
 
-/// The query as the JSON object of the case format (no extra fields).
-pub fn query_value(q: &Query) -> Map<String, Value> {
+/// The query as the JSON object of the case format (no extra fields; an
+/// f64 query carries `"arith": "f64"`).
+pub fn query_value<F: Real>(q: &QueryOf<F>) -> Map<String, Value> {
     let mut m = Map::new();
-    m.insert("query".into(), Value::String(q.name().into()));
+    m.insert("query".into(), Value::String(q.test_name().into()));
+    if F::PRECISION != 24 {
+        m.insert("arith".into(), Value::String("f64".into()));
+    }
     match q {
-        Query::Slab(i) => {
+        QueryOf::Slab(i) => {
             ray_fields(&mut m, &i.ray, &i.interval);
             let mut b = Map::new();
-            b.insert("min".into(), vec3_value(i.aabb.min()));
-            b.insert("max".into(), vec3_value(i.aabb.max()));
+            b.insert("min".into(), vec3_value::<F>(i.aabb.min()));
+            b.insert("max".into(), vec3_value::<F>(i.aabb.max()));
             m.insert("box".into(), Value::Object(b));
         }
-        Query::Crossing(i) | Query::Winding(i) => {
-            m.insert("point".into(), vec2_value(i.point()));
+        QueryOf::Crossing(i) | QueryOf::Winding(i) => {
+            m.insert("point".into(), vec2_value::<F>(i.point()));
             m.insert(
                 "polygon".into(),
                 Value::Array(
                     i.polygon()
                         .vertices()
                         .iter()
-                        .map(|&v| vec2_value(v))
+                        .map(|&v| vec2_value::<F>(v))
                         .collect(),
                 ),
             );
         }
-        Query::Barycentric(i) | Query::Plucker(i) => {
+        QueryOf::Barycentric(i) | QueryOf::Plucker(i) => {
             ray_fields(&mut m, &i.ray, &i.interval);
             m.insert(
                 "triangle".into(),
@@ -507,12 +887,12 @@ pub fn query_value(q: &Query) -> Map<String, Value> {
                     i.triangle
                         .vertices()
                         .iter()
-                        .map(|&v| vec3_value(v))
+                        .map(|&v| vec3_value::<F>(v))
                         .collect(),
                 ),
             );
         }
-        Query::RayPolygon(i) => {
+        QueryOf::RayPolygon(i) => {
             ray_fields(&mut m, &i.ray, &i.interval);
             m.insert(
                 "polygon".into(),
@@ -520,7 +900,7 @@ pub fn query_value(q: &Query) -> Map<String, Value> {
                     i.polygon
                         .vertices()
                         .iter()
-                        .map(|&v| vec3_value(v))
+                        .map(|&v| vec3_value::<F>(v))
                         .collect(),
                 ),
             );
@@ -530,13 +910,102 @@ pub fn query_value(q: &Query) -> Map<String, Value> {
     m
 }
 
-/// Writes a case as one JSONL line: the query's fields, then the extras.
-pub fn write_case(case: &Case) -> String {
+/// The JSON fields of non-default conventions.
+fn convention_fields(m: &mut Map<String, Value>, c: &Conventions) {
+    if c.cull == Cull::Back {
+        m.insert("cull".into(), Value::String("back".into()));
+    }
+    if c.tie == Tie::RightUp {
+        m.insert("tie".into(), Value::String("right_up".into()));
+    }
+}
+
+/// Writes a case as one JSONL line: the query's fields, its conventions,
+/// then the extras.
+pub fn write_case<F: Real>(case: &CaseOf<F>) -> String {
     let mut m = query_value(&case.query);
+    convention_fields(&mut m, &case.conventions);
     for (k, v) in &case.extra {
         m.insert(k.clone(), v.clone());
     }
     Value::Object(m).to_string()
+}
+
+/// [`write_case`] of a case of either precision.
+pub fn write_any(case: &AnyCase) -> String {
+    match case {
+        AnyCase::F32(c) => write_case(c),
+        AnyCase::F64(c) => write_case(c),
+    }
+}
+
+/// The f64 query of an f32 one (every coordinate converted exactly).
+pub fn widen(q: &Query) -> Query64 {
+    use crate::arith::real::{v2_from_f32, v3_from_f32};
+    let ray = |r: &crate::geom::Ray| {
+        RayOf::<f64>::new(v3_from_f32::<f64>(r.origin()), v3_from_f32::<f64>(r.dir()))
+            .expect("an f32 ray is a valid f64 ray")
+    };
+    let iv = |i: &crate::geom::Interval| {
+        IntervalOf::<f64>::new(f64::from(i.tmin()), f64::from(i.tmax()))
+            .expect("an f32 interval is a valid f64 interval")
+    };
+    match q {
+        QueryOf::Slab(i) => QueryOf::Slab(slab::InputOf {
+            ray: ray(&i.ray),
+            interval: iv(&i.interval),
+            aabb: AabbOf::new(
+                v3_from_f32::<f64>(i.aabb.min()),
+                v3_from_f32::<f64>(i.aabb.max()),
+            )
+            .expect("valid"),
+        }),
+        QueryOf::Crossing(i) | QueryOf::Winding(i) => {
+            let p = PointInputOf::new(
+                v2_from_f32::<f64>(i.point()),
+                Polygon2Of::new(
+                    i.polygon()
+                        .vertices()
+                        .iter()
+                        .map(|&v| v2_from_f32::<f64>(v))
+                        .collect(),
+                )
+                .expect("valid"),
+            )
+            .expect("valid");
+            if matches!(q, QueryOf::Crossing(_)) {
+                QueryOf::Crossing(p)
+            } else {
+                QueryOf::Winding(p)
+            }
+        }
+        QueryOf::Barycentric(i) | QueryOf::Plucker(i) => {
+            let [a, b, c] = i.triangle.vertices().map(v3_from_f32::<f64>);
+            let t = TriangleInputOf {
+                ray: ray(&i.ray),
+                interval: iv(&i.interval),
+                triangle: TriangleOf::new(a, b, c).expect("valid"),
+            };
+            if matches!(q, QueryOf::Barycentric(_)) {
+                QueryOf::Barycentric(t)
+            } else {
+                QueryOf::Plucker(t)
+            }
+        }
+        QueryOf::RayPolygon(i) => QueryOf::RayPolygon(ray_polygon::InputOf {
+            ray: ray(&i.ray),
+            interval: iv(&i.interval),
+            polygon: Polygon3Of::new(
+                i.polygon
+                    .vertices()
+                    .iter()
+                    .map(|&v| v3_from_f32::<f64>(v))
+                    .collect(),
+            )
+            .expect("valid"),
+            rule: i.rule,
+        }),
+    }
 }
 
 #[cfg(test)]
@@ -577,6 +1046,133 @@ mod tests {
         );
         assert!(parse_coord("x", &json!("0x")).is_err());
         assert!(parse_coord("x", &json!("12")).is_err());
+    }
+
+    #[test]
+    fn huge_exponents_round_alike_in_decimal_and_hex() {
+        // Underflow reads as zero, overflow is an error, whatever the size.
+        assert_eq!(
+            parse_coord("x", &serde_json::from_str("1e-100001").unwrap()).unwrap(),
+            0.0
+        );
+        assert_eq!(parse_coord("x", &json!("0x1p-100001")).unwrap(), 0.0);
+        assert_eq!(
+            parse_coord("x", &json!("0x1p-99999999999999999999")).unwrap(),
+            0.0
+        );
+        let e = parse_coord("x", &json!("0x1p100001"))
+            .unwrap_err()
+            .to_string();
+        let d = parse_coord("x", &serde_json::from_str("1e100001").unwrap())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("rounds to infinity") && d.contains("rounds to infinity"),
+            "{e} / {d}"
+        );
+        // Half the smallest subnormal is a tie: to even, zero; a bit more rounds up.
+        assert_eq!(parse_coord("x", &json!("0x1p-150")).unwrap(), 0.0);
+        assert_eq!(
+            parse_coord("x", &json!("0x1.000000001p-150")).unwrap(),
+            f32::from_bits(1)
+        );
+        // Many digits: rounded once. 0x1.000001 is the midpoint of 1 and
+        // 1 + 2^-23 (to even: 1); any later digit puts it above.
+        assert_eq!(parse_coord("x", &json!("0x1.000001")).unwrap(), 1.0);
+        assert_eq!(
+            parse_coord("x", &json!("0x1.000001000000000000000000000000001")).unwrap(),
+            1.0 + f32::EPSILON
+        );
+        assert_eq!(
+            parse_coord("x", &json!("0x1.000001ffffffffffffffffffffffffffffff")).unwrap(),
+            1.0 + f32::EPSILON
+        );
+        assert_eq!(
+            parse_num::<f64>("x", &json!("0x1.8p-1074")).unwrap(),
+            2.0 * f64::from_bits(1)
+        );
+    }
+
+    #[test]
+    fn hex_floats_round_as_the_exact_value_does() {
+        // Up to 13 hex digits and a moderate exponent are exact in f64, whose
+        // conversion to f32 is then the one correct rounding.
+        let mut z = 0x9e37_79b9_7f4a_7c15u64;
+        for _ in 0..20_000 {
+            z = z.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            let digits = 1 + (z >> 60) as usize % 13;
+            let m = (z >> 3) & ((1u64 << (4 * digits)) - 1);
+            let point = (z as usize >> 7) % (digits + 1);
+            let exp = ((z >> 20) % 400) as i32 - 200;
+            let hex = format!("{m:0digits$x}");
+            let text = format!("0x{}.{}p{exp}", &hex[..point], &hex[point..]);
+            let exact = m as f64 * 2f64.powi(exp - 4 * (digits - point) as i32);
+            assert_eq!(parse_hex::<f32>(&text), Some(exact as f32), "{text}");
+            assert_eq!(parse_hex::<f64>(&text), Some(exact), "{text}");
+        }
+    }
+
+    #[test]
+    fn bits_take_exact_hex_digits_and_no_sign() {
+        assert!(parse_coord("x", &json!("bits:+3f800000")).is_err());
+        assert!(parse_coord("x", &json!("bits:0x+3f80000")).is_err());
+        assert!(parse_coord("x", &json!("bits:0x3f80")).is_err());
+        assert_eq!(parse_coord("x", &json!("bits:0x3f800000")).unwrap(), 1.0);
+        assert_eq!(
+            parse_num::<f64>("x", &json!("bits:0x3ff0000000000000")).unwrap(),
+            1.0
+        );
+    }
+
+    #[test]
+    fn a_key_given_twice_is_an_error_and_a_bom_is_skipped() {
+        let dup = r#"{"query": "crossing", "point": [0, 0], "point": [5, 5], "polygon": [[0, 0], [1, 0], [1, 1]]}"#;
+        assert_eq!(
+            parse_line(dup).unwrap_err(),
+            CaseError::DuplicateKey("point".into())
+        );
+        let nested = r#"{"query": "slab", "ray": {"origin": [0, 0, 0], "origin": [1, 1, 1], "dir": [1, 0, 0]}, "box": {"min": [1, -1, -1], "max": [2, 1, 1]}}"#;
+        assert!(matches!(
+            parse_line(nested),
+            Err(CaseError::DuplicateKey(_))
+        ));
+        // The same key in different objects is fine; so is a key-like string value.
+        let ok = r#"{"query": "slab", "name": "min", "ray": {"origin": [0, 0, 0], "dir": [1, 0, 0]}, "box": {"min": [1, -1, -1], "max": [2, 1, 1]}}"#;
+        assert!(parse_line(ok).is_ok());
+        let bom = format!("\u{feff}{ok}");
+        assert_eq!(parse_file(&bom).len(), 1);
+        assert!(parse_file(&bom)[0].1.is_ok());
+    }
+
+    #[test]
+    fn f64_cases_keep_their_precision_and_negative_zero() {
+        let text = r#"{"query": "barycentric", "arith": "f64", "ray": {"origin": [0.1, 0.2, -1], "dir": [-0.0, 0, 1]}, "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}"#;
+        let AnyCase::F64(c) = parse_any(text).unwrap() else {
+            panic!("an f64 case")
+        };
+        let QueryOf::Barycentric(i) = &c.query else {
+            panic!()
+        };
+        assert_eq!(i.ray.origin().x, 0.1f64);
+        assert!(i.ray.dir().x.is_sign_negative());
+        let again = parse_any(&write_any(&AnyCase::F64(c.clone()))).unwrap();
+        assert_eq!(again, AnyCase::F64(c));
+        assert_eq!(parse_line(text).unwrap_err(), CaseError::F64Case);
+    }
+
+    #[test]
+    fn conventions_are_read_checked_against_the_test_and_written_back() {
+        let tri = r#"{"query": "plucker", "cull": "back", "ray": {"origin": [0.2, 0.2, -1], "dir": [0, 0, 1]}, "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}"#;
+        let c = parse_line(tri).unwrap();
+        assert_eq!(c.conventions.cull, Cull::Back);
+        assert_eq!(parse_line(&write_case(&c)).unwrap(), c);
+        let bad = r#"{"query": "slab", "tie": "right_up", "ray": {"origin": [0, 0, 0], "dir": [1, 0, 0]}, "box": {"min": [1, -1, -1], "max": [2, 1, 1]}}"#;
+        assert!(matches!(
+            parse_line(bad),
+            Err(CaseError::NotApplicable { .. })
+        ));
+        let odd = r#"{"query": "crossing", "tie": "up", "point": [0, 0], "polygon": [[0, 0], [1, 0], [1, 1]]}"#;
+        assert!(matches!(parse_line(odd), Err(CaseError::Shape { .. })));
     }
 
     #[test]

@@ -33,28 +33,102 @@ pub mod geom;
 pub mod query;
 
 use query::{
-    Answer, Conventions, ExactVerdict, PointInput, Robust, Test, TriangleInput, barycentric,
-    crossing, plucker, ray_polygon, slab, winding,
+    Answer, Conventions, ExactVerdict, Robust, Test, barycentric, crossing, plucker, ray_polygon,
+    slab, winding,
 };
 
-/// One query of any test: the registry of tests.
+/// One query of any test, with coordinates of precision `F`: the registry
+/// of tests.
 ///
 /// Adding a test is one module under [`query`], one variant here, and one
 /// line in the dispatch macro below.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Query {
+pub enum QueryOf<F: arith::Real> {
     /// Ray versus box.
-    Slab(slab::Input),
+    Slab(slab::InputOf<F>),
     /// Point in polygon by crossing parity.
-    Crossing(PointInput),
+    Crossing(query::PointInputOf<F>),
     /// Point in polygon by winding number.
-    Winding(PointInput),
+    Winding(query::PointInputOf<F>),
     /// Ray versus triangle by Cramer's rule.
-    Barycentric(TriangleInput),
+    Barycentric(query::TriangleInputOf<F>),
     /// Ray versus triangle by Plücker coordinates.
-    Plucker(TriangleInput),
+    Plucker(query::TriangleInputOf<F>),
     /// Ray versus 3D polygon.
-    RayPolygon(ray_polygon::Input),
+    RayPolygon(ray_polygon::InputOf<F>),
+}
+
+/// A query of f32 inputs: every lecture test, every form.
+pub type Query = QueryOf<f32>;
+
+/// A query of f64 inputs (a case with `arith: "f64"`): decided exactly,
+/// as given.
+pub type Query64 = QueryOf<f64>;
+
+impl<F: arith::Real> QueryOf<F> {
+    /// The test's name.
+    pub fn test_name(&self) -> &'static str {
+        match self {
+            QueryOf::Slab(_) => "slab",
+            QueryOf::Crossing(_) => "crossing",
+            QueryOf::Winding(_) => "winding",
+            QueryOf::Barycentric(_) => "barycentric",
+            QueryOf::Plucker(_) => "plucker",
+            QueryOf::RayPolygon(_) => "ray_polygon",
+        }
+    }
+
+    /// Whether the test is 2D (no `t`).
+    pub fn planar(&self) -> bool {
+        matches!(self, QueryOf::Crossing(_) | QueryOf::Winding(_))
+    }
+}
+
+impl Query64 {
+    /// Decides the f64 query exactly by the fast exact forms (`t` as a
+    /// fraction), under the given conventions. (An f64 query spread over
+    /// more binades than the widest exact integer type is decided by the
+    /// rug reference.)
+    pub fn exact_with(&self, c: &Conventions) -> ExactVerdict {
+        match self {
+            QueryOf::Slab(i) => slab::exact_verdict_of(i),
+            QueryOf::Crossing(i) => ExactVerdict::from_robust(
+                &crossing::verdict_of(&crossing::robust_of(i, c.tie), false),
+                None,
+                None,
+            ),
+            QueryOf::Winding(i) => ExactVerdict::from_robust(
+                &crossing::verdict_of(&crossing::robust_of(i, c.tie), true),
+                None,
+                None,
+            ),
+            QueryOf::Barycentric(i) | QueryOf::Plucker(i) => {
+                query::triangle::exact_verdict(i, c.cull)
+            }
+            QueryOf::RayPolygon(i) => ray_polygon::exact_verdict_of(i, c),
+        }
+    }
+
+    /// Decides the f64 query by the rug reference.
+    #[cfg(feature = "rug")]
+    pub fn reference_with(&self, c: &Conventions) -> ExactVerdict {
+        match self {
+            QueryOf::Slab(i) => slab::exact_verdict(slab::exact(i)),
+            QueryOf::Crossing(i) => ExactVerdict::from_robust(
+                &crossing::verdict_of(&crossing::exact_full(i, c.tie), false),
+                None,
+                None,
+            ),
+            QueryOf::Winding(i) => ExactVerdict::from_robust(
+                &crossing::verdict_of(&crossing::exact_full(i, c.tie), true),
+                None,
+                None,
+            ),
+            QueryOf::Barycentric(i) => barycentric::reference_of(i, c.cull),
+            QueryOf::Plucker(i) => plucker::reference_of(i, c.cull),
+            QueryOf::RayPolygon(i) => ray_polygon::reference_of(i, c),
+        }
+    }
 }
 
 /// Runs `$body` with `$T` bound to the query's [`Test`] type and `$i` to its input.

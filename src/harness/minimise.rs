@@ -199,7 +199,11 @@ pub fn corpus_entry(case: &Case, name: Option<&str>, note: Option<&str>, shrink:
         .unwrap_or(derived);
     extra.insert("note".into(), json!(note));
     extra.insert("expect".into(), expect(&query));
-    Case { query, extra }
+    Case {
+        query,
+        conventions: case.conventions,
+        extra,
+    }
 }
 
 /// A note saying what each disagreeing f32 form answers.
