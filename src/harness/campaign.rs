@@ -137,6 +137,14 @@ pub struct Watertight {
     pub groups: u64,
     /// Groups where no triangle was hit: a hole.
     pub holes: u64,
+    /// Holes where the exact ray passes through the surface
+    /// ([`crate::query::triangle::HoleKind::Crack`]).
+    #[serde(default)]
+    pub cracks: u64,
+    /// Holes at a silhouette, where a watertight renderer rightly misses
+    /// ([`crate::query::triangle::HoleKind::Graze`]).
+    #[serde(default)]
+    pub grazes: u64,
     /// Groups where exactly one triangle was hit.
     pub single: u64,
     /// Groups where two or more triangles were hit.
@@ -144,10 +152,18 @@ pub struct Watertight {
 }
 
 impl Watertight {
-    fn record(&mut self, hits: usize) {
+    fn record(&mut self, hits: usize, hole: Option<crate::query::triangle::HoleKind>) {
+        use crate::query::triangle::HoleKind;
         self.groups += 1;
         match hits {
-            0 => self.holes += 1,
+            0 => {
+                self.holes += 1;
+                match hole {
+                    Some(HoleKind::Crack) => self.cracks += 1,
+                    Some(HoleKind::Graze) => self.grazes += 1,
+                    None => {}
+                }
+            }
             1 => self.single += 1,
             _ => self.multiple += 1,
         }
@@ -155,6 +171,8 @@ impl Watertight {
     fn merge(&mut self, o: &Watertight) {
         self.groups += o.groups;
         self.holes += o.holes;
+        self.cracks += o.cracks;
+        self.grazes += o.grazes;
         self.single += o.single;
         self.multiple += o.multiple;
     }
@@ -194,6 +212,20 @@ pub struct Report {
     pub cases_per_class: Option<u64>,
     /// The shards this report covers, as `K/N` strings.
     pub shards: Vec<String>,
+    /// The tests the plan ran.
+    #[serde(default)]
+    pub tests: Vec<String>,
+    /// The classes the plan named (empty: every class of each test).
+    #[serde(default)]
+    pub classes: Vec<String>,
+    /// `test/class` → cases (generator indices) actually run.
+    #[serde(default)]
+    pub cases_run: BTreeMap<String, u64>,
+    /// Whether `--time` stopped a test before its case count: such a
+    /// report covers an unknown share of its plan, and merge refuses it
+    /// (unless `--partial`, which labels the result).
+    #[serde(default)]
+    pub truncated: bool,
     /// `test/form/class` → counts.
     pub cells: BTreeMap<String, Cell>,
     /// `test/class` → form (or `exact`) → watertightness.
@@ -241,6 +273,10 @@ impl Report {
         }
         self.shards.extend(o.shards.iter().cloned());
         self.shards.sort();
+        for (k, n) in &o.cases_run {
+            *self.cases_run.entry(k.clone()).or_default() += n;
+        }
+        self.truncated |= o.truncated;
     }
 
     /// Total queries decided.
@@ -586,8 +622,25 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
     let group = queries.len() > 1;
     let mut group_hits: BTreeMap<&'static str, usize> = BTreeMap::new();
     let mut exact_hits = 0;
+    // The exactly hit triangles of a group and one exact t, to tell a
+    // crack from a graze when a form misses them all.
+    let mut touched: Vec<[[f64; 3]; 3]> = Vec::new();
+    let mut touched_ray = None;
     for (member, query) in queries.iter().enumerate() {
         let robust = query.robust();
+        if group
+            && robust.hit
+            && let Query::Barycentric(t) | Query::Plucker(t) = query
+        {
+            touched.push(t.triangle.vertices().map(crate::arith::real::v3_f64::<f32>));
+            if touched_ray.is_none() {
+                let ray = (
+                    crate::arith::real::v3_f64::<f32>(t.ray.origin()),
+                    crate::arith::real::v3_f64::<f32>(t.ray.dir()),
+                );
+                touched_ray = query.exact().t.map(|t| (ray, t));
+            }
+        }
         let forms: Vec<FormVerdict> = query.run_forms();
         part.queries += 1;
         let name = || {
@@ -720,10 +773,18 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
         }
     }
     if group {
+        // A hole is classified once per group, only if some form has one.
+        let hole = if group_hits.values().any(|&h| h == 0) {
+            touched_ray
+                .as_ref()
+                .map(|(ray, t)| crate::query::triangle::hole_kind(*ray, &touched, t))
+        } else {
+            None
+        };
         let w = part.watertight.entry(class).or_default();
-        w.entry("exact").or_default().record(exact_hits);
+        w.entry("exact").or_default().record(exact_hits, hole);
         for (form, hits) in group_hits {
-            w.entry(form).or_default().record(hits);
+            w.entry(form).or_default().record(hits, hole);
         }
     }
 }
@@ -735,6 +796,9 @@ pub fn run(plan: &Plan, progress: Progress) -> Report {
         seed: plan.seed,
         cases_per_class: plan.cases,
         shards: vec![format!("{}/{}", plan.shard.0, plan.shard.1)],
+        tests: plan.tests.clone(),
+        classes: plan.classes.clone(),
+        truncated: plan.cases.is_none(),
         ..Report::default()
     };
     let per_test_budget = plan.time.map(|t| t / plan.tests.len().max(1) as f64);
@@ -782,8 +846,14 @@ pub fn run(plan: &Plan, progress: Progress) -> Report {
             done = end;
             progress(test, total.queries, disagreements);
             if per_test_budget.is_some_and(|b| start.elapsed().as_secs_f64() >= b) {
+                if local_cases.is_none_or(|lc| done < lc) {
+                    report.truncated = true;
+                }
                 break;
             }
+        }
+        for class in &classes {
+            report.cases_run.insert(format!("{test}/{class}"), done);
         }
         report.timing.insert(
             test.clone(),
@@ -831,4 +901,273 @@ pub fn sample_cases(report: &Report, test: &str) -> Vec<String> {
         }
     }
     lines
+}
+
+/// Parses a shard label strictly: `K/N` in plain decimal digits (no sign,
+/// no space), `N ≥ 1`, `K < N`.
+pub fn parse_shard_label(s: &str) -> Result<(u64, u64), String> {
+    let digits = |x: &str| !x.is_empty() && x.bytes().all(|b| b.is_ascii_digit());
+    let bad = || format!("shard {s:?} is not K/N with 0 <= K < N");
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    if !digits(k) || !digits(n) {
+        return Err(bad());
+    }
+    let (k, n): (u64, u64) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// How many of the global indices `0..cases` shard `k` of `n` runs.
+pub fn shard_cases(cases: u64, (k, n): (u64, u64)) -> u64 {
+    if cases > k {
+        (cases - k).div_ceil(n)
+    } else {
+        0
+    }
+}
+
+/// Checks one report on its own: well-formed shards of one `N`, known
+/// tests and classes, every count within the cases it counts, one group per
+/// case, and (unless truncated) exactly the cases its plan asked for.
+/// Returns the shards.
+pub fn validate_report(r: &Report) -> Result<Vec<(u64, u64)>, String> {
+    if r.shards.is_empty() {
+        return Err("the report names no shard".into());
+    }
+    let shards = r
+        .shards
+        .iter()
+        .map(|s| parse_shard_label(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let n = shards[0].1;
+    if let Some(s) = shards.iter().find(|s| s.1 != n) {
+        return Err(format!("shards of {n} and of {} in one report", s.1));
+    }
+    let mut ks: Vec<u64> = shards.iter().map(|s| s.0).collect();
+    ks.sort_unstable();
+    if let Some(w) = ks.windows(2).find(|w| w[0] == w[1]) {
+        return Err(format!("shard {}/{n} listed twice", w[0]));
+    }
+    if r.tests.is_empty() {
+        return Err("the report names no test".into());
+    }
+    for t in &r.tests {
+        if !crate::TEST_NAMES.contains(&t.as_str()) {
+            return Err(format!("unknown test {t:?}"));
+        }
+    }
+    for c in &r.classes {
+        if !r
+            .tests
+            .iter()
+            .any(|t| generate::class_names(t).contains(&c.as_str()))
+        {
+            return Err(format!("class {c:?} belongs to none of its tests"));
+        }
+    }
+    if r.cases_per_class.is_none() && !r.truncated {
+        return Err("a time-boxed report (no case count) must be marked truncated".into());
+    }
+    // The planned test/class pairs and the cases each should have run.
+    let mut planned: BTreeMap<String, u64> = BTreeMap::new();
+    for t in &r.tests {
+        for c in generate::class_names(t) {
+            if r.classes.is_empty() || r.classes.iter().any(|p| p == c) {
+                let want = match r.cases_per_class {
+                    Some(cases) => shards.iter().try_fold(0u64, |acc, &s| {
+                        acc.checked_add(shard_cases(cases, s))
+                            .ok_or_else(|| "case counts overflow".to_string())
+                    })?,
+                    None => u64::MAX,
+                };
+                planned.insert(format!("{t}/{c}"), want);
+            }
+        }
+    }
+    for (key, &want) in &planned {
+        let Some(&ran) = r.cases_run.get(key) else {
+            return Err(format!("no case count for {key}"));
+        };
+        if ran > want || (!r.truncated && ran != want) {
+            return Err(format!(
+                "{key} ran {ran} cases where its plan and shards give {}",
+                if want == u64::MAX {
+                    "an unknown number".to_string()
+                } else {
+                    want.to_string()
+                }
+            ));
+        }
+    }
+    if let Some(k) = r.cases_run.keys().find(|k| !planned.contains_key(*k)) {
+        return Err(format!("{k} was run but is not in the plan"));
+    }
+    let group_classes: BTreeMap<&str, ()> = r.watertight.keys().map(|k| (k.as_str(), ())).collect();
+    let mut queries: BTreeMap<String, u64> = BTreeMap::new();
+    for (key, c) in &r.cells {
+        let mut parts = key.splitn(3, '/');
+        let (test, form, class) = (
+            parts.next().unwrap_or(""),
+            parts.next().unwrap_or(""),
+            parts.next().unwrap_or(""),
+        );
+        let tc = format!("{test}/{class}");
+        let Some(&ran) = r.cases_run.get(&tc) else {
+            return Err(format!("cell {key} is not in the plan"));
+        };
+        if form.is_empty() {
+            return Err(format!("cell {key:?} names no form"));
+        }
+        let decided = [c.agree, c.false_hit, c.false_miss, c.wrong_winding]
+            .iter()
+            .try_fold(0u64, |a, &b| a.checked_add(b));
+        if decided != Some(c.cases) {
+            return Err(format!(
+                "cell {key}: agree + false hits + false misses + wrong windings is not its {} cases",
+                c.cases
+            ));
+        }
+        let sum = |h: &[u64]| h.iter().try_fold(0u64, |a, &b| a.checked_add(b));
+        if c.certified > c.cases || sum(&c.t_ulps_hist).is_none_or(|s| s > c.cases) {
+            return Err(format!(
+                "cell {key}: more certified or t-measured answers than cases"
+            ));
+        }
+        if sum(&c.disagree_margin_hist) != Some(c.disagree()) {
+            return Err(format!(
+                "cell {key}: the margin histogram does not count its disagreements"
+            ));
+        }
+        let grouped = group_classes.contains_key(tc.as_str());
+        if (!grouped && c.cases != ran) || (grouped && c.cases < ran) {
+            return Err(format!("cell {key}: {} queries for {ran} cases", c.cases));
+        }
+        if let Some(&q) = queries.get(&tc) {
+            if q != c.cases {
+                return Err(format!(
+                    "forms of {tc} decided different numbers of queries"
+                ));
+            }
+        } else {
+            queries.insert(tc, c.cases);
+        }
+    }
+    for (tc, &ran) in &r.cases_run {
+        if ran > 0 && !queries.contains_key(tc) {
+            return Err(format!("{tc} ran {ran} cases but has no counts"));
+        }
+    }
+    for (tc, forms) in &r.watertight {
+        let Some(&ran) = r.cases_run.get(tc) else {
+            return Err(format!("watertightness of {tc}, which is not in the plan"));
+        };
+        for (form, w) in forms {
+            let parts = [w.holes, w.single, w.multiple]
+                .iter()
+                .try_fold(0u64, |a, &b| a.checked_add(b));
+            if w.groups != ran
+                || parts != Some(w.groups)
+                || w.cracks.checked_add(w.grazes).is_none_or(|s| s > w.holes)
+            {
+                return Err(format!(
+                    "watertightness of {tc}/{form} does not add up to its {ran} groups"
+                ));
+            }
+        }
+    }
+    let total = queries.values().try_fold(0u64, |a, &b| a.checked_add(b));
+    if total.is_none_or(|t| {
+        r.reference_checks
+            .checked_add(r.reference_full)
+            .is_none_or(|s| s > t)
+    }) {
+        return Err("more reference checks than queries".into());
+    }
+    Ok(shards)
+}
+
+/// Merges shard reports into one, refusing anything that would not be the
+/// report of one whole campaign: each report must pass
+/// [`validate_report`]; all must share the seed, case count, tests,
+/// classes and shard count `N`; together they must list every shard
+/// `0..N` exactly once. A time-truncated report is refused unless
+/// `partial` (the result is then marked truncated). Sums are checked.
+/// `reports` pairs each report with a label (its path) for the messages.
+pub fn merge_reports(reports: &[(String, Report)], partial: bool) -> Result<Report, String> {
+    let Some((first_name, first)) = reports.first() else {
+        return Err("no report to merge".into());
+    };
+    let mut seen: BTreeMap<u64, &str> = BTreeMap::new();
+    let mut n = 0;
+    for (name, r) in reports {
+        let shards = validate_report(r).map_err(|e| format!("{name}: {e}"))?;
+        n = shards[0].1;
+        if r.truncated && !partial {
+            return Err(format!(
+                "{name} was stopped by --time before its case count: it covers an unknown share of \
+                 the plan (merge it with --partial to get a report marked partial)"
+            ));
+        }
+        let differs = |what: &str| {
+            format!("{name} and {first_name} have different {what}: shards of different campaigns")
+        };
+        if r.seed != first.seed {
+            return Err(differs("seeds"));
+        }
+        if r.cases_per_class != first.cases_per_class {
+            return Err(differs("case counts"));
+        }
+        if r.tests != first.tests {
+            return Err(differs("tests"));
+        }
+        if r.classes != first.classes {
+            return Err(differs("classes"));
+        }
+        if shards[0].1 != parse_shard_label(&first.shards[0]).map_or(0, |s| s.1) {
+            return Err(differs("shard counts N"));
+        }
+        for (k, _) in shards {
+            if let Some(other) = seen.insert(k, name) {
+                return Err(format!("shard {k}/{n} is in both {other} and {name}"));
+            }
+        }
+    }
+    let missing: Vec<String> = (0..n)
+        .filter(|k| !seen.contains_key(k))
+        .take(10)
+        .map(|k| format!("{k}/{n}"))
+        .collect();
+    if !missing.is_empty() {
+        return Err(format!("shards missing: {}", missing.join(", ")));
+    }
+    // Overflow check on every sum before merging (each count is bounded by
+    // its cell's cases, so checking cases and the report totals suffices).
+    let mut cases: BTreeMap<&str, u64> = BTreeMap::new();
+    let mut totals = [0u64; 3];
+    let mut timed: BTreeMap<&str, u64> = BTreeMap::new();
+    for (_, r) in reports {
+        for (t, x) in &r.timing {
+            let e = timed.entry(t.as_str()).or_default();
+            *e = e.checked_add(x.queries).ok_or("counts overflow")?;
+        }
+        for (k, c) in &r.cells {
+            let e = cases.entry(k.as_str()).or_default();
+            *e = e.checked_add(c.cases).ok_or("counts overflow")?;
+        }
+        for (t, x) in
+            totals
+                .iter_mut()
+                .zip([r.failures_total, r.reference_checks, r.reference_full])
+        {
+            *t = t.checked_add(x).ok_or("counts overflow")?;
+        }
+    }
+    let mut merged = first.clone();
+    for (_, r) in &reports[1..] {
+        merged.merge(r);
+    }
+    merged.truncated = reports.iter().any(|(_, r)| r.truncated);
+    Ok(merged)
 }

@@ -61,15 +61,17 @@ pub fn disagreement_table(r: &Report) -> String {
 /// The watertightness table for mesh classes.
 pub fn watertight_table(r: &Report) -> String {
     let mut s = String::new();
-    s.push_str("| test | class | form | groups | holes (0 hit) | 1 hit | 2+ hits |\n");
-    s.push_str("|---|---|---|---:|---:|---:|---:|\n");
+    s.push_str(
+        "| test | class | form | groups | holes (0 hit) | cracks | grazes | 1 hit | 2+ hits |\n",
+    );
+    s.push_str("|---|---|---|---:|---:|---:|---:|---:|---:|\n");
     for (key, forms) in &r.watertight {
         let (test, class) = key.split_once('/').unwrap_or((key, ""));
         for (form, w) in forms {
             let _ = writeln!(
                 s,
-                "| {test} | {class} | {form} | {} | {} | {} | {} |",
-                w.groups, w.holes, w.single, w.multiple
+                "| {test} | {class} | {form} | {} | {} | {} | {} | {} | {} |",
+                w.groups, w.holes, w.cracks, w.grazes, w.single, w.multiple
             );
         }
     }
@@ -107,10 +109,22 @@ pub fn markdown(r: &Report) -> String {
         r.shards.join(", "),
         r.total_queries()
     );
+    if r.truncated {
+        s.push_str(
+            "**Partial report**: `--time` stopped it before its case count. Cases actually run: ",
+        );
+        let ran: Vec<String> = r
+            .cases_run
+            .iter()
+            .map(|(k, n)| format!("{k} {n}"))
+            .collect();
+        s.push_str(&ran.join(", "));
+        s.push_str(".\n\n");
+    }
     s.push_str("## f32 against exact\n\n`disagree`: share of queries where the f32 form decides otherwise than the exact test. `certified`: share of answers the form's own error bound guarantees (a certified answer that disagrees is reported below as a bug; a filter would fall back to exact arithmetic only for the rest). `max margin`: the largest exact distance from the decision boundary (in f32 roundings, relative) of any disagreement: small means f32 is wrong only next to the boundary.\n\n");
     s.push_str(&disagreement_table(r));
     if !r.watertight.is_empty() {
-        s.push_str("\n## Watertightness\n\nOne ray through a shared edge or vertex of a small mesh per group. The exact closed triangles hit every triangle the ray touches, so `2+ hits` is expected of them; a hole (0) is an f32 ray that passes through the mesh.\n\n");
+        s.push_str("\n## Watertightness\n\nOne ray through a shared edge or vertex of a small mesh per group. The exact closed triangles hit every triangle the ray touches, so `2+ hits` is expected of them; a hole (0) is a ray that no triangle claims. A *crack* is a hole where the exact ray passes through the surface (the touched triangles lie on both sides of it, seen along the ray): the renderer lets the ray through. A *graze* is a hole at a silhouette (every touched triangle on one side): a watertight renderer rightly misses it.\n\n");
         s.push_str(&watertight_table(r));
     }
     let _ = writeln!(

@@ -356,3 +356,94 @@ fn reference_fallback<F: Real>(
 ) -> (RobustOf<F>, Option<Fraction>) {
     panic!("f64 inputs spread over more than 680 binades need the rug feature")
 }
+
+/// Whether a hole in a group of triangles is a crack or a silhouette graze.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HoleKind {
+    /// The exact ray passes through the union of the triangles, which lie
+    /// on both sides of it: a renderer that misses every one lets the ray
+    /// through the surface.
+    Crack,
+    /// The exact ray touches the union only where all the triangles lie on
+    /// one side of it (a silhouette edge or vertex): missing it is right
+    /// for a watertight renderer that counts such a ray as outside.
+    Graze,
+}
+
+/// A ray as `(R, D)` in f64 coordinates (f32 inputs widen exactly).
+pub type RayCoords = ([f64; 3], [f64; 3]);
+/// A triangle's vertices in f64 coordinates.
+pub type TriangleCoords = [[f64; 3]; 3];
+
+/// How a ray that some triangles of a group touch exactly, and none is
+/// claimed to hit, passes the group: [`HoleKind::Crack`] or
+/// [`HoleKind::Graze`]. `ray` is `(R, D)`; `touched` holds the vertices of
+/// the triangles the exact test hits; `t` is the exact parameter of one of
+/// those hits (they share the hit point `H`).
+///
+/// Seen along the ray, every touched triangle has `H` in it (on its
+/// boundary, or inside); the ray *grazes* iff the directions from `H` to
+/// all their vertices lie in one closed half-plane through `H` — then the
+/// union covers no neighbourhood of `H` and all of it lies on one side.
+/// Directions are compared by the sign of `D · (u × w)` (the orientation
+/// seen along `D`), exactly: every coordinate is dyadic, so over a common
+/// power of two they are integers, and `H = R + (p/q) D` scales by `q`.
+pub fn hole_kind(ray: RayCoords, touched: &[TriangleCoords], t: &Fraction) -> HoleKind {
+    use num_bigint::BigInt;
+    let (o, d) = ray;
+    let mut values: Vec<f64> = o.iter().chain(d.iter()).copied().collect();
+    for tri in touched {
+        for v in tri {
+            values.extend_from_slice(v);
+        }
+    }
+    // Integers over the common exponent (dyadic values).
+    let lo = values
+        .iter()
+        .filter_map(|&x| crate::arith::split(x))
+        .map(|p| p.1)
+        .min()
+        .unwrap_or(0);
+    let big = |x: f64| -> BigInt {
+        match crate::arith::split(x) {
+            None => BigInt::from(0),
+            Some((m, e, neg)) => {
+                let v = BigInt::from(m) << (e - lo) as usize;
+                if neg { -v } else { v }
+            }
+        }
+    };
+    let big3 = |v: [f64; 3]| [big(v[0]), big(v[1]), big(v[2])];
+    let (ob, db) = (big3(o), big3(d));
+    let (p, q) = (t.numer().clone(), BigInt::from(t.denom().clone()));
+    // H·q = R·q + p·D, and each direction (V − H)·q.
+    let hq: [BigInt; 3] = std::array::from_fn(|k| &ob[k] * &q + &p * &db[k]);
+    let mut dirs: Vec<[BigInt; 3]> = Vec::new();
+    for tri in touched {
+        for v in tri {
+            let vb = big3(*v);
+            let u: [BigInt; 3] = std::array::from_fn(|k| &vb[k] * &q - &hq[k]);
+            if u.iter().any(|x| x.sign() != num_bigint::Sign::NoSign) {
+                dirs.push(u);
+            }
+        }
+    }
+    let orient = |u: &[BigInt; 3], w: &[BigInt; 3]| -> num_bigint::Sign {
+        let c = [
+            &u[1] * &w[2] - &u[2] * &w[1],
+            &u[2] * &w[0] - &u[0] * &w[2],
+            &u[0] * &w[1] - &u[1] * &w[0],
+        ];
+        (&db[0] * &c[0] + &db[1] * &c[1] + &db[2] * &c[2]).sign()
+    };
+    let graze = dirs.iter().any(|uk| {
+        dirs.iter()
+            .all(|uj| orient(uk, uj) != num_bigint::Sign::Minus)
+    });
+    if graze {
+        HoleKind::Graze
+    } else {
+        HoleKind::Crack
+    }
+}
