@@ -1,20 +1,30 @@
-//! What `rayproof check` prints for a case: the exact verdict, the f32
-//! verdict of the slides' form, every other f32 form under `variants`, and
-//! whether each agrees (see `shared/spec/cases.md`).
+//! What `rayproof check` prints for a case: the exact verdict, the verdict
+//! of the slides' f32 form, every other form under `variants`, and whether
+//! each agrees (see `shared/spec/cases.md`).
+//!
+//! The exact verdict is decided under the case's conventions (`cull`,
+//! `tie`) and prints, besides the spec's fields, `front_face` (triangles
+//! and polygons, when the ray meets the plane) and, for slab, `t_exit`.
+//! An f64 case (`arith: "f64"`) prints the exact verdict with `t_nearest`,
+//! the exact `t` rounded to f64; it has no f32 forms.
 //!
 //! When a case carries `expect`, the report adds `expect_ok`: whether the
-//! exact verdict matches every field `expect` gives (`hit`, `t`,
-//! `location`, `winding`, `crossings`).
+//! exact verdict matches every field `expect` gives (`hit`, `t` as a `p/q`
+//! string or as the float nearest to it, `location`, `winding`,
+//! `crossings`, `front_face`). An `expect` that is not an object, has no
+//! field, or has a field other than these is an error row, not a silent
+//! pass.
 
-use crate::Query;
 use crate::arith::{Fraction, Real};
-use crate::case::{Case, num, num64};
+use crate::case::{AnyCase, Case, num, num64};
 use crate::query::{Answer, ExactVerdict};
 use serde_json::{Map, Value, json};
 
-/// The exact verdict as the JSON object `check` prints.
-/// 2D queries (`planar`) have no `t` and print none.
-pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
+/// The exact verdict as the JSON object `check` prints. 2D queries
+/// (`planar`) have no `t` and print none; `precision` names the float
+/// `t_nearest` rounds to (`t_f32` is printed for f32 cases, as the spec
+/// has it).
+pub fn exact_value_in(e: &ExactVerdict, planar: bool, precision: &str) -> Value {
     let mut m = Map::new();
     m.insert("hit".into(), Value::Bool(e.hit));
     if !planar {
@@ -23,10 +33,19 @@ pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
             e.t.as_ref()
                 .map_or(Value::Null, |t| Value::String(t.to_string())),
         );
-        m.insert(
-            "t_f32".into(),
-            e.t.as_ref().map_or(Value::Null, |t| num(t.round::<f32>())),
-        );
+        let rounded = |t: &Fraction| {
+            if precision == "f64" {
+                num64(t.round::<f64>())
+            } else {
+                num(t.round::<f32>())
+            }
+        };
+        let key = if precision == "f64" {
+            "t_nearest"
+        } else {
+            "t_f32"
+        };
+        m.insert(key.into(), e.t.as_ref().map_or(Value::Null, rounded));
     }
     m.insert(
         "location".into(),
@@ -39,7 +58,18 @@ pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
     if let Some(c) = e.crossings {
         m.insert("crossings".into(), json!(c));
     }
+    if let Some(f) = e.front_face {
+        m.insert("front_face".into(), Value::Bool(f));
+    }
+    if let Some(t) = &e.t_exit {
+        m.insert("t_exit".into(), Value::String(t.to_string()));
+    }
     Value::Object(m)
+}
+
+/// [`exact_value_in`] for an f32 case.
+pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
+    exact_value_in(e, planar, "f32")
 }
 
 /// `t_ulps` of a form's answer against the exact one: the distance from
@@ -56,7 +86,12 @@ pub fn t_ulps(f: &Answer, precision: &str, e: &ExactVerdict) -> Option<u64> {
     }
 }
 
-fn f32_value(form: &crate::FormVerdict, e: &ExactVerdict, planar: bool, with_agree: bool) -> Value {
+fn form_value(
+    form: &crate::FormVerdict,
+    e: &ExactVerdict,
+    planar: bool,
+    with_agree: bool,
+) -> Value {
     let (f, certified) = (&form.verdict, form.certified);
     let mut m = Map::new();
     m.insert("hit".into(), Value::Bool(f.hit));
@@ -88,59 +123,136 @@ fn f32_value(form: &crate::FormVerdict, e: &ExactVerdict, planar: bool, with_agr
     Value::Object(m)
 }
 
+/// The fields `expect` may give.
+pub const EXPECT_FIELDS: [&str; 6] = ["hit", "t", "location", "winding", "crossings", "front_face"];
+
 /// Whether the exact verdict matches the case's `expect` object, field by
-/// field; `None` when the case has no `expect`. An `expect` that is not an
-/// object, or holds a field of the wrong type, does not match.
-pub fn expect_ok(case: &Case, e: &ExactVerdict) -> Option<bool> {
-    let expect = case.extra.get("expect")?;
+/// field; `None` when the case has no `expect`; `Err` when `expect` is
+/// malformed (not an object, empty, an unknown field, a field of the wrong
+/// type). `precision` is the case's, for an `expect.t` given as a number
+/// (the float nearest to the exact `t`).
+pub fn expect_check(
+    extra: &Map<String, Value>,
+    e: &ExactVerdict,
+    precision: &str,
+) -> Option<Result<bool, String>> {
+    let expect = extra.get("expect")?;
     let Some(expect) = expect.as_object() else {
-        return Some(false);
+        return Some(Err(format!("`expect` must be an object, found {expect}")));
     };
-    let ok = expect.iter().all(|(k, v)| match k.as_str() {
-        "hit" => v.as_bool() == Some(e.hit),
-        "t" => match v {
-            Value::Null => e.t.is_none(),
-            Value::String(s) => Fraction::parse(s).is_some_and(|t| e.t.as_ref() == Some(&t)),
-            _ => false,
-        },
-        "location" => match v {
-            Value::Null => e.location.is_none(),
-            Value::String(s) => e.location.is_some_and(|l| l.name() == s),
-            _ => false,
-        },
-        "winding" => v.as_i64().is_some() && v.as_i64() == e.winding,
-        "crossings" => v.as_u64().is_some() && v.as_u64() == e.crossings,
-        _ => true,
-    });
-    Some(ok)
+    if expect.is_empty() {
+        return Some(Err(format!(
+            "`expect` is empty: give some of {}",
+            EXPECT_FIELDS.join(", ")
+        )));
+    }
+    let mut ok = true;
+    for (k, v) in expect {
+        let wrong = |what: &str| Err(format!("`expect.{k}` must be {what}, found {v}"));
+        let matched = match k.as_str() {
+            "hit" => match v.as_bool() {
+                Some(b) => b == e.hit,
+                None => return Some(wrong("true or false")),
+            },
+            "t" => match v {
+                Value::Null => e.t.is_none(),
+                Value::String(s) => match Fraction::parse(s) {
+                    Some(t) => e.t.as_ref() == Some(&t),
+                    None => return Some(wrong("a fraction \"p/q\", a number or null")),
+                },
+                Value::Number(n) => {
+                    let text = n.to_string();
+                    let nearest = |t: &Fraction| {
+                        if precision == "f64" {
+                            text.parse::<f64>().ok() == Some(t.round::<f64>())
+                        } else {
+                            text.parse::<f32>().ok() == Some(t.round::<f32>())
+                        }
+                    };
+                    e.t.as_ref().is_some_and(nearest)
+                }
+                _ => return Some(wrong("a fraction \"p/q\", a number or null")),
+            },
+            "location" => match v {
+                Value::Null => e.location.is_none(),
+                Value::String(s) => e.location.is_some_and(|l| l.name() == s),
+                _ => return Some(wrong("a location name or null")),
+            },
+            "winding" => match v.as_i64() {
+                Some(w) => Some(w) == e.winding,
+                None => return Some(wrong("an integer")),
+            },
+            "crossings" => match v.as_u64() {
+                Some(c) => Some(c) == e.crossings,
+                None => return Some(wrong("a non-negative integer")),
+            },
+            "front_face" => match v {
+                Value::Null => e.front_face.is_none(),
+                Value::Bool(b) => e.front_face == Some(*b),
+                _ => return Some(wrong("true, false or null")),
+            },
+            other => {
+                return Some(Err(format!(
+                    "`expect.{other}` is not a field of an exact verdict (one of {})",
+                    EXPECT_FIELDS.join(", ")
+                )));
+            }
+        };
+        ok &= matched;
+    }
+    Some(Ok(ok))
 }
 
-/// The whole report line for a case read from line `line`.
+/// Whether the exact verdict matches an f32 case's `expect` (see
+/// [`expect_check`]; a malformed `expect` does not match).
+pub fn expect_ok(case: &Case, e: &ExactVerdict) -> Option<bool> {
+    expect_check(&case.extra, e, "f32").map(|r| r.unwrap_or(false))
+}
+
+/// The whole report line for an f32 case read from line `line`, or the
+/// error a malformed `expect` gives.
 pub fn report(line: usize, case: &Case) -> Value {
-    let exact = case.query.exact();
-    let forms = case.query.run_forms();
-    let planar = matches!(case.query, Query::Crossing(_) | Query::Winding(_));
+    report_any(line, &AnyCase::F32(case.clone()))
+}
+
+/// The report line of a case of either precision (an error line for a
+/// malformed `expect`).
+pub fn report_any(line: usize, case: &AnyCase) -> Value {
+    let planar = case.planar();
+    let (exact, forms) = match case {
+        AnyCase::F32(c) => (c.query.exact_with(&c.conventions), c.query.run_forms()),
+        AnyCase::F64(c) => (c.query.exact_with(&c.conventions), Vec::new()),
+    };
+    let precision = case.precision();
+    let expect = match expect_check(case.extra(), &exact, precision) {
+        Some(Err(e)) => return error_line(line, &e),
+        other => other.map(|r| r.expect("errors returned above")),
+    };
     let mut m = Map::new();
     m.insert("line".into(), json!(line));
-    m.insert("query".into(), Value::String(case.query.name().into()));
-    if let Some(name) = case.name() {
+    m.insert("query".into(), Value::String(case.test_name().into()));
+    if precision == "f64" {
+        m.insert("arith".into(), Value::String("f64".into()));
+    }
+    if let Some(name) = case.extra().get("name").and_then(Value::as_str) {
         m.insert("name".into(), Value::String(name.into()));
     }
-    m.insert("exact".into(), exact_value(&exact, planar));
-    let primary = &forms[0].verdict;
-    m.insert("f32".into(), f32_value(&forms[0], &exact, planar, false));
-    m.insert("agree".into(), Value::Bool(primary.agrees(&exact)));
-    if let Some(u) = t_ulps(primary, forms[0].precision, &exact) {
-        m.insert("t_ulps".into(), json!(u));
+    m.insert("exact".into(), exact_value_in(&exact, planar, precision));
+    if let Some((primary, rest)) = forms.split_first() {
+        m.insert("f32".into(), form_value(primary, &exact, planar, false));
+        m.insert("agree".into(), Value::Bool(primary.verdict.agrees(&exact)));
+        if let Some(u) = t_ulps(&primary.verdict, primary.precision, &exact) {
+            m.insert("t_ulps".into(), json!(u));
+        }
+        if !rest.is_empty() {
+            let variants: Map<String, Value> = rest
+                .iter()
+                .map(|f| (f.form.to_string(), form_value(f, &exact, planar, true)))
+                .collect();
+            m.insert("variants".into(), Value::Object(variants));
+        }
     }
-    if forms.len() > 1 {
-        let variants: Map<String, Value> = forms[1..]
-            .iter()
-            .map(|f| (f.form.to_string(), f32_value(f, &exact, planar, true)))
-            .collect();
-        m.insert("variants".into(), Value::Object(variants));
-    }
-    if let Some(ok) = expect_ok(case, &exact) {
+    if let Some(ok) = expect {
         m.insert("expect_ok".into(), Value::Bool(ok));
     }
     Value::Object(m)
@@ -149,4 +261,68 @@ pub fn report(line: usize, case: &Case) -> Value {
 /// The error line for an unreadable item.
 pub fn error_line(line: usize, error: &dyn std::fmt::Display) -> Value {
     json!({"line": line, "error": error.to_string()})
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::parse_any;
+
+    fn row(text: &str) -> Value {
+        report_any(1, &parse_any(text).unwrap())
+    }
+
+    const TRI: &str = r#""query": "barycentric", "ray": {"origin": [0.25, 0.25, -1], "dir": [0, 0, 1]}, "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]"#;
+
+    #[test]
+    fn an_expect_with_an_unknown_or_no_field_is_an_error_row() {
+        let r = row(&format!(r#"{{{TRI}, "expect": {{"hitt": true}}}}"#));
+        assert!(r["error"].as_str().unwrap().contains("expect.hitt"), "{r}");
+        let r = row(&format!(r#"{{{TRI}, "expect": {{}}}}"#));
+        assert!(r["error"].as_str().unwrap().contains("empty"), "{r}");
+        let r = row(&format!(r#"{{{TRI}, "expect": {{"hit": "yes"}}}}"#));
+        assert!(r["error"].as_str().is_some(), "{r}");
+        let r = row(&format!(
+            r#"{{{TRI}, "expect": {{"hit": true, "t": "1/1"}}}}"#
+        ));
+        assert_eq!(r["expect_ok"], Value::Bool(true), "{r}");
+    }
+
+    #[test]
+    fn a_numeric_expected_t_is_the_nearest_float() {
+        let r = row(&format!(r#"{{{TRI}, "expect": {{"t": 1.0}}}}"#));
+        assert_eq!(r["expect_ok"], Value::Bool(true), "{r}");
+        let r = row(&format!(r#"{{{TRI}, "expect": {{"t": 1.0000001}}}}"#));
+        assert_eq!(r["expect_ok"], Value::Bool(false), "{r}");
+    }
+
+    #[test]
+    fn f64_cases_print_t_nearest_in_f64_and_no_f32_forms() {
+        let r = row(
+            r#"{"query": "barycentric", "arith": "f64", "ray": {"origin": [0.1, 0.1, -0.3], "dir": [0, 0, 1]}, "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}"#,
+        );
+        assert_eq!(r["exact"]["t_nearest"], json!(0.3), "{r}");
+        assert!(r.get("f32").is_none());
+        assert_eq!(r["arith"], json!("f64"));
+    }
+
+    #[test]
+    fn culling_and_the_exit_parameter_are_in_the_exact_verdict() {
+        let back = row(&format!(
+            r#"{{{}, "cull": "back"}}"#,
+            TRI.replace("-1]", "1]").replace("[0, 0, 1]", "[0, 0, -1]")
+        ));
+        assert_eq!(
+            back["exact"]["hit"],
+            json!(true),
+            "the ray from +z meets the front face: {back}"
+        );
+        let culled = row(&format!(r#"{{{TRI}, "cull": "back"}}"#));
+        assert_eq!(culled["exact"]["hit"], json!(false), "{culled}");
+        assert_eq!(culled["exact"]["front_face"], json!(false), "{culled}");
+        let slab = row(
+            r#"{"query": "slab", "ray": {"origin": [0, 0, 0], "dir": [1, 0, 0]}, "box": {"min": [1, -1, -1], "max": [3, 1, 1]}}"#,
+        );
+        assert_eq!(slab["exact"]["t_exit"], json!("3/1"), "{slab}");
+    }
 }

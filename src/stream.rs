@@ -1,0 +1,575 @@
+//! Reading case files as streams, and answering them in order on every
+//! core: what `check` and `judge` are built on.
+//!
+//! # Inputs
+//!
+//! [`sources`] turns the paths given into a list of sources: `-` is
+//! standard input, a file is itself, a directory is walked depth first with
+//! each directory's entries in sorted (byte) order, keeping `*.jsonl` and
+//! `*.json` files. Every real file is read once, however many paths or
+//! symbolic links lead to it (a link loop is walked once); a path that
+//! cannot be read or listed becomes an error record naming it, and the
+//! rest goes on.
+//!
+//! [`Records`] reads the sources one after another. A JSONL source is read
+//! a line at a time, so memory stays flat whatever the input's size; a line
+//! longer than [`MAX_LINE`] bytes is an error record (the rest of it is
+//! skipped without being stored), and so is a line that is not UTF-8. A
+//! source whose first non-blank byte is `[`, or a `.json` file, is one
+//! JSON value (an array of cases, or one case) and is read whole, up to
+//! [`MAX_WHOLE`] bytes; its items are numbered by position.
+//!
+//! # Answering in order
+//!
+//! [`ordered_map`] hands batches of records to worker threads and writes
+//! their answers in input order. A batch is cut as soon as the reader has
+//! no more buffered input, so a line arriving on a slow pipe is answered
+//! at once; the output is flushed whenever no answer is waiting. Channels
+//! are bounded, so memory stays flat too.
+
+use std::collections::{BTreeMap, HashSet};
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, Read};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::mpsc;
+
+/// The longest line read (1 MiB); a longer one is an error record.
+pub const MAX_LINE: usize = 1 << 20;
+/// The largest file read whole as one JSON value (256 MiB).
+pub const MAX_WHOLE: u64 = 1 << 28;
+
+/// Where records come from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// Standard input.
+    Stdin,
+    /// A file, with the name records show for it.
+    File(PathBuf),
+    /// A path that could not be used, and why.
+    Broken(String, String),
+}
+
+impl Source {
+    /// The name shown in records.
+    pub fn name(&self) -> String {
+        match self {
+            Source::Stdin => "-".to_string(),
+            Source::File(p) => p.display().to_string(),
+            Source::Broken(name, _) => name.clone(),
+        }
+    }
+}
+
+/// The sources named by `paths` (see the module doc).
+pub fn sources(paths: &[PathBuf]) -> Vec<Source> {
+    let mut out = Vec::new();
+    let mut seen_files = HashSet::new();
+    let mut seen_dirs = HashSet::new();
+    for p in paths {
+        if p.as_os_str() == "-" {
+            out.push(Source::Stdin);
+            continue;
+        }
+        walk(p, true, &mut out, &mut seen_files, &mut seen_dirs);
+    }
+    out
+}
+
+fn walk(
+    p: &Path,
+    named: bool,
+    out: &mut Vec<Source>,
+    seen_files: &mut HashSet<PathBuf>,
+    seen_dirs: &mut HashSet<PathBuf>,
+) {
+    let broken = |e: &dyn std::fmt::Display| Source::Broken(p.display().to_string(), e.to_string());
+    let meta = match std::fs::metadata(p) {
+        Ok(m) => m,
+        Err(e) => {
+            out.push(broken(&format!("cannot read {}: {e}", p.display())));
+            return;
+        }
+    };
+    let real = std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+    if meta.is_dir() {
+        if !seen_dirs.insert(real) {
+            return;
+        }
+        let mut entries: Vec<PathBuf> = match std::fs::read_dir(p) {
+            Ok(rd) => rd.filter_map(|e| e.ok().map(|e| e.path())).collect(),
+            Err(e) => {
+                out.push(broken(&format!("cannot list {}: {e}", p.display())));
+                return;
+            }
+        };
+        entries.sort();
+        for e in entries {
+            walk(&e, false, out, seen_files, seen_dirs);
+        }
+    } else {
+        let case_file = p.extension().is_some_and(|e| e == "jsonl" || e == "json");
+        // A file named on the command line is read whatever its name.
+        if (named || case_file) && seen_files.insert(real) {
+            out.push(Source::File(p.to_path_buf()));
+        }
+    }
+}
+
+/// One record: a line (or an item of a whole-file array) of a source, or
+/// an error about the source itself.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    /// The source's name.
+    pub file: Arc<str>,
+    /// The line (or array position) from 1; 0 for an error about the source.
+    pub line: usize,
+    /// The text, or why it could not be read.
+    pub text: Result<String, String>,
+}
+
+/// Reads one line into `buf` (without the newline); `Ok(false)` at end of
+/// input. A line longer than `max` is consumed and reported as `Err`.
+fn read_line(
+    r: &mut dyn BufRead,
+    buf: &mut Vec<u8>,
+    max: usize,
+) -> io::Result<Result<bool, usize>> {
+    buf.clear();
+    let mut too_long = 0usize;
+    loop {
+        let available = match r.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if available.is_empty() {
+            return Ok(if too_long > 0 {
+                Err(too_long)
+            } else {
+                Ok(!buf.is_empty())
+            });
+        }
+        let (chunk, done) = match available.iter().position(|&b| b == b'\n') {
+            Some(i) => (&available[..i], Some(i + 1)),
+            None => (available, None),
+        };
+        if too_long > 0 || buf.len() + chunk.len() > max {
+            too_long += chunk.len();
+            buf.clear();
+        } else {
+            buf.extend_from_slice(chunk);
+        }
+        let used = done.unwrap_or(chunk.len());
+        r.consume(used);
+        if done.is_some() {
+            return Ok(if too_long > 0 {
+                Err(too_long)
+            } else {
+                Ok(true)
+            });
+        }
+    }
+}
+
+/// The records of a list of sources, read lazily (see the module doc).
+pub struct Records {
+    sources: std::vec::IntoIter<Source>,
+    current: Option<Current>,
+    pending: std::collections::VecDeque<Record>,
+    max_line: usize,
+}
+
+struct Current {
+    name: Arc<str>,
+    reader: Reader,
+    line: usize,
+    buf: Vec<u8>,
+}
+
+/// A buffered source whose buffer can be inspected.
+enum Reader {
+    Stdin(BufReader<io::Stdin>),
+    File(BufReader<File>),
+}
+
+impl Reader {
+    /// Bytes already buffered (a next line may not need to wait).
+    fn buffered(&self) -> usize {
+        match self {
+            Reader::Stdin(r) => r.buffer().len(),
+            Reader::File(r) => r.buffer().len(),
+        }
+    }
+}
+
+impl Read for Reader {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        match self {
+            Reader::Stdin(r) => r.read(buf),
+            Reader::File(r) => r.read(buf),
+        }
+    }
+}
+
+impl BufRead for Reader {
+    fn fill_buf(&mut self) -> io::Result<&[u8]> {
+        match self {
+            Reader::Stdin(r) => r.fill_buf(),
+            Reader::File(r) => r.fill_buf(),
+        }
+    }
+    fn consume(&mut self, n: usize) {
+        match self {
+            Reader::Stdin(r) => r.consume(n),
+            Reader::File(r) => r.consume(n),
+        }
+    }
+}
+
+impl Records {
+    /// The records of `sources`.
+    pub fn new(sources: Vec<Source>) -> Records {
+        Records {
+            sources: sources.into_iter(),
+            current: None,
+            pending: Default::default(),
+            max_line: MAX_LINE,
+        }
+    }
+
+    /// The same, with another line limit (for tests).
+    pub fn with_max_line(mut self, max: usize) -> Records {
+        self.max_line = max;
+        self
+    }
+
+    /// Whether the current source has input buffered (a next record would
+    /// not wait for more input).
+    pub fn has_buffered(&self) -> bool {
+        !self.pending.is_empty()
+            || self
+                .current
+                .as_ref()
+                .is_some_and(|c| c.reader.buffered() > 0)
+    }
+
+    fn open(&mut self, src: Source) {
+        let name: Arc<str> = Arc::from(src.name());
+        let err = |msg: String| Record {
+            file: name.clone(),
+            line: 0,
+            text: Err(msg),
+        };
+        let reader = match &src {
+            Source::Broken(_, msg) => {
+                self.pending.push_back(err(msg.clone()));
+                return;
+            }
+            Source::Stdin => Reader::Stdin(BufReader::with_capacity(1 << 16, io::stdin())),
+            Source::File(p) => match File::open(p) {
+                Ok(f) => Reader::File(BufReader::with_capacity(1 << 16, f)),
+                Err(e) => {
+                    self.pending
+                        .push_back(err(format!("cannot read {}: {e}", p.display())));
+                    return;
+                }
+            },
+        };
+        let whole_by_name =
+            matches!(&src, Source::File(p) if p.extension().is_some_and(|e| e == "json"));
+        let mut cur = Current {
+            name: name.clone(),
+            reader,
+            line: 0,
+            buf: Vec::new(),
+        };
+        // Peek at the first non-blank byte: `[` means one JSON array.
+        let starts_array = loop {
+            match cur.reader.fill_buf() {
+                Ok([]) => break false,
+                Ok(b) => {
+                    // Skip a BOM and leading whitespace without losing lines.
+                    let b = b.strip_prefix(b"\xef\xbb\xbf".as_slice()).unwrap_or(b);
+                    match b.iter().find(|c| !c.is_ascii_whitespace()) {
+                        Some(&c) => break c == b'[',
+                        None => {
+                            // All blank so far: count and drop the newlines.
+                            let n = b.iter().filter(|&&c| c == b'\n').count();
+                            let len = cur.reader.fill_buf().map(|x| x.len()).unwrap_or(0);
+                            cur.line += n;
+                            cur.reader.consume(len);
+                        }
+                    }
+                }
+                Err(e) if e.kind() == io::ErrorKind::Interrupted => {}
+                Err(e) => {
+                    self.pending
+                        .push_back(err(format!("cannot read {name}: {e}")));
+                    return;
+                }
+            }
+        };
+        if starts_array || whole_by_name {
+            let mut text = Vec::new();
+            match (&mut cur.reader).take(MAX_WHOLE + 1).read_to_end(&mut text) {
+                Err(e) => self
+                    .pending
+                    .push_back(err(format!("cannot read {name}: {e}"))),
+                Ok(_) if text.len() as u64 > MAX_WHOLE => self.pending.push_back(err(format!(
+                    "{name} is one JSON value of more than {MAX_WHOLE} bytes: give it as JSONL, one case a line"
+                ))),
+                Ok(_) => match String::from_utf8(text) {
+                    Err(e) => self.pending.push_back(err(format!(
+                        "{name} is not valid UTF-8 (byte {})",
+                        e.utf8_error().valid_up_to()
+                    ))),
+                    Ok(text) => self.split_whole(&name, cur.line, &text),
+                },
+            }
+            return;
+        }
+        self.current = Some(cur);
+    }
+
+    /// One record per item of a whole-file JSON array (or one for an
+    /// object; a text that is not one JSON value is read as JSONL).
+    fn split_whole(&mut self, name: &Arc<str>, blank_lines: usize, text: &str) {
+        let rec = |line: usize, text: Result<String, String>| Record {
+            file: name.clone(),
+            line,
+            text,
+        };
+        match crate::case::parse_json(text) {
+            Ok(serde_json::Value::Array(items)) => {
+                for (i, v) in items.iter().enumerate() {
+                    self.pending.push_back(rec(i + 1, Ok(v.to_string())));
+                }
+            }
+            Ok(v) => {
+                let line =
+                    blank_lines + text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1;
+                self.pending.push_back(rec(line, Ok(v.to_string())));
+            }
+            Err(_) => {
+                for (i, l) in text.lines().enumerate() {
+                    self.pending
+                        .push_back(rec(blank_lines + i + 1, Ok(l.to_string())));
+                }
+            }
+        }
+    }
+}
+
+impl Iterator for Records {
+    type Item = Record;
+    fn next(&mut self) -> Option<Record> {
+        loop {
+            if let Some(r) = self.pending.pop_front() {
+                return Some(r);
+            }
+            if let Some(cur) = &mut self.current {
+                cur.line += 1;
+                let line = cur.line;
+                match read_line(&mut cur.reader, &mut cur.buf, self.max_line) {
+                    Err(e) => {
+                        let name = cur.name.clone();
+                        self.current = None;
+                        return Some(Record {
+                            file: name.clone(),
+                            line,
+                            text: Err(format!("cannot read {name}: {e}")),
+                        });
+                    }
+                    Ok(Ok(false)) => {
+                        self.current = None;
+                        continue;
+                    }
+                    Ok(Err(len)) => {
+                        return Some(Record {
+                            file: cur.name.clone(),
+                            line,
+                            text: Err(format!(
+                                "line of {len} bytes, longer than the limit of {} bytes",
+                                self.max_line
+                            )),
+                        });
+                    }
+                    Ok(Ok(true)) => {
+                        let bytes = std::mem::take(&mut cur.buf);
+                        let text = match String::from_utf8(bytes) {
+                            Ok(s) => Ok(s),
+                            Err(e) => {
+                                let at = e.utf8_error().valid_up_to();
+                                cur.buf = e.into_bytes();
+                                Err(format!("not valid UTF-8 (byte {} of the line)", at + 1))
+                            }
+                        };
+                        if let Ok(s) = &text
+                            && crate::case::is_blank_or_comment(
+                                s.strip_prefix('\u{feff}').unwrap_or(s),
+                            )
+                        {
+                            cur.buf = text.unwrap_or_default().into_bytes();
+                            continue;
+                        }
+                        return Some(Record {
+                            file: cur.name.clone(),
+                            line,
+                            text,
+                        });
+                    }
+                }
+            }
+            let src = self.sources.next()?;
+            self.open(src);
+        }
+    }
+}
+
+/// Maps `work` over `items` on `threads` worker threads and hands the
+/// results to `emit` in input order (see the module doc). `more_ready`
+/// says whether the next item is already available without waiting; a
+/// batch is cut when it is not (or at `batch` items). `emit` returning an
+/// error stops the run (the error is returned); `flush` is called whenever
+/// no result is waiting.
+pub fn ordered_map<It, I, O, W, E, F>(
+    mut items: It,
+    mut more_ready: impl FnMut(&It) -> bool + Send,
+    threads: usize,
+    batch: usize,
+    work: W,
+    mut emit: E,
+    mut flush: F,
+) -> io::Result<()>
+where
+    It: Iterator<Item = I> + Send,
+    I: Send,
+    O: Send,
+    W: Fn(I) -> O + Sync,
+    E: FnMut(O) -> io::Result<()>,
+    F: FnMut() -> io::Result<()>,
+{
+    let threads = threads.max(1);
+    let (job_tx, job_rx) = mpsc::sync_channel::<(u64, Vec<I>)>(2 * threads);
+    let job_rx = std::sync::Mutex::new(job_rx);
+    let (res_tx, res_rx) = mpsc::sync_channel::<(u64, Vec<O>)>(2 * threads);
+    let stop = std::sync::atomic::AtomicBool::new(false);
+    let stop = &stop;
+    std::thread::scope(|scope| {
+        scope.spawn(move || {
+            let mut id = 0u64;
+            let mut chunk = Vec::with_capacity(batch);
+            while !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                let Some(item) = items.next() else { break };
+                chunk.push(item);
+                if chunk.len() >= batch || !more_ready(&items) {
+                    let full = std::mem::replace(&mut chunk, Vec::with_capacity(batch));
+                    if job_tx.send((id, full)).is_err() {
+                        return;
+                    }
+                    id += 1;
+                }
+            }
+            if !chunk.is_empty() {
+                let _ = job_tx.send((id, chunk));
+            }
+        });
+        for _ in 0..threads {
+            let (job_rx, res_tx, work) = (&job_rx, res_tx.clone(), &work);
+            scope.spawn(move || {
+                loop {
+                    let job = job_rx.lock().expect("no worker panics").recv();
+                    let Ok((id, batch)) = job else { break };
+                    let out: Vec<O> = batch.into_iter().map(work).collect();
+                    if res_tx.send((id, out)).is_err() {
+                        break;
+                    }
+                }
+            });
+        }
+        drop(res_tx);
+        let mut next = 0u64;
+        let mut waiting: BTreeMap<u64, Vec<O>> = BTreeMap::new();
+        let mut result = Ok(());
+        'outer: loop {
+            let msg = match res_rx.try_recv() {
+                Ok(m) => m,
+                Err(mpsc::TryRecvError::Empty) => {
+                    if let Err(e) = flush() {
+                        result = Err(e);
+                        break;
+                    }
+                    match res_rx.recv() {
+                        Ok(m) => m,
+                        Err(_) => break,
+                    }
+                }
+                Err(mpsc::TryRecvError::Disconnected) => break,
+            };
+            waiting.insert(msg.0, msg.1);
+            while let Some(out) = waiting.remove(&next) {
+                for o in out {
+                    if let Err(e) = emit(o) {
+                        result = Err(e);
+                        break 'outer;
+                    }
+                }
+                next += 1;
+            }
+        }
+        if result.is_err() {
+            stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            // Drain so that the reader and workers can finish.
+            while res_rx.recv().is_ok() {}
+        } else if let Err(e) = flush() {
+            result = Err(e);
+        }
+        result
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Cursor;
+
+    #[test]
+    fn overlong_lines_are_skipped_and_reported_without_being_stored() {
+        let text = format!("short\n{}\nafter\n", "x".repeat(5000));
+        let mut r = Cursor::new(text.into_bytes());
+        let mut buf = Vec::new();
+        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Ok(true));
+        assert_eq!(buf, b"short");
+        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Err(5000));
+        assert!(buf.capacity() < 5000);
+        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Ok(true));
+        assert_eq!(buf, b"after");
+        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Ok(false));
+    }
+
+    #[test]
+    fn answers_come_out_in_input_order_from_many_threads() {
+        let mut out = Vec::new();
+        ordered_map(
+            0..10_000u64,
+            |_| true,
+            4,
+            7,
+            |x| {
+                // Uneven work, so batches finish out of order.
+                if x % 13 == 0 {
+                    std::thread::sleep(std::time::Duration::from_micros(50));
+                }
+                x * 2
+            },
+            |o| {
+                out.push(o);
+                Ok(())
+            },
+            || Ok(()),
+        )
+        .unwrap();
+        assert_eq!(out, (0..10_000u64).map(|x| x * 2).collect::<Vec<_>>());
+    }
+}
