@@ -1,0 +1,774 @@
+//! Judging another renderer's answers against the exact oracle
+//! (`rayproof judge`, `shared/spec/cases.md`, "Claims").
+//!
+//! A claim line is a case plus `claim`: `hit` (required), and where the
+//! renderer gives them `t` (in the case's precision: a number, a hex float
+//! or `bits:`), `location`, `winding`, `crossings`, `front_face`. Any other
+//! field of `claim` makes the line an error row. [`judge_line`] decides
+//! the case exactly (under its `cull` and `tie`) and gives the verdict:
+//! the first of `false_hit`, `false_miss`, `wrong_location`,
+//! `wrong_winding`, `wrong_crossings` that applies, else `correct`. A `t`
+//! that differs is not a wrong verdict: `t_ulps` (the distance from the
+//! claimed `t` to the exact `t` correctly rounded to the case's precision,
+//! in units in the last place of that precision), `t_rel` and `within`
+//! (`t_ulps` at most the tolerance) say how far it is. A claimed
+//! `front_face` is checked into `front_face_ok`.
+//!
+//! [`Summary`] gathers the rows: verdict counts by test × class (the
+//! case's `class`, else its `name`), a `t_ulps` histogram, and per `group`
+//! (cases sharing an id are the triangles one ray is tested against) the
+//! group's claimed hits — holes (none claimed where the exact test hits
+//! some member), single, multiple — with each hole classed as a `crack`
+//! or a `graze` ([`crate::query::triangle::hole_kind`]).
+//!
+//! ```
+//! use rayproof::judge::{judge_line, Options};
+//! let line = r#"{"query": "barycentric", "ray": {"origin": [0.25, 0.5, -1], "dir": [0, 0, 1]}, "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "claim": {"hit": true, "t": 1.0000001}}"#;
+//! let j = judge_line(1, line, &Options::default());
+//! assert_eq!(j.row["verdict"], "correct");
+//! assert_eq!(j.row["t_ulps"], 1);
+//! assert_eq!(j.row["within"], false);
+//! ```
+
+use crate::arith::{Fraction, Real};
+use crate::case::{AnyCase, parse_any, parse_num};
+use crate::check::exact_value_in;
+use crate::query::triangle::{HoleKind, RayCoords, TriangleCoords};
+use crate::query::{ExactVerdict, Location};
+use serde::Serialize;
+use serde_json::{Map, Value, json};
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// How claims are judged.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Options {
+    /// The largest `t` error, in ulps of the case's precision, that counts
+    /// as `within` (default 0: exactly the correctly rounded `t`).
+    pub t_ulps: u64,
+}
+
+/// A judged claim's verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// The claim decides as the exact test does.
+    Correct,
+    /// Claimed hit (inside), exact miss (outside).
+    FalseHit,
+    /// Claimed miss, exact hit.
+    FalseMiss,
+    /// Both hit, at another location.
+    WrongLocation,
+    /// Another winding number.
+    WrongWinding,
+    /// Another crossing count.
+    WrongCrossings,
+}
+
+impl Verdict {
+    /// The name rows and reports use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Correct => "correct",
+            Verdict::FalseHit => "false_hit",
+            Verdict::FalseMiss => "false_miss",
+            Verdict::WrongLocation => "wrong_location",
+            Verdict::WrongWinding => "wrong_winding",
+            Verdict::WrongCrossings => "wrong_crossings",
+        }
+    }
+
+    /// Every verdict, in the order the spec gives.
+    pub const ALL: [Verdict; 6] = [
+        Verdict::Correct,
+        Verdict::FalseHit,
+        Verdict::FalseMiss,
+        Verdict::WrongLocation,
+        Verdict::WrongWinding,
+        Verdict::WrongCrossings,
+    ];
+}
+
+/// The fields a claim may give.
+pub const CLAIM_FIELDS: [&str; 6] = ["hit", "t", "location", "winding", "crossings", "front_face"];
+
+/// A renderer's answer, read from `claim`.
+#[derive(Debug, Clone, PartialEq)]
+struct Claim {
+    hit: bool,
+    t: Option<f64>,
+    location: Option<String>,
+    winding: Option<i64>,
+    crossings: Option<u64>,
+    front_face: Option<bool>,
+}
+
+fn read_claim(extra: &Map<String, Value>, precision: &str) -> Result<Claim, String> {
+    let claim = extra
+        .get("claim")
+        .ok_or("missing field `claim` (the renderer's answer)")?;
+    let obj = claim
+        .as_object()
+        .ok_or_else(|| format!("`claim` must be an object, found {claim}"))?;
+    for k in obj.keys() {
+        if !CLAIM_FIELDS.contains(&k.as_str()) {
+            return Err(format!(
+                "`claim.{k}` is not a claim field (one of {})",
+                CLAIM_FIELDS.join(", ")
+            ));
+        }
+    }
+    let wrong = |k: &str, what: &str| format!("`claim.{k}` must be {what}, found {}", obj[k]);
+    let hit = obj
+        .get("hit")
+        .ok_or("`claim.hit` is required")?
+        .as_bool()
+        .ok_or_else(|| wrong("hit", "true or false"))?;
+    let t = match obj.get("t") {
+        None | Some(Value::Null) => None,
+        Some(v) => Some(if precision == "f64" {
+            parse_num::<f64>("claim.t", v).map_err(|e| e.to_string())?
+        } else {
+            f64::from(parse_num::<f32>("claim.t", v).map_err(|e| e.to_string())?)
+        }),
+    };
+    let location = match obj.get("location") {
+        None | Some(Value::Null) => None,
+        Some(Value::String(s)) => Some(s.clone()),
+        Some(_) => return Err(wrong("location", "a location name")),
+    };
+    let winding = match obj.get("winding") {
+        None | Some(Value::Null) => None,
+        Some(v) => Some(v.as_i64().ok_or_else(|| wrong("winding", "an integer"))?),
+    };
+    let crossings = match obj.get("crossings") {
+        None | Some(Value::Null) => None,
+        Some(v) => Some(
+            v.as_u64()
+                .ok_or_else(|| wrong("crossings", "a non-negative integer"))?,
+        ),
+    };
+    let front_face = match obj.get("front_face") {
+        None | Some(Value::Null) => None,
+        Some(v) => Some(
+            v.as_bool()
+                .ok_or_else(|| wrong("front_face", "true or false"))?,
+        ),
+    };
+    Ok(Claim {
+        hit,
+        t,
+        location,
+        winding,
+        crossings,
+        front_face,
+    })
+}
+
+/// What a group member contributes to its group's census.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Member {
+    /// The group id.
+    pub group: String,
+    /// The renderer claims a hit.
+    pub claimed: bool,
+    /// The exact test hits.
+    pub exact_hit: bool,
+    /// The exact `t` of a hit.
+    pub t: Option<Fraction>,
+    /// For triangles: the ray `(R, D)` and the vertices (as f64, exact).
+    pub triangle: Option<(RayCoords, TriangleCoords)>,
+}
+
+/// One judged line.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Judged {
+    /// The row `judge` prints.
+    pub row: Value,
+    /// The test (empty for an error row).
+    pub test: &'static str,
+    /// The summary's class: the case's `class`, else its `name`, else `-`.
+    pub class: String,
+    /// The verdict (`None` for an error row).
+    pub verdict: Option<Verdict>,
+    /// The `t` error in ulps, where both hit and a `t` was claimed.
+    pub t_ulps: Option<u64>,
+    /// Whether the line carries a `group`, and what it says of it.
+    pub member: Option<Member>,
+}
+
+impl Judged {
+    /// The error row of line `line` (0: an error about a file, no line).
+    pub fn error(line: usize, message: String) -> Judged {
+        Judged {
+            row: if line == 0 {
+                json!({"error": message})
+            } else {
+                json!({"line": line, "error": message})
+            },
+            test: "",
+            class: String::new(),
+            verdict: None,
+            t_ulps: None,
+            member: None,
+        }
+    }
+}
+
+/// Judges one claim line (see the module doc).
+pub fn judge_line(line: usize, text: &str, opts: &Options) -> Judged {
+    match parse_any(text) {
+        Err(e) => Judged::error(line, e.to_string()),
+        Ok(case) => judge_case(line, &case, opts),
+    }
+}
+
+fn ulps_in(precision: &str, a: f64, exact: &Fraction) -> u64 {
+    if precision == "f64" {
+        Real::ulps(a, exact.round::<f64>())
+    } else {
+        Real::ulps(a as f32, exact.round::<f32>())
+    }
+}
+
+/// Judges one parsed claim case.
+pub fn judge_case(line: usize, case: &AnyCase, opts: &Options) -> Judged {
+    let precision = case.precision();
+    let claim = match read_claim(case.extra(), precision) {
+        Ok(c) => c,
+        Err(e) => return Judged::error(line, e),
+    };
+    let exact: ExactVerdict = match case {
+        AnyCase::F32(c) => c.query.exact_with(&c.conventions),
+        AnyCase::F64(c) => c.query.exact_with(&c.conventions),
+    };
+    let verdict = if claim.hit && !exact.hit {
+        Verdict::FalseHit
+    } else if !claim.hit && exact.hit {
+        Verdict::FalseMiss
+    } else if claim
+        .location
+        .as_ref()
+        .is_some_and(|l| Some(l.as_str()) != exact.location.map(Location::name))
+    {
+        Verdict::WrongLocation
+    } else if claim.winding.is_some() && claim.winding != exact.winding {
+        Verdict::WrongWinding
+    } else if claim.crossings.is_some() && claim.crossings != exact.crossings {
+        Verdict::WrongCrossings
+    } else {
+        Verdict::Correct
+    };
+    let extra = case.extra();
+    let mut row = Map::new();
+    row.insert("line".into(), json!(line));
+    row.insert("query".into(), json!(case.test_name()));
+    let group = extra.get("group").and_then(|g| match g {
+        Value::String(s) => Some(s.clone()),
+        Value::Number(n) => Some(n.to_string()),
+        _ => None,
+    });
+    if let Some(g) = &group {
+        row.insert("group".into(), json!(g));
+    }
+    for key in ["class", "name"] {
+        if let Some(v) = extra.get(key) {
+            row.insert(key.into(), v.clone());
+        }
+    }
+    row.insert("verdict".into(), json!(verdict.name()));
+    let mut exact_row = exact_value_in(&exact, case.planar(), "f64");
+    if precision == "f32"
+        && let Some(o) = exact_row.as_object_mut()
+        && let Some(t) = &exact.t
+    {
+        o.insert("t_nearest".into(), crate::case::num(t.round::<f32>()));
+    }
+    row.insert("exact".into(), exact_row);
+    let mut t_ulps = None;
+    if let (Some(ct), Some(et), true, true) = (claim.t, &exact.t, claim.hit, exact.hit) {
+        let u = ulps_in(precision, ct, et);
+        let e = et.approx();
+        let rel = if e == 0.0 {
+            ct.abs()
+        } else {
+            ((ct - e) / e).abs()
+        };
+        row.insert("t_ulps".into(), json!(u));
+        row.insert("t_rel".into(), json!(rel));
+        row.insert("within".into(), json!(u <= opts.t_ulps));
+        t_ulps = Some(u);
+    }
+    if let Some(f) = claim.front_face {
+        row.insert("front_face_ok".into(), json!(Some(f) == exact.front_face));
+    }
+    let class = extra
+        .get("class")
+        .or_else(|| extra.get("name"))
+        .map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_string))
+        .unwrap_or_else(|| "-".to_string());
+    let member = group.map(|g| Member {
+        group: g,
+        claimed: claim.hit,
+        exact_hit: exact.hit,
+        t: exact.t.clone(),
+        triangle: triangle_of(case),
+    });
+    Judged {
+        row: Value::Object(row),
+        test: case.test_name(),
+        class,
+        verdict: Some(verdict),
+        t_ulps,
+        member,
+    }
+}
+
+fn triangle_of(case: &AnyCase) -> Option<(RayCoords, TriangleCoords)> {
+    use crate::QueryOf;
+    use crate::arith::real::v3_f64;
+    fn of<F: Real>(q: &QueryOf<F>) -> Option<(RayCoords, TriangleCoords)> {
+        match q {
+            QueryOf::Barycentric(i) | QueryOf::Plucker(i) => Some((
+                (v3_f64::<F>(i.ray.origin()), v3_f64::<F>(i.ray.dir())),
+                i.triangle.vertices().map(|v| v3_f64::<F>(v)),
+            )),
+            _ => None,
+        }
+    }
+    match case {
+        AnyCase::F32(c) => of(&c.query),
+        AnyCase::F64(c) => of(&c.query),
+    }
+}
+
+/// Upper edges of the `t_ulps` histogram buckets (the last is open).
+pub const T_ULPS_BUCKETS: [u64; 7] = [0, 1, 2, 4, 16, 256, 65536];
+
+/// Counts of one test × class.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Counts {
+    /// Claims judged.
+    pub claims: u64,
+    /// Per verdict name.
+    pub verdicts: BTreeMap<&'static str, u64>,
+    /// Both hit with a claimed `t`: histogram of `t_ulps` ([`T_ULPS_BUCKETS`]).
+    pub t_ulps_hist: [u64; 8],
+    /// Those with `t_ulps` within the tolerance.
+    pub t_within: u64,
+    /// Largest `t_ulps`.
+    pub t_ulps_max: u64,
+}
+
+/// One group's census.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct GroupCensus {
+    /// Members.
+    pub members: u64,
+    /// Members the exact test hits.
+    pub exact_hits: u64,
+    /// Members the renderer claims to hit.
+    pub claimed_hits: u64,
+    /// `hole` (none claimed, some hit exactly), `single`, `multiple`, or
+    /// `miss` (neither claims nor the exact test hits any).
+    pub outcome: &'static str,
+    /// For a hole of triangles: `crack` or `graze`.
+    pub hole: Option<HoleKind>,
+}
+
+/// Holes, singles and multiples over all groups.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct GroupTotals {
+    /// Groups.
+    pub groups: u64,
+    /// Holes through the surface.
+    pub cracks: u64,
+    /// Holes at a silhouette.
+    pub grazes: u64,
+    /// Holes that are not of triangles (not classed).
+    pub holes_other: u64,
+    /// Groups with exactly one member claimed.
+    pub single: u64,
+    /// Groups with two or more members claimed.
+    pub multiple: u64,
+    /// Groups neither claimed nor hit.
+    pub misses: u64,
+}
+
+/// Everything `judge` gathers for its summary.
+#[derive(Debug, Default)]
+pub struct Summary {
+    /// `(test, class)` → counts.
+    pub cells: BTreeMap<(String, String), Counts>,
+    /// Error rows.
+    pub errors: u64,
+    /// Group id → its members.
+    groups: BTreeMap<String, Vec<Member>>,
+    /// The tolerance used.
+    pub t_ulps: u64,
+}
+
+/// The report `--report DIR` writes as `report.json`.
+#[derive(Debug, Serialize)]
+pub struct Report {
+    /// The `--t-ulps` tolerance.
+    pub t_ulps_tolerance: u64,
+    /// Claims judged (error rows excluded).
+    pub claims: u64,
+    /// Error rows.
+    pub errors: u64,
+    /// Verdict totals.
+    pub verdicts: BTreeMap<&'static str, u64>,
+    /// `test/class` → counts.
+    pub cells: BTreeMap<String, Counts>,
+    /// Totals over groups.
+    pub group_totals: GroupTotals,
+    /// Group id → census (holes first in the Markdown).
+    pub groups: BTreeMap<String, GroupCensus>,
+}
+
+impl Summary {
+    /// An empty summary for tolerance `t_ulps`.
+    pub fn new(t_ulps: u64) -> Summary {
+        Summary {
+            t_ulps,
+            ..Summary::default()
+        }
+    }
+
+    /// Adds a judged line.
+    pub fn add(&mut self, j: &Judged) {
+        let Some(v) = j.verdict else {
+            self.errors += 1;
+            return;
+        };
+        let c = self
+            .cells
+            .entry((j.test.to_string(), j.class.clone()))
+            .or_default();
+        c.claims += 1;
+        *c.verdicts.entry(v.name()).or_default() += 1;
+        if let Some(u) = j.t_ulps {
+            let b = T_ULPS_BUCKETS
+                .iter()
+                .position(|e| u <= *e)
+                .unwrap_or(T_ULPS_BUCKETS.len());
+            c.t_ulps_hist[b] += 1;
+            c.t_ulps_max = c.t_ulps_max.max(u);
+            c.t_within += u64::from(u <= self.t_ulps);
+        }
+        if let Some(m) = &j.member {
+            self.groups
+                .entry(m.group.clone())
+                .or_default()
+                .push(m.clone());
+        }
+    }
+
+    /// Whether any line was an error or any verdict not `correct`.
+    pub fn failed(&self) -> bool {
+        self.errors > 0
+            || self
+                .cells
+                .values()
+                .any(|c| c.verdicts.iter().any(|(k, n)| *k != "correct" && *n > 0))
+    }
+
+    /// The census of every group.
+    pub fn census(&self) -> (GroupTotals, BTreeMap<String, GroupCensus>) {
+        let mut totals = GroupTotals::default();
+        let mut out = BTreeMap::new();
+        for (id, members) in &self.groups {
+            let claimed = members.iter().filter(|m| m.claimed).count() as u64;
+            let exact = members.iter().filter(|m| m.exact_hit).count() as u64;
+            let mut g = GroupCensus {
+                members: members.len() as u64,
+                exact_hits: exact,
+                claimed_hits: claimed,
+                outcome: "miss",
+                hole: None,
+            };
+            totals.groups += 1;
+            match claimed {
+                0 if exact > 0 => {
+                    g.outcome = "hole";
+                    let touched: Vec<&Member> = members.iter().filter(|m| m.exact_hit).collect();
+                    let tris: Option<Vec<_>> = touched.iter().map(|m| m.triangle).collect();
+                    match (tris, touched[0].t.as_ref()) {
+                        (Some(tris), Some(t)) => {
+                            let ray = tris[0].0;
+                            let verts: Vec<[[f64; 3]; 3]> = tris.iter().map(|x| x.1).collect();
+                            let kind = crate::query::triangle::hole_kind(ray, &verts, t);
+                            match kind {
+                                HoleKind::Crack => totals.cracks += 1,
+                                HoleKind::Graze => totals.grazes += 1,
+                            }
+                            g.hole = Some(kind);
+                        }
+                        _ => totals.holes_other += 1,
+                    }
+                }
+                0 => totals.misses += 1,
+                1 => {
+                    g.outcome = "single";
+                    totals.single += 1;
+                }
+                _ => {
+                    g.outcome = "multiple";
+                    totals.multiple += 1;
+                }
+            }
+            out.insert(id.clone(), g);
+        }
+        (totals, out)
+    }
+
+    /// The report.
+    pub fn report(&self) -> Report {
+        let (group_totals, groups) = self.census();
+        let mut verdicts = BTreeMap::new();
+        for c in self.cells.values() {
+            for (k, n) in &c.verdicts {
+                *verdicts.entry(*k).or_default() += n;
+            }
+        }
+        Report {
+            t_ulps_tolerance: self.t_ulps,
+            claims: self.cells.values().map(|c| c.claims).sum(),
+            errors: self.errors,
+            verdicts,
+            cells: self
+                .cells
+                .iter()
+                .map(|((t, c), v)| (format!("{t}/{c}"), v.clone()))
+                .collect(),
+            group_totals,
+            groups,
+        }
+    }
+}
+
+impl Report {
+    /// The report as Markdown tables.
+    pub fn markdown(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(
+            s,
+            "# rayproof judge\n\n{} claims judged, {} error rows; `t` within {} ulps counts as `within`.\n",
+            self.claims, self.errors, self.t_ulps_tolerance
+        );
+        s.push_str("| test | class | claims |");
+        for v in Verdict::ALL {
+            let _ = write!(s, " {} |", v.name());
+        }
+        s.push_str(" t within | max t ulps |\n|---|---|---:|");
+        for _ in Verdict::ALL {
+            s.push_str("---:|");
+        }
+        s.push_str("---:|---:|\n");
+        for (key, c) in &self.cells {
+            let (test, class) = key.split_once('/').unwrap_or((key, ""));
+            let _ = write!(s, "| {test} | {class} | {} |", c.claims);
+            for v in Verdict::ALL {
+                let _ = write!(s, " {} |", c.verdicts.get(v.name()).copied().unwrap_or(0));
+            }
+            let timed: u64 = c.t_ulps_hist.iter().sum();
+            let _ = writeln!(s, " {}/{} | {} |", c.t_within, timed, c.t_ulps_max);
+        }
+        let g = &self.group_totals;
+        if g.groups > 0 {
+            let _ = writeln!(
+                s,
+                "\n## Groups\n\n| groups | holes: cracks | holes: grazes | holes: other | single | multiple | neither |\n|---:|---:|---:|---:|---:|---:|---:|\n| {} | {} | {} | {} | {} | {} | {} |",
+                g.groups, g.cracks, g.grazes, g.holes_other, g.single, g.multiple, g.misses
+            );
+            let holes: Vec<(&String, &GroupCensus)> = self
+                .groups
+                .iter()
+                .filter(|(_, c)| c.outcome == "hole")
+                .collect();
+            if !holes.is_empty() {
+                s.push_str("\nHoles (no member claimed, some hit exactly):\n\n");
+                for (id, c) in holes.iter().take(50) {
+                    let kind = c.hole.map_or("unclassed", |k| match k {
+                        HoleKind::Crack => "crack",
+                        HoleKind::Graze => "graze",
+                    });
+                    let _ = writeln!(
+                        s,
+                        "- `{id}`: {kind}, {} of {} members hit exactly",
+                        c.exact_hits, c.members
+                    );
+                }
+                if holes.len() > 50 {
+                    let _ = writeln!(
+                        s,
+                        "- … and {} more (report.json lists all)",
+                        holes.len() - 50
+                    );
+                }
+            }
+        }
+        s
+    }
+
+    /// A few lines for standard error.
+    pub fn text(&self) -> String {
+        let mut s = format!(
+            "judged {} claims ({} error rows):",
+            self.claims, self.errors
+        );
+        for v in Verdict::ALL {
+            let _ = write!(
+                s,
+                " {} {}",
+                self.verdicts.get(v.name()).copied().unwrap_or(0),
+                v.name()
+            );
+            if v != Verdict::WrongCrossings {
+                s.push(',');
+            }
+        }
+        let g = &self.group_totals;
+        if g.groups > 0 {
+            let _ = write!(
+                s,
+                "\ngroups {}: holes {} ({} cracks, {} grazes, {} other), single {}, multiple {}, neither {}",
+                g.groups,
+                g.cracks + g.grazes + g.holes_other,
+                g.cracks,
+                g.grazes,
+                g.holes_other,
+                g.single,
+                g.multiple,
+                g.misses
+            );
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TRI: &str = r#""query": "barycentric", "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]"#;
+
+    fn judged(ray: &str, claim: &str, more: &str) -> Judged {
+        judge_line(
+            1,
+            &format!(r#"{{{TRI}, "ray": {ray}{more}, "claim": {claim}}}"#),
+            &Options { t_ulps: 1 },
+        )
+    }
+
+    const IN: &str = r#"{"origin": [0.25, 0.25, -1], "dir": [0, 0, 1]}"#;
+    const OUT: &str = r#"{"origin": [2, 2, -1], "dir": [0, 0, 1]}"#;
+    const EDGE: &str = r#"{"origin": [0.5, 0, -1], "dir": [0, 0, 1]}"#;
+
+    #[test]
+    fn every_verdict_kind_is_given() {
+        let v = |j: Judged| j.row["verdict"].as_str().unwrap().to_string();
+        assert_eq!(v(judged(IN, r#"{"hit": true}"#, "")), "correct");
+        assert_eq!(v(judged(OUT, r#"{"hit": true}"#, "")), "false_hit");
+        assert_eq!(v(judged(IN, r#"{"hit": false}"#, "")), "false_miss");
+        assert_eq!(v(judged(OUT, r#"{"hit": false}"#, "")), "correct");
+        assert_eq!(
+            v(judged(EDGE, r#"{"hit": true, "location": "interior"}"#, "")),
+            "wrong_location"
+        );
+        assert_eq!(
+            v(judged(EDGE, r#"{"hit": true, "location": "edge"}"#, "")),
+            "correct"
+        );
+        let winding = |w: i64| {
+            judge_line(
+                1,
+                &format!(
+                    r#"{{"query": "winding", "point": [0.5, 0.5], "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]], "claim": {{"hit": true, "winding": {w}}}}}"#
+                ),
+                &Options::default(),
+            )
+        };
+        assert_eq!(v(winding(1)), "correct");
+        assert_eq!(v(winding(-1)), "wrong_winding");
+        let crossings = judge_line(
+            1,
+            r#"{"query": "crossing", "point": [0.5, 0.5], "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]], "claim": {"hit": true, "crossings": 3}}"#,
+            &Options::default(),
+        );
+        assert_eq!(v(crossings), "wrong_crossings");
+    }
+
+    #[test]
+    fn t_is_measured_in_ulps_of_the_claims_precision_against_a_tolerance() {
+        let one_up = judged(IN, r#"{"hit": true, "t": 1.0000001}"#, "");
+        assert_eq!(
+            (one_up.row["t_ulps"].clone(), one_up.row["within"].clone()),
+            (json!(1), json!(true))
+        );
+        let two_up = judged(IN, r#"{"hit": true, "t": "0x1.000004p0"}"#, "");
+        assert_eq!(
+            (two_up.row["t_ulps"].clone(), two_up.row["within"].clone()),
+            (json!(2), json!(false))
+        );
+        // f64: the claimed t is read as an f64, and ulps are f64 ulps.
+        let f64_line = format!(
+            r#"{{{TRI}, "arith": "f64", "ray": {{"origin": [0.1, 0.1, -0.3], "dir": [0, 0, 1]}}, "claim": {{"hit": true, "t": 0.30000000000000004}}}}"#
+        );
+        let j = judge_line(1, &f64_line, &Options::default());
+        assert_eq!(j.row["t_ulps"], json!(1), "{}", j.row);
+        assert_eq!(j.row["exact"]["t_nearest"], json!(0.3));
+    }
+
+    #[test]
+    fn an_unknown_claim_field_or_a_missing_hit_is_an_error_row() {
+        let j = judged(IN, r#"{"hit": true, "tt": 1}"#, "");
+        assert!(
+            j.row["error"].as_str().unwrap().contains("claim.tt"),
+            "{}",
+            j.row
+        );
+        assert!(j.verdict.is_none());
+        let j = judged(IN, r#"{"t": 1}"#, "");
+        assert!(
+            j.row["error"].as_str().unwrap().contains("claim.hit"),
+            "{}",
+            j.row
+        );
+        let j = judge_line(7, "{not json", &Options::default());
+        assert_eq!(j.row["line"], json!(7));
+    }
+
+    #[test]
+    fn groups_tell_cracks_from_silhouette_grazes() {
+        let mut s = Summary::new(0);
+        // A crack: two triangles on both sides of the shared edge x = 0.5
+        // (in the plane z = 0), the ray straight through it, both missed.
+        let crack = [
+            r#"[[0, 0, 0], [0.5, 0, 0], [0.5, 1, 0]]"#,
+            r#"[[0.5, 0, 0], [1, 0, 0], [0.5, 1, 0]]"#,
+        ];
+        // A graze: the same edge, but the second triangle folded up to lie
+        // on the first one's side (seen along the ray, both left of it).
+        let graze = [
+            r#"[[0, 0, 0], [0.5, 0, 0], [0.5, 1, 0]]"#,
+            r#"[[0.5, 0, 0], [0.5, 1, 0], [0.25, 0.5, 1]]"#,
+        ];
+        for (g, tris) in [("crack", crack), ("graze", graze)] {
+            for t in tris {
+                let line = format!(
+                    r#"{{"query": "barycentric", "group": "{g}", "ray": {{"origin": [0.5, 0.5, -1], "dir": [0, 0, 1]}}, "triangle": {t}, "claim": {{"hit": false}}}}"#
+                );
+                s.add(&judge_line(1, &line, &Options::default()));
+            }
+        }
+        let r = s.report();
+        assert_eq!(r.groups["crack"].hole, Some(HoleKind::Crack));
+        assert_eq!(r.groups["graze"].hole, Some(HoleKind::Graze));
+        assert_eq!((r.group_totals.cracks, r.group_totals.grazes), (1, 1));
+        assert!(r.markdown().contains("| 2 | 1 | 1 |"), "{}", r.markdown());
+        assert!(s.failed(), "false misses make the run fail");
+    }
+}
