@@ -4,6 +4,7 @@
 
 pub mod campaign;
 pub mod generate;
+pub mod generate64;
 pub mod margin;
 pub mod minimise;
 pub mod report;
