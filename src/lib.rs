@@ -30,7 +30,9 @@ pub mod case;
 pub mod check;
 pub mod exact;
 pub mod geom;
+pub mod judge;
 pub mod query;
+pub mod stream;
 
 use query::{
     Answer, Conventions, ExactVerdict, Robust, Test, barycentric, crossing, plucker, ray_polygon,

@@ -1,11 +1,11 @@
 //! The `rayproof` command line.
 
-use anyhow::{Context, Result};
+mod cmd;
+
 use clap::{Parser, Subcommand};
-use rayproof::harness::{campaign, generate, report};
-use rayproof::{TEST_NAMES, case, check};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use rayproof::TEST_NAMES;
+use rayproof::harness::campaign;
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Verified ray-casting predicates: f32 against exact rational arithmetic.
@@ -22,17 +22,95 @@ enum Command {
     ///
     /// Each FILE is JSONL (one case a line), one JSON object, or an array of
     /// objects, in the format of shared/spec/cases.md; `-` reads standard
-    /// input. Each output line holds the exact verdict (t as a reduced
-    /// fraction p/q, t_f32, location), the f32 verdict of the slides' form,
-    /// the other f32 forms under "variants", `agree` and `t_ulps`. A line
-    /// that cannot be read prints {"line": N, "error": "..."}; the exit code
-    /// is then 1, after every other line has been checked. With `expect`
-    /// in a case, `expect_ok` says whether the exact verdict matches it, and
-    /// a mismatch also makes the exit code 1.
+    /// input. Folders are searched (each real file once, in sorted order)
+    /// for *.jsonl and *.json. Input is streamed: each row is printed as
+    /// soon as its line and every earlier one are decided, in input order,
+    /// decided in parallel; memory stays flat in the input size.
+    ///
+    /// Each output row holds the exact verdict (t as a reduced fraction p/q,
+    /// t_f32 or t_f64 in the case's precision, location, front_face, t_exit),
+    /// the verdict of the slides' f32 form, the other forms under
+    /// "variants", `agree` and `t_ulps`. A line that cannot be read (bad
+    /// JSON, bad UTF-8, longer than 1 MiB, an unknown field) prints
+    /// {"line": N, "error": "..."}; a file that cannot be read prints
+    /// {"file": F, "error": "..."}; checking goes on and the exit code is
+    /// then 1. With `expect` in a case, `expect_ok` says whether the exact
+    /// verdict matches it, and a mismatch also makes the exit code 1.
     Check {
-        /// Case files, or folders searched for *.jsonl and *.json files.
+        /// Case files or folders; `-` for standard input.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Worker threads (default: all cores; at most 8 per core).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Judge a renderer's claimed answers against the exact oracle.
+    ///
+    /// Each line is a case plus `claim`: the renderer's answer (`hit`, and
+    /// optionally `t`, `location`, `winding`, `crossings`, `front_face`),
+    /// in the precision the case's `arith` states (f32 by default). One
+    /// verdict row per line, streamed in input order: `verdict` is the first
+    /// of `false_hit`, `false_miss`, `wrong_location`, `wrong_winding`,
+    /// `wrong_crossings` that applies, else `correct`. A claimed t is
+    /// measured, not judged: `t_ulps` (from the exact t correctly rounded to
+    /// the claim's precision, in its ulps), `t_rel`, and `within` (t_ulps at
+    /// most --t-ulps); a claimed `front_face` gives `front_face_ok`. An
+    /// unknown field, a bad value or an unreadable line is an error row. Then a summary by test × class (the case's
+    /// `class`, else its name's class) and, for cases carrying `group`, the
+    /// holes of each group, split into cracks (the exact ray passes through
+    /// the surface) and grazes (a silhouette, rightly missed), on standard
+    /// error and with --report as DIR/report.md and DIR/report.json.
+    ///
+    /// Exit code 1 when any claim was wrong or any line in error (0 with
+    /// --no-fail), 2 on a usage error.
+    Judge {
+        /// Claim files or folders; `-` for standard input.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// A claimed t within this many ulps (in the claim's precision) of
+        /// the correctly rounded exact t is `within`.
+        #[arg(long, default_value_t = 0)]
+        t_ulps: u64,
+        /// Write the summary as DIR/report.md and DIR/report.json.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
+        /// Exit 0 even when claims are wrong (exploratory runs).
+        #[arg(long)]
+        no_fail: bool,
+        /// Worker threads (default: all cores; at most 8 per core).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
+    /// Write every generated hard case, ready for another renderer to answer.
+    ///
+    /// For each test and class, the cases of global indices 0..COUNT (of
+    /// this shard), in the case format, one a line: mesh groups whole, each
+    /// member carrying `group` (shared by the triangles of one ray) and
+    /// `class`. With --arith f64 the cases are f64 (`arith: "f64"`), and the
+    /// classes that trouble f64 code are added (near_boundary_f64,
+    /// huge_tiny_f64, far_offset_f64). The same seed gives the same cases.
+    Cases {
+        /// Tests, comma-separated (default: all).
+        #[arg(long, value_delimiter = ',')]
+        tests: Vec<String>,
+        /// Classes, comma-separated (default: all classes of each test).
+        #[arg(long, value_delimiter = ',')]
+        classes: Vec<String>,
+        /// Cases per test and class.
+        #[arg(long, default_value_t = 100)]
+        count: u64,
+        /// Seed of the deterministic generators.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Write only shard K of N (0-based): the indices i with i % N == K.
+        #[arg(long, value_parser = parse_shard, default_value = "0/1")]
+        shard: (u64, u64),
+        /// The precision of the inputs written: f32 or f64.
+        #[arg(long, default_value = "f32", value_parser = ["f32", "f64"])]
+        arith: String,
+        /// Write to this file instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Manage the curated corpus of hard cases (corpus/TEST/*.jsonl).
     Corpus {
@@ -47,21 +125,22 @@ enum Command {
     /// test: agreement, false hits, false misses, wrong winding numbers, the
     /// t error in ulps, and how far each disagreement lies from the
     /// boundary. The exact oracles are cross-checked on the same cases
-    /// (slab vs naive slab, barycentric vs Plücker, crossing vs winding,
-    /// ray_polygon vs barycentric); any disagreement there is a bug, and the
-    /// exit code is then 1.
+    /// (fast exact vs the rug reference, slab vs naive slab, barycentric vs
+    /// Plücker, crossing vs winding, ray_polygon vs barycentric); any
+    /// disagreement there is a bug, and the exit code is then 1.
     ///
     /// Writes OUT/report.json, OUT/report.md and OUT/cases/TEST.jsonl (the
     /// worst cases of every cell, in the case format, with `expect` filled
     /// in, so `rayproof check` reproduces each), and prints the Markdown
     /// table. `rayproof campaign merge A.json B.json ...` combines shard
-    /// reports.
+    /// reports; it refuses shards that overlap, miss part of the campaign,
+    /// come from different plans, or do not add up.
     #[command(args_conflicts_with_subcommands = true)]
     Campaign {
         #[command(subcommand)]
         merge: Option<CampaignCommand>,
         #[command(flatten)]
-        args: CampaignArgs,
+        args: cmd::campaign::Args,
     },
     /// Render a scene with the course's ray-caster command line (`rayproof render -help`).
     ///
@@ -86,7 +165,10 @@ enum CorpusCommand {
     /// disagree with the exact answer, and any invariant failure, stay the
     /// same; `expect` is filled in from the exact oracle; `name` and `note`
     /// are kept, given, or derived. The entry is appended to
-    /// DIR/TEST/TOPIC.jsonl. A name already in the corpus is refused.
+    /// DIR/TEST/TOPIC.jsonl. The whole batch is checked first (every case
+    /// readable, no name already in the corpus or given twice) and only
+    /// then written, each file replaced atomically: a refused batch adds
+    /// nothing.
     Add {
         /// The case files.
         #[arg(required = true)]
@@ -100,7 +182,8 @@ enum CorpusCommand {
         /// The corpus folder.
         #[arg(long, default_value = "corpus")]
         dir: PathBuf,
-        /// The file within the test's folder (without .jsonl).
+        /// The file within the test's folder (without .jsonl): letters,
+        /// digits, `_`, `-` and `.`, not starting with `.`.
         #[arg(long, default_value = "added")]
         topic: String,
         /// Keep the case as it is instead of minimising it.
@@ -119,342 +202,62 @@ enum CampaignCommand {
         /// Where to write the merged report.json, report.md and cases/.
         #[arg(long, default_value = "out/merged")]
         out: PathBuf,
+        /// Accept reports stopped by --time before their case count; the
+        /// merged report is then marked partial.
+        #[arg(long)]
+        partial: bool,
     },
 }
 
-#[derive(clap::Args)]
-struct CampaignArgs {
-    /// Tests to run, comma-separated (default: all): slab, crossing, winding, barycentric, plucker, ray_polygon.
-    #[arg(long, value_delimiter = ',')]
-    tests: Vec<String>,
-    /// Classes to run, comma-separated (default: all classes of each test). `--list-classes` shows them.
-    #[arg(long, value_delimiter = ',')]
-    classes: Vec<String>,
-    /// Cases per test and class (default 5000; unlimited with --time alone).
-    #[arg(long)]
-    cases: Option<u64>,
-    /// Seed of the deterministic generators.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Stop after about this many seconds in all (shared evenly by the tests).
-    #[arg(long)]
-    time: Option<f64>,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Run only shard K of N (0-based), a disjoint deterministic slice of every class.
-    #[arg(long, value_parser = parse_shard, default_value = "0/1")]
-    shard: (u64, u64),
-    /// Output folder.
-    #[arg(long, default_value = "out/campaign")]
-    out: PathBuf,
-    /// List the tests and classes, then exit.
-    #[arg(long)]
-    list_classes: bool,
-}
-
-fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
-    let (k, n) = s.split_once('/').ok_or("expected K/N, e.g. 0/4")?;
-    let k: u64 = k
-        .trim()
-        .parse()
-        .map_err(|_| format!("shard index {k:?} is not a number"))?;
-    let n: u64 = n
-        .trim()
-        .parse()
-        .map_err(|_| format!("shard count {n:?} is not a number"))?;
-    if n == 0 || k >= n {
-        return Err(format!("shard {k}/{n}: need 0 <= K < N"));
-    }
-    Ok((k, n))
-}
-
-fn read_input(path: &Path) -> Result<String> {
-    if path.as_os_str() == "-" {
-        let mut s = String::new();
-        std::io::Read::read_to_string(&mut std::io::stdin(), &mut s)
-            .context("reading standard input")?;
-        Ok(s)
-    } else {
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))
-    }
-}
-
-/// The case files named: files as given, folders searched (sorted) for
-/// `*.jsonl` and `*.json`.
-fn case_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    for p in paths {
-        if p.is_dir() {
-            let mut found = Vec::new();
-            let mut stack = vec![p.clone()];
-            while let Some(d) = stack.pop() {
-                for entry in
-                    std::fs::read_dir(&d).with_context(|| format!("reading {}", d.display()))?
-                {
-                    let path = entry?.path();
-                    if path.is_dir() {
-                        stack.push(path);
-                    } else if path
-                        .extension()
-                        .is_some_and(|e| e == "jsonl" || e == "json")
-                    {
-                        found.push(path);
-                    }
-                }
-            }
-            found.sort();
-            out.extend(found);
-        } else {
-            out.push(p.clone());
-        }
-    }
-    Ok(out)
-}
-
-fn run_check(paths: &[PathBuf]) -> Result<ExitCode> {
-    let files = case_files(paths)?;
-    let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
-    let mut failed = false;
-    for file in &files {
-        let text = read_input(file)?;
-        for (line, item) in case::parse_file(&text) {
-            let mut value = match item {
-                Ok(c) => {
-                    let r = check::report(line, &c);
-                    failed |= r.get("expect_ok") == Some(&serde_json::Value::Bool(false));
-                    r
-                }
-                Err(e) => {
-                    failed = true;
-                    check::error_line(line, &e)
-                }
-            };
-            if files.len() > 1
-                && let Some(o) = value.as_object_mut()
-            {
-                o.insert("file".into(), file.display().to_string().into());
-            }
-            writeln!(out, "{value}")?;
-        }
-    }
-    out.flush()?;
-    Ok(if failed {
-        ExitCode::FAILURE
-    } else {
-        ExitCode::SUCCESS
-    })
-}
-
-fn corpus_names(dir: &Path) -> Result<std::collections::BTreeSet<String>> {
-    let mut names = std::collections::BTreeSet::new();
-    if dir.exists() {
-        for file in case_files(&[dir.to_path_buf()])? {
-            for (_, item) in case::parse_file(&std::fs::read_to_string(&file)?) {
-                if let Ok(c) = item
-                    && let Some(n) = c.name()
-                {
-                    names.insert(n.to_string());
-                }
-            }
-        }
-    }
-    Ok(names)
-}
-
-fn run_corpus_add(
-    files: &[PathBuf],
-    name: Option<&str>,
-    note: Option<&str>,
-    dir: &Path,
-    topic: &str,
-    minimise: bool,
-) -> Result<ExitCode> {
-    let mut cases = Vec::new();
-    for file in case_files(files)? {
-        for (line, item) in case::parse_file(&read_input(&file)?) {
-            let c = item.with_context(|| format!("{}:{line}", file.display()))?;
-            cases.push(c);
-        }
-    }
-    anyhow::ensure!(!cases.is_empty(), "no cases in the files given");
-    anyhow::ensure!(
-        name.is_none() || cases.len() == 1,
-        "--name names one case, but {} were given",
-        cases.len()
-    );
-    let mut names = corpus_names(dir)?;
-    for c in &cases {
-        let entry = rayproof::harness::minimise::corpus_entry(c, name, note, minimise);
-        let entry_name = entry.name().unwrap_or_default().to_string();
-        anyhow::ensure!(
-            !names.contains(&entry_name),
-            "the corpus already has a case named {entry_name:?}; give --name"
-        );
-        names.insert(entry_name.clone());
-        let folder = dir.join(entry.query.name());
-        std::fs::create_dir_all(&folder)
-            .with_context(|| format!("creating {}", folder.display()))?;
-        let path = folder.join(format!("{topic}.jsonl"));
-        let mut f = std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)?;
-        writeln!(f, "{}", case::write_case(&entry))?;
-        eprintln!("added {entry_name} to {}", path.display());
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn write_report(r: &campaign::Report, out: &Path) -> Result<()> {
-    std::fs::create_dir_all(out.join("cases"))
-        .with_context(|| format!("creating {}", out.display()))?;
-    let json = serde_json::to_string_pretty(r)?;
-    std::fs::write(out.join("report.json"), json).context("writing report.json")?;
-    std::fs::write(out.join("report.md"), report::markdown(r)).context("writing report.md")?;
-    for test in TEST_NAMES {
-        let lines = campaign::sample_cases(r, test);
-        let path = out.join("cases").join(format!("{test}.jsonl"));
-        if lines.is_empty() {
-            let _ = std::fs::remove_file(&path);
-        } else {
-            std::fs::write(&path, lines.join("\n") + "\n")
-                .with_context(|| format!("writing {}", path.display()))?;
-        }
-    }
-    Ok(())
-}
-
-fn finish(r: &campaign::Report, out: &Path) -> Result<ExitCode> {
-    write_report(r, out)?;
-    println!("{}", report::markdown(r));
-    eprintln!(
-        "wrote {0}/report.json, {0}/report.md and the worst cases to {0}/cases/",
-        out.display()
-    );
-    if r.failures_total > 0 {
-        eprintln!(
-            "rayproof: BUG: {} exact cross-check failures (see the report); exit 1",
-            r.failures_total
-        );
-        return Ok(ExitCode::FAILURE);
-    }
-    Ok(ExitCode::SUCCESS)
-}
-
-fn run_campaign(args: &CampaignArgs) -> Result<ExitCode> {
-    use std::io::IsTerminal;
-    if args.list_classes {
-        for test in TEST_NAMES {
-            println!("{test}: {}", generate::class_names(test).join(", "));
-        }
-        return Ok(ExitCode::SUCCESS);
-    }
-    let tests: Vec<String> = if args.tests.is_empty() {
-        TEST_NAMES.iter().map(|s| s.to_string()).collect()
-    } else {
-        args.tests.clone()
-    };
-    for t in &tests {
-        anyhow::ensure!(
-            TEST_NAMES.contains(&t.as_str()),
-            "unknown test {t:?}; the tests are {}",
-            TEST_NAMES.join(", ")
-        );
-    }
-    for c in &args.classes {
-        anyhow::ensure!(
-            tests
-                .iter()
-                .any(|t| generate::class_names(t).contains(&c.as_str())),
-            "class {c:?} belongs to none of the tests run; see --list-classes"
-        );
-    }
-    if let Some(n) = args.threads {
-        anyhow::ensure!(n > 0, "--threads must be at least 1");
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build_global()?;
-    }
-    if let Some(t) = args.time {
-        anyhow::ensure!(
-            t.is_finite() && t > 0.0,
-            "--time must be a positive number of seconds"
-        );
-    }
-    let plan = campaign::Plan {
-        tests: tests.clone(),
-        classes: args.classes.clone(),
-        cases: args.cases.or(if args.time.is_some() {
-            None
-        } else {
-            Some(5000)
-        }),
-        seed: args.seed,
-        time: args.time,
-        shard: args.shard,
-    };
-    let bar = if std::io::stdout().is_terminal() {
-        indicatif::ProgressBar::new_spinner()
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} {elapsed} {prefix:12} {pos} queries ({per_sec}) {msg}",
-        )
-        .expect("valid template"),
-    );
-    let progress = |test: &str, done: u64, disagreements: u64| {
-        bar.set_prefix(test.to_string());
-        bar.set_position(done);
-        bar.set_message(format!("{disagreements} f32 disagreements"));
-    };
-    let r = campaign::run(&plan, &progress);
-    bar.finish_and_clear();
-    finish(&r, &args.out)
-}
-
-fn run_merge(reports: &[PathBuf], out: &Path) -> Result<ExitCode> {
-    let mut merged: Option<campaign::Report> = None;
-    for path in reports {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let r: campaign::Report = serde_json::from_str(&text)
-            .with_context(|| format!("{} is not a campaign report", path.display()))?;
-        match &mut merged {
-            None => merged = Some(r),
-            Some(m) => {
-                anyhow::ensure!(
-                    m.seed == r.seed,
-                    "{} has seed {}, the others {}: shards of different campaigns",
-                    path.display(),
-                    r.seed,
-                    m.seed
-                );
-                anyhow::ensure!(
-                    m.cases_per_class == r.cases_per_class,
-                    "{} ran a different case count",
-                    path.display()
-                );
-                anyhow::ensure!(
-                    !r.shards.iter().any(|s| m.shards.contains(s)),
-                    "{} repeats shard {:?}",
-                    path.display(),
-                    r.shards
-                );
-                m.merge(&r);
-            }
-        }
-    }
-    finish(&merged.expect("clap requires one report"), out)
+/// `--shard K/N`, parsed as the reports record it.
+pub fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
+    campaign::parse_shard_label(s)
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Check { files } => run_check(files),
+        Command::Check { files, threads } => {
+            cmd::threads(*threads).and_then(|n| cmd::check::run(files, n))
+        }
+        Command::Judge {
+            files,
+            t_ulps,
+            report,
+            no_fail,
+            threads,
+        } => cmd::threads(*threads).and_then(|n| {
+            cmd::judge::run(
+                files,
+                rayproof::judge::Options { t_ulps: *t_ulps },
+                report.as_deref(),
+                *no_fail,
+                n,
+            )
+        }),
+        Command::Cases {
+            tests,
+            classes,
+            count,
+            seed,
+            shard,
+            arith,
+            out,
+        } => cmd::cases::run(
+            &cmd::cases::Plan {
+                tests: if tests.is_empty() {
+                    TEST_NAMES.iter().map(|s| s.to_string()).collect()
+                } else {
+                    tests.clone()
+                },
+                classes: classes.clone(),
+                count: *count,
+                seed: *seed,
+                shard: *shard,
+                f64: arith == "f64",
+            },
+            out.as_deref(),
+        ),
         Command::Corpus {
             command:
                 CorpusCommand::Add {
@@ -465,7 +268,7 @@ fn main() -> ExitCode {
                     topic,
                     no_minimise,
                 },
-        } => run_corpus_add(
+        } => cmd::corpus::add(
             files,
             name.as_deref(),
             note.as_deref(),
@@ -474,10 +277,15 @@ fn main() -> ExitCode {
             !no_minimise,
         ),
         Command::Campaign {
-            merge: Some(CampaignCommand::Merge { reports, out }),
+            merge:
+                Some(CampaignCommand::Merge {
+                    reports,
+                    out,
+                    partial,
+                }),
             ..
-        } => run_merge(reports, out),
-        Command::Campaign { merge: None, args } => run_campaign(args),
+        } => cmd::campaign::merge(reports, out, *partial),
+        Command::Campaign { merge: None, args } => cmd::campaign::run(args),
         Command::Render { args } => {
             rayproof::render::cli::run(args).map_err(|e| anyhow::anyhow!("{e}"))
         }

@@ -1,0 +1,55 @@
+//! `rayproof check`: one JSON row per case, in input order, streamed.
+
+use super::{output_failure, stdout, write_row};
+use anyhow::Result;
+use rayproof::stream::{Records, ordered_map, sources};
+use rayproof::{case, check};
+use serde_json::Value;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Checks every case of `paths`; exit status 1 when a line or a file was
+/// in error or an `expect` did not hold.
+pub fn run(paths: &[PathBuf], threads: usize) -> Result<ExitCode> {
+    let srcs = sources(paths);
+    let many = srcs.len() > 1;
+    let records = Records::new(srcs);
+    let out = std::cell::RefCell::new(stdout());
+    let mut failed = false;
+    let result = ordered_map(
+        records,
+        |r: &Records| r.has_buffered(),
+        threads,
+        256,
+        |rec| {
+            let mut row = match &rec.text {
+                Err(e) if rec.line == 0 => serde_json::json!({"error": e}),
+                Err(e) => check::error_line(rec.line, e),
+                Ok(text) => match case::parse_any(text) {
+                    Ok(c) => check::report_any(rec.line, &c),
+                    Err(e) => check::error_line(rec.line, &e),
+                },
+            };
+            if (many || rec.line == 0)
+                && let Some(o) = row.as_object_mut()
+            {
+                o.insert("file".into(), Value::String(rec.file.to_string()));
+            }
+            row
+        },
+        |row| {
+            failed |=
+                row.get("error").is_some() || row.get("expect_ok") == Some(&Value::Bool(false));
+            write_row(&mut *out.borrow_mut(), &row)
+        },
+        || std::io::Write::flush(&mut *out.borrow_mut()),
+    );
+    if let Err(e) = result {
+        return output_failure(e, "standard output");
+    }
+    Ok(if failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}

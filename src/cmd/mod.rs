@@ -1,0 +1,70 @@
+//! The commands of the `rayproof` binary that stream case files:
+//! `check`, `judge`, `cases`, and what they share.
+
+pub mod campaign;
+pub mod cases;
+pub mod check;
+pub mod corpus;
+pub mod judge;
+
+use anyhow::{Context, Result, bail};
+use std::io::{self, Write};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// The exit status when standard output is closed under us (a reader such
+/// as `head` stopped reading): quiet, as the Unix tools' SIGPIPE death is.
+pub const BROKEN_PIPE: u8 = 141;
+
+/// Worker threads for a command: all cores by default; an explicit count
+/// must be at least 1 and at most 8 per core (more only costs).
+pub fn threads(asked: Option<usize>) -> Result<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match asked {
+        None => Ok(cores),
+        Some(0) => bail!("--threads must be at least 1"),
+        Some(n) if n > 8 * cores.max(8) => bail!(
+            "--threads {n} is more than 8 per core on this machine of {cores}: at most {}",
+            8 * cores.max(8)
+        ),
+        Some(n) => Ok(n),
+    }
+}
+
+/// Whether an I/O error means the reader of our output has gone.
+pub fn is_broken_pipe(e: &io::Error) -> bool {
+    e.kind() == io::ErrorKind::BrokenPipe
+}
+
+/// The exit status of an output error: quiet for a broken pipe, else the
+/// error is reported.
+pub fn output_failure(e: io::Error, what: &str) -> Result<ExitCode> {
+    if is_broken_pipe(&e) {
+        Ok(ExitCode::from(BROKEN_PIPE))
+    } else {
+        bail!("writing {what}: {e}")
+    }
+}
+
+/// A buffered standard output that rows are written to.
+pub fn stdout() -> io::BufWriter<io::StdoutLock<'static>> {
+    io::BufWriter::with_capacity(1 << 16, io::stdout().lock())
+}
+
+/// Writes one JSON row and a newline.
+pub fn write_row(out: &mut impl Write, row: &serde_json::Value) -> io::Result<()> {
+    serde_json::to_writer(&mut *out, row)?;
+    out.write_all(b"\n")
+}
+
+/// `dir` exists as a directory (created if need be): checked before any work.
+pub fn ensure_dir(dir: &Path) -> Result<()> {
+    if dir.exists() && !dir.is_dir() {
+        bail!("{} exists and is not a directory", dir.display());
+    }
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let probe = dir.join(".rayproof-write-test");
+    std::fs::write(&probe, b"").with_context(|| format!("{} is not writable", dir.display()))?;
+    let _ = std::fs::remove_file(probe);
+    Ok(())
+}
