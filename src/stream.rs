@@ -84,10 +84,20 @@ fn walk(
     seen_dirs: &mut HashSet<PathBuf>,
 ) {
     let broken = |e: &dyn std::fmt::Display| Source::Broken(p.display().to_string(), e.to_string());
+    let case_file = p.extension().is_some_and(|e| e == "jsonl" || e == "json");
     let meta = match std::fs::metadata(p) {
         Ok(m) => m,
         Err(e) => {
-            out.push(broken(&format!("cannot read {}: {e}", p.display())));
+            // A dangling link or a missing file: one error, once (it may
+            // be named and also found in a folder), if it is a case file
+            // or was named.
+            let key = match (p.parent().map(std::fs::canonicalize), p.file_name()) {
+                (Some(Ok(dir)), Some(name)) => dir.join(name),
+                _ => p.to_path_buf(),
+            };
+            if (named || case_file) && seen_files.insert(key) {
+                out.push(broken(&format!("cannot read {}: {e}", p.display())));
+            }
             return;
         }
     };
@@ -108,7 +118,6 @@ fn walk(
             walk(&e, false, out, seen_files, seen_dirs);
         }
     } else {
-        let case_file = p.extension().is_some_and(|e| e == "jsonl" || e == "json");
         // A file named on the command line is read whatever its name.
         if (named || case_file) && seen_files.insert(real) {
             out.push(Source::File(p.to_path_buf()));
@@ -128,15 +137,19 @@ pub struct Record {
     pub text: Result<String, String>,
 }
 
-/// Reads one line into `buf` (without the newline); `Ok(false)` at end of
-/// input. A line longer than `max` is consumed and reported as `Err`.
+/// Reads one line into `buf` (without its `\n`). `Ok(Ok(true))`: a line;
+/// `Ok(Ok(false))`: end of input; `Ok(Err(n))`: the line is longer than
+/// `max` — reported as soon as `n > max` bytes of it are seen, and the
+/// rest of it is skipped (without being stored) by the next call, which
+/// `skipping` tells. An endless line (`/dev/zero`) thus gives one error
+/// record at once, then is skipped in flat memory.
 fn read_line(
     r: &mut dyn BufRead,
     buf: &mut Vec<u8>,
     max: usize,
+    skipping: &mut bool,
 ) -> io::Result<Result<bool, usize>> {
     buf.clear();
-    let mut too_long = 0usize;
     loop {
         let available = match r.fill_buf() {
             Ok(b) => b,
@@ -144,30 +157,33 @@ fn read_line(
             Err(e) => return Err(e),
         };
         if available.is_empty() {
-            return Ok(if too_long > 0 {
-                Err(too_long)
-            } else {
-                Ok(!buf.is_empty())
-            });
+            *skipping = false;
+            return Ok(Ok(!buf.is_empty()));
         }
         let (chunk, done) = match available.iter().position(|&b| b == b'\n') {
             Some(i) => (&available[..i], Some(i + 1)),
             None => (available, None),
         };
-        if too_long > 0 || buf.len() + chunk.len() > max {
-            too_long += chunk.len();
-            buf.clear();
-        } else {
-            buf.extend_from_slice(chunk);
-        }
         let used = done.unwrap_or(chunk.len());
+        if *skipping {
+            r.consume(used);
+            if done.is_some() {
+                *skipping = false;
+            }
+            continue;
+        }
+        if buf.len() + chunk.len() > max {
+            let seen = buf.len() + chunk.len();
+            buf.clear();
+            buf.shrink_to(max.min(1 << 16));
+            r.consume(used);
+            *skipping = done.is_none();
+            return Ok(Err(seen));
+        }
+        buf.extend_from_slice(chunk);
         r.consume(used);
         if done.is_some() {
-            return Ok(if too_long > 0 {
-                Err(too_long)
-            } else {
-                Ok(true)
-            });
+            return Ok(Ok(true));
         }
     }
 }
@@ -185,6 +201,8 @@ struct Current {
     reader: Reader,
     line: usize,
     buf: Vec<u8>,
+    /// The rest of an overlong line is being skipped.
+    skipping: bool,
 }
 
 /// A buffered source whose buffer can be inspected.
@@ -283,6 +301,7 @@ impl Records {
             reader,
             line: 0,
             buf: Vec::new(),
+            skipping: false,
         };
         // Peek at the first non-blank byte: `[` means one JSON array.
         let starts_array = loop {
@@ -371,7 +390,12 @@ impl Iterator for Records {
             if let Some(cur) = &mut self.current {
                 cur.line += 1;
                 let line = cur.line;
-                match read_line(&mut cur.reader, &mut cur.buf, self.max_line) {
+                match read_line(
+                    &mut cur.reader,
+                    &mut cur.buf,
+                    self.max_line,
+                    &mut cur.skipping,
+                ) {
                     Err(e) => {
                         let name = cur.name.clone();
                         self.current = None;
@@ -390,7 +414,7 @@ impl Iterator for Records {
                             file: cur.name.clone(),
                             line,
                             text: Err(format!(
-                                "line of {len} bytes, longer than the limit of {} bytes",
+                                "line longer than the limit of {} bytes (over {len} seen); skipped",
                                 self.max_line
                             )),
                         });
@@ -539,13 +563,24 @@ mod tests {
         let text = format!("short\n{}\nafter\n", "x".repeat(5000));
         let mut r = Cursor::new(text.into_bytes());
         let mut buf = Vec::new();
-        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Ok(true));
+        let mut skip = false;
+        assert_eq!(
+            read_line(&mut r, &mut buf, 100, &mut skip).unwrap(),
+            Ok(true)
+        );
         assert_eq!(buf, b"short");
-        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Err(5000));
+        let long = read_line(&mut r, &mut buf, 100, &mut skip).unwrap();
+        assert!(matches!(long, Err(n) if n > 100), "{long:?}");
         assert!(buf.capacity() < 5000);
-        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Ok(true));
+        assert_eq!(
+            read_line(&mut r, &mut buf, 100, &mut skip).unwrap(),
+            Ok(true)
+        );
         assert_eq!(buf, b"after");
-        assert_eq!(read_line(&mut r, &mut buf, 100).unwrap(), Ok(false));
+        assert_eq!(
+            read_line(&mut r, &mut buf, 100, &mut skip).unwrap(),
+            Ok(false)
+        );
     }
 
     #[test]

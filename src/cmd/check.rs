@@ -42,7 +42,7 @@ pub fn run(paths: &[PathBuf], threads: usize) -> Result<ExitCode> {
                 row.get("error").is_some() || row.get("expect_ok") == Some(&Value::Bool(false));
             write_row(&mut *out.borrow_mut(), &row)
         },
-        || std::io::Write::flush(&mut *out.borrow_mut()),
+        || super::exit_if_gone(std::io::Write::flush(&mut *out.borrow_mut())),
     );
     if let Err(e) = result {
         return output_failure(e, "standard output");

@@ -47,7 +47,7 @@ pub fn run(
             summary.add(&j);
             write_row(&mut *out.borrow_mut(), &j.row)
         },
-        || std::io::Write::flush(&mut *out.borrow_mut()),
+        || super::exit_if_gone(std::io::Write::flush(&mut *out.borrow_mut())),
     );
     if let Err(e) = result {
         return output_failure(e, "standard output");

@@ -51,10 +51,25 @@ pub fn stdout() -> io::BufWriter<io::StdoutLock<'static>> {
     io::BufWriter::with_capacity(1 << 16, io::stdout().lock())
 }
 
-/// Writes one JSON row and a newline.
+/// Writes one JSON row and a newline. When the reader of standard output
+/// has gone, the process exits at once with [`BROKEN_PIPE`], as a Unix
+/// tool killed by SIGPIPE does: nothing is left to say, and waiting for
+/// more input (a slow pipe) would only hang.
 pub fn write_row(out: &mut impl Write, row: &serde_json::Value) -> io::Result<()> {
-    serde_json::to_writer(&mut *out, row)?;
-    out.write_all(b"\n")
+    exit_if_gone(
+        serde_json::to_writer(&mut *out, row)
+            .map_err(io::Error::from)
+            .and_then(|()| out.write_all(b"\n")),
+    )
+}
+
+/// Passes `r` on, except that a broken pipe exits at once with
+/// [`BROKEN_PIPE`] (see [`write_row`]).
+pub fn exit_if_gone(r: io::Result<()>) -> io::Result<()> {
+    match r {
+        Err(e) if is_broken_pipe(&e) => std::process::exit(i32::from(BROKEN_PIPE)),
+        r => r,
+    }
 }
 
 /// `dir` exists as a directory (created if need be): checked before any work.

@@ -1,0 +1,789 @@
+//! What bad input each command was tried with, in one place: every test
+//! here runs the `rayproof` binary on input a user could give (malformed,
+//! huge, deeply nested, contradictory, or with a closed output) and states
+//! what the command must do instead of crashing: refuse it with an error
+//! that names the offending value, file or line, before doing any work, or
+//! get on with the job. Sections are per command.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+/// A fresh folder under the temp dir, unique to this test and this run.
+fn temp_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rayproof-robust-{}-{test}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn rayproof() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rayproof"))
+}
+
+fn text(bytes: &[u8]) -> String {
+    String::from_utf8_lossy(bytes).into_owned()
+}
+
+/// The process ended by itself with `code` (not by a signal, not by a
+/// panic), and printed no panic message.
+fn assert_exit(out: &Output, code: i32) {
+    let stderr = text(&out.stderr);
+    assert_eq!(
+        out.status.code(),
+        Some(code),
+        "status {:?}\nstdout: {}\nstderr: {stderr}",
+        out.status,
+        text(&out.stdout)
+    );
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!stderr.contains("overflow"), "{stderr}");
+}
+
+/// The command was refused with exit code 2, an error naming every one of
+/// `needles`, and did no work (printed nothing on stdout).
+fn assert_refused(out: &Output, needles: &[&str]) {
+    assert_exit(out, 2);
+    let stderr = text(&out.stderr);
+    assert!(stderr.starts_with("rayproof: "), "{stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "wanted `{needle}` in: {stderr}");
+    }
+    assert_eq!(text(&out.stdout), "", "work was done before the error");
+}
+
+// --- shared by the sections below
+
+/// One ray–triangle case that hits the interior at t = 1.
+const CASE: &str = r#"{"query":"barycentric","ray":{"origin":[0.25,0.5,-1],"dir":[0,0,1]},"triangle":[[0,0,0],[1,0,0],[0,1,0]]}"#;
+
+/// [`CASE`] with a claim.
+fn claim(hit: bool) -> String {
+    format!("{},\"claim\":{{\"hit\":{hit}}}}}", &CASE[..CASE.len() - 1])
+}
+
+/// The JSON rows of an output.
+fn rows(out: &Output) -> Vec<serde_json::Value> {
+    text(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
+        .collect()
+}
+
+/// Runs `rayproof ARGS` with `input` on standard input.
+fn run_with_input(args: &[&str], input: &[u8]) -> Output {
+    use std::io::Write;
+    let mut child = rayproof()
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let input = input.to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = stdin.write_all(&input);
+    });
+    let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    out
+}
+
+/// Kills `pid` if it still runs after `secs`: a hang fails the test
+/// instead of stalling the suite.
+fn watchdog(pid: u32, secs: u64) {
+    std::thread::spawn(move || {
+        std::thread::sleep(std::time::Duration::from_secs(secs));
+        let _ = Command::new("kill").arg("-9").arg(pid.to_string()).status();
+    });
+}
+
+/// Sends one line, then reads one row before sending the next: the
+/// command answers a line as soon as it arrives, not at end of input.
+fn answers_each_line_before_the_next(args: &[&str], lines: &[String], key: &str) {
+    use std::io::{BufRead, BufReader, Write};
+    let mut child = rayproof()
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    watchdog(child.id(), 120);
+    let mut stdin = child.stdin.take().unwrap();
+    let mut stdout = BufReader::new(child.stdout.take().unwrap());
+    for (i, l) in lines.iter().enumerate() {
+        writeln!(stdin, "{l}").unwrap();
+        stdin.flush().unwrap();
+        let mut row = String::new();
+        stdout.read_line(&mut row).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&row)
+            .unwrap_or_else(|e| panic!("row {i} before the next line was sent: {e}: {row:?}"));
+        assert_eq!(v["line"], i + 1, "{row}");
+        assert!(v.get(key).is_some(), "{row}");
+    }
+    drop(stdin);
+    let status = child.wait().unwrap();
+    assert!(
+        status.code().is_some(),
+        "killed by the watchdog: no answer before the next line"
+    );
+}
+
+// --- check
+
+#[test]
+fn check_gives_a_non_utf8_line_mid_file_one_error_row_and_goes_on_to_the_next_file() {
+    let dir = temp_dir("check-utf8");
+    let a = dir.join("a.jsonl");
+    let mut bytes = format!("{CASE}\n").into_bytes();
+    bytes.extend_from_slice(b"{\"query\": \"slab\xff\xfe\"}\n");
+    bytes.extend_from_slice(format!("{CASE}\n").as_bytes());
+    std::fs::write(&a, bytes).unwrap();
+    let b = dir.join("b.jsonl");
+    std::fs::write(&b, format!("{CASE}\n")).unwrap();
+    let out = rayproof().arg("check").arg(&a).arg(&b).output().unwrap();
+    assert_exit(&out, 1);
+    let r = rows(&out);
+    assert_eq!(r.len(), 4, "{r:?}");
+    assert_eq!(r[0]["exact"]["hit"], true);
+    assert_eq!(r[1]["line"], 2);
+    assert!(
+        r[1]["error"].as_str().unwrap().contains("UTF-8"),
+        "{}",
+        r[1]
+    );
+    assert_eq!(r[2]["line"], 3);
+    assert_eq!(r[2]["exact"]["hit"], true);
+    assert_eq!(r[3]["file"], b.display().to_string());
+    assert_eq!(r[3]["exact"]["hit"], true);
+}
+
+#[test]
+fn check_gives_a_broken_symlink_and_a_missing_file_one_row_each_and_goes_on() {
+    let dir = temp_dir("check-broken");
+    let good = dir.join("good.jsonl");
+    std::fs::write(&good, format!("{CASE}\n")).unwrap();
+    let link = dir.join("dangling.jsonl");
+    std::os::unix::fs::symlink(dir.join("nowhere"), &link).unwrap();
+    let missing = dir.join("missing.jsonl");
+    let out = rayproof()
+        .arg("check")
+        .arg(&link)
+        .arg(&missing)
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_exit(&out, 1);
+    let r = rows(&out);
+    let errors: Vec<&serde_json::Value> = r.iter().filter(|v| v.get("error").is_some()).collect();
+    // The dangling link is named once as given; walking the folder finds
+    // it again as the same path and does not repeat it.
+    assert_eq!(errors.len(), 2, "{r:?}");
+    assert_eq!(errors[0]["file"], link.display().to_string());
+    assert_eq!(errors[1]["file"], missing.display().to_string());
+    let decided: Vec<_> = r.iter().filter(|v| v.get("exact").is_some()).collect();
+    assert_eq!(
+        decided.len(),
+        1,
+        "the good file after them is checked: {r:?}"
+    );
+    assert_eq!(decided[0]["file"], good.display().to_string());
+}
+
+#[test]
+fn check_walks_a_symlink_loop_once_per_real_file_in_sorted_order() {
+    let dir = temp_dir("check-loop");
+    let sub = dir.join("sub");
+    std::fs::create_dir_all(&sub).unwrap();
+    std::fs::write(dir.join("b.jsonl"), format!("{CASE}\n")).unwrap();
+    std::fs::write(sub.join("a.jsonl"), format!("{CASE}\n{CASE}\n")).unwrap();
+    std::os::unix::fs::symlink(".", dir.join("loop")).unwrap();
+    std::os::unix::fs::symlink("..", sub.join("up")).unwrap();
+    let out = rayproof().arg("check").arg(&dir).output().unwrap();
+    assert_exit(&out, 0);
+    let files: Vec<String> = rows(&out)
+        .iter()
+        .map(|v| v["file"].as_str().unwrap().to_string())
+        .collect();
+    assert_eq!(
+        files,
+        vec![
+            dir.join("b.jsonl").display().to_string(),
+            sub.join("a.jsonl").display().to_string(),
+            sub.join("a.jsonl").display().to_string(),
+        ]
+    );
+}
+
+/// Peak resident memory of a running process, in KiB (Linux).
+fn peak_kib(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn check_streams_a_gigabyte_in_bounded_memory_with_an_overlong_line_as_one_error_row() {
+    use std::io::{BufRead, BufReader, Write};
+    const GIB: usize = 1 << 30;
+    let mut child = rayproof()
+        .args(["check", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let pid = child.id();
+    watchdog(pid, 900);
+    let mut stdin = child.stdin.take().unwrap();
+    // 64 KiB comment lines (skipped without a row), a case every 1024
+    // lines, and one 4 MiB line (over the 1 MiB limit) half way.
+    let comment = format!("#{}\n", "x".repeat((1 << 16) - 2));
+    let writer = std::thread::spawn(move || {
+        let mut sent = 0usize;
+        let mut lines = 0usize;
+        let mut cases = 0usize;
+        while sent < GIB {
+            if lines.is_multiple_of(1024) {
+                writeln!(stdin, "{CASE}").unwrap();
+                cases += 1;
+            }
+            if lines == 8192 {
+                stdin.write_all(&vec![b'7'; 4 << 20]).unwrap();
+                stdin.write_all(b"\n").unwrap();
+                sent += 4 << 20;
+                lines += 1;
+            }
+            stdin.write_all(comment.as_bytes()).unwrap();
+            sent += comment.len();
+            lines += 1;
+        }
+        stdin.flush().unwrap();
+        // Still running (it waits for the end of input): its peak so far.
+        let peak = peak_kib(pid);
+        drop(stdin);
+        (cases, peak)
+    });
+    let mut decided = 0;
+    let mut errors = Vec::new();
+    for line in BufReader::new(child.stdout.take().unwrap()).lines() {
+        let v: serde_json::Value = serde_json::from_str(&line.unwrap()).unwrap();
+        if v.get("error").is_some() {
+            errors.push(v);
+        } else {
+            assert_eq!(v["exact"]["hit"], true);
+            decided += 1;
+        }
+    }
+    let (cases, peak) = writer.join().unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(
+        status.code(),
+        Some(1),
+        "the overlong line makes the exit code 1"
+    );
+    assert_eq!(decided, cases);
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(
+        errors[0]["error"]
+            .as_str()
+            .unwrap()
+            .contains("longer than the limit")
+    );
+    assert!(
+        peak < 64 * 1024,
+        "peak memory {peak} KiB for a 1 GiB stream: not flat in the input size"
+    );
+}
+
+#[test]
+fn check_answers_each_line_of_a_pipe_before_the_next_arrives() {
+    answers_each_line_before_the_next(
+        &["check", "-"],
+        &[CASE.to_string(), CASE.to_string()],
+        "exact",
+    );
+}
+
+#[test]
+fn check_exits_quietly_when_its_reader_goes_away() {
+    // `check - | head -1` with more input still to come: exit 141 (as a
+    // tool killed by SIGPIPE), no panic, no hang.
+    use std::io::{BufRead, BufReader, Write};
+    let mut child = rayproof()
+        .args(["check", "-"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    watchdog(child.id(), 120);
+    let mut stdin = child.stdin.take().unwrap();
+    writeln!(stdin, "{CASE}").unwrap();
+    stdin.flush().unwrap();
+    let mut stdout = BufReader::new(child.stdout.take().unwrap());
+    let mut first = String::new();
+    stdout.read_line(&mut first).unwrap();
+    assert!(first.contains("\"exact\""), "{first}");
+    drop(stdout);
+    // More lines after the reader has gone; stdin stays open.
+    let _ = writeln!(stdin, "{CASE}");
+    let _ = stdin.flush();
+    let out = child.wait_with_output().unwrap();
+    assert_exit(&out, 141);
+    drop(stdin);
+}
+
+#[test]
+fn check_treats_bad_numbers_keys_and_expects_as_error_rows() {
+    let with = |extra: &str| format!("{},{extra}}}", &CASE[..CASE.len() - 1]);
+    let lines = [
+        // A hex float with a huge exponent and a decimal far below the
+        // smallest subnormal read alike: correctly rounded (to 0).
+        CASE.replace("[0.25,0.5,-1]", r#"["0x1p-100000",0.5,-1]"#),
+        CASE.replace("[0.25,0.5,-1]", "[1e-100001,0.5,-1]"),
+        // Out of range either way: the same error.
+        CASE.replace("[0.25,0.5,-1]", r#"["0x1p100000",0.5,-1]"#),
+        CASE.replace("[0.25,0.5,-1]", "[1e100001,0.5,-1]"),
+        // A sign inside `bits:`.
+        CASE.replace("[0.25,0.5,-1]", r#"["bits:+3f800000",0.5,-1]"#),
+        // A key given twice.
+        with(r#""query":"plucker""#),
+        // An expect with no known field, and one with a misspelt field.
+        with(r#""expect":{}"#),
+        with(r#""expect":{"hitt":true}"#),
+    ];
+    let mut input = "\u{feff}".to_string(); // a BOM starts the stream: skipped
+    for l in &lines {
+        input.push_str(l);
+        input.push('\n');
+    }
+    let out = run_with_input(&["check", "-"], input.as_bytes());
+    assert_exit(&out, 1);
+    let r = rows(&out);
+    assert_eq!(r.len(), lines.len(), "{r:?}");
+    assert_eq!(
+        r[0]["exact"], r[1]["exact"],
+        "hex and decimal underflow alike"
+    );
+    assert!(r[0].get("error").is_none(), "{}", r[0]);
+    let e2 = r[2]["error"].as_str().unwrap();
+    let e3 = r[3]["error"].as_str().unwrap();
+    assert!(
+        e2.contains("out of range") && e3.contains("out of range"),
+        "{e2} / {e3}"
+    );
+    for (i, what) in [(4, "bits:"), (5, "twice"), (6, "expect"), (7, "hitt")] {
+        let e = r[i]["error"]
+            .as_str()
+            .unwrap_or_else(|| panic!("row {i}: {}", r[i]));
+        assert!(e.contains(what), "row {i}: {e}");
+    }
+}
+
+#[test]
+fn check_and_judge_refuse_absurd_thread_counts() {
+    for cmd in ["check", "judge"] {
+        let out = rayproof()
+            .args([cmd, "--threads", "10000", "-"])
+            .output()
+            .unwrap();
+        assert_refused(&out, &["--threads 10000"]);
+        let out = rayproof()
+            .args([cmd, "--threads", "0", "-"])
+            .output()
+            .unwrap();
+        assert_refused(&out, &["--threads"]);
+    }
+}
+
+// --- judge
+
+#[test]
+fn judge_answers_each_claim_of_a_pipe_before_the_next_arrives() {
+    answers_each_line_before_the_next(&["judge", "-"], &[claim(true), claim(false)], "verdict");
+}
+
+#[test]
+fn judge_gives_bad_lines_error_rows_and_goes_on() {
+    let input = format!(
+        "{}\n{}\nnot json\n{}\n",
+        claim(true),
+        claim(true).replace("\"hit\":true", "\"hit\":true,\"tt\":1"),
+        claim(false)
+    );
+    let out = run_with_input(&["judge", "-"], input.as_bytes());
+    assert_exit(&out, 1);
+    let r = rows(&out);
+    assert_eq!(r.len(), 4);
+    assert_eq!(r[0]["verdict"], "correct");
+    assert!(r[1]["error"].as_str().unwrap().contains("tt"), "{}", r[1]);
+    assert!(r[2].get("error").is_some());
+    assert_eq!(r[3]["verdict"], "false_miss");
+    let out = run_with_input(&["judge", "--no-fail", "-"], input.as_bytes());
+    assert_exit(&out, 0);
+}
+
+#[test]
+fn judge_checks_its_report_folder_before_reading_a_claim() {
+    let dir = temp_dir("judge-report");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "").unwrap();
+    let out = run_with_input(
+        &["judge", "--report", file.to_str().unwrap(), "-"],
+        claim(true).as_bytes(),
+    );
+    assert_refused(&out, &["not a directory"]);
+}
+
+// --- cases
+
+#[test]
+fn cases_refuses_bad_plans_and_paths_before_writing() {
+    let dir = temp_dir("cases");
+    for (args, needle) in [
+        (vec!["--count", "0"], "--count"),
+        (vec!["--tests", "slabb"], "slabb"),
+        (vec!["--classes", "nope"], "nope"),
+        (vec!["--shard", "3/2"], "3/2"),
+        (vec!["--shard", " 1/2"], "1/2"),
+    ] {
+        let out = rayproof().arg("cases").args(&args).output().unwrap();
+        assert_exit(&out, 2);
+        assert!(
+            text(&out.stderr).contains(needle),
+            "{args:?}: {}",
+            text(&out.stderr)
+        );
+    }
+    let target = dir.join("no/such/dir/cases.jsonl");
+    let out = rayproof()
+        .args(["cases", "--out"])
+        .arg(&target)
+        .output()
+        .unwrap();
+    assert_refused(&out, &["not a directory"]);
+}
+
+// --- campaign
+
+/// A small campaign shard into `dir/name`; its report.
+fn shard(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
+    let out = dir.join(name);
+    let o = rayproof()
+        .args([
+            "campaign",
+            "--tests",
+            "slab,barycentric",
+            "--classes",
+            "random,mesh_edge",
+            "--cases",
+            "20",
+            "--out",
+        ])
+        .arg(&out)
+        .args(args)
+        .output()
+        .unwrap();
+    assert_exit(&o, 0);
+    out.join("report.json")
+}
+
+fn merge(dir: &Path, reports: &[&Path], extra: &[&str]) -> Output {
+    rayproof()
+        .args(["campaign", "merge", "--out"])
+        .arg(dir.join("merged"))
+        .args(reports)
+        .args(extra)
+        .output()
+        .unwrap()
+}
+
+/// `report` with `edit` applied to its JSON, written beside it.
+fn tampered(report: &Path, name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
+    edit(&mut v);
+    let path = report.with_file_name(name);
+    std::fs::write(&path, v.to_string()).unwrap();
+    path
+}
+
+#[test]
+fn campaign_merge_refuses_overlapping_missing_and_foreign_shards() {
+    let dir = temp_dir("merge");
+    let whole = shard(&dir, "whole", &[]);
+    let half0 = shard(&dir, "h0", &["--shard", "0/2"]);
+    let half1 = shard(&dir, "h1", &["--shard", "1/2"]);
+    let quarter0 = shard(&dir, "q0", &["--shard", "0/4"]);
+    let other_tests = {
+        let out = dir.join("other");
+        let o = rayproof()
+            .args([
+                "campaign",
+                "--tests",
+                "slab",
+                "--classes",
+                "random",
+                "--cases",
+                "20",
+                "--shard",
+                "1/2",
+                "--out",
+            ])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_exit(&o, 0);
+        out.join("report.json")
+    };
+    let other_seed = shard(&dir, "seed", &["--shard", "1/2", "--seed", "9"]);
+    // The good merge: two halves give the whole.
+    let good = merge(&dir, &[&half0, &half1], &[]);
+    assert_exit(&good, 0);
+    let merged: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("merged/report.json")).unwrap())
+            .unwrap();
+    let whole_v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&whole).unwrap()).unwrap();
+    assert_eq!(merged["cells"], whole_v["cells"]);
+    for (reports, needle) in [
+        (vec![&whole, &half1], "shard counts"),
+        (vec![&half0, &quarter0], "shard counts"),
+        (vec![&half0], "shards missing: 1/2"),
+        (vec![&half0, &half0], "in both"),
+        (vec![&half0, &other_tests], "different tests"),
+        (vec![&half0, &other_seed], "different seeds"),
+    ] {
+        let paths: Vec<&Path> = reports.iter().map(|p| p.as_path()).collect();
+        let out = merge(&dir, &paths, &[]);
+        assert_refused(&out, &[needle]);
+    }
+}
+
+#[test]
+fn campaign_merge_refuses_tampered_reports() {
+    let dir = temp_dir("tamper");
+    let half0 = shard(&dir, "h0", &["--shard", "0/2"]);
+    let half1 = shard(&dir, "h1", &["--shard", "1/2"]);
+    let first_cell = |v: &mut serde_json::Value| -> String {
+        v["cells"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .next()
+            .unwrap()
+            .clone()
+    };
+    type Edit = Box<dyn Fn(&mut serde_json::Value)>;
+    let edits: Vec<(&str, Edit, &str)> = vec![
+        (
+            "wrap.json",
+            Box::new(move |v| {
+                let k = first_cell(v);
+                v["cells"][&k]["cases"] = u64::MAX.into();
+            }),
+            "cases",
+        ),
+        (
+            "over.json",
+            Box::new(move |v| {
+                let k = first_cell(v);
+                v["cells"][&k]["false_hit"] = 500.into();
+            }),
+            "cases",
+        ),
+        (
+            "nine.json",
+            Box::new(|v| v["shards"] = serde_json::json!(["9/2"])),
+            "9/2",
+        ),
+        (
+            "empty.json",
+            Box::new(|v| v["shards"] = serde_json::json!([])),
+            "no shard",
+        ),
+        (
+            "space.json",
+            Box::new(|v| v["shards"] = serde_json::json!([" 1/2"])),
+            "\" 1/2\"",
+        ),
+        (
+            "runs.json",
+            Box::new(|v| {
+                let k = v["cases_run"]
+                    .as_object()
+                    .unwrap()
+                    .keys()
+                    .next()
+                    .unwrap()
+                    .clone();
+                v["cases_run"][&k] = 1_000_000_000u64.into();
+            }),
+            "ran 1000000000 cases",
+        ),
+    ];
+    for (name, edit, needle) in edits {
+        let bad = tampered(&half1, name, edit);
+        let out = merge(&dir, &[&half0, &bad], &[]);
+        assert_refused(&out, &[needle]);
+    }
+}
+
+#[test]
+fn campaign_merge_refuses_time_truncated_shards_unless_partial_and_then_labels_them() {
+    let dir = temp_dir("truncated");
+    let mut reports = Vec::new();
+    for k in 0..2 {
+        let out = dir.join(format!("t{k}"));
+        let o = rayproof()
+            .args([
+                "campaign",
+                "--tests",
+                "slab",
+                "--classes",
+                "random",
+                "--cases",
+                "1000000000",
+                "--time",
+                "1",
+            ])
+            .args(["--shard", &format!("{k}/2"), "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_exit(&o, 0);
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
+                .unwrap();
+        assert_eq!(v["truncated"], true);
+        let ran = v["cases_run"]["slab/random"].as_u64().unwrap();
+        assert!(ran > 0 && ran < 500_000_000, "records what ran: {ran}");
+        assert!(text(&o.stdout).contains("Partial report"));
+        reports.push(out.join("report.json"));
+    }
+    let paths: Vec<&Path> = reports.iter().map(|p| p.as_path()).collect();
+    assert_refused(&merge(&dir, &paths, &[]), &["--time", "--partial"]);
+    let out = merge(&dir, &paths, &["--partial"]);
+    assert_exit(&out, 0);
+    assert!(
+        text(&out.stdout).contains("Partial report"),
+        "{}",
+        text(&out.stdout)
+    );
+}
+
+#[test]
+fn campaign_checks_its_output_folder_before_any_work() {
+    let dir = temp_dir("campaign-out");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "").unwrap();
+    let child = rayproof()
+        .args(["campaign", "--cases", "1000000000", "--out"])
+        .arg(&file)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    watchdog(child.id(), 120);
+    let out = child.wait_with_output().unwrap();
+    assert_refused(&out, &["not a directory"]);
+}
+
+#[test]
+fn campaign_survives_a_closed_or_full_stdout() {
+    // `--list-classes | true`: the reader is gone before we write.
+    let mut child = rayproof()
+        .args(["campaign", "--list-classes"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        matches!(out.status.code(), Some(0 | 141)),
+        "{:?}",
+        out.status
+    );
+    assert!(!text(&out.stderr).contains("panicked"));
+    // `> /dev/full`: the report is written first, then the error is named.
+    let dir = temp_dir("campaign-full");
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = rayproof()
+        .args([
+            "campaign",
+            "--tests",
+            "slab",
+            "--classes",
+            "random",
+            "--cases",
+            "5",
+            "--out",
+        ])
+        .arg(dir.join("out"))
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_exit(&out, 2);
+    assert!(
+        text(&out.stderr).contains("writing standard output"),
+        "{}",
+        text(&out.stderr)
+    );
+    assert!(dir.join("out/report.json").exists(), "the report was lost");
+}
+
+// --- corpus
+
+#[test]
+fn corpus_add_checks_the_whole_batch_before_writing_anything() {
+    let dir = temp_dir("corpus");
+    let corpus = dir.join("corpus");
+    let named = |n: &str| format!("{},\"name\":\"{n}\"}}", &CASE[..CASE.len() - 1]);
+    let add = |input: String, extra: &[&str]| {
+        run_with_input(
+            &[
+                &[
+                    "corpus",
+                    "add",
+                    "--no-minimise",
+                    "--dir",
+                    corpus.to_str().unwrap(),
+                ],
+                extra,
+                &["-"],
+            ]
+            .concat(),
+            input.as_bytes(),
+        )
+    };
+    assert_exit(&add(named("taken"), &[]), 0);
+    let file = corpus.join("barycentric/added.jsonl");
+    let before = std::fs::read_to_string(&file).unwrap();
+    let batch = format!(
+        "{}\n{}\n{}\n",
+        named("first"),
+        named("taken"),
+        named("third")
+    );
+    let out = add(batch, &[]);
+    assert_refused(&out, &["taken", "nothing was added"]);
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        before,
+        "a refused batch wrote"
+    );
+    let fixed = format!("{}\n{}\n", named("first"), named("third"));
+    assert_exit(&add(fixed, &[]), 0);
+    assert_eq!(std::fs::read_to_string(&file).unwrap().lines().count(), 3);
+    for topic in ["../../x", "/abs", ".hidden", ""] {
+        let out = add(named("new"), &["--topic", topic]);
+        assert_refused(&out, &["--topic"]);
+    }
+    assert!(!dir.join("x.jsonl").exists());
+}
