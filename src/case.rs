@@ -28,9 +28,11 @@
 
 use crate::arith::{Real, Vec2Like, Vec3Like};
 use crate::geom::{AabbOf, GeomError, IntervalOf, Polygon2Of, Polygon3Of, RayOf, TriangleOf};
+use crate::json::{self, Raw};
 use crate::query::{Conventions, Cull, PointInputOf, Tie, TriangleInputOf, ray_polygon, slab};
 use crate::{Query, Query64, QueryOf};
 use serde_json::{Map, Number, Value};
+use std::borrow::Cow;
 use std::str::FromStr;
 use thiserror::Error;
 
@@ -179,7 +181,7 @@ const QUERY_FIELDS: [&str; 12] = [
     "tie",
 ];
 
-fn abbreviate(v: &Value) -> String {
+fn abbreviate(v: &Raw) -> String {
     let s = v.to_string();
     if s.chars().count() > 40 {
         format!("{}…", s.chars().take(40).collect::<String>())
@@ -188,7 +190,7 @@ fn abbreviate(v: &Value) -> String {
     }
 }
 
-fn shape(field: &str, expected: &str, found: &Value) -> CaseError {
+fn shape(field: &str, expected: &str, found: &Raw) -> CaseError {
     CaseError::Shape {
         field: field.to_string(),
         expected: expected.to_string(),
@@ -204,20 +206,30 @@ pub fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
 /// Reads one coordinate of precision `F`: a JSON number (correctly rounded
 /// from its decimal text), a hex-float string or a `bits:` string.
 pub fn parse_num<F: Real>(field: &str, v: &Value) -> Result<F, CaseError> {
+    num_at::<F>(&|| field.to_string(), &Raw::from_value(v))
+}
+
+/// [`parse_num`] on a [`Raw`] value.
+pub fn parse_num_raw<F: Real>(field: &str, v: &Raw) -> Result<F, CaseError> {
+    num_at::<F>(&|| field.to_string(), v)
+}
+
+/// [`parse_num`] on a [`Raw`] value; the field's name is made only for an
+/// error.
+fn num_at<F: Real>(field: &dyn Fn() -> String, v: &Raw) -> Result<F, CaseError> {
     let bad = |text: &str, reason: &str| CaseError::Number {
-        field: field.to_string(),
+        field: field(),
         text: text.to_string(),
         precision: F::NAME,
         reason: reason.to_string(),
     };
-    let x: F = match v {
-        // With serde_json's arbitrary_precision the number keeps its text.
-        Value::Number(n) => {
-            let text = n.to_string();
-            parse_decimal::<F>(&text).ok_or_else(|| bad(&text, "not a decimal number"))?
-        }
-        Value::String(s) => {
-            if let Some(hex) = s.strip_prefix("bits:") {
+    let (x, text): (F, &str) = match v {
+        Raw::Num(text) => (
+            parse_decimal::<F>(text).ok_or_else(|| bad(text, "not a decimal number"))?,
+            text,
+        ),
+        Raw::Str(s) => {
+            let x = if let Some(hex) = s.strip_prefix("bits:") {
                 parse_bits::<F>(hex).ok_or_else(|| {
                     bad(
                         s,
@@ -235,19 +247,16 @@ pub fn parse_num<F: Real>(field: &str, v: &Value) -> Result<F, CaseError> {
                         "not a hex float such as \"0x1.8p-3\" nor \"bits:0x3e400000\"",
                     )
                 })?
-            }
+            };
+            (x, s)
         }
-        other => return Err(shape(field, "a number or a hex-float string", other)),
+        other => return Err(shape(&field(), "a number or a hex-float string", other)),
     };
     if x.is_finite() {
         Ok(x)
     } else {
-        let text = match v {
-            Value::String(s) => s.clone(),
-            other => other.to_string(),
-        };
         Err(bad(
-            &text,
+            text,
             if x.is_nan() {
                 "NaN"
             } else {
@@ -426,16 +435,26 @@ fn round_scaled<F: Real>(m: u64, sticky: bool, e: i64) -> F {
     F::from_f64((kept as f64) * crate::arith::wide::pow2(q as i32))
 }
 
-fn get<'a>(obj: &'a Map<String, Value>, field: &str) -> Result<&'a Value, CaseError> {
-    obj.get(field)
-        .ok_or_else(|| CaseError::Missing(field.to_string()))
+/// The fields of a JSON object, as [`json::parse`] reads them.
+type Obj<'a> = [(Cow<'a, str>, Raw<'a>)];
+
+fn lookup<'r, 'a>(obj: &'r Obj<'a>, field: &str) -> Option<&'r Raw<'a>> {
+    obj.iter().find(|(k, _)| k == field).map(|(_, v)| v)
 }
 
-fn array<'a>(field: &str, v: &'a Value, len: Option<usize>) -> Result<&'a Vec<Value>, CaseError> {
+fn get<'r, 'a>(obj: &'r Obj<'a>, field: &str) -> Result<&'r Raw<'a>, CaseError> {
+    lookup(obj, field).ok_or_else(|| CaseError::Missing(field.to_string()))
+}
+
+fn array<'r, 'a>(
+    field: &dyn Fn() -> String,
+    v: &'r Raw<'a>,
+    len: Option<usize>,
+) -> Result<&'r [Raw<'a>], CaseError> {
     match v {
-        Value::Array(a) if len.is_none_or(|n| a.len() == n) => Ok(a),
+        Raw::Arr(a) if len.is_none_or(|n| a.len() == n) => Ok(a),
         other => Err(shape(
-            field,
+            &field(),
             &len.map_or("an array".to_string(), |n| {
                 format!("an array of {n} numbers")
             }),
@@ -444,75 +463,79 @@ fn array<'a>(field: &str, v: &'a Value, len: Option<usize>) -> Result<&'a Vec<Va
     }
 }
 
-fn vec3<F: Real>(field: &str, v: &Value) -> Result<F::V3, CaseError> {
+fn vec3<F: Real>(field: &dyn Fn() -> String, v: &Raw) -> Result<F::V3, CaseError> {
     let a = array(field, v, Some(3))?;
     Ok(F::V3::new(
-        parse_num::<F>(&format!("{field}[0]"), &a[0])?,
-        parse_num::<F>(&format!("{field}[1]"), &a[1])?,
-        parse_num::<F>(&format!("{field}[2]"), &a[2])?,
+        num_at::<F>(&|| format!("{}[0]", field()), &a[0])?,
+        num_at::<F>(&|| format!("{}[1]", field()), &a[1])?,
+        num_at::<F>(&|| format!("{}[2]", field()), &a[2])?,
     ))
 }
 
-fn vec2<F: Real>(field: &str, v: &Value) -> Result<F::V2, CaseError> {
+fn vec2<F: Real>(field: &dyn Fn() -> String, v: &Raw) -> Result<F::V2, CaseError> {
     let a = array(field, v, Some(2))?;
     Ok(F::V2::new(
-        parse_num::<F>(&format!("{field}[0]"), &a[0])?,
-        parse_num::<F>(&format!("{field}[1]"), &a[1])?,
+        num_at::<F>(&|| format!("{}[0]", field()), &a[0])?,
+        num_at::<F>(&|| format!("{}[1]", field()), &a[1])?,
     ))
 }
 
-fn ray<F: Real>(obj: &Map<String, Value>) -> Result<RayOf<F>, CaseError> {
-    let r = get(obj, "ray")?;
-    let r = r
-        .as_object()
-        .ok_or_else(|| shape("ray", "an object {\"origin\", \"dir\"}", r))?;
+/// A fixed field name, for [`vec3`] and [`vec2`].
+fn named(name: &'static str) -> impl Fn() -> String {
+    move || name.to_string()
+}
+
+fn object<'r, 'a>(field: &str, v: &'r Raw<'a>, expected: &str) -> Result<&'r Obj<'a>, CaseError> {
+    v.as_object().ok_or_else(|| shape(field, expected, v))
+}
+
+fn ray<F: Real>(obj: &Obj) -> Result<RayOf<F>, CaseError> {
+    let r = object("ray", get(obj, "ray")?, "an object {\"origin\", \"dir\"}")?;
     let origin = vec3::<F>(
-        "ray.origin",
+        &named("ray.origin"),
         get(r, "origin").map_err(|_| CaseError::Missing("ray.origin".into()))?,
     )?;
     let dir = vec3::<F>(
-        "ray.dir",
+        &named("ray.dir"),
         get(r, "dir").map_err(|_| CaseError::Missing("ray.dir".into()))?,
     )?;
     Ok(RayOf::new(origin, dir)?)
 }
 
-fn interval<F: Real>(obj: &Map<String, Value>) -> Result<IntervalOf<F>, CaseError> {
-    let tmin = obj
-        .get("tmin")
-        .map(|v| parse_num::<F>("tmin", v))
+fn interval<F: Real>(obj: &Obj) -> Result<IntervalOf<F>, CaseError> {
+    let tmin = lookup(obj, "tmin")
+        .map(|v| num_at::<F>(&named("tmin"), v))
         .transpose()?
         .unwrap_or(F::ZERO);
-    let tmax = obj
-        .get("tmax")
-        .map(|v| parse_num::<F>("tmax", v))
+    let tmax = lookup(obj, "tmax")
+        .map(|v| num_at::<F>(&named("tmax"), v))
         .transpose()?
         .unwrap_or(F::INFINITY);
     Ok(IntervalOf::new(tmin, tmax)?)
 }
 
-fn polygon2<F: Real>(obj: &Map<String, Value>) -> Result<Polygon2Of<F>, CaseError> {
-    let a = array("polygon", get(obj, "polygon")?, None)?;
+fn polygon2<F: Real>(obj: &Obj) -> Result<Polygon2Of<F>, CaseError> {
+    let a = array(&named("polygon"), get(obj, "polygon")?, None)?;
     let v = a
         .iter()
         .enumerate()
-        .map(|(i, p)| vec2::<F>(&format!("polygon[{i}]"), p))
+        .map(|(i, p)| vec2::<F>(&|| format!("polygon[{i}]"), p))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Polygon2Of::new(v)?)
 }
 
-fn polygon3<F: Real>(obj: &Map<String, Value>) -> Result<Polygon3Of<F>, CaseError> {
-    let a = array("polygon", get(obj, "polygon")?, None)?;
+fn polygon3<F: Real>(obj: &Obj) -> Result<Polygon3Of<F>, CaseError> {
+    let a = array(&named("polygon"), get(obj, "polygon")?, None)?;
     let v = a
         .iter()
         .enumerate()
-        .map(|(i, p)| vec3::<F>(&format!("polygon[{i}]"), p))
+        .map(|(i, p)| vec3::<F>(&|| format!("polygon[{i}]"), p))
         .collect::<Result<Vec<_>, _>>()?;
     Ok(Polygon3Of::new(v)?)
 }
 
-fn triangle<F: Real>(obj: &Map<String, Value>) -> Result<TriangleOf<F>, CaseError> {
-    let a = array("triangle", get(obj, "triangle")?, Some(3)).map_err(|e| match e {
+fn triangle<F: Real>(obj: &Obj) -> Result<TriangleOf<F>, CaseError> {
+    let a = array(&named("triangle"), get(obj, "triangle")?, Some(3)).map_err(|e| match e {
         CaseError::Shape { field, found, .. } => CaseError::Shape {
             field,
             expected: "an array of 3 vertices".into(),
@@ -521,20 +544,20 @@ fn triangle<F: Real>(obj: &Map<String, Value>) -> Result<TriangleOf<F>, CaseErro
         e => e,
     })?;
     Ok(TriangleOf::new(
-        vec3::<F>("triangle[0]", &a[0])?,
-        vec3::<F>("triangle[1]", &a[1])?,
-        vec3::<F>("triangle[2]", &a[2])?,
+        vec3::<F>(&named("triangle[0]"), &a[0])?,
+        vec3::<F>(&named("triangle[1]"), &a[1])?,
+        vec3::<F>(&named("triangle[2]"), &a[2])?,
     )?)
 }
 
-fn point_input<F: Real>(obj: &Map<String, Value>) -> Result<PointInputOf<F>, CaseError> {
+fn point_input<F: Real>(obj: &Obj) -> Result<PointInputOf<F>, CaseError> {
     Ok(PointInputOf::new(
-        vec2::<F>("point", get(obj, "point")?)?,
+        vec2::<F>(&named("point"), get(obj, "point")?)?,
         polygon2(obj)?,
     )?)
 }
 
-fn triangle_input<F: Real>(obj: &Map<String, Value>) -> Result<TriangleInputOf<F>, CaseError> {
+fn triangle_input<F: Real>(obj: &Obj) -> Result<TriangleInputOf<F>, CaseError> {
     Ok(TriangleInputOf {
         ray: ray(obj)?,
         interval: interval(obj)?,
@@ -542,19 +565,16 @@ fn triangle_input<F: Real>(obj: &Map<String, Value>) -> Result<TriangleInputOf<F
     })
 }
 
-fn query_of<F: Real>(obj: &Map<String, Value>, kind: &str) -> Result<QueryOf<F>, CaseError> {
+fn query_of<F: Real>(obj: &Obj, kind: &str) -> Result<QueryOf<F>, CaseError> {
     Ok(match kind {
         "slab" => {
-            let b = get(obj, "box")?;
-            let bo = b
-                .as_object()
-                .ok_or_else(|| shape("box", "an object {\"min\", \"max\"}", b))?;
+            let bo = object("box", get(obj, "box")?, "an object {\"min\", \"max\"}")?;
             let min = vec3::<F>(
-                "box.min",
+                &named("box.min"),
                 get(bo, "min").map_err(|_| CaseError::Missing("box.min".into()))?,
             )?;
             let max = vec3::<F>(
-                "box.max",
+                &named("box.max"),
                 get(bo, "max").map_err(|_| CaseError::Missing("box.max".into()))?,
             )?;
             QueryOf::Slab(slab::InputOf {
@@ -568,10 +588,10 @@ fn query_of<F: Real>(obj: &Map<String, Value>, kind: &str) -> Result<QueryOf<F>,
         "barycentric" => QueryOf::Barycentric(triangle_input(obj)?),
         "plucker" => QueryOf::Plucker(triangle_input(obj)?),
         "ray_polygon" => {
-            let rule = match obj.get("rule") {
+            let rule = match lookup(obj, "rule") {
                 None => ray_polygon::Rule::Crossing,
-                Some(Value::String(s)) if s == "crossing" => ray_polygon::Rule::Crossing,
-                Some(Value::String(s)) if s == "winding" => ray_polygon::Rule::Winding,
+                Some(Raw::Str(s)) if s == "crossing" => ray_polygon::Rule::Crossing,
+                Some(Raw::Str(s)) if s == "winding" => ray_polygon::Rule::Winding,
                 Some(other) => return Err(shape("rule", "\"crossing\" or \"winding\"", other)),
             };
             QueryOf::RayPolygon(ray_polygon::InputOf {
@@ -586,13 +606,13 @@ fn query_of<F: Real>(obj: &Map<String, Value>, kind: &str) -> Result<QueryOf<F>,
 }
 
 /// The conventions a case states, checked against its test.
-fn conventions(obj: &Map<String, Value>, kind: &str) -> Result<Conventions, CaseError> {
+fn conventions(obj: &Obj, kind: &str) -> Result<Conventions, CaseError> {
     let mut c = Conventions::default();
     let not_for = |field: &str| CaseError::NotApplicable {
         field: field.to_string(),
         query: kind.to_string(),
     };
-    if let Some(v) = obj.get("cull") {
+    if let Some(v) = lookup(obj, "cull") {
         if !matches!(kind, "barycentric" | "plucker" | "ray_polygon") {
             return Err(not_for("cull"));
         }
@@ -602,7 +622,7 @@ fn conventions(obj: &Map<String, Value>, kind: &str) -> Result<Conventions, Case
             _ => return Err(shape("cull", "\"none\" or \"back\"", v)),
         };
     }
-    if let Some(v) = obj.get("tie") {
+    if let Some(v) = lookup(obj, "tie") {
         if !matches!(kind, "crossing" | "winding" | "ray_polygon") {
             return Err(not_for("tie"));
         }
@@ -617,6 +637,17 @@ fn conventions(obj: &Map<String, Value>, kind: &str) -> Result<Conventions, Case
 
 /// Reads a case of either precision from a parsed JSON value.
 pub fn from_value_any(v: &Value) -> Result<AnyCase, CaseError> {
+    from_raw(&Raw::from_value(v))
+}
+
+/// Reads a case of either precision from a [`json::parse`]d value.
+pub fn from_raw(v: &Raw) -> Result<AnyCase, CaseError> {
+    from_raw_skipping(v, &[])
+}
+
+/// [`from_raw`], leaving the fields named in `skip` out of the extras
+/// (a reader that takes them itself, as `judge` takes `claim`).
+pub fn from_raw_skipping(v: &Raw, skip: &[&str]) -> Result<AnyCase, CaseError> {
     let obj = v
         .as_object()
         .ok_or_else(|| CaseError::NotObject(abbreviate(v)))?;
@@ -624,17 +655,17 @@ pub fn from_value_any(v: &Value) -> Result<AnyCase, CaseError> {
     let kind = kind
         .as_str()
         .ok_or_else(|| shape("query", "a string", kind))?;
-    let f64_case = match obj.get("arith") {
+    let f64_case = match lookup(obj, "arith") {
         None => false,
-        Some(Value::String(s)) if s == "f32" => false,
-        Some(Value::String(s)) if s == "f64" => true,
+        Some(Raw::Str(s)) if s == "f32" => false,
+        Some(Raw::Str(s)) if s == "f64" => true,
         Some(other) => return Err(shape("arith", "\"f32\" or \"f64\"", other)),
     };
     let conventions = conventions(obj, kind)?;
     let extra: Map<String, Value> = obj
         .iter()
-        .filter(|(k, _)| !QUERY_FIELDS.contains(&k.as_str()))
-        .map(|(k, v)| (k.clone(), v.clone()))
+        .filter(|(k, _)| !QUERY_FIELDS.contains(&k.as_ref()) && !skip.contains(&k.as_ref()))
+        .map(|(k, v)| (k.to_string(), v.to_value()))
         .collect();
     Ok(if f64_case {
         AnyCase::F64(CaseOf {
@@ -659,79 +690,38 @@ pub fn from_value(v: &Value) -> Result<Case, CaseError> {
     }
 }
 
-/// Parses one JSON text strictly: a key twice in one object is an error.
-pub fn parse_json(text: &str) -> Result<Value, CaseError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let v: Value = serde_json::from_str(text).map_err(|e| CaseError::Json(e.to_string()))?;
-    if let Some(k) = duplicate_key(text) {
-        return Err(CaseError::DuplicateKey(k));
+impl From<json::JsonError> for CaseError {
+    fn from(e: json::JsonError) -> CaseError {
+        match e {
+            json::JsonError::DuplicateKey(k) => CaseError::DuplicateKey(k),
+            e => CaseError::Json(e.to_string()),
+        }
     }
-    Ok(v)
 }
 
-/// The first key that appears twice in one object of the (valid) JSON
-/// `text`, if any: a scan of the text, since a parsed `Value` keeps only
-/// the last.
-fn duplicate_key(text: &str) -> Option<String> {
-    // One frame per open container: Some(keys) for an object, None for an
-    // array; `expect_key` when the next string is an object key.
-    let mut frames: Vec<Option<Vec<String>>> = Vec::new();
-    let mut expect_key = false;
-    let bytes = text.as_bytes();
-    let mut i = 0;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'{' => {
-                frames.push(Some(Vec::new()));
-                expect_key = true;
-            }
-            b'[' => {
-                frames.push(None);
-                expect_key = false;
-            }
-            b'}' | b']' => {
-                frames.pop();
-                expect_key = false;
-            }
-            b',' => expect_key = matches!(frames.last(), Some(Some(_))),
-            b':' => expect_key = false,
-            b'"' => {
-                // Scan the string, decoding it only when it is a key.
-                let start = i + 1;
-                i += 1;
-                while i < bytes.len() && bytes[i] != b'"' {
-                    if bytes[i] == b'\\' {
-                        i += 1;
-                    }
-                    i += 1;
-                }
-                if expect_key {
-                    let raw = &text[start - 1..=i.min(bytes.len() - 1)];
-                    let key: String = serde_json::from_str(raw).unwrap_or_default();
-                    if let Some(Some(keys)) = frames.last_mut() {
-                        if keys.contains(&key) {
-                            return Some(key);
-                        }
-                        keys.push(key);
-                    }
-                    expect_key = false;
-                }
-            }
-            _ => {}
-        }
-        i += 1;
-    }
-    None
+/// Parses one JSON text strictly: a key twice in one object is an error.
+/// A UTF-8 byte-order mark before it is skipped.
+pub fn parse_json(text: &str) -> Result<Value, CaseError> {
+    Ok(parse_raw(text)?.to_value())
+}
+
+/// [`json::parse`] after a UTF-8 byte-order mark, with [`CaseError`]s.
+pub fn parse_raw(text: &str) -> Result<Raw<'_>, CaseError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    Ok(json::parse(text)?)
 }
 
 /// Reads one f32 case from one line (or one JSON text).
 pub fn parse_line(text: &str) -> Result<Case, CaseError> {
-    from_value(&parse_json(text)?)
+    match from_raw(&parse_raw(text)?)? {
+        AnyCase::F32(c) => Ok(c),
+        AnyCase::F64(_) => Err(CaseError::F64Case),
+    }
 }
 
 /// Reads one case of either precision from one line (or one JSON text).
 pub fn parse_any(text: &str) -> Result<AnyCase, CaseError> {
-    from_value_any(&parse_json(text)?)
+    from_raw(&parse_raw(text)?)
 }
 
 /// Whether a JSONL line holds no case: blank, or a `#` / `//` comment.

@@ -18,53 +18,82 @@
 use crate::arith::{Fraction, Real};
 use crate::case::{AnyCase, Case, num, num64};
 use crate::query::{Answer, ExactVerdict};
+use serde::Serialize;
 use serde_json::{Map, Value, json};
 
-/// The exact verdict as the JSON object `check` prints. 2D queries
-/// (`planar`) have no `t` and print none; `precision` names the float
-/// `t_nearest` rounds to (`t_f32` is printed for f32 cases, as the spec
-/// has it).
-pub fn exact_value_in(e: &ExactVerdict, planar: bool, precision: &str) -> Value {
-    let mut m = Map::new();
-    m.insert("hit".into(), Value::Bool(e.hit));
-    if !planar {
-        m.insert(
-            "t".into(),
-            e.t.as_ref()
-                .map_or(Value::Null, |t| Value::String(t.to_string())),
-        );
-        let rounded = |t: &Fraction| {
+/// The exact verdict as the JSON object `check` and `judge` print (keys
+/// in this order; absent ones are not printed, `null` ones are).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ExactRow {
+    /// Hit (inside).
+    pub hit: bool,
+    /// The exact `t` as a reduced fraction `p/q` (`null` on a miss);
+    /// absent for 2D queries.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t: Option<Value>,
+    /// The f32 nearest the exact `t` (f32 cases of `check`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_f32: Option<Value>,
+    /// The float of the case's precision nearest the exact `t`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_nearest: Option<Value>,
+    /// Where the hit lies (`null` when nowhere).
+    pub location: Option<&'static str>,
+    /// The winding number (winding queries).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub winding: Option<i64>,
+    /// The crossing count (crossing queries).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossings: Option<u64>,
+    /// Whether the ray meets the front face (triangles and polygons).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub front_face: Option<bool>,
+    /// The exact exit `t` of a slab hit, `p/q`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_exit: Option<String>,
+}
+
+impl ExactRow {
+    /// The row of `e`. 2D queries (`planar`) have no `t` and print none;
+    /// `precision` names the float the nearest `t` rounds to (printed as
+    /// `t_f32` for f32, as the spec has it, else `t_nearest`).
+    pub fn new(e: &ExactVerdict, planar: bool, precision: &str) -> ExactRow {
+        let mut row = ExactRow {
+            hit: e.hit,
+            t: None,
+            t_f32: None,
+            t_nearest: None,
+            location: e.location.map(|l| l.name()),
+            winding: e.winding,
+            crossings: e.crossings,
+            front_face: e.front_face,
+            t_exit: e.t_exit.as_ref().map(Fraction::to_string),
+        };
+        if !planar {
+            row.t = Some(
+                e.t.as_ref()
+                    .map_or(Value::Null, |t| Value::String(t.to_string())),
+            );
+            let nearest = e.t.as_ref().map_or(Value::Null, |t| {
+                if precision == "f64" {
+                    num64(t.round::<f64>())
+                } else {
+                    num(t.round::<f32>())
+                }
+            });
             if precision == "f64" {
-                num64(t.round::<f64>())
+                row.t_nearest = Some(nearest);
             } else {
-                num(t.round::<f32>())
+                row.t_f32 = Some(nearest);
             }
-        };
-        let key = if precision == "f64" {
-            "t_nearest"
-        } else {
-            "t_f32"
-        };
-        m.insert(key.into(), e.t.as_ref().map_or(Value::Null, rounded));
+        }
+        row
     }
-    m.insert(
-        "location".into(),
-        e.location
-            .map_or(Value::Null, |l| Value::String(l.name().into())),
-    );
-    if let Some(w) = e.winding {
-        m.insert("winding".into(), json!(w));
-    }
-    if let Some(c) = e.crossings {
-        m.insert("crossings".into(), json!(c));
-    }
-    if let Some(f) = e.front_face {
-        m.insert("front_face".into(), Value::Bool(f));
-    }
-    if let Some(t) = &e.t_exit {
-        m.insert("t_exit".into(), Value::String(t.to_string()));
-    }
-    Value::Object(m)
+}
+
+/// [`ExactRow`] as a JSON value.
+pub fn exact_value_in(e: &ExactVerdict, planar: bool, precision: &str) -> Value {
+    serde_json::to_value(ExactRow::new(e, planar, precision)).expect("a row always serializes")
 }
 
 /// [`exact_value_in`] for an f32 case.

@@ -25,18 +25,19 @@
 //! use rayproof::judge::{judge_line, Options};
 //! let line = r#"{"query": "barycentric", "ray": {"origin": [0.25, 0.5, -1], "dir": [0, 0, 1]}, "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "claim": {"hit": true, "t": 1.0000001}}"#;
 //! let j = judge_line(1, line, &Options::default());
-//! assert_eq!(j.row["verdict"], "correct");
-//! assert_eq!(j.row["t_ulps"], 1);
-//! assert_eq!(j.row["within"], false);
+//! assert_eq!(j.value()["verdict"], "correct");
+//! assert_eq!(j.value()["t_ulps"], 1);
+//! assert_eq!(j.value()["within"], false);
 //! ```
 
 use crate::arith::{Fraction, Real};
-use crate::case::{AnyCase, parse_any, parse_num};
-use crate::check::exact_value_in;
+use crate::case::{AnyCase, from_raw_skipping, parse_num_raw, parse_raw};
+use crate::check::ExactRow;
+use crate::json::Raw;
 use crate::query::triangle::{HoleKind, RayCoords, TriangleCoords};
 use crate::query::{ExactVerdict, Location};
 use serde::Serialize;
-use serde_json::{Map, Value, json};
+use serde_json::Value;
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -104,66 +105,59 @@ struct Claim {
     front_face: Option<bool>,
 }
 
-fn read_claim(extra: &Map<String, Value>, precision: &str) -> Result<Claim, String> {
-    let claim = extra
-        .get("claim")
-        .ok_or("missing field `claim` (the renderer's answer)")?;
+fn read_claim(claim: Option<&Raw>, precision: &str) -> Result<Claim, String> {
+    let claim = claim.ok_or("missing field `claim` (the renderer's answer)")?;
     let obj = claim
         .as_object()
         .ok_or_else(|| format!("`claim` must be an object, found {claim}"))?;
-    for k in obj.keys() {
-        if !CLAIM_FIELDS.contains(&k.as_str()) {
-            return Err(format!(
-                "`claim.{k}` is not a claim field (one of {})",
-                CLAIM_FIELDS.join(", ")
-            ));
+    let mut c = Claim {
+        hit: false,
+        t: None,
+        location: None,
+        winding: None,
+        crossings: None,
+        front_face: None,
+    };
+    let mut hit = None;
+    for (k, v) in obj {
+        let wrong = |what: &str| format!("`claim.{k}` must be {what}, found {v}");
+        let int = |v: &Raw| match v {
+            Raw::Num(n) => n.parse::<i64>().ok(),
+            _ => None,
+        };
+        match (k.as_ref(), v) {
+            (_, Raw::Null) if k != "hit" => {}
+            ("hit", Raw::Bool(b)) => hit = Some(*b),
+            ("hit", _) => return Err(wrong("true or false")),
+            ("t", v) => {
+                c.t = Some(if precision == "f64" {
+                    parse_num_raw::<f64>("claim.t", v).map_err(|e| e.to_string())?
+                } else {
+                    f64::from(parse_num_raw::<f32>("claim.t", v).map_err(|e| e.to_string())?)
+                })
+            }
+            ("location", Raw::Str(s)) => c.location = Some(s.to_string()),
+            ("location", _) => return Err(wrong("a location name")),
+            ("winding", v) => c.winding = Some(int(v).ok_or_else(|| wrong("an integer"))?),
+            ("crossings", v) => {
+                c.crossings = Some(
+                    int(v)
+                        .and_then(|n| u64::try_from(n).ok())
+                        .ok_or_else(|| wrong("a non-negative integer"))?,
+                )
+            }
+            ("front_face", Raw::Bool(b)) => c.front_face = Some(*b),
+            ("front_face", _) => return Err(wrong("true or false")),
+            _ => {
+                return Err(format!(
+                    "`claim.{k}` is not a claim field (one of {})",
+                    CLAIM_FIELDS.join(", ")
+                ));
+            }
         }
     }
-    let wrong = |k: &str, what: &str| format!("`claim.{k}` must be {what}, found {}", obj[k]);
-    let hit = obj
-        .get("hit")
-        .ok_or("`claim.hit` is required")?
-        .as_bool()
-        .ok_or_else(|| wrong("hit", "true or false"))?;
-    let t = match obj.get("t") {
-        None | Some(Value::Null) => None,
-        Some(v) => Some(if precision == "f64" {
-            parse_num::<f64>("claim.t", v).map_err(|e| e.to_string())?
-        } else {
-            f64::from(parse_num::<f32>("claim.t", v).map_err(|e| e.to_string())?)
-        }),
-    };
-    let location = match obj.get("location") {
-        None | Some(Value::Null) => None,
-        Some(Value::String(s)) => Some(s.clone()),
-        Some(_) => return Err(wrong("location", "a location name")),
-    };
-    let winding = match obj.get("winding") {
-        None | Some(Value::Null) => None,
-        Some(v) => Some(v.as_i64().ok_or_else(|| wrong("winding", "an integer"))?),
-    };
-    let crossings = match obj.get("crossings") {
-        None | Some(Value::Null) => None,
-        Some(v) => Some(
-            v.as_u64()
-                .ok_or_else(|| wrong("crossings", "a non-negative integer"))?,
-        ),
-    };
-    let front_face = match obj.get("front_face") {
-        None | Some(Value::Null) => None,
-        Some(v) => Some(
-            v.as_bool()
-                .ok_or_else(|| wrong("front_face", "true or false"))?,
-        ),
-    };
-    Ok(Claim {
-        hit,
-        t,
-        location,
-        winding,
-        crossings,
-        front_face,
-    })
+    c.hit = hit.ok_or("`claim.hit` is required")?;
+    Ok(c)
 }
 
 /// What a group member contributes to its group's census.
@@ -181,11 +175,57 @@ pub struct Member {
     pub triangle: Option<(RayCoords, TriangleCoords)>,
 }
 
+/// The row `judge` prints for a line (keys in this order; absent ones
+/// are not printed): a verdict row, or an error row (`line` and `error`;
+/// no `line` for an error about a whole file).
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Row {
+    /// The line (or array position) from 1.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub line: Option<usize>,
+    /// The test.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub query: Option<&'static str>,
+    /// The case's `group`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub group: Option<String>,
+    /// The case's `class`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub class: Option<Value>,
+    /// The case's `name`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<Value>,
+    /// The verdict's name.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verdict: Option<&'static str>,
+    /// The exact verdict, with `t_nearest` in the claim's precision.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact: Option<ExactRow>,
+    /// Ulps (of the claim's precision) from the claimed `t` to `t_nearest`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_ulps: Option<u64>,
+    /// Relative error of the claimed `t`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_rel: Option<f64>,
+    /// `t_ulps` within the tolerance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub within: Option<bool>,
+    /// Whether a claimed `front_face` is the exact one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub front_face_ok: Option<bool>,
+    /// Why the line could not be judged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// The source, when several are read (or for an error about a file).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+}
+
 /// One judged line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Judged {
     /// The row `judge` prints.
-    pub row: Value,
+    pub row: Row,
     /// The test (empty for an error row).
     pub test: &'static str,
     /// The summary's class: the case's `class`, else its `name`, else `-`.
@@ -202,10 +242,10 @@ impl Judged {
     /// The error row of line `line` (0: an error about a file, no line).
     pub fn error(line: usize, message: String) -> Judged {
         Judged {
-            row: if line == 0 {
-                json!({"error": message})
-            } else {
-                json!({"line": line, "error": message})
+            row: Row {
+                line: (line > 0).then_some(line),
+                error: Some(message),
+                ..Row::default()
             },
             test: "",
             class: String::new(),
@@ -214,13 +254,27 @@ impl Judged {
             member: None,
         }
     }
+
+    /// The row as a JSON value.
+    pub fn value(&self) -> Value {
+        serde_json::to_value(&self.row).expect("a row always serializes")
+    }
 }
 
 /// Judges one claim line (see the module doc).
 pub fn judge_line(line: usize, text: &str, opts: &Options) -> Judged {
-    match parse_any(text) {
-        Err(e) => Judged::error(line, e.to_string()),
-        Ok(case) => judge_case(line, &case, opts),
+    let raw = match parse_raw(text) {
+        Ok(r) => r,
+        Err(e) => return Judged::error(line, e.to_string()),
+    };
+    // The claim is read from the parsed text itself, not kept as an extra.
+    let case = match from_raw_skipping(&raw, &["claim"]) {
+        Ok(c) => c,
+        Err(e) => return Judged::error(line, e.to_string()),
+    };
+    match read_claim(raw.get("claim"), case.precision()) {
+        Ok(claim) => judge_claim(line, &case, &claim, opts),
+        Err(e) => Judged::error(line, e),
     }
 }
 
@@ -234,11 +288,15 @@ fn ulps_in(precision: &str, a: f64, exact: &Fraction) -> u64 {
 
 /// Judges one parsed claim case.
 pub fn judge_case(line: usize, case: &AnyCase, opts: &Options) -> Judged {
+    let claim = case.extra().get("claim").map(Raw::from_value);
+    match read_claim(claim.as_ref(), case.precision()) {
+        Ok(claim) => judge_claim(line, case, &claim, opts),
+        Err(e) => Judged::error(line, e),
+    }
+}
+
+fn judge_claim(line: usize, case: &AnyCase, claim: &Claim, opts: &Options) -> Judged {
     let precision = case.precision();
-    let claim = match read_claim(case.extra(), precision) {
-        Ok(c) => c,
-        Err(e) => return Judged::error(line, e),
-    };
     let exact: ExactVerdict = match case {
         AnyCase::F32(c) => c.query.exact_with(&c.conventions),
         AnyCase::F64(c) => c.query.exact_with(&c.conventions),
@@ -261,31 +319,30 @@ pub fn judge_case(line: usize, case: &AnyCase, opts: &Options) -> Judged {
         Verdict::Correct
     };
     let extra = case.extra();
-    let mut row = Map::new();
-    row.insert("line".into(), json!(line));
-    row.insert("query".into(), json!(case.test_name()));
     let group = extra.get("group").and_then(|g| match g {
         Value::String(s) => Some(s.clone()),
         Value::Number(n) => Some(n.to_string()),
         _ => None,
     });
-    if let Some(g) = &group {
-        row.insert("group".into(), json!(g));
+    let mut exact_row = ExactRow::new(&exact, case.planar(), "f64");
+    if precision == "f32" {
+        exact_row.t_nearest = exact_row.t_nearest.map(|_| {
+            exact
+                .t
+                .as_ref()
+                .map_or(Value::Null, |t| crate::case::num(t.round::<f32>()))
+        });
     }
-    for key in ["class", "name"] {
-        if let Some(v) = extra.get(key) {
-            row.insert(key.into(), v.clone());
-        }
-    }
-    row.insert("verdict".into(), json!(verdict.name()));
-    let mut exact_row = exact_value_in(&exact, case.planar(), "f64");
-    if precision == "f32"
-        && let Some(o) = exact_row.as_object_mut()
-        && let Some(t) = &exact.t
-    {
-        o.insert("t_nearest".into(), crate::case::num(t.round::<f32>()));
-    }
-    row.insert("exact".into(), exact_row);
+    let mut row = Row {
+        line: Some(line),
+        query: Some(case.test_name()),
+        group: group.clone(),
+        class: extra.get("class").cloned(),
+        name: extra.get("name").cloned(),
+        verdict: Some(verdict.name()),
+        exact: Some(exact_row),
+        ..Row::default()
+    };
     let mut t_ulps = None;
     if let (Some(ct), Some(et), true, true) = (claim.t, &exact.t, claim.hit, exact.hit) {
         let u = ulps_in(precision, ct, et);
@@ -295,13 +352,13 @@ pub fn judge_case(line: usize, case: &AnyCase, opts: &Options) -> Judged {
         } else {
             ((ct - e) / e).abs()
         };
-        row.insert("t_ulps".into(), json!(u));
-        row.insert("t_rel".into(), json!(rel));
-        row.insert("within".into(), json!(u <= opts.t_ulps));
+        row.t_ulps = Some(u);
+        row.t_rel = Some(rel);
+        row.within = Some(u <= opts.t_ulps);
         t_ulps = Some(u);
     }
     if let Some(f) = claim.front_face {
-        row.insert("front_face_ok".into(), json!(Some(f) == exact.front_face));
+        row.front_face_ok = Some(Some(f) == exact.front_face);
     }
     let class = extra
         .get("class")
@@ -316,7 +373,7 @@ pub fn judge_case(line: usize, case: &AnyCase, opts: &Options) -> Judged {
         triangle: triangle_of(case),
     });
     Judged {
-        row: Value::Object(row),
+        row,
         test: case.test_name(),
         class,
         verdict: Some(verdict),
@@ -396,15 +453,23 @@ pub struct GroupTotals {
     pub misses: u64,
 }
 
-/// Everything `judge` gathers for its summary.
+/// Everything `judge` gathers for its summary, in memory that does not
+/// grow with the input: counts per test × class, and the group being read
+/// (a group is a run of consecutive lines sharing a `group` id, as
+/// `rayproof cases` writes them; when the id changes the group is closed
+/// and counted, and only a hole's census is kept).
 #[derive(Debug, Default)]
 pub struct Summary {
-    /// `(test, class)` → counts.
-    pub cells: BTreeMap<(String, String), Counts>,
+    /// test → class → counts.
+    pub cells: BTreeMap<&'static str, BTreeMap<String, Counts>>,
     /// Error rows.
     pub errors: u64,
-    /// Group id → its members.
-    groups: BTreeMap<String, Vec<Member>>,
+    /// The group being read: its id and members so far.
+    open: Option<(String, Vec<Member>)>,
+    /// Totals over closed groups.
+    totals: GroupTotals,
+    /// Census of every closed group that is a hole.
+    holes: BTreeMap<String, GroupCensus>,
     /// The tolerance used.
     pub t_ulps: u64,
 }
@@ -424,7 +489,7 @@ pub struct Report {
     pub cells: BTreeMap<String, Counts>,
     /// Totals over groups.
     pub group_totals: GroupTotals,
-    /// Group id → census (holes first in the Markdown).
+    /// Group id → census, for every group that is a hole.
     pub groups: BTreeMap<String, GroupCensus>,
 }
 
@@ -443,10 +508,11 @@ impl Summary {
             self.errors += 1;
             return;
         };
-        let c = self
-            .cells
-            .entry((j.test.to_string(), j.class.clone()))
-            .or_default();
+        let classes = self.cells.entry(j.test).or_default();
+        let c = match classes.get_mut(j.class.as_str()) {
+            Some(c) => c,
+            None => classes.entry(j.class.clone()).or_default(),
+        };
         c.claims += 1;
         *c.verdicts.entry(v.name()).or_default() += 1;
         if let Some(u) = j.t_ulps {
@@ -459,10 +525,26 @@ impl Summary {
             c.t_within += u64::from(u <= self.t_ulps);
         }
         if let Some(m) = &j.member {
-            self.groups
-                .entry(m.group.clone())
-                .or_default()
-                .push(m.clone());
+            match &mut self.open {
+                Some((id, members)) if *id == m.group => members.push(m.clone()),
+                _ => {
+                    self.close_group();
+                    self.open = Some((m.group.clone(), vec![m.clone()]));
+                }
+            }
+        } else {
+            self.close_group();
+        }
+    }
+
+    /// Counts the open group, if any.
+    fn close_group(&mut self) {
+        if let Some((id, members)) = self.open.take() {
+            let g = census_of(&members);
+            count(&mut self.totals, &g);
+            if g.outcome == "hole" {
+                self.holes.insert(id, g);
+            }
         }
     }
 
@@ -472,80 +554,87 @@ impl Summary {
             || self
                 .cells
                 .values()
+                .flat_map(BTreeMap::values)
                 .any(|c| c.verdicts.iter().any(|(k, n)| *k != "correct" && *n > 0))
     }
 
-    /// The census of every group.
+    /// The group totals and the holes' census, the open group included.
     pub fn census(&self) -> (GroupTotals, BTreeMap<String, GroupCensus>) {
-        let mut totals = GroupTotals::default();
-        let mut out = BTreeMap::new();
-        for (id, members) in &self.groups {
-            let claimed = members.iter().filter(|m| m.claimed).count() as u64;
-            let exact = members.iter().filter(|m| m.exact_hit).count() as u64;
-            let mut g = GroupCensus {
-                members: members.len() as u64,
-                exact_hits: exact,
-                claimed_hits: claimed,
-                outcome: "miss",
-                hole: None,
-            };
-            totals.groups += 1;
-            match claimed {
-                0 if exact > 0 => {
-                    g.outcome = "hole";
-                    let touched: Vec<&Member> = members.iter().filter(|m| m.exact_hit).collect();
-                    let tris: Option<Vec<_>> = touched.iter().map(|m| m.triangle).collect();
-                    match (tris, touched[0].t.as_ref()) {
-                        (Some(tris), Some(t)) => {
-                            let ray = tris[0].0;
-                            let verts: Vec<[[f64; 3]; 3]> = tris.iter().map(|x| x.1).collect();
-                            let kind = crate::query::triangle::hole_kind(ray, &verts, t);
-                            match kind {
-                                HoleKind::Crack => totals.cracks += 1,
-                                HoleKind::Graze => totals.grazes += 1,
-                            }
-                            g.hole = Some(kind);
-                        }
-                        _ => totals.holes_other += 1,
-                    }
-                }
-                0 => totals.misses += 1,
-                1 => {
-                    g.outcome = "single";
-                    totals.single += 1;
-                }
-                _ => {
-                    g.outcome = "multiple";
-                    totals.multiple += 1;
-                }
+        let mut totals = self.totals.clone();
+        let mut holes = self.holes.clone();
+        if let Some((id, members)) = &self.open {
+            let g = census_of(members);
+            count(&mut totals, &g);
+            if g.outcome == "hole" {
+                holes.insert(id.clone(), g);
             }
-            out.insert(id.clone(), g);
         }
-        (totals, out)
+        (totals, holes)
     }
 
     /// The report.
     pub fn report(&self) -> Report {
         let (group_totals, groups) = self.census();
         let mut verdicts = BTreeMap::new();
-        for c in self.cells.values() {
-            for (k, n) in &c.verdicts {
-                *verdicts.entry(*k).or_default() += n;
+        let mut cells = BTreeMap::new();
+        for (t, classes) in &self.cells {
+            for (class, c) in classes {
+                for (k, n) in &c.verdicts {
+                    *verdicts.entry(*k).or_default() += n;
+                }
+                cells.insert(format!("{t}/{class}"), c.clone());
             }
         }
         Report {
             t_ulps_tolerance: self.t_ulps,
-            claims: self.cells.values().map(|c| c.claims).sum(),
+            claims: cells.values().map(|c: &Counts| c.claims).sum(),
             errors: self.errors,
             verdicts,
-            cells: self
-                .cells
-                .iter()
-                .map(|((t, c), v)| (format!("{t}/{c}"), v.clone()))
-                .collect(),
+            cells,
             group_totals,
             groups,
         }
+    }
+}
+
+/// One group's census: its outcome and, for a hole of triangles, whether
+/// it is a crack or a graze.
+fn census_of(members: &[Member]) -> GroupCensus {
+    let claimed = members.iter().filter(|m| m.claimed).count() as u64;
+    let exact = members.iter().filter(|m| m.exact_hit).count() as u64;
+    let mut g = GroupCensus {
+        members: members.len() as u64,
+        exact_hits: exact,
+        claimed_hits: claimed,
+        outcome: match claimed {
+            0 if exact > 0 => "hole",
+            0 => "miss",
+            1 => "single",
+            _ => "multiple",
+        },
+        hole: None,
+    };
+    if g.outcome == "hole" {
+        let touched: Vec<&Member> = members.iter().filter(|m| m.exact_hit).collect();
+        let tris: Option<Vec<_>> = touched.iter().map(|m| m.triangle).collect();
+        if let (Some(tris), Some(t)) = (tris, touched[0].t.as_ref()) {
+            let verts: Vec<TriangleCoords> = tris.iter().map(|x| x.1).collect();
+            g.hole = Some(crate::query::triangle::hole_kind(tris[0].0, &verts, t));
+        }
+    }
+    g
+}
+
+/// Adds a group's census to the totals.
+fn count(totals: &mut GroupTotals, g: &GroupCensus) {
+    totals.groups += 1;
+    match (g.outcome, g.hole) {
+        ("hole", Some(HoleKind::Crack)) => totals.cracks += 1,
+        ("hole", Some(HoleKind::Graze)) => totals.grazes += 1,
+        ("hole", None) => totals.holes_other += 1,
+        ("miss", _) => totals.misses += 1,
+        ("single", _) => totals.single += 1,
+        _ => totals.multiple += 1,
     }
 }
 
@@ -652,6 +741,7 @@ impl Report {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::json;
 
     const TRI: &str = r#""query": "barycentric", "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]"#;
 
@@ -669,7 +759,7 @@ mod tests {
 
     #[test]
     fn every_verdict_kind_is_given() {
-        let v = |j: Judged| j.row["verdict"].as_str().unwrap().to_string();
+        let v = |j: Judged| j.value()["verdict"].as_str().unwrap().to_string();
         assert_eq!(v(judged(IN, r#"{"hit": true}"#, "")), "correct");
         assert_eq!(v(judged(OUT, r#"{"hit": true}"#, "")), "false_hit");
         assert_eq!(v(judged(IN, r#"{"hit": false}"#, "")), "false_miss");
@@ -705,12 +795,18 @@ mod tests {
     fn t_is_measured_in_ulps_of_the_claims_precision_against_a_tolerance() {
         let one_up = judged(IN, r#"{"hit": true, "t": 1.0000001}"#, "");
         assert_eq!(
-            (one_up.row["t_ulps"].clone(), one_up.row["within"].clone()),
+            (
+                one_up.value()["t_ulps"].clone(),
+                one_up.value()["within"].clone()
+            ),
             (json!(1), json!(true))
         );
         let two_up = judged(IN, r#"{"hit": true, "t": "0x1.000004p0"}"#, "");
         assert_eq!(
-            (two_up.row["t_ulps"].clone(), two_up.row["within"].clone()),
+            (
+                two_up.value()["t_ulps"].clone(),
+                two_up.value()["within"].clone()
+            ),
             (json!(2), json!(false))
         );
         // f64: the claimed t is read as an f64, and ulps are f64 ulps.
@@ -718,27 +814,27 @@ mod tests {
             r#"{{{TRI}, "arith": "f64", "ray": {{"origin": [0.1, 0.1, -0.3], "dir": [0, 0, 1]}}, "claim": {{"hit": true, "t": 0.30000000000000004}}}}"#
         );
         let j = judge_line(1, &f64_line, &Options::default());
-        assert_eq!(j.row["t_ulps"], json!(1), "{}", j.row);
-        assert_eq!(j.row["exact"]["t_nearest"], json!(0.3));
+        assert_eq!(j.value()["t_ulps"], json!(1), "{:?}", j.row);
+        assert_eq!(j.value()["exact"]["t_nearest"], json!(0.3));
     }
 
     #[test]
     fn an_unknown_claim_field_or_a_missing_hit_is_an_error_row() {
         let j = judged(IN, r#"{"hit": true, "tt": 1}"#, "");
         assert!(
-            j.row["error"].as_str().unwrap().contains("claim.tt"),
-            "{}",
-            j.row
+            j.value()["error"].as_str().unwrap().contains("claim.tt"),
+            "{:?}",
+            j.row.error
         );
         assert!(j.verdict.is_none());
         let j = judged(IN, r#"{"t": 1}"#, "");
         assert!(
-            j.row["error"].as_str().unwrap().contains("claim.hit"),
-            "{}",
-            j.row
+            j.value()["error"].as_str().unwrap().contains("claim.hit"),
+            "{:?}",
+            j.row.error
         );
         let j = judge_line(7, "{not json", &Options::default());
-        assert_eq!(j.row["line"], json!(7));
+        assert_eq!(j.value()["line"], json!(7));
     }
 
     #[test]

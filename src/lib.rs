@@ -30,6 +30,7 @@ pub mod case;
 pub mod check;
 pub mod exact;
 pub mod geom;
+pub mod json;
 pub mod judge;
 pub mod query;
 pub mod stream;

@@ -1,6 +1,6 @@
 //! `rayproof check`: one JSON row per case, in input order, streamed.
 
-use super::{output_failure, stdout, write_row};
+use super::{output_failure, row_bytes, stdout, write_bytes};
 use anyhow::Result;
 use rayproof::stream::{Records, ordered_map, sources};
 use rayproof::{case, check};
@@ -35,12 +35,13 @@ pub fn run(paths: &[PathBuf], threads: usize) -> Result<ExitCode> {
             {
                 o.insert("file".into(), Value::String(rec.file.to_string()));
             }
-            row
-        },
-        |row| {
-            failed |=
+            let bad =
                 row.get("error").is_some() || row.get("expect_ok") == Some(&Value::Bool(false));
-            write_row(&mut *out.borrow_mut(), &row)
+            (row_bytes(&row), bad)
+        },
+        |(row, bad): (Vec<u8>, bool)| {
+            failed |= bad;
+            write_bytes(&mut *out.borrow_mut(), &row)
         },
         || super::exit_if_gone(std::io::Write::flush(&mut *out.borrow_mut())),
     );

@@ -1,11 +1,10 @@
 //! `rayproof judge`: one verdict row per claim, in input order, streamed;
 //! then the summary.
 
-use super::{output_failure, stdout, write_row};
+use super::{output_failure, row_bytes, stdout, write_bytes};
 use anyhow::{Context, Result};
 use rayproof::judge::{Judged, Options, Summary, judge_line};
 use rayproof::stream::{Records, ordered_map, sources};
-use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -36,16 +35,16 @@ pub fn run(
                 Err(e) => Judged::error(rec.line, e.clone()),
                 Ok(text) => judge_line(rec.line, text, &opts),
             };
-            if (many || rec.line == 0)
-                && let Some(o) = j.row.as_object_mut()
-            {
-                o.insert("file".into(), Value::String(rec.file.to_string()));
+            if many || rec.line == 0 {
+                j.row.file = Some(rec.file.to_string());
             }
-            j
+            // The row is serialized (and dropped) on the worker.
+            let row = row_bytes(&std::mem::take(&mut j.row));
+            (row, j)
         },
-        |j: Judged| {
+        |(row, j): (Vec<u8>, Judged)| {
             summary.add(&j);
-            write_row(&mut *out.borrow_mut(), &j.row)
+            write_bytes(&mut *out.borrow_mut(), &row)
         },
         || super::exit_if_gone(std::io::Write::flush(&mut *out.borrow_mut())),
     );

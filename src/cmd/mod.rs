@@ -51,20 +51,24 @@ pub fn stdout() -> io::BufWriter<io::StdoutLock<'static>> {
     io::BufWriter::with_capacity(1 << 16, io::stdout().lock())
 }
 
-/// Writes one JSON row and a newline. When the reader of standard output
-/// has gone, the process exits at once with [`BROKEN_PIPE`], as a Unix
-/// tool killed by SIGPIPE does: nothing is left to say, and waiting for
-/// more input (a slow pipe) would only hang.
-pub fn write_row(out: &mut impl Write, row: &serde_json::Value) -> io::Result<()> {
-    exit_if_gone(
-        serde_json::to_writer(&mut *out, row)
-            .map_err(io::Error::from)
-            .and_then(|()| out.write_all(b"\n")),
-    )
+/// One JSON row and its newline, as bytes (made on a worker thread, so
+/// that the writer only copies).
+pub fn row_bytes(row: &impl serde::Serialize) -> Vec<u8> {
+    let mut v = serde_json::to_vec(row).expect("a row always serializes");
+    v.push(b'\n');
+    v
+}
+
+/// Writes a row made by [`row_bytes`]; a broken pipe exits as in
+/// [`exit_if_gone`].
+pub fn write_bytes(out: &mut impl Write, row: &[u8]) -> io::Result<()> {
+    exit_if_gone(out.write_all(row))
 }
 
 /// Passes `r` on, except that a broken pipe exits at once with
-/// [`BROKEN_PIPE`] (see [`write_row`]).
+/// [`BROKEN_PIPE`]: when the reader of standard output has gone, as a
+/// Unix tool killed by SIGPIPE does: nothing is left to say, and waiting
+/// for more input (a slow pipe) would only hang.
 pub fn exit_if_gone(r: io::Result<()>) -> io::Result<()> {
     match r {
         Err(e) if is_broken_pipe(&e) => std::process::exit(i32::from(BROKEN_PIPE)),
