@@ -294,13 +294,14 @@ pub enum LoadError {
         /// Line, token and what was expected.
         source: parse::ParseError,
     },
-    /// The JSON form is malformed (serde names line and column).
+    /// The JSON form is malformed (serde names line and column) or nested
+    /// too deep.
     #[error("{path}: {source}")]
     Json {
         /// The file.
         path: String,
         /// The error.
-        source: serde_json::Error,
+        source: scene::JsonError,
     },
     /// The scene is invalid.
     #[error("{path}: {source}")]

@@ -29,8 +29,10 @@
 //! take the course's defaults. `Polygon` and `Box` are this crate's
 //! additions. `MaterialIndex` sets the material of every following object,
 //! in nested groups too, until the next `MaterialIndex` (the course's
-//! "current material"). Every error names the line, the token found and
-//! what was expected.
+//! "current material"). Groups and transforms nest at most
+//! [`MAX_NESTING`] deep: the parser recurses once per level, and refuses
+//! the block that would go deeper instead of exhausting the stack. Every
+//! error names the line, the token found and what was expected.
 //!
 //! ```
 //! use rayproof::render::parse::{parse_scene, ParseError};
@@ -42,7 +44,9 @@
 //! assert_eq!(err.to_string(), "line 3: expected a number (Sphere center), found `zero`");
 //! ```
 
-use super::scene::{Background, Camera, Light, Material, Object, Scene, TransformOp, V3};
+use super::scene::{
+    Background, Camera, Light, MAX_NESTING, Material, Object, Scene, TransformOp, V3,
+};
 use thiserror::Error;
 
 /// Why a scene text was rejected. Every variant names a line (1-based).
@@ -96,6 +100,14 @@ pub enum ParseError {
         /// How many materials there are.
         count: usize,
     },
+    /// A `Group` or `Transform` nested deeper than [`MAX_NESTING`].
+    #[error("line {line}: `{block}` nested deeper than {MAX_NESTING} groups and transforms")]
+    TooDeep {
+        /// Line of the block that goes too deep.
+        line: usize,
+        /// `Group` or `Transform`.
+        block: String,
+    },
 }
 
 impl ParseError {
@@ -106,7 +118,8 @@ impl ParseError {
             | ParseError::Eof { line, .. }
             | ParseError::Duplicate { line, .. }
             | ParseError::Missing { line, .. }
-            | ParseError::BadMaterial { line, .. } => *line,
+            | ParseError::BadMaterial { line, .. }
+            | ParseError::TooDeep { line, .. } => *line,
         }
     }
 }
@@ -156,6 +169,7 @@ pub fn parse_scene(text: &str) -> Result<Scene, ParseError> {
         last_line,
         material: None,
         material_uses: Vec::new(),
+        depth: 0,
     };
     p.scene()
 }
@@ -168,6 +182,8 @@ struct Parser<'a> {
     material: Option<usize>,
     /// Every `MaterialIndex` given: line and index, checked at the end.
     material_uses: Vec<(usize, usize)>,
+    /// How many groups and transforms enclose the current position.
+    depth: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -310,7 +326,7 @@ impl<'a> Parser<'a> {
                     if group.is_some() {
                         return Err(duplicate());
                     }
-                    group = Some(self.group()?);
+                    group = Some(self.nested(&t, Self::group)?);
                 }
                 _ => return Err(Self::unexpected(&t, &expected)),
             }
@@ -516,6 +532,26 @@ impl<'a> Parser<'a> {
         })
     }
 
+    /// Parses the group or transform that `t` starts one level deeper,
+    /// refusing it past [`MAX_NESTING`]: each level is a few frames of
+    /// recursion, and the bound keeps them well inside any thread's stack.
+    fn nested(
+        &mut self,
+        t: &Token<'a>,
+        block: fn(&mut Self) -> Result<Object, ParseError>,
+    ) -> Result<Object, ParseError> {
+        if self.depth >= MAX_NESTING {
+            return Err(ParseError::TooDeep {
+                line: t.line,
+                block: t.text.to_string(),
+            });
+        }
+        self.depth += 1;
+        let object = block(self);
+        self.depth -= 1;
+        object
+    }
+
     fn group(&mut self) -> Result<Object, ParseError> {
         let objects = self.counted("Group", "numObjects", |p, i, n| {
             let what = format!("an object (object {} of {n}) or `MaterialIndex`", i + 1);
@@ -534,7 +570,7 @@ impl<'a> Parser<'a> {
     fn object(&mut self, t: &Token<'a>, expected: &str) -> Result<Object, ParseError> {
         let material = self.material;
         match t.text {
-            "Group" => self.group(),
+            "Group" => self.nested(t, Self::group),
             "Sphere" => {
                 self.open("Sphere")?;
                 let (mut center, mut radius) = (None, None);
@@ -632,7 +668,7 @@ impl<'a> Parser<'a> {
                     material,
                 })
             }
-            "Transform" => self.transform(),
+            "Transform" => self.nested(t, Self::transform),
             _ => Err(Self::unexpected(
                 t,
                 &format!("{expected}: one of {}", quote_list(&OBJECTS)),

@@ -19,8 +19,61 @@
 //! let scene = Scene::from_json(json).unwrap();
 //! assert!(matches!(&scene.group, Object::Group { objects } if objects.len() == 1));
 //! ```
+//!
+//! # Nesting
+//!
+//! Groups and transforms nest at most [`MAX_NESTING`] deep, in both forms:
+//! the readers refuse deeper scenes with an error instead of recursing
+//! until the stack overflows, and every scene they accept is written by
+//! [`Scene::to_json`] as JSON that [`Scene::from_json`] reads back.
 
 use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// How deep groups and transforms may nest (the root group counts as 1):
+/// both readers and [`super::world::World::build`] refuse deeper scenes.
+///
+/// Why 40: the JSON form spends up to three bracket levels per group
+/// (`{"group": {"objects": [`), and serde_json guards its recursion at 127
+/// levels. A scene nested `n` deep needs at most `3n + 5` levels (one for
+/// the scene, three per group, four for the innermost polygon's vertex
+/// list; a transform's rotation needs one less), so 40 is the deepest bound
+/// at which every scene either reader accepts also reads back from the JSON
+/// that `--to-json` writes, without lifting serde_json's stack guard. The
+/// course's scenes nest a handful of levels.
+pub const MAX_NESTING: usize = 40;
+
+/// The deepest bracket nesting the JSON reader lets through to serde_json:
+/// `3 · MAX_NESTING + 5` (see [`MAX_NESTING`]).
+pub const MAX_JSON_DEPTH: usize = 3 * MAX_NESTING + 5;
+
+/// Why a JSON scene was rejected.
+#[derive(Debug, Error)]
+pub enum JsonError {
+    /// Not a scene in the JSON form (serde names line and column).
+    #[error(transparent)]
+    Syntax(#[from] serde_json::Error),
+    /// Brackets nested deeper than any scene within [`MAX_NESTING`] needs;
+    /// refused before parsing, so that parsing cannot exhaust the stack.
+    #[error(
+        "line {line} column {column}: brackets nested more than {MAX_JSON_DEPTH} deep: \
+         nesting deeper than {MAX_NESTING} groups and transforms is refused"
+    )]
+    TooDeep {
+        /// 1-based line of the bracket that goes too deep.
+        line: usize,
+        /// 1-based column (in characters) of that bracket.
+        column: usize,
+    },
+    /// The scene nests groups and transforms deeper than [`MAX_NESTING`].
+    #[error(
+        "groups and transforms nested {depth} deep: nesting deeper than {MAX_NESTING} is refused"
+    )]
+    Nesting {
+        /// How deep the scene nests.
+        depth: usize,
+    },
+}
 
 /// A 3-vector or colour.
 pub type V3 = [f32; 3];
@@ -48,9 +101,22 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Reads the JSON form.
-    pub fn from_json(text: &str) -> Result<Scene, serde_json::Error> {
-        serde_json::from_str(text)
+    /// Reads the JSON form; scenes nested deeper than [`MAX_NESTING`] are
+    /// refused (see there).
+    ///
+    /// ```
+    /// use rayproof::render::scene::{JsonError, Scene};
+    /// let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
+    /// assert!(matches!(Scene::from_json(&deep), Err(JsonError::TooDeep { line: 1, column: 126 })));
+    /// ```
+    pub fn from_json(text: &str) -> Result<Scene, JsonError> {
+        check_json_depth(text)?;
+        let scene: Scene = serde_json::from_str(text)?;
+        let depth = scene.group.nesting();
+        if depth > MAX_NESTING {
+            return Err(JsonError::Nesting { depth });
+        }
+        Ok(scene)
     }
 
     /// Writes the JSON form.
@@ -244,6 +310,67 @@ pub enum Object {
         /// The transformed object.
         object: Box<Object>,
     },
+}
+
+impl Object {
+    /// How deep groups and transforms nest in this object: 0 for a
+    /// primitive, 1 for a group of primitives. Computed without recursion,
+    /// so any depth can be measured.
+    pub fn nesting(&self) -> usize {
+        let mut deepest = 0;
+        let mut stack = vec![(self, 0)];
+        while let Some((object, depth)) = stack.pop() {
+            match object {
+                Object::Group { objects } => {
+                    deepest = deepest.max(depth + 1);
+                    stack.extend(objects.iter().map(|o| (o, depth + 1)));
+                }
+                Object::Transform { object, .. } => {
+                    deepest = deepest.max(depth + 1);
+                    stack.push((object, depth + 1));
+                }
+                _ => {}
+            }
+        }
+        deepest
+    }
+}
+
+/// Refuses JSON whose brackets nest deeper than [`MAX_JSON_DEPTH`]: a scan
+/// of the bytes that skips strings, so that serde_json (which recurses per
+/// bracket) only ever sees depths the scene format can use.
+fn check_json_depth(text: &str) -> Result<(), JsonError> {
+    let (mut depth, mut line, mut column) = (0usize, 1, 0);
+    let (mut in_string, mut escaped) = (false, false);
+    for c in text.chars() {
+        column += 1;
+        if in_string {
+            if escaped {
+                escaped = false;
+            } else if c == '\\' {
+                escaped = true;
+            } else if c == '"' {
+                in_string = false;
+            }
+            continue;
+        }
+        match c {
+            '"' => in_string = true,
+            '{' | '[' => {
+                depth += 1;
+                if depth > MAX_JSON_DEPTH {
+                    return Err(JsonError::TooDeep { line, column });
+                }
+            }
+            '}' | ']' => depth = depth.saturating_sub(1),
+            '\n' => {
+                line += 1;
+                column = 0;
+            }
+            _ => {}
+        }
+    }
+    Ok(())
 }
 
 /// One transform of a `Transform { … }` block.

@@ -39,7 +39,7 @@
 //! the hierarchy never decides a pixel: only the leaf tests do.
 
 use super::obj::{ObjError, parse_obj};
-use super::scene::{Background, Camera, Light, Material, Object, Scene, TransformOp};
+use super::scene::{Background, Camera, Light, MAX_NESTING, Material, Object, Scene, TransformOp};
 use crate::geom::{Aabb, GeomError, Plane, Polygon3, Ray, Sphere, Triangle};
 use glam::{Affine3A, Mat3, Mat4, Vec3};
 use std::path::{Path, PathBuf};
@@ -84,6 +84,14 @@ pub enum WorldError {
         index: usize,
         /// What is wrong.
         message: String,
+    },
+    /// Groups and transforms nest deeper than [`MAX_NESTING`].
+    #[error(
+        "groups and transforms nested {depth} deep: nesting deeper than {MAX_NESTING} is refused"
+    )]
+    Nesting {
+        /// How deep the scene nests.
+        depth: usize,
     },
     /// A mesh file could not be read.
     #[error("{}: {source}", path.display())]
@@ -465,7 +473,13 @@ pub struct World {
 
 impl World {
     /// Flattens and validates `scene`; mesh files are read relative to `dir`.
+    /// Scenes nested deeper than [`MAX_NESTING`] are refused first: the
+    /// flattening recurses once per level.
     pub fn build(scene: &Scene, dir: &Path) -> Result<World, WorldError> {
+        let depth = scene.group.nesting();
+        if depth > MAX_NESTING {
+            return Err(WorldError::Nesting { depth });
+        }
         let camera = CameraFrame::new(&scene.camera)?;
         for (index, light) in scene.lights.iter().enumerate() {
             let ok = match light {
