@@ -186,3 +186,47 @@ fn render_writes_to_json_that_it_reads_back_for_scenes_nested_to_the_limit() {
     assert_refused(&out, &["over.json: ", "nesting deeper than 40"]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Two mirror planes facing each other across the camera: every camera
+/// ray bounces between them until the bounce limit.
+const MIRRORS: &str = "OrthographicCamera { center 0 0 5 direction 0 0 -1 up 0 1 0 size 1 }
+Lights { numLights 1 DirectionalLight { direction 0 0 -1 color 1 1 1 } }
+Materials { numMaterials 1
+  PhongMaterial { diffuseColor 0.1 0.1 0.1 reflectiveColor 1 1 1 } }
+Group { numObjects 3 MaterialIndex 0
+  Plane { normal 0 0 1 offset 0 }
+  Plane { normal 0 0 1 offset 10 }
+  Sphere { center 100 100 100 radius 1 } }
+";
+
+#[test]
+fn render_follows_100000_bounces_between_facing_mirrors_without_overflowing_the_stack() {
+    let dir = temp_dir("mirrors");
+    std::fs::write(dir.join("mirrors.txt"), MIRRORS).unwrap();
+    // 4,000 bounces overflowed the stack when each bounce was a recursive call.
+    let out = render_in(
+        &dir,
+        &[
+            "-input",
+            "mirrors.txt",
+            "-size",
+            "1",
+            "1",
+            "-output",
+            "m.png",
+            "-bounces",
+            "100000",
+            "-weight",
+            "0",
+            "--stats",
+        ],
+    );
+    assert_exit(&out, 0);
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains("rays: primary 1, shadow 0, reflection 100000"),
+        "{stdout}"
+    );
+    assert!(dir.join("m.png").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

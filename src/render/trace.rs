@@ -224,6 +224,9 @@ pub struct Tracer<'w> {
     /// Per-tracer copies of the polygon inputs, so that a test reuses them
     /// instead of allocating.
     polys: Vec<ray_polygon::Input>,
+    /// [`Tracer::shade`]'s reflection chain, kept to reuse its allocation:
+    /// each bounce's own colour and reflective colour.
+    chain: Vec<(Vec3, Vec3)>,
     /// The work done so far.
     pub stats: Stats,
 }
@@ -250,6 +253,7 @@ impl<'w> Tracer<'w> {
             world,
             settings,
             polys,
+            chain: Vec::new(),
             stats: Stats::default(),
         }
     }
@@ -655,13 +659,51 @@ impl<'w> Tracer<'w> {
     /// material has them (after a shadow ray where shadows are on), then a
     /// reflection ray where the material is reflective and `depth` is
     /// below the bounce limit.
+    ///
+    /// The reflection chain is followed in a loop, not by recursion, so
+    /// that the bounce limit is not bounded by the stack. Each bounce's own
+    /// colour and reflective colour are kept, and the chain is summed from
+    /// the innermost bounce out as `colour + reflective · (what it sees)`:
+    /// the same f32 operations in the same order as the recursive
+    /// definition, so the images do not change by a bit.
     pub fn shade(&mut self, ray: &Ray, hit: &Hit, depth: u32, weight: f32) -> Vec3 {
+        let mut chain = std::mem::take(&mut self.chain);
+        chain.clear();
+        let (mut ray, mut hit, mut depth, mut weight) = (*ray, *hit, depth, weight);
+        let mut seen = loop {
+            let (color, reflection) = self.shade_one(&ray, &hit, depth, weight);
+            let Some((reflective, reflected, w)) = reflection else {
+                break color;
+            };
+            chain.push((color, reflective));
+            match self.closest(&reflected, SECONDARY_TMIN, f32::INFINITY) {
+                Some(h) => (ray, hit, depth, weight) = (reflected, h, depth + 1, w),
+                None => break Vec3::from(self.world.background.color),
+            }
+        };
+        for &(color, reflective) in chain.iter().rev() {
+            seen = color + reflective * seen;
+        }
+        self.chain = chain;
+        seen
+    }
+
+    /// One bounce of [`Tracer::shade`]: the colour at `hit` without
+    /// reflection, and the reflection ray to follow, if any, with the
+    /// material's reflective colour and the ray's weight.
+    fn shade_one(
+        &mut self,
+        ray: &Ray,
+        hit: &Hit,
+        depth: u32,
+        weight: f32,
+    ) -> (Vec3, Option<(Vec3, Ray, f32)>) {
         let world = self.world;
         let m = world.material(hit.prim);
         let diffuse = Vec3::from(m.diffuse_color);
         if world.lights.is_empty() {
             self.stats.flat += 1;
-            return diffuse;
+            return (diffuse, None);
         }
         let specular = Vec3::from(m.specular_color);
         let reflective = Vec3::from(m.reflective_color);
@@ -725,13 +767,9 @@ impl<'w> Tracer<'w> {
             let d = ray.dir();
             if let Ok(reflected) = Ray::new(p, d - 2.0 * d.dot(n) * n) {
                 self.stats.reflection_rays += 1;
-                let seen = match self.closest(&reflected, SECONDARY_TMIN, f32::INFINITY) {
-                    Some(h) => self.shade(&reflected, &h, depth + 1, w),
-                    None => Vec3::from(world.background.color),
-                };
-                color += reflective * seen;
+                return (color, Some((reflective, reflected, w)));
             }
         }
-        color
+        (color, None)
     }
 }
