@@ -16,10 +16,50 @@ pub struct Image {
     pub pixels: Vec<[f32; 3]>,
 }
 
+/// An image file format, chosen by the file's extension in any case
+/// (`.png`, `.PNG`, `.tga`, ...).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// PNG, 8-bit RGB.
+    Png,
+    /// Uncompressed 24-bit TGA.
+    Tga,
+}
+
+impl Format {
+    /// The format `path`'s extension names, if any.
+    ///
+    /// ```
+    /// use rayproof::render::image::Format;
+    /// assert_eq!(Format::of("out.PNG".as_ref()), Some(Format::Png));
+    /// assert_eq!(Format::of("out.jpg".as_ref()), None);
+    /// ```
+    pub fn of(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?;
+        if ext.eq_ignore_ascii_case("png") {
+            Some(Format::Png)
+        } else if ext.eq_ignore_ascii_case("tga") {
+            Some(Format::Tga)
+        } else {
+            None
+        }
+    }
+
+    /// Whether the format can hold a `width × height` image: TGA stores
+    /// each side in 16 bits; PNG's 2³¹ − 1 is beyond any size the renderer
+    /// accepts.
+    pub fn fits(self, width: u32, height: u32) -> bool {
+        match self {
+            Format::Png => true,
+            Format::Tga => width <= u32::from(u16::MAX) && height <= u32::from(u16::MAX),
+        }
+    }
+}
+
 /// Why an image could not be written.
 #[derive(Debug, Error)]
 pub enum ImageError {
-    /// The extension is neither `.png` nor `.tga`.
+    /// The extension is neither `.png` nor `.tga` (in any case).
     #[error("{path}: the output format is chosen by extension: .png or .tga")]
     Format {
         /// The file.
@@ -72,20 +112,16 @@ impl Image {
         out
     }
 
-    /// Writes PNG or TGA, by extension.
+    /// Writes PNG or TGA, by extension ([`Format::of`]).
     pub fn write(&self, path: &Path) -> Result<(), ImageError> {
         let name = path.display().to_string();
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase);
-        let bytes = match ext.as_deref() {
-            Some("png") => self.png_bytes().map_err(|message| ImageError::Write {
+        let bytes = match Format::of(path) {
+            Some(Format::Png) => self.png_bytes().map_err(|message| ImageError::Write {
                 path: name.clone(),
                 message,
             })?,
-            Some("tga") => {
-                if self.width > u32::from(u16::MAX) || self.height > u32::from(u16::MAX) {
+            Some(Format::Tga) => {
+                if !Format::Tga.fits(self.width, self.height) {
                     return Err(ImageError::Write {
                         path: name,
                         message: "TGA images are at most 65535 pixels wide and high".into(),
@@ -93,7 +129,7 @@ impl Image {
                 }
                 self.tga_bytes()
             }
-            _ => return Err(ImageError::Format { path: name }),
+            None => return Err(ImageError::Format { path: name }),
         };
         std::fs::File::create(path)
             .and_then(|mut f| f.write_all(&bytes))

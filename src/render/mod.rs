@@ -237,7 +237,8 @@ pub fn render(world: &World, opts: &Options) -> Render {
         color: opts.color.then(|| image_of(w, h)),
         depth: opts.depth.map(|_| image_of(w, h)),
         normals: opts.normals.then(|| image_of(w, h)),
-        hits: Vec::with_capacity((w * h) as usize),
+        // In usize: `w * h` overflows u32 from 65,536 × 65,536 on.
+        hits: Vec::with_capacity(w as usize * h as usize),
         hit_counts: opts.census.then(Vec::new),
         stats: Stats::default(),
     };
@@ -271,7 +272,7 @@ fn image_of(width: u32, height: u32) -> Image {
     Image {
         width,
         height,
-        pixels: Vec::with_capacity((width * height) as usize),
+        pixels: Vec::with_capacity(width as usize * height as usize),
     }
 }
 
