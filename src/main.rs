@@ -485,7 +485,9 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("rayproof: {e:#}");
+            // Not eprintln!, which panics when stderr is closed: the error
+            // is the message, and the exit code still says it.
+            let _ = writeln!(std::io::stderr(), "rayproof: {e:#}");
             ExitCode::from(2)
         }
     }

@@ -6,7 +6,7 @@
 //! get on with the job. Sections are per command.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 /// A fresh folder under the temp dir, unique to this test and this run.
 fn temp_dir(test: &str) -> PathBuf {
@@ -228,5 +228,274 @@ fn render_follows_100000_bounces_between_facing_mirrors_without_overflowing_the_
         "{stdout}"
     );
     assert!(dir.join("m.png").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+fn spheres() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/spheres.txt")
+}
+
+/// `rayproof render -input scenes/spheres.txt ARGS...` in `dir`.
+fn render_spheres(dir: &Path, args: &[&str]) -> Output {
+    rayproof()
+        .current_dir(dir)
+        .arg("render")
+        .arg("-input")
+        .arg(spheres())
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn render_with_stdout_closed_writes_its_images_and_exits_quietly() {
+    let dir = temp_dir("closed-stdout");
+    let args = [
+        "-size", "8", "8", "-output", "out.png", "--arith", "both", "--stats",
+    ];
+    // The reading end of the pipe is closed before the command writes
+    // (`| head -0`): a broken pipe ends it quietly, with success.
+    let mut child = rayproof()
+        .current_dir(&dir)
+        .arg("render")
+        .arg("-input")
+        .arg(spheres())
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    assert_exit(&out, 0);
+    assert_eq!(text(&out.stderr), "");
+    for image in ["out.png", "out-f32.png"] {
+        assert!(dir.join(image).exists(), "{image} was not written");
+    }
+    // A full disk is an error worth a message and a failing status, but
+    // the images are written first all the same.
+    std::fs::remove_file(dir.join("out.png")).unwrap();
+    let full = std::fs::OpenOptions::new()
+        .write(true)
+        .open("/dev/full")
+        .unwrap();
+    let out = rayproof()
+        .current_dir(&dir)
+        .arg("render")
+        .arg("-input")
+        .arg(spheres())
+        .args(args)
+        .stdout(full)
+        .output()
+        .unwrap();
+    assert_exit(&out, 2);
+    assert!(text(&out.stderr).starts_with("rayproof: stdout: No space left on device"));
+    assert!(dir.join("out.png").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_checks_every_output_path_before_reading_the_scene_or_rendering() {
+    let dir = temp_dir("output-paths");
+    // Before the fix each of these rendered first (printing its timing
+    // line, writing --to-json), then failed.
+    for (args, error) in [
+        (
+            &["-output", "/nonexistent/dir/t.png"][..],
+            "-output /nonexistent/dir/t.png: the folder /nonexistent/dir does not exist",
+        ),
+        (
+            &["-normals", "n.png", "--to-json", "/nonexistent/s.json"][..],
+            "--to-json /nonexistent/s.json: the folder /nonexistent does not exist",
+        ),
+        (
+            &["-output", "."][..],
+            "-output .: the output format is chosen by extension",
+        ),
+        (
+            &["-depth", "1", "2", "sub.png/d.png"][..],
+            "-depth sub.png/d.png: sub.png is not a folder",
+        ),
+        (
+            &["-output", "a.png", "--to-json", "a.txt"][..],
+            "--to-json a.txt: the file must end in .json",
+        ),
+    ] {
+        std::fs::write(dir.join("sub.png"), b"").unwrap();
+        let out = render_spheres(&dir, &[&["-size", "4", "4"], args].concat());
+        assert_refused(&out, &[error]);
+        assert!(!dir.join("a.png").exists() && !dir.join("n.png").exists());
+    }
+    // A TGA's header holds 16-bit sides: refused before a 70000-pixel render.
+    let out = render_spheres(&dir, &["-size", "70000", "1", "-output", "wide.tga"]);
+    assert_refused(
+        &out,
+        &["-output wide.tga: TGA images are at most 65535 pixels wide and high, not 70000 × 1"],
+    );
+    assert!(!dir.join("wide.tga").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_refuses_a_size_over_the_pixel_limit_before_allocating() {
+    let dir = temp_dir("size");
+    // 10^10 pixels allocated until memory ran out (a debug build panicked
+    // on the u32 overflow of width × height first).
+    for (w, h) in [
+        ("100000", "100000"),
+        ("33554433", "1"),
+        ("4294967295", "4294967295"),
+    ] {
+        let out = render_spheres(&dir, &["-size", w, h, "-output", "big.png"]);
+        assert_refused(
+            &out,
+            &[
+                &format!("-size {w} {h}: "),
+                "is more than the 33554432 an image may have",
+            ],
+        );
+    }
+    for (w, h, found) in [
+        ("0", "4", "`0`"),
+        ("4", "-1", "`-1`"),
+        ("4", "1e3", "`1e3`"),
+    ] {
+        let out = render_spheres(&dir, &["-size", w, h]);
+        assert_refused(&out, &["-size: expected a positive ", found]);
+    }
+    // The limit itself passes the size check: the refusal is for the
+    // extension, checked next (rendering it would take a while).
+    let out = render_spheres(&dir, &["-size", "33554432", "1", "-output", "big.jpg"]);
+    assert_refused(
+        &out,
+        &["-output big.jpg: the output format is chosen by extension"],
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_refuses_non_finite_and_negative_numbers_in_every_numeric_option() {
+    let dir = temp_dir("numbers");
+    for (args, error) in [
+        // A NaN weight was accepted and cast no reflection ray.
+        (
+            &["-weight", "NaN"][..],
+            "-weight: expected a finite weight >= 0, found `NaN`",
+        ),
+        (
+            &["-weight", "inf"][..],
+            "-weight: expected a finite weight >= 0, found `inf`",
+        ),
+        (
+            &["-weight", "-0.5"][..],
+            "-weight: expected a finite weight >= 0, found `-0.5`",
+        ),
+        (
+            &["-depth", "NaN", "2", "d.png"][..],
+            "-depth: expected a finite near distance, found `NaN`",
+        ),
+        (
+            &["-depth", "1", "infinity", "d.png"][..],
+            "-depth: expected a finite far distance, found `infinity`",
+        ),
+        (
+            &["-depth", "2", "1", "d.png"][..],
+            "-depth: need finite NEAR < FAR, found 2 1",
+        ),
+        (
+            &["-bounces", "-1"][..],
+            "-bounces: expected a count of at most 1000000, found `-1`",
+        ),
+        (
+            &["-bounces", "1000001"][..],
+            "-bounces: expected a count of at most 1000000, found `1000001`",
+        ),
+    ] {
+        let out = render_spheres(&dir, &[&["-size", "4", "4"], args].concat());
+        assert_refused(&out, &[error]);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_refuses_a_repeated_option_instead_of_letting_the_last_one_win() {
+    let dir = temp_dir("repeated");
+    for args in [
+        &["-output", "a.png", "-output", "b.png"][..],
+        &["-bounces", "2", "-bounces", "3"][..],
+        &["--arith", "f32", "--arith", "exact"][..],
+        &["-shadows", "-shadows"][..],
+    ] {
+        let out = render_spheres(&dir, &[&["-size", "4", "4"], args].concat());
+        assert_refused(&out, &[&format!("rayproof: {} given twice", args[0])]);
+    }
+    let out = render_spheres(&dir, &["-size", "4", "4", "-size", "8", "8"]);
+    assert_refused(&out, &["rayproof: -size given twice"]);
+    assert!(!dir.join("a.png").exists() && !dir.join("b.png").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_refuses_two_outputs_naming_the_same_file() {
+    let dir = temp_dir("same-file");
+    std::fs::create_dir_all(dir.join("sub")).unwrap();
+    std::fs::copy(spheres().with_extension("json"), dir.join("s.json")).unwrap();
+    for (args, error) in [
+        (
+            &["-output", "a.png", "-depth", "1", "2", "a.png"][..],
+            "-output and -depth both name a.png",
+        ),
+        (
+            &["-output", "a.png", "-normals", "./sub/../a.png"][..],
+            "-output and -normals both name ./sub/../a.png",
+        ),
+        // With --arith both the f32 colour image goes to STEM-f32.EXT.
+        (
+            &["-output", "a.png", "--arith", "both", "--diff", "a-f32.png"][..],
+            "-output's f32 image and --diff both name a-f32.png",
+        ),
+        (
+            &[
+                "-normals", "n.png", "-depth", "1", "2", "N.png", "-output", "n.png",
+            ][..],
+            "-output and -normals both name n.png",
+        ),
+    ] {
+        let out = render_spheres(&dir, &[&["-size", "4", "4"], args].concat());
+        assert_refused(&out, &[error]);
+        assert!(!dir.join("a.png").exists());
+    }
+    // Nor may an output overwrite the scene it renders.
+    let out = render_in(
+        &dir,
+        &[
+            "-input",
+            "s.json",
+            "-size",
+            "4",
+            "4",
+            "--to-json",
+            "./s.json",
+        ],
+    );
+    assert_refused(&out, &["-input and --to-json both name ./s.json"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_accepts_image_extensions_in_any_case() {
+    let dir = temp_dir("extension-case");
+    let out = render_spheres(
+        &dir,
+        &[
+            "-size", "4", "4", "-output", "A.PNG", "-depth", "8", "11", "D.Tga",
+        ],
+    );
+    assert_exit(&out, 0);
+    assert_eq!(&std::fs::read(dir.join("A.PNG")).unwrap()[1..4], b"PNG");
+    assert_eq!(
+        std::fs::read(dir.join("D.Tga")).unwrap().len(),
+        18 + 4 * 4 * 3
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
