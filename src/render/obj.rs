@@ -6,11 +6,20 @@
 //! three vertices is split into a fan `(0, k, k+1)`. Every other line (`vn`,
 //! `vt`, `g`, `o`, `s`, `usemtl`, `mtllib`, comments) is ignored.
 //!
+//! A file without a face is refused: it is no mesh, and most likely not an
+//! OBJ file at all. Files are read as bytes ([`parse_obj_bytes`]), so that
+//! text in another encoding in a comment or a group name does not reject
+//! the mesh; a malformed `v` or `f` line is an error naming its line.
+//!
 //! ```
-//! use rayproof::render::obj::parse_obj;
+//! use rayproof::render::obj::{parse_obj, parse_obj_bytes};
 //! let mesh = parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").unwrap();
 //! assert_eq!(mesh.triangles, [[0, 1, 2], [0, 2, 3]]);
 //! assert_eq!(parse_obj("v 0 0\n").unwrap_err().line, 1);
+//! assert_eq!(parse_obj("# a comment\nv 0 0 0\n").unwrap_err().to_string(),
+//!     "line 2: the file ends without a face (`f` line): a mesh needs at least one");
+//! // Latin-1 in a comment is not an error.
+//! assert!(parse_obj_bytes(b"# caf\xe9\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").is_ok());
 //! ```
 
 use thiserror::Error;
@@ -32,6 +41,13 @@ pub struct ObjError {
     pub line: usize,
     /// What is wrong, naming the token.
     pub message: String,
+}
+
+/// Parses the bytes of an OBJ file: each line is decoded as UTF-8, any
+/// invalid byte replaced by U+FFFD, which only a data line can trip over
+/// (as a malformed number or index, naming the line).
+pub fn parse_obj_bytes(bytes: &[u8]) -> Result<Mesh, ObjError> {
+    parse_obj(&String::from_utf8_lossy(bytes))
 }
 
 /// Parses OBJ text.
@@ -85,6 +101,12 @@ pub fn parse_obj(text: &str) -> Result<Mesh, ObjError> {
             }
             _ => {}
         }
+    }
+    if mesh.triangles.is_empty() {
+        return Err(ObjError {
+            line: text.lines().count().max(1),
+            message: "the file ends without a face (`f` line): a mesh needs at least one".into(),
+        });
     }
     Ok(mesh)
 }

@@ -38,7 +38,7 @@
 //! in the statistics). Both arithmetics traverse the same padded boxes, so
 //! the hierarchy never decides a pixel: only the leaf tests do.
 
-use super::obj::{ObjError, parse_obj};
+use super::obj::{ObjError, parse_obj_bytes};
 use super::scene::{Background, Camera, Light, MAX_NESTING, Material, Object, Scene, TransformOp};
 use crate::geom::{Aabb, GeomError, Plane, Polygon3, Ray, Sphere, Triangle};
 use glam::{Affine3A, Mat3, Mat4, Vec3};
@@ -627,11 +627,12 @@ impl Builder<'_> {
                 let name = format!("{name}.mesh");
                 let material = self.material(*material, &name)?;
                 let path = self.dir.join(obj_file);
-                let text = std::fs::read_to_string(&path).map_err(|source| WorldError::MeshIo {
+                let bytes = std::fs::read(&path).map_err(|source| WorldError::MeshIo {
                     path: path.clone(),
                     source,
                 })?;
-                let mesh = parse_obj(&text).map_err(|source| WorldError::Mesh { path, source })?;
+                let mesh =
+                    parse_obj_bytes(&bytes).map_err(|source| WorldError::Mesh { path, source })?;
                 let world: Vec<Vec3> = mesh
                     .vertices
                     .iter()
