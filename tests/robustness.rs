@@ -499,3 +499,99 @@ fn render_accepts_image_extensions_in_any_case() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A scene of one mesh, `mesh.obj`, written to `dir` with `obj` as its text.
+fn mesh_scene(dir: &Path, obj: &[u8]) {
+    std::fs::write(dir.join("mesh.obj"), obj).unwrap();
+    std::fs::write(
+        dir.join("mesh.txt"),
+        format!("{CAMERA}Group {{ numObjects 1 TriangleMesh {{ obj_file mesh.obj }} }}\n"),
+    )
+    .unwrap();
+}
+
+#[test]
+fn render_refuses_an_obj_without_faces_naming_the_file() {
+    let dir = temp_dir("obj-no-face");
+    // Each of these became an empty mesh and a blank image, with status 0.
+    for (obj, line) in [
+        (&b""[..], 1),
+        (&b"# just a comment\n\n"[..], 2),
+        (&b"v 0 0 0\nv 1 0 0\nv 0 1 0\n"[..], 3),
+        // A text file given by mistake: no `v` or `f` line at all.
+        (
+            &b"Dear diary,\nthe render came out blank.\nvery truly yours\n"[..],
+            3,
+        ),
+    ] {
+        mesh_scene(&dir, obj);
+        let out = render_in(
+            &dir,
+            &["-input", "mesh.txt", "-size", "4", "4", "-output", "m.png"],
+        );
+        assert_refused(
+            &out,
+            &[&format!(
+                "mesh.obj: line {line}: the file ends without a face (`f` line): a mesh needs at least one"
+            )],
+        );
+        assert!(!dir.join("m.png").exists());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_reads_an_obj_with_a_non_utf8_comment_and_names_the_line_of_a_non_utf8_number() {
+    let dir = temp_dir("obj-bytes");
+    // Latin-1 "é" in a comment and in a group name used to reject the mesh.
+    mesh_scene(
+        &dir,
+        b"# caf\xe9\ng caf\xe9\nv -1 -1 0\nv 1 -1 0\nv 0 1 0\nf 1 2 3\n",
+    );
+    let out = render_in(
+        &dir,
+        &["-input", "mesh.txt", "-size", "4", "4", "-output", "m.png"],
+    );
+    assert_exit(&out, 0);
+    assert!(dir.join("m.png").exists());
+    // In a data line the byte is an error, naming file and line.
+    mesh_scene(&dir, b"v -1 -1 0\nv 1 -1 0\nv 0 1\xe9 0\nf 1 2 3\n");
+    let out = render_in(
+        &dir,
+        &["-input", "mesh.txt", "-size", "4", "4", "-output", "n.png"],
+    );
+    assert_refused(
+        &out,
+        &["mesh.obj: line 3: expected a finite number, found `1\u{fffd}`"],
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn render_reads_a_scene_with_a_non_utf8_comment_and_names_the_line_of_a_non_utf8_token() {
+    let dir = temp_dir("scene-bytes");
+    let mut scene = b"# caf\xe9 scene\n".to_vec();
+    scene.extend_from_slice(CAMERA.as_bytes());
+    scene.extend_from_slice(b"Group { numObjects 1 Sphere { center 0 0 0 radius 1 } }\n");
+    std::fs::write(dir.join("s.txt"), &scene).unwrap();
+    let out = render_in(&dir, &["-input", "s.txt", "-size", "4", "4"]);
+    assert_exit(&out, 0);
+    std::fs::write(
+        dir.join("t.txt"),
+        [CAMERA.as_bytes(), b"Gr\xe9up { }\n"].concat(),
+    )
+    .unwrap();
+    let out = render_in(&dir, &["-input", "t.txt", "-size", "4", "4"]);
+    assert_refused(
+        &out,
+        &["t.txt: line 2: expected one of ", "found `Gr\u{fffd}up`"],
+    );
+    // The JSON form must be UTF-8: the error says where it is not.
+    std::fs::write(dir.join("u.json"), b"{\"camera\": \"caf\xe9\"}").unwrap();
+    let out = render_in(&dir, &["-input", "u.json", "-size", "4", "4"]);
+    assert_refused(
+        &out,
+        &["u.json: byte 15 is not UTF-8, which the JSON form must be"],
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

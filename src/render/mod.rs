@@ -287,6 +287,14 @@ pub enum LoadError {
         /// The error.
         source: std::io::Error,
     },
+    /// A JSON file is not UTF-8.
+    #[error("{path}: byte {offset} is not UTF-8, which the JSON form must be")]
+    NotUtf8 {
+        /// The file.
+        path: String,
+        /// Offset of the first byte that is not.
+        offset: usize,
+    },
     /// The text format is malformed.
     #[error("{path}: {source}")]
     Parse {
@@ -315,10 +323,13 @@ pub enum LoadError {
 }
 
 /// Reads a scene file: JSON when it ends in `.json`, else the course's
-/// text format.
+/// text format. The text format is decoded leniently (an invalid UTF-8
+/// byte becomes U+FFFD), so that a comment in another encoding does not
+/// reject the scene while a token with such a byte is an error naming its
+/// line; JSON must be UTF-8.
 pub fn load_scene(path: &Path) -> Result<scene::Scene, LoadError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+    let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
         path: name.clone(),
         source,
     })?;
@@ -326,9 +337,14 @@ pub fn load_scene(path: &Path) -> Result<scene::Scene, LoadError> {
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
     {
-        scene::Scene::from_json(&text).map_err(|source| LoadError::Json { path: name, source })
+        let text = std::str::from_utf8(&bytes).map_err(|e| LoadError::NotUtf8 {
+            path: name.clone(),
+            offset: e.valid_up_to(),
+        })?;
+        scene::Scene::from_json(text).map_err(|source| LoadError::Json { path: name, source })
     } else {
-        parse::parse_scene(&text).map_err(|source| LoadError::Parse { path: name, source })
+        parse::parse_scene(&String::from_utf8_lossy(&bytes))
+            .map_err(|source| LoadError::Parse { path: name, source })
     }
 }
 
