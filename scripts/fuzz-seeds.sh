@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Makes the fuzz seed corpora fuzz/corpus/TARGET/ from the curated corpus:
 # each case line becomes a seed (prefixed by a 0 byte, the targets' "case
-# line" mode); case_parser gets the lines as they are.
+# line" mode); case_parser gets the lines as they are; scene_parser gets
+# the shipped scenes (text and JSON) and a small OBJ.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 for target in slab crossing winding barycentric plucker ray_polygon; do
@@ -24,4 +25,10 @@ for f in corpus/*/*.jsonl; do
     printf '%s\n' "$line" > "fuzz/corpus/case_parser/seed-$h"
   done < "$f"
 done
-echo "seeded: $(for t in slab crossing winding barycentric plucker ray_polygon case_parser; do printf '%s=%s ' "$t" "$(ls fuzz/corpus/$t | grep -c '^seed-' || true)"; done)"
+mkdir -p fuzz/corpus/scene_parser
+for f in scenes/*.txt scenes/*.json; do
+  [ -e "$f" ] || continue
+  cp "$f" "fuzz/corpus/scene_parser/seed-$(basename "$f")"
+done
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf -1 -2 -3\n' > fuzz/corpus/scene_parser/seed-square.obj
+echo "seeded: $(for t in slab crossing winding barycentric plucker ray_polygon case_parser scene_parser; do printf '%s=%s ' "$t" "$(ls fuzz/corpus/$t | grep -c '^seed-' || true)"; done)"

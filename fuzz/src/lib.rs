@@ -24,6 +24,9 @@
 //! * every f32 answer is explainable: an answer its form's error bound
 //!   certifies (`rayproof::bound`) equals the exact one. Where a form has
 //!   no bound (the angle-sum winding number) a disagreement is only recorded.
+//!
+//! The `case_parser` target reads case lines; the `scene_parser` target
+//! reads the renderer's inputs (see [`run_scene_parser`]).
 
 use arbitrary::{Arbitrary, Unstructured};
 use glam::{Vec2, Vec3};
@@ -425,5 +428,85 @@ pub fn run_case_parser(data: &[u8]) {
         let rewritten = rayproof::case::write_case(&again);
         assert_eq!(written, rewritten, "a case changed on a round trip");
         assert_eq!(again, case, "a case changed on a round trip: {written}");
+    }
+}
+
+/// The `scene_parser` target: any bytes, read as a scene in the course's
+/// text format, as a JSON scene and as an OBJ file, parse or give an error;
+/// nothing panics or overflows the stack. What each reader accepts must
+/// hold what it promises:
+///
+/// * a scene nests within the bound, and the JSON that `--to-json` writes
+///   for it reads back (`-input x.json`) as the same scene;
+/// * a scene without meshes either is refused by `World::build` with an
+///   error or traces: a few camera rays in both arithmetics, shaded with
+///   shadows and reflections (meshes are skipped: their files are named by
+///   the input, and reading them is not this target's business);
+/// * an OBJ mesh has a face and every index names a vertex.
+pub fn run_scene_parser(data: &[u8]) {
+    use rayproof::render::{obj, parse, scene::Scene};
+    let text = String::from_utf8_lossy(data);
+    if let Ok(scene) = parse::parse_scene(&text) {
+        check_scene(&scene);
+    }
+    if let Ok(scene) = Scene::from_json(&text) {
+        check_scene(&scene);
+    }
+    if let Ok(mesh) = obj::parse_obj_bytes(data) {
+        assert!(!mesh.triangles.is_empty(), "an OBJ mesh without a face");
+        let n = mesh.vertices.len();
+        assert!(
+            mesh.triangles.iter().flatten().all(|&i| (i as usize) < n),
+            "an OBJ face names a vertex that does not exist"
+        );
+    }
+}
+
+fn check_scene(scene: &rayproof::render::scene::Scene) {
+    use rayproof::render::scene::{MAX_NESTING, Object, Scene};
+    use rayproof::render::trace::{Arith, TraceSettings, Tracer, TriangleTest};
+    use rayproof::render::world::World;
+    assert!(
+        scene.group.nesting() <= MAX_NESTING,
+        "a scene nested too deep"
+    );
+    let json = scene.to_json();
+    let again = Scene::from_json(&json)
+        .unwrap_or_else(|e| panic!("--to-json wrote JSON that does not read back: {e}\n{json}"));
+    assert_eq!(
+        &again, scene,
+        "a scene changed on the JSON round trip:\n{json}"
+    );
+    let mut stack = vec![&scene.group];
+    while let Some(o) = stack.pop() {
+        match o {
+            Object::Mesh { .. } => return,
+            Object::Group { objects } => stack.extend(objects),
+            Object::Transform { object, .. } => stack.push(object),
+            _ => {}
+        }
+    }
+    let Ok(world) = World::build(scene, std::path::Path::new("/nonexistent")) else {
+        return;
+    };
+    for arith in [Arith::F32, Arith::Exact] {
+        let settings = TraceSettings {
+            arith,
+            triangle: TriangleTest::Barycentric,
+            shadows: true,
+            bounces: 3,
+            min_weight: 0.0,
+            filter: arith == Arith::Exact,
+        };
+        let mut tracer = Tracer::new(&world, settings);
+        for (i, j) in [(0, 0), (1, 1), (2, 1)] {
+            let Some(ray) = world.camera.ray(i, j, 3, 2) else {
+                continue;
+            };
+            if let Some(hit) = tracer.closest(&ray, 0.0, f32::INFINITY) {
+                let _ = tracer.shade(&ray, &hit, 0, 1.0);
+            }
+            let _ = tracer.count_hits(&ray);
+        }
     }
 }
