@@ -1,5 +1,13 @@
 //! The `rayproof` command line.
 
+/// `eprintln!` that a closed standard error does not turn into a panic.
+macro_rules! note {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($t)*);
+    }};
+}
+
 mod cmd;
 
 use clap::{Parser, Subcommand};
@@ -293,7 +301,9 @@ fn main() -> ExitCode {
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("rayproof: {e:#}");
+            // Not eprintln!, which panics when stderr is closed: the error
+            // is the message, and the exit code still says it.
+            note!("rayproof: {e:#}");
             ExitCode::from(2)
         }
     }

@@ -69,16 +69,19 @@ fn write_report(r: &campaign::Report, out: &Path) -> Result<()> {
 /// standard output loses nothing).
 fn finish(r: &campaign::Report, out: &Path) -> Result<ExitCode> {
     write_report(r, out)?;
-    eprintln!(
+    note!(
         "wrote {0}/report.json, {0}/report.md and the worst cases to {0}/cases/",
         out.display()
     );
     let mut o = stdout();
-    if let Err(e) = writeln!(o, "{}", report::markdown(r)).and_then(|()| o.flush()) {
-        return output_failure(e, "standard output");
+    match writeln!(o, "{}", report::markdown(r)).and_then(|()| o.flush()) {
+        // The work is in the files: a reader that has gone loses nothing.
+        Err(e) if super::is_broken_pipe(&e) => {}
+        Err(e) => return output_failure(e, "standard output"),
+        Ok(()) => {}
     }
     if r.failures_total > 0 {
-        eprintln!(
+        note!(
             "rayproof: BUG: {} exact cross-check failures (see the report); exit 1",
             r.failures_total
         );
@@ -168,7 +171,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
     let r = campaign::run(&plan, &progress);
     bar.finish_and_clear();
     if r.truncated {
-        eprintln!(
+        note!(
             "note: --time stopped the campaign before its case count; the report is marked \
              truncated (cases actually run are in cases_run)"
         );
@@ -189,7 +192,7 @@ pub fn merge(paths: &[PathBuf], out: &Path, partial: bool) -> Result<ExitCode> {
     }
     let merged = campaign::merge_reports(&reports, partial).map_err(|e| anyhow::anyhow!(e))?;
     if merged.truncated {
-        eprintln!("note: merged time-truncated shards (--partial): the report is marked partial");
+        note!("note: merged time-truncated shards (--partial): the report is marked partial");
     }
     finish(&merged, out)
 }

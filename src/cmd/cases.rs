@@ -184,9 +184,9 @@ pub fn run(plan: &Plan, out: Option<&Path>) -> Result<ExitCode> {
                 .as_str(),
         );
     }
-    eprintln!("wrote {written} cases");
+    note!("wrote {written} cases");
     if skipped > 0 {
-        eprintln!(
+        note!(
             "{skipped} indices skipped: the generator found no valid case for them in 64 draws"
         );
     }

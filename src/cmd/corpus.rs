@@ -140,7 +140,7 @@ pub fn add(
         append_atomically(path, lines)?;
     }
     for (n, path) in added {
-        eprintln!("added {n} to {}", path.display());
+        note!("added {n} to {}", path.display());
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -52,13 +52,13 @@ pub fn run(
         return output_failure(e, "standard output");
     }
     let r = summary.report();
-    eprintln!("{}", r.text());
+    note!("{}", r.text());
     if let Some(dir) = report {
         std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&r)?)
             .with_context(|| format!("writing {}/report.json", dir.display()))?;
         std::fs::write(dir.join("report.md"), r.markdown())
             .with_context(|| format!("writing {}/report.md", dir.display()))?;
-        eprintln!("wrote {0}/report.json and {0}/report.md", dir.display());
+        note!("wrote {0}/report.json and {0}/report.md", dir.display());
     }
     Ok(if summary.failed() && !no_fail {
         ExitCode::FAILURE
