@@ -115,41 +115,111 @@ pub fn t_ulps(f: &Answer, precision: &str, e: &ExactVerdict) -> Option<u64> {
     }
 }
 
-fn form_value(
-    form: &crate::FormVerdict,
-    e: &ExactVerdict,
-    planar: bool,
-    with_agree: bool,
-) -> Value {
-    let (f, certified) = (&form.verdict, form.certified);
-    let mut m = Map::new();
-    m.insert("hit".into(), Value::Bool(f.hit));
-    if !planar {
-        m.insert(
-            "t".into(),
-            f.t.map_or(Value::Null, |t| {
-                if form.precision == "f64" {
-                    num64(t)
-                } else {
-                    num(t as f32)
-                }
+/// A form's answer as `check` prints it (under `f32`, and under
+/// `variants` with `agree` and `t_ulps`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FormRow {
+    /// Hit (inside).
+    pub hit: bool,
+    /// Its `t` in its own precision (`null` on a miss); absent for 2D.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t: Option<Value>,
+    /// Its winding number.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub winding: Option<i64>,
+    /// Its crossing count.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub crossings: Option<u64>,
+    /// Whether its error bound guarantees the answer.
+    pub certified: bool,
+    /// Whether it decides as the exact test does (variants).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub agree: Option<bool>,
+    /// Its `t` error in ulps of its precision (variants, both hit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_ulps: Option<u64>,
+}
+
+impl FormRow {
+    fn new(form: &crate::FormVerdict, e: &ExactVerdict, planar: bool, with_agree: bool) -> FormRow {
+        let f = &form.verdict;
+        FormRow {
+            hit: f.hit,
+            t: (!planar).then(|| {
+                f.t.map_or(Value::Null, |t| {
+                    if form.precision == "f64" {
+                        num64(t)
+                    } else {
+                        num(t as f32)
+                    }
+                })
             }),
-        );
-    }
-    if let Some(w) = f.winding {
-        m.insert("winding".into(), json!(w));
-    }
-    if let Some(c) = f.crossings {
-        m.insert("crossings".into(), json!(c));
-    }
-    m.insert("certified".into(), Value::Bool(certified));
-    if with_agree {
-        m.insert("agree".into(), Value::Bool(f.agrees(e)));
-        if let Some(u) = t_ulps(f, form.precision, e) {
-            m.insert("t_ulps".into(), json!(u));
+            winding: f.winding,
+            crossings: f.crossings,
+            certified: form.certified,
+            agree: with_agree.then(|| f.agrees(e)),
+            t_ulps: if with_agree {
+                t_ulps(f, form.precision, e)
+            } else {
+                None
+            },
         }
     }
-    Value::Object(m)
+}
+
+/// The other forms of a row, by name, in registry order.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Variants(pub Vec<(&'static str, FormRow)>);
+
+impl Serialize for Variants {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            m.serialize_entry(k, v)?;
+        }
+        m.end()
+    }
+}
+
+/// The row `check` prints for a case (keys in this order; absent ones are
+/// not printed).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CheckRow {
+    /// The line (or array position) from 1.
+    pub line: usize,
+    /// The test.
+    pub query: &'static str,
+    /// `f64` for an f64 case.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub arith: Option<&'static str>,
+    /// The case's `name`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// The exact verdict.
+    pub exact: ExactRow,
+    /// The slides' f32 form.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub f32: Option<FormRow>,
+    /// Whether the slides' form decides as the exact test does.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub agree: Option<bool>,
+    /// The slides' form's `t` error in f32 ulps (both hit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub t_ulps: Option<u64>,
+    /// Every other form.
+    #[serde(skip_serializing_if = "variants_empty")]
+    pub variants: Variants,
+    /// Whether the exact verdict matches the case's `expect`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub expect_ok: Option<bool>,
+    /// The source, when several are read.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+}
+
+fn variants_empty(v: &Variants) -> bool {
+    v.0.is_empty()
 }
 
 /// The fields `expect` may give.
@@ -247,44 +317,49 @@ pub fn report(line: usize, case: &Case) -> Value {
 /// The report line of a case of either precision (an error line for a
 /// malformed `expect`).
 pub fn report_any(line: usize, case: &AnyCase) -> Value {
+    match check_row(line, case) {
+        Ok(row) => serde_json::to_value(row).expect("a row always serializes"),
+        Err(e) => error_line(line, &e),
+    }
+}
+
+/// The typed row of [`report_any`]; `Err` for a malformed `expect`.
+pub fn check_row(line: usize, case: &AnyCase) -> Result<CheckRow, String> {
     let planar = case.planar();
     let (exact, forms) = match case {
         AnyCase::F32(c) => (c.query.exact_with(&c.conventions), c.query.run_forms()),
         AnyCase::F64(c) => (c.query.exact_with(&c.conventions), Vec::new()),
     };
     let precision = case.precision();
-    let expect = match expect_check(case.extra(), &exact, precision) {
-        Some(Err(e)) => return error_line(line, &e),
-        other => other.map(|r| r.expect("errors returned above")),
+    let expect_ok = expect_check(case.extra(), &exact, precision).transpose()?;
+    let mut row = CheckRow {
+        line,
+        query: case.test_name(),
+        arith: (precision == "f64").then_some("f64"),
+        name: case
+            .extra()
+            .get("name")
+            .and_then(Value::as_str)
+            .map(str::to_string),
+        exact: ExactRow::new(&exact, planar, precision),
+        f32: None,
+        agree: None,
+        t_ulps: None,
+        variants: Variants::default(),
+        expect_ok,
+        file: None,
     };
-    let mut m = Map::new();
-    m.insert("line".into(), json!(line));
-    m.insert("query".into(), Value::String(case.test_name().into()));
-    if precision == "f64" {
-        m.insert("arith".into(), Value::String("f64".into()));
-    }
-    if let Some(name) = case.extra().get("name").and_then(Value::as_str) {
-        m.insert("name".into(), Value::String(name.into()));
-    }
-    m.insert("exact".into(), exact_value_in(&exact, planar, precision));
     if let Some((primary, rest)) = forms.split_first() {
-        m.insert("f32".into(), form_value(primary, &exact, planar, false));
-        m.insert("agree".into(), Value::Bool(primary.verdict.agrees(&exact)));
-        if let Some(u) = t_ulps(&primary.verdict, primary.precision, &exact) {
-            m.insert("t_ulps".into(), json!(u));
-        }
-        if !rest.is_empty() {
-            let variants: Map<String, Value> = rest
-                .iter()
-                .map(|f| (f.form.to_string(), form_value(f, &exact, planar, true)))
-                .collect();
-            m.insert("variants".into(), Value::Object(variants));
-        }
+        row.f32 = Some(FormRow::new(primary, &exact, planar, false));
+        row.agree = Some(primary.verdict.agrees(&exact));
+        row.t_ulps = t_ulps(&primary.verdict, primary.precision, &exact);
+        row.variants = Variants(
+            rest.iter()
+                .map(|f| (f.form, FormRow::new(f, &exact, planar, true)))
+                .collect(),
+        );
     }
-    if let Some(ok) = expect {
-        m.insert("expect_ok".into(), Value::Bool(ok));
-    }
-    Value::Object(m)
+    Ok(row)
 }
 
 /// The error line for an unreadable item.

@@ -186,9 +186,7 @@ pub fn run(plan: &Plan, out: Option<&Path>) -> Result<ExitCode> {
     }
     note!("wrote {written} cases");
     if skipped > 0 {
-        note!(
-            "{skipped} indices skipped: the generator found no valid case for them in 64 draws"
-        );
+        note!("{skipped} indices skipped: the generator found no valid case for them in 64 draws");
     }
     Ok(ExitCode::SUCCESS)
 }

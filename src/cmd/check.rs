@@ -22,22 +22,31 @@ pub fn run(paths: &[PathBuf], threads: usize) -> Result<ExitCode> {
         threads,
         256,
         |rec| {
-            let mut row = match &rec.text {
-                Err(e) if rec.line == 0 => serde_json::json!({"error": e}),
-                Err(e) => check::error_line(rec.line, e),
-                Ok(text) => match case::parse_any(text) {
-                    Ok(c) => check::report_any(rec.line, &c),
-                    Err(e) => check::error_line(rec.line, &e),
-                },
+            let file = (many || rec.line == 0).then(|| rec.file.to_string());
+            let error = |line: usize, e: String| {
+                let mut v = check::error_line(line, &e);
+                if line == 0 {
+                    v = serde_json::json!({"error": e});
+                }
+                if let (Some(f), Some(o)) = (&file, v.as_object_mut()) {
+                    o.insert("file".into(), Value::String(f.clone()));
+                }
+                (row_bytes(&v), true)
             };
-            if (many || rec.line == 0)
-                && let Some(o) = row.as_object_mut()
-            {
-                o.insert("file".into(), Value::String(rec.file.to_string()));
+            match &rec.text {
+                Err(e) => error(rec.line, e.clone()),
+                Ok(text) => match case::parse_any(text) {
+                    Err(e) => error(rec.line, e.to_string()),
+                    Ok(c) => match check::check_row(rec.line, &c) {
+                        Err(e) => error(rec.line, e),
+                        Ok(mut row) => {
+                            row.file = file;
+                            let bad = row.expect_ok == Some(false);
+                            (row_bytes(&row), bad)
+                        }
+                    },
+                },
             }
-            let bad =
-                row.get("error").is_some() || row.get("expect_ok") == Some(&Value::Bool(false));
-            (row_bytes(&row), bad)
         },
         |(row, bad): (Vec<u8>, bool)| {
             failed |= bad;
