@@ -32,6 +32,7 @@ pub mod exact;
 pub mod geom;
 pub mod json;
 pub mod judge;
+pub mod map;
 pub mod query;
 pub mod stream;
 

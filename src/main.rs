@@ -150,6 +150,21 @@ enum Command {
         #[command(flatten)]
         args: cmd::campaign::Args,
     },
+    /// Draw a robustness map: where a form decides wrongly around a hard case.
+    ///
+    /// Takes one hard case (a ray through a mesh's shared edge or vertex, a
+    /// point on a polygon's edge or vertex, a ray along a box's edge, ...)
+    /// and varies two of its inputs over ULPS × ULPS consecutive f32 values
+    /// (the ray origin's two coordinates across the ray, or the point's x
+    /// and y). Each cell is coloured by what the form decides against the
+    /// exact test: correct miss (light grey), correct hit (light blue),
+    /// correct several hits (blue, where the exact ray touches several
+    /// triangles), false hit (orange), false miss or hole (red), extra hits
+    /// (purple), wrong member (brown), wrong winding (green). The exact
+    /// boundary is drawn in black. Prints the counts as one JSON line.
+    ///
+    /// rayproof map --test barycentric --form textbook --around edge --ulps 256 --out map.png
+    Map(cmd::map::Args),
     /// Render a scene with the course's ray-caster command line (`rayproof render -help`).
     ///
     /// rayproof render -input scene.txt -size 200 200 -output out.png
@@ -294,6 +309,7 @@ fn main() -> ExitCode {
             ..
         } => cmd::campaign::merge(reports, out, *partial),
         Command::Campaign { merge: None, args } => cmd::campaign::run(args),
+        Command::Map(args) => cmd::map::run(args),
         Command::Render { args } => {
             rayproof::render::cli::run(args).map_err(|e| anyhow::anyhow!("{e}"))
         }

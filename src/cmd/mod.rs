@@ -6,6 +6,7 @@ pub mod cases;
 pub mod check;
 pub mod corpus;
 pub mod judge;
+pub mod map;
 
 use anyhow::{Context, Result, bail};
 use std::io::{self, Write};
