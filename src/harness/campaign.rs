@@ -7,8 +7,8 @@ use super::margin::{self, margin};
 use crate::case::query_value;
 use crate::check::exact_value;
 use crate::query::{
-    Answer, Conventions, Cull, ExactVerdict, Location, Robust, Tie, TriangleInput, barycentric,
-    crossing, plucker, slab,
+    Answer, Conventions, Cull, ExactVerdict, Location, Robust, RobustOf, Tie, TriangleInput,
+    barycentric, crossing, plucker, slab,
 };
 use crate::{FormVerdict, Query};
 use rayon::prelude::*;
@@ -515,7 +515,8 @@ pub fn certificate_checks(robust: &Robust, forms: &[FormVerdict]) -> Vec<String>
         .filter(|f| f.certified && !f.verdict.agrees_with(robust.hit, robust.winding))
         .map(|f| {
             format!(
-                "f32 {} is certified by its error bound but says {} where exact says {}",
+                "{} {} is certified by its error bound but says {} where exact says {}",
+                f.precision,
                 f.form,
                 describe(f),
                 describe_robust(robust)
@@ -554,6 +555,15 @@ pub fn describe_robust(r: &Robust) -> String {
 pub fn t_ulps_robust(f: &Answer, r: &Robust) -> Option<u64> {
     match (f.t, r.t) {
         (Some(t), Some(exact)) if f.hit && r.hit => Some(crate::arith::Real::ulps(t as f32, exact)),
+        _ => None,
+    }
+}
+
+/// `t_ulps` of an f64 form's answer against the robust verdict with `t`
+/// the f64 nearest the exact `t`: in f64 ulps, when both hit.
+pub fn t_ulps_robust64(f: &Answer, r: &RobustOf<f64>) -> Option<u64> {
+    match (f.t, r.t) {
+        (Some(t), Some(exact)) if f.hit && r.hit => Some(crate::arith::Real::ulps(t, exact)),
         _ => None,
     }
 }
@@ -637,12 +647,24 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
             });
         }
         let mut m: Option<f64> = disagreement_margin;
+        // The exact t rounded to f64, for f64 forms that hit (computed once).
+        let mut robust64 = None;
         for f in &forms {
             let cell = part.cells.entry((f.form, class)).or_default();
             let v = &f.verdict;
             cell.cases += 1;
             let agree = v.agrees_with(robust.hit, robust.winding);
-            let tu = t_ulps_robust(v, &robust);
+            let tu = if f.precision == "f64" {
+                if v.hit && robust.hit {
+                    let r = robust64
+                        .get_or_insert_with(|| query.robust64_with(&Conventions::default()));
+                    t_ulps_robust64(v, r)
+                } else {
+                    None
+                }
+            } else {
+                t_ulps_robust(v, &robust)
+            };
             cell.certified += u64::from(f.certified);
             if let Some(u) = tu {
                 cell.t_ulps_hist[bucket(&T_ULPS_BUCKETS, u)] += 1;
@@ -678,7 +700,8 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
                 if cell.samples.len() < SAMPLES_PER_CELL || worst_kept.is_some_and(|w| key < w) {
                     let exact = query.exact();
                     let note = format!(
-                        "campaign seed {seed}: f32 {} says {}, exact says {}{}",
+                        "campaign seed {seed}: {} {} says {}, exact says {}{}",
+                        f.precision,
                         f.form,
                         describe(f),
                         describe_exact(&exact),

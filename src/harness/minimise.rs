@@ -215,7 +215,7 @@ fn derived_note(query: &Query, sig: &Signature) -> String {
     let wrong: Vec<String> = forms
         .iter()
         .filter(|f| !f.verdict.agrees(&exact))
-        .map(|f| format!("f32 {} says {}", f.form, describe(f)))
+        .map(|f| format!("{} {} says {}", f.precision, f.form, describe(f)))
         .collect();
     if wrong.is_empty() {
         format!("f32 and exact agree: {}", describe_exact(&exact))
