@@ -1,19 +1,30 @@
-//! Forward error bounds for the f32 forms: the machinery behind every
-//! form's *certificate*.
+//! Forward error bounds for the f32 and f64 forms: the machinery behind
+//! every form's *certificate*.
 //!
-//! A certificate re-runs the quantities an f32 form decides on and
-//! encloses each true (exact) value in a [`Range`] around the computed one,
-//! using the standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u = 2^-24`,
-//! plus an absolute [`UNDERFLOW`] slack per operation for results in the
-//! subnormal range. When every comparison the form makes is decided the
-//! same way for every value in its range, the f32 answer is *certified*:
-//! it must equal the exact answer, and a certified disagreement is a bug in
-//! the form or in its bound (the campaign and the fuzz targets fail on one).
+//! A certificate re-runs the quantities a form decides on and encloses each
+//! true (exact) value in a [`Range`] around the computed one, using the
+//! standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`, plus an absolute
+//! underflow slack per operation for results in the subnormal range. When
+//! every comparison the form makes is decided the same way for every value
+//! in its range, the answer is *certified*: it must equal the exact answer,
+//! and a certified disagreement is a bug in the form or in its bound (the
+//! campaign and the fuzz targets fail on one).
 //!
-//! Ranges are computed in f64 from f32 data; every f64 result is widened by
+//! The bounds are written once over the form's precision `F: Real`: `u` is
+//! [`Real::UNIT_ROUNDOFF`] (`2^-24` for f32, [`U`]; `2^-53` for f64) and the
+//! underflow slack [`Real::SMALLEST_SUBNORMAL`] ([`UNDERFLOW`] for f32). The
+//! un-suffixed functions ([`gamma`], [`sum_of_products`], …) are the f32
+//! instances.
+//!
+//! Ranges are computed in f64; every f64 result is widened by
 //! [`F64_SLACK`] so that the rounding of the bound computation itself can
-//! only make a range larger. Non-finite f32 intermediates (overflow) make a
-//! quantity uncertain: no bound is claimed past the f32 range.
+//! only make a range larger (for an f64 form too: its own roundings are
+//! bounded by `γₙ` with `u = 2^-53`, and the slack, `2^-40` relative,
+//! covers the few f64 roundings of each bound computation many times over).
+//! Non-finite intermediates (overflow) make a quantity uncertain: no bound
+//! is claimed past the form's range.
+
+use crate::arith::Real;
 
 /// The unit roundoff of f32, `2^-24`.
 pub const U: f64 = 1.0 / 16_777_216.0;
@@ -23,9 +34,14 @@ pub const UNDERFLOW: f64 = 1.401_298_464_324_817e-45;
 /// Relative widening applied to bounds computed in f64.
 pub const F64_SLACK: f64 = 1.0 / (1u64 << 40) as f64;
 
-/// `γₙ = n u / (1 − n u)`: the relative error of `n` chained roundings.
+/// `γₙ = n u / (1 − n u)` for f32: the relative error of `n` chained roundings.
 pub fn gamma(n: u32) -> f64 {
-    let nu = f64::from(n) * U;
+    gamma_of::<f32>(n)
+}
+
+/// `γₙ = n u / (1 − n u)` with the unit roundoff `u` of precision `F`.
+pub fn gamma_of<F: Real>(n: u32) -> f64 {
+    let nu = f64::from(n) * F::UNIT_ROUNDOFF;
     nu / (1.0 - nu)
 }
 
@@ -70,11 +86,24 @@ impl Range {
     /// and for the f32 value alike; the absolute step keeps a value that
     /// could underflow to `±0` undecided.
     pub fn with_rounding(&self, n: u32) -> Range {
-        let r = self.lo.abs().max(self.hi.abs()) * gamma(n) * (1.0 + F64_SLACK)
-            + f64::from(n) * UNDERFLOW;
+        self.with_rounding_of::<f32>(n)
+    }
+
+    /// [`Range::with_rounding`] for `n` roundings in precision `F`.
+    pub fn with_rounding_of<F: Real>(&self, n: u32) -> Range {
+        let r = self.lo.abs().max(self.hi.abs()) * gamma_of::<F>(n) * (1.0 + F64_SLACK)
+            + f64::from(n) * F::SMALLEST_SUBNORMAL;
         Range {
             lo: self.lo - r,
             hi: self.hi + r,
+        }
+    }
+
+    /// The smallest range holding both.
+    pub fn hull(&self, other: &Range) -> Range {
+        Range {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
         }
     }
 
@@ -149,16 +178,28 @@ impl Range {
     }
 
     /// `tmin <= true value <= tmax` decided for the whole range, or `None`.
-    pub fn within(&self, interval: &crate::geom::Interval) -> Option<bool> {
+    pub fn within<F: Real>(&self, interval: &crate::geom::IntervalOf<F>) -> Option<bool> {
         let tmax = interval.tmax();
         all(&[
-            self.ge(f64::from(interval.tmin())),
+            self.ge(interval.tmin().to_f64()),
             if tmax.is_finite() {
-                self.le(f64::from(tmax))
+                self.le(tmax.to_f64())
             } else {
                 Some(true)
             },
         ])
+    }
+
+    /// `true value > x` decided for the whole range (strictly on both
+    /// sides: a range touching `x` is undecided), or `None`.
+    pub fn gt(&self, x: f64) -> Option<bool> {
+        if self.lo > x {
+            Some(true)
+        } else if self.hi < x {
+            Some(false)
+        } else {
+            None
+        }
     }
 
     /// `true value <= x` decided for the whole range, or `None`.
@@ -193,22 +234,34 @@ impl Range {
 /// `|computed − true| ≤ γ(roundings) · permanent + ops · UNDERFLOW`,
 /// where `permanent` is the sum of the absolute values of the terms.
 pub fn sum_of_products(computed: f32, permanent: f64, roundings: u32, ops: u32) -> Option<Range> {
-    if permanent == 0.0 && computed == 0.0 {
-        // Every term is a product with an exactly zero factor (an f32
+    sum_of_products_of::<f32>(computed, permanent, roundings, ops)
+}
+
+/// [`sum_of_products`] for a value computed in precision `F`.
+pub fn sum_of_products_of<F: Real>(
+    computed: F,
+    permanent: f64,
+    roundings: u32,
+    ops: u32,
+) -> Option<Range> {
+    let u = F::UNIT_ROUNDOFF;
+    if permanent == 0.0 && computed == F::ZERO {
+        // Every term is a product with an exactly zero factor (a
         // difference is zero only when its operands are equal).
         return Some(Range::exact(0.0));
     }
     if !computed.is_finite()
-        || !(permanent * (1.0 + 4.0 * U)).is_finite()
-        || permanent * (1.0 + 4.0 * U) > f64::from(f32::MAX)
+        || !(permanent * (1.0 + 4.0 * u)).is_finite()
+        || permanent * (1.0 + 4.0 * u) > F::MAX.to_f64()
     {
         // A term may have overflowed: no bound.
         return None;
     }
     // The permanent is taken over the computed (rounded) columns; the true
     // columns are within (1 + u) of them per factor, at most three factors.
-    let radius = gamma(roundings) * permanent * (1.0 + 4.0 * U) + f64::from(ops) * UNDERFLOW;
-    Range::around(f64::from(computed), radius)
+    let radius = gamma_of::<F>(roundings) * permanent * (1.0 + 4.0 * u)
+        + f64::from(ops) * F::SMALLEST_SUBNORMAL;
+    Range::around(computed.to_f64(), radius)
 }
 
 /// `|u · (v × w)|` expanded into its six terms, in f64: the permanent of
@@ -221,14 +274,19 @@ pub fn permanent3(u: [f64; 3], v: [f64; 3], w: [f64; 3]) -> f64 {
 }
 
 /// Whether no non-zero partial product `vⱼ wₖ` of the cross product `v × w`
-/// lies in (or near) the subnormal range, where an underflow error could be
-/// amplified by a later product.
+/// lies in (or near) the f32 subnormal range, where an underflow error
+/// could be amplified by a later product.
 pub fn cross_products_normal(v: [f64; 3], w: [f64; 3]) -> bool {
+    cross_products_normal_of::<f32>(v, w)
+}
+
+/// [`cross_products_normal`] for the subnormal range of precision `F`.
+pub fn cross_products_normal_of<F: Real>(v: [f64; 3], w: [f64; 3]) -> bool {
     [(1, 2), (2, 0), (0, 1), (2, 1), (0, 2), (1, 0)]
         .iter()
         .all(|&(j, k)| {
             let p = (v[j] * w[k]).abs();
-            p == 0.0 || p >= 2.0 * f64::from(f32::MIN_POSITIVE)
+            p == 0.0 || p >= 2.0 * F::SMALLEST_NORMAL
         })
 }
 
@@ -275,6 +333,18 @@ mod tests {
         assert!(sum_of_products(f32::INFINITY, 1.0, 3, 3).is_none());
         assert!(sum_of_products(1.0, 1e300, 3, 3).is_none());
         assert!(sum_of_products(1.0, 1.0, 3, 3).is_some());
+    }
+
+    #[test]
+    fn the_f32_instances_use_the_f32_constants() {
+        assert_eq!(<f32 as Real>::UNIT_ROUNDOFF, U);
+        assert_eq!(<f32 as Real>::SMALLEST_SUBNORMAL, UNDERFLOW);
+        assert_eq!(<f64 as Real>::UNIT_ROUNDOFF, 2f64.powi(-53));
+        for n in 0..40 {
+            let nu = f64::from(n) * U;
+            assert_eq!(gamma(n).to_bits(), (nu / (1.0 - nu)).to_bits());
+        }
+        assert!(gamma_of::<f64>(3) < gamma(3) * 1e-8);
     }
 
     #[test]

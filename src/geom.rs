@@ -12,6 +12,7 @@
 //! coordinates, which is what lets [`crate::exact`] convert it to rationals
 //! without a failure path.
 
+use crate::arith::real::v3_from_f32;
 use crate::arith::{Real, Vec3Like};
 use thiserror::Error;
 
@@ -159,6 +160,24 @@ impl<F: Real> RayOf<F> {
     }
 }
 
+impl Ray {
+    /// The same ray in precision `F`: exact, every f32 is an `F`.
+    ///
+    /// ```
+    /// use rayproof::geom::Ray;
+    /// use glam::{DVec3, Vec3};
+    /// let ray = Ray::new(Vec3::new(0.1, 0.0, 0.0), Vec3::X).unwrap();
+    /// assert_eq!(ray.to_precision::<f64>().origin(), DVec3::new(0.1f32 as f64, 0.0, 0.0));
+    /// ```
+    #[inline]
+    pub fn to_precision<F: Real>(&self) -> RayOf<F> {
+        RayOf {
+            origin: v3_from_f32::<F>(self.origin),
+            dir: v3_from_f32::<F>(self.dir),
+        }
+    }
+}
+
 /// The closed parameter interval `[tmin, tmax]` a query searches, as the
 /// lecture's `intersect(ray, hit, tmin)`. The default is `[0, +inf]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,6 +231,17 @@ impl<F: Real> IntervalOf<F> {
     }
 }
 
+impl Interval {
+    /// The same interval in precision `F` (exact).
+    #[inline]
+    pub fn to_precision<F: Real>(&self) -> IntervalOf<F> {
+        IntervalOf {
+            tmin: F::from_f32(self.tmin),
+            tmax: F::from_f32(self.tmax),
+        }
+    }
+}
+
 /// A closed axis-aligned box `[min, max]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AabbOf<F: Real> {
@@ -250,6 +280,17 @@ impl<F: Real> AabbOf<F> {
     #[inline]
     pub fn max(&self) -> F::V3 {
         self.max
+    }
+}
+
+impl Aabb {
+    /// The same box in precision `F` (exact).
+    #[inline]
+    pub fn to_precision<F: Real>(&self) -> AabbOf<F> {
+        AabbOf {
+            min: v3_from_f32::<F>(self.min),
+            max: v3_from_f32::<F>(self.max),
+        }
     }
 }
 
@@ -361,6 +402,16 @@ impl<F: Real> TriangleOf<F> {
     #[inline]
     pub fn vertices(&self) -> [F::V3; 3] {
         self.v
+    }
+}
+
+impl Triangle {
+    /// The same triangle in precision `F` (exact).
+    #[inline]
+    pub fn to_precision<F: Real>(&self) -> TriangleOf<F> {
+        TriangleOf {
+            v: self.v.map(v3_from_f32::<F>),
+        }
     }
 }
 

@@ -143,7 +143,7 @@ fn star_pentagon_centre_has_winding_number_two_exactly_and_in_every_f32_form() {
         let forms = q.run_forms();
         assert_eq!(
             forms.iter().map(|f| f.form).collect::<Vec<_>>(),
-            ["textbook", "angle_sum"]
+            ["textbook", "angle_sum", "textbook_f64"]
         );
         for f in forms {
             assert_eq!(f.verdict.winding, Some(2), "{}", f.form);

@@ -50,6 +50,11 @@ pub trait Real:
     const MAX: Self;
     /// The unit roundoff `2^-p` (half the machine epsilon).
     const UNIT_ROUNDOFF: f64;
+    /// The smallest positive normal value, as an f64.
+    const SMALLEST_NORMAL: f64;
+    /// The smallest positive (subnormal) value, as an f64: the largest
+    /// absolute error one operation with a subnormal result can make.
+    const SMALLEST_SUBNORMAL: f64;
     /// The exact value as an f64 (every f32 is one).
     fn to_f64(self) -> f64;
     /// The value nearest to an f64 (exact for f64; rounded for f32).
@@ -171,6 +176,8 @@ macro_rules! real_impl {
             const NEG_INFINITY: Self = <$f>::NEG_INFINITY;
             const MAX: Self = <$f>::MAX;
             const UNIT_ROUNDOFF: f64 = <$f>::EPSILON as f64 / 2.0;
+            const SMALLEST_NORMAL: f64 = <$f>::MIN_POSITIVE as f64;
+            const SMALLEST_SUBNORMAL: f64 = <$f>::from_bits(1) as f64;
             #[inline]
             fn to_f64(self) -> f64 {
                 self as f64

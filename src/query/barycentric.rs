@@ -15,7 +15,21 @@
 //! `β, γ, α = 1 − β − γ` that are exactly zero: none `interior`, one `edge`,
 //! two `vertex`.
 //!
-//! # Error bound of the f32 form
+//! # The forms
+//!
+//! * `textbook` ([`textbook`]): Cramer's rule in f32, as the slides write it.
+//! * `textbook_f64` ([`textbook_f64`]): the same formula (written once,
+//!   [`textbook_of`], over [`Real`]) computed in f64 on the f32 inputs
+//!   converted exactly, as most CPU renderers compute. Its bound is the one
+//!   below with `u = 2^-53` ([`textbook_f64_certified`]): about `2^29`
+//!   times narrower, so it errs only for rays within about `2^-50`
+//!   (relative) of an edge, and never on f32 inputs through the subnormal
+//!   or overflow ranges (a degree-3 product of f32 values always lies in
+//!   the normal f64 range). Rays exactly through an edge or vertex still
+//!   depend on the rounding of the determinants: its answer there is not
+//!   certified.
+//!
+//! # Error bound of the textbook forms
 //!
 //! Each determinant is a triple product of differences of inputs: with `M`
 //! the largest magnitude of the difference vectors, every f32 determinant is
@@ -45,10 +59,10 @@ use super::{
     Answer, Conventions, Cull, ExactVerdict, Form, Location, Test, TriangleInput, TriangleInputOf,
     in_interval,
 };
-use crate::arith::{Fraction, Real};
-use crate::bound::{Range, all, cross_products_normal, f64x3, permanent3, sum_of_products};
+use crate::arith::real::v3_f64;
+use crate::arith::{Fraction, Real, Vec3Like};
+use crate::bound::{Range, all, cross_products_normal_of, permanent3, sum_of_products_of};
 use crate::exact::{ZVec3, cross3i, dot3i, dyadic_integers, interval_of, sub3i};
-use glam::Vec3;
 use rug::{Integer, Rational};
 
 /// The solution of the system, or why there is none.
@@ -169,21 +183,21 @@ fn decide<F: Real>(solve: Solve<Rational>, input: &TriangleInputOf<F>) -> Option
     })
 }
 
-/// The f32 columns `a−b, a−c, a−R, D` and determinants
-/// `|A|, |a−R, a−c, D|, |a−b, a−R, D|, |a−b, a−c, a−R|`.
-struct Dets {
-    ab: Vec3,
-    ac: Vec3,
-    ao: Vec3,
-    d: Vec3,
-    det: [f32; 4],
+/// The columns `a−b, a−c, a−R, D` and determinants
+/// `|A|, |a−R, a−c, D|, |a−b, a−R, D|, |a−b, a−c, a−R|`, in precision `F`.
+struct Dets<F: Real> {
+    ab: F::V3,
+    ac: F::V3,
+    ao: F::V3,
+    d: F::V3,
+    det: [F; 4],
 }
 
-fn f32_dets(input: &TriangleInput) -> Dets {
+fn dets<F: Real>(input: &TriangleInputOf<F>) -> Dets<F> {
     let [a, b, c] = input.triangle.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (ab, ac, ao) = (a - b, a - c, a - o);
-    let det3 = |u: Vec3, v: Vec3, w: Vec3| u.dot(v.cross(w));
+    let det3 = |u: F::V3, v: F::V3, w: F::V3| u.dot(v.cross(w));
     Dets {
         ab,
         ac,
@@ -198,12 +212,13 @@ fn f32_dets(input: &TriangleInput) -> Dets {
     }
 }
 
-/// Solves the system in f32 by Cramer's rule, as the slides write it.
-pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
-    let Dets { ab, ac, det, .. } = f32_dets(input);
+/// Solves the system in precision `F` by Cramer's rule, as the slides
+/// write it.
+pub fn solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<F> {
+    let Dets { ab, ac, det, .. } = dets(input);
     let det_a = det[0];
-    if det_a == 0.0 {
-        return if ab.cross(ac) == Vec3::ZERO {
+    if det_a == F::ZERO {
+        return if ab.cross(ac) == F::V3::ZERO {
             Solve::Degenerate
         } else {
             Solve::Parallel
@@ -217,9 +232,15 @@ pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
     }
 }
 
-/// The enclosure of the true determinant `u · (v × w)` computed in f32 as
-/// `u.dot(v.cross(w))` from columns that carry `input_roundings` roundings
-/// per term (one per column formed as a difference of inputs).
+/// Solves the system in f32 by Cramer's rule, as the slides write it.
+pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
+    solve(input)
+}
+
+/// The enclosure of the true determinant `u · (v × w)` computed in
+/// precision `F` as `u.dot(v.cross(w))` from columns that carry
+/// `input_roundings` roundings per term (one per column formed as a
+/// difference of inputs).
 ///
 /// Each of the six terms `uᵢ vⱼ wₖ` goes through the column roundings, the
 /// product and difference of the cross product (2), and the product and
@@ -227,52 +248,55 @@ pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
 /// permanent. A partial product `vⱼ wₖ` in the subnormal range could carry
 /// an underflow error that the later product amplifies, so that case is
 /// left uncertain.
-pub(crate) fn det3_range(
-    u: Vec3,
-    v: Vec3,
-    w: Vec3,
-    computed: f32,
+pub(crate) fn det3_range<F: Real>(
+    u: F::V3,
+    v: F::V3,
+    w: F::V3,
+    computed: F,
     input_roundings: u32,
 ) -> Option<Range> {
-    let (u, v, w) = (f64x3(u), f64x3(v), f64x3(w));
-    if !cross_products_normal(v, w) {
+    let (u, v, w) = (v3_f64::<F>(u), v3_f64::<F>(v), v3_f64::<F>(w));
+    if !cross_products_normal_of::<F>(v, w) {
         return None;
     }
-    sum_of_products(computed, permanent3(u, v, w), 5 + input_roundings, 12)
+    sum_of_products_of::<F>(computed, permanent3(u, v, w), 5 + input_roundings, 12)
 }
 
-/// Whether the textbook form's answer is guaranteed by its error bound
-/// (module doc): every determinant enclosed by [`det3_range`], `|A|`'s
-/// range clear of zero, and each comparison (`β ≥ 0`, `γ ≥ 0`,
-/// `β + γ ≤ 1`, `tmin ≤ t ≤ tmax`) decided by the quotient ranges the same
-/// way the f32 form decided it. A quotient that underflows to `−0` is not
-/// certified.
-pub fn textbook_certified(input: &TriangleInput) -> bool {
-    let Dets { ab, ac, ao, d, det } = f32_dets(input);
-    let Some(ra) = det3_range(ab, ac, d, det[0], 2) else {
+/// Whether the textbook form's answer in precision `F` is guaranteed by
+/// its error bound (module doc): every determinant enclosed by
+/// [`det3_range`], `|A|`'s range clear of zero, and each comparison
+/// (`β ≥ 0`, `γ ≥ 0`, `β + γ ≤ 1`, `tmin ≤ t ≤ tmax`) decided by the
+/// quotient ranges the same way the form decided it. A quotient that
+/// underflows to `−0` is not certified.
+pub fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
+    let Dets { ab, ac, ao, d, det } = dets(input);
+    let Some(ra) = det3_range::<F>(ab, ac, d, det[0], 2) else {
         return false;
     };
-    if det[0] == 0.0 || ra.contains_zero() {
+    if det[0] == F::ZERO || ra.contains_zero() {
         return false;
     }
     let (Some(rb), Some(rg), Some(rt)) = (
-        det3_range(ao, ac, d, det[1], 2),
-        det3_range(ab, ao, d, det[2], 2),
-        det3_range(ab, ac, ao, det[3], 3),
+        det3_range::<F>(ao, ac, d, det[1], 2),
+        det3_range::<F>(ab, ao, d, det[2], 2),
+        det3_range::<F>(ab, ac, ao, det[3], 3),
     ) else {
         return false;
     };
     let (Some(beta), Some(gamma), Some(t)) = (rb.div(&ra), rg.div(&ra), rt.div(&ra)) else {
         return false;
     };
-    // The f32 quotients and their sum are the values in these ranges
+    // The computed quotients and their sum are the values in these ranges
     // after one more rounding each: decide on the widened ranges, which hold
-    // the true and the f32 values alike.
-    let (beta, gamma) = (beta.with_rounding(1), gamma.with_rounding(1));
-    let Some(sum) = beta.add(&gamma).map(|s| s.with_rounding(1)) else {
+    // the true and the computed values alike.
+    let (beta, gamma) = (
+        beta.with_rounding_of::<F>(1),
+        gamma.with_rounding_of::<F>(1),
+    );
+    let Some(sum) = beta.add(&gamma).map(|s| s.with_rounding_of::<F>(1)) else {
         return false;
     };
-    let t = t.with_rounding(1);
+    let t = t.with_rounding_of::<F>(1);
     all(&[
         beta.ge(0.0),
         gamma.ge(0.0),
@@ -282,14 +306,36 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
     .is_some()
 }
 
-/// The slides' f32 test: `Some(t)` on a hit.
-pub fn textbook(input: &TriangleInput) -> Option<f32> {
-    let Solve::Solved { beta, gamma, t, .. } = f32_solve(input) else {
+/// [`textbook_certified_of`] for the f32 form.
+pub fn textbook_certified(input: &TriangleInput) -> bool {
+    textbook_certified_of(input)
+}
+
+/// The slides' test in precision `F`: `Some(t)` on a hit.
+pub fn textbook_of<F: Real>(input: &TriangleInputOf<F>) -> Option<F> {
+    let Solve::Solved { beta, gamma, t, .. } = solve(input) else {
         return None;
     };
-    let inside = beta >= 0.0 && gamma >= 0.0 && beta + gamma <= 1.0;
+    let inside = beta >= F::ZERO && gamma >= F::ZERO && beta + gamma <= F::ONE;
     let in_range = t >= input.interval.tmin() && t <= input.interval.tmax();
     (inside && in_range).then_some(t)
+}
+
+/// The slides' f32 test: `Some(t)` on a hit.
+pub fn textbook(input: &TriangleInput) -> Option<f32> {
+    textbook_of(input)
+}
+
+/// The slides' test computed in f64 on the f32 input (converted exactly),
+/// as most CPU renderers compute: `Some(t)` on a hit.
+pub fn textbook_f64(input: &TriangleInput) -> Option<f64> {
+    textbook_of(&input.to_precision::<f64>())
+}
+
+/// [`textbook_certified_of`] for [`textbook_f64`]: the same bound with
+/// `u = 2^-53`.
+pub fn textbook_f64_certified(input: &TriangleInput) -> bool {
+    textbook_certified_of(&input.to_precision::<f64>())
 }
 
 /// The rug reference's verdict: the hit, or a miss located `parallel` or
@@ -370,11 +416,62 @@ impl Test for Barycentric {
         reference_of(input, c.cull)
     }
     fn forms() -> &'static [Form<TriangleInput>] {
-        &[Form {
-            name: "textbook",
-            precision: "f32",
-            run: |i| Answer::hit_at(textbook(i)),
-            certified: textbook_certified,
-        }]
+        &[
+            Form {
+                name: "textbook",
+                precision: "f32",
+                run: |i| Answer::hit_at(textbook(i)),
+                certified: textbook_certified,
+            },
+            Form {
+                name: "textbook_f64",
+                precision: "f64",
+                run: |i| Answer::hit_at(textbook_f64(i)),
+                certified: textbook_f64_certified,
+            },
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::{Interval, Ray, Triangle};
+    use glam::Vec3;
+
+    pub(crate) fn input(o: [f32; 3], d: [f32; 3], tri: [[f32; 3]; 3]) -> TriangleInput {
+        let [a, b, c] = tri.map(Vec3::from);
+        TriangleInput {
+            ray: Ray::new(Vec3::from(o), Vec3::from(d)).unwrap(),
+            interval: Interval::default(),
+            triangle: Triangle::new(a, b, c).unwrap(),
+        }
+    }
+
+    #[test]
+    fn the_f64_form_is_certified_a_hair_outside_an_edge_where_f32_errs() {
+        // corpus/barycentric/campaign.jsonl:4
+        let i = input(
+            [12.0, 6.0, -5.0],
+            [-6.0, 1.9999999, 9.0],
+            [[4.0, 3.0, 2.0], [5.0, -3.0, 1.0], [6.0, 8.0, 4.0]],
+        );
+        assert!(!robust(&i).hit);
+        assert!(textbook(&i).is_some() && !textbook_certified(&i));
+        assert_eq!(textbook_f64(&i), None);
+        assert!(textbook_f64_certified(&i));
+    }
+
+    #[test]
+    fn the_f64_form_is_the_f32_formula_in_f64() {
+        let i = input(
+            [0.2, 0.3, -1.0],
+            [0.1, 0.0, 1.0],
+            [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        );
+        assert_eq!(textbook_f64(&i), textbook_of(&i.to_precision::<f64>()));
+        assert_eq!(textbook(&i).map(f64::from), Some(1.0));
+        assert_eq!(textbook_f64(&i), Some(1.0));
+        assert!(textbook_certified(&i) && textbook_f64_certified(&i));
     }
 }

@@ -31,12 +31,22 @@
 //! `boundary` when `p` lies on an edge (or vertex), otherwise `inside` or
 //! `outside` by the even-odd rule.
 //!
-//! # Error bound of the f32 form
+//! # The forms
+//!
+//! * `textbook` ([`textbook`]): the intersection `x` of each crossed edge
+//!   in f32, counted when `x >= p.x`.
+//! * `textbook_f64` ([`textbook_f64`]): the same count (written once,
+//!   [`counts_of`], over [`Real`]) in f64 on the f32 inputs converted
+//!   exactly; the bound below with `u = 2^-53`
+//!   ([`textbook_f64_certified`]).
+//!
+//! # Error bound of the textbook forms
 //!
 //! The textbook form computes `x = a.x + (p.y - a.y)(b.x - a.x)/(b.y - a.y)`
-//! with five roundings: `x` is within about `4 · 2^-24 (|a.x| + |b.x - a.x|)`
-//! of the exact intersection, so a miscount needs `p` within that distance
-//! of an edge. The `y` comparisons are exact.
+//! with five roundings: `x` is within about `4u (|a.x| + |b.x - a.x|)`
+//! (`u = 2^-24` in f32, `2^-53` in f64) of the exact intersection, so a
+//! miscount needs `p` within that distance of an edge. The `y` comparisons
+//! are exact.
 //!
 //! ```
 //! use rayproof::geom::Polygon2;
@@ -52,7 +62,9 @@ use super::{
     Answer, Conventions, ExactVerdict, Form, Location, PointInput, PointInputOf, Test, Tie,
 };
 use crate::arith::Real;
-use crate::bound::{Range, UNDERFLOW, gamma};
+use crate::arith::Vec2Like;
+use crate::arith::real::v2_from_f32;
+use crate::bound::{Range, gamma_of};
 use crate::exact::{QVec2, RugNum, orient2, orient2_of};
 use glam::Vec2;
 use rug::Rational;
@@ -220,10 +232,10 @@ fn within<T: Ord>(a: &T, b: &T, x: &T) -> bool {
     lo <= x && x <= hi
 }
 
-/// Counts crossings in f32 as the textbook does, for `p` against the
-/// polygon whose `i`-th of `n` vertices is `vertex(i)` (so callers can pass
-/// a projection without allocating).
-pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
+/// Counts crossings in precision `F` as the textbook does, for `p` against
+/// the polygon whose `i`-th of `n` vertices is `vertex(i)` (so callers can
+/// pass a projection, or a conversion, without allocating).
+pub fn counts_of<F: Real>(p: F::V2, n: usize, vertex: impl Fn(usize) -> F::V2) -> Counts {
     let mut counts = Counts {
         crossings: 0,
         winding: 0,
@@ -231,14 +243,15 @@ pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
     if n == 0 {
         return counts;
     }
+    let (px, py) = (p.x(), p.y());
     let mut a = vertex(n - 1);
     for i in 0..n {
         let b = vertex(i);
-        let a_above = a.y >= p.y;
-        let b_above = b.y >= p.y;
+        let a_above = a.y() >= py;
+        let b_above = b.y() >= py;
         if a_above != b_above {
-            let x = a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y);
-            if x >= p.x {
+            let x = a.x() + (py - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+            if x >= px {
                 counts.crossings += 1;
                 counts.winding += if b_above { 1 } else { -1 };
             }
@@ -248,10 +261,15 @@ pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
     counts
 }
 
+/// Counts crossings in f32 as the textbook does (see [`counts_of`]).
+pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
+    counts_of::<f32>(p, n, vertex)
+}
+
 /// Whether the textbook count is guaranteed by its error bound, for the
 /// polygon whose `i`-th of `n` vertices is `vertex(i)`.
 ///
-/// The `y` comparisons are exact. For each crossed edge the f32
+/// The `y` comparisons are exact. For each crossed edge the computed
 /// `x = a.x + q`, `q = (p.y − a.y)(b.x − a.x)/(b.y − a.y)`, has `q` within
 /// `γ(5)` of the true quotient (three differences, a product, a division:
 /// `γ(6) |q̂|` in terms of the computed value) and one more rounding in the
@@ -259,7 +277,7 @@ pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
 /// whole enclosure. A product in the subnormal range (whose underflow the
 /// division could amplify) or a non-finite intermediate leaves it uncertain.
 pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool {
-    f32_certified_near(p, [0.0, 0.0], n, vertex)
+    certified_near_of::<f32>(p, [0.0, 0.0], n, vertex)
 }
 
 /// [`f32_certified`] for a point known only to within `radius` (per
@@ -273,44 +291,65 @@ pub fn f32_certified_near(
     n: usize,
     vertex: impl Fn(usize) -> Vec2,
 ) -> bool {
+    certified_near_of::<f32>(p, radius, n, vertex)
+}
+
+/// The enclosure of the `x` at which the edge `a → b` (which crosses the
+/// line `y = p.y`) meets it, as the textbook computes it in precision `F`
+/// (`x = a.x + (p.y − a.y)(b.x − a.x)/(b.y − a.y)`), holding the computed
+/// and the true value; `None` where no bound holds (an overflow, a product
+/// in the subnormal range). `radius` is [`f32_certified_near`]'s.
+fn crossing_x_range<F: Real>(p: F::V2, a: F::V2, b: F::V2, radius: [f64; 2]) -> Option<Range> {
+    // A difference that overflows to ±inf has no relative error bound
+    // (and m / inf reads as 0): not certified.
+    let (dy_p, dx, dy) = (p.y() - a.y(), b.x() - a.x(), b.y() - a.y());
+    if !(dy_p.is_finite() && dx.is_finite() && dy.is_finite()) {
+        return None;
+    }
+    let m = (p.y() - a.y()) * (b.x() - a.x());
+    let q = m / (b.y() - a.y());
+    let x = a.x() + q;
+    // Judge the product by its value in f64 (exact for f32): an f32
+    // product that underflowed may read as 0.
+    let m64 = ((p.y() - a.y()).to_f64() * (b.x() - a.x()).to_f64()).abs();
+    if m64 != 0.0 && m64 < 2.0 * F::SMALLEST_NORMAL {
+        return None;
+    }
+    let slope = (b.x().to_f64() - a.x().to_f64()).abs() / (b.y().to_f64() - a.y().to_f64()).abs();
+    let radius = gamma_of::<F>(6) * q.abs().to_f64()
+        + gamma_of::<F>(1) * x.abs().to_f64()
+        + 3.0 * F::SMALLEST_SUBNORMAL
+        + radius[1] * slope * (1.0 + 1e-12)
+        + radius[0];
+    if !q.is_finite() {
+        return None;
+    }
+    Range::around(x.to_f64(), radius)
+}
+
+/// [`f32_certified_near`] for the textbook count in precision `F`.
+pub fn certified_near_of<F: Real>(
+    p: F::V2,
+    radius: [f64; 2],
+    n: usize,
+    vertex: impl Fn(usize) -> F::V2,
+) -> bool {
     if n == 0 {
         return true;
     }
-    let py = f64::from(p.y);
-    let level = |y: f32| (f64::from(y) - py).abs() <= radius[1];
+    let py = p.y().to_f64();
+    let level = |y: F| (y.to_f64() - py).abs() <= radius[1];
     let mut a = vertex(n - 1);
     for i in 0..n {
         let b = vertex(i);
-        if radius[1] > 0.0 && level(b.y) {
+        if radius[1] > 0.0 && level(b.y()) {
             return false;
         }
-        if (a.y >= p.y) != (b.y >= p.y) {
-            // A difference that overflows to ±inf has no relative error
-            // bound (and m / inf reads as 0): not certified.
-            let (dy_p, dx, dy) = (p.y - a.y, b.x - a.x, b.y - a.y);
-            if !(dy_p.is_finite() && dx.is_finite() && dy.is_finite()) {
-                return false;
-            }
-            let m = (p.y - a.y) * (b.x - a.x);
-            let q = m / (b.y - a.y);
-            let x = a.x + q;
-            // Judge the product by its exact value (in f64): an f32 product
-            // that underflowed may read as 0.
-            let m64 = (f64::from(p.y - a.y) * f64::from(b.x - a.x)).abs();
-            if m64 != 0.0 && m64 < 2.0 * f64::from(f32::MIN_POSITIVE) {
-                return false;
-            }
-            let slope =
-                (f64::from(b.x) - f64::from(a.x)).abs() / (f64::from(b.y) - f64::from(a.y)).abs();
-            let radius = gamma(6) * f64::from(q.abs())
-                + gamma(1) * f64::from(x.abs())
-                + 3.0 * UNDERFLOW
-                + radius[1] * slope * (1.0 + 1e-12)
-                + radius[0];
-            let Some(range) = Range::around(f64::from(x), radius) else {
+        if (a.y() >= p.y()) != (b.y() >= p.y()) {
+            let Some(range) = crossing_x_range::<F>(p, a, b, radius) else {
                 return false;
             };
-            if !q.is_finite() || range.ge(f64::from(p.x)).is_none() {
+            if range.ge(p.x().to_f64()).is_none() {
                 return false;
             }
         }
@@ -533,6 +572,27 @@ pub fn textbook(input: &PointInput) -> Counts {
     f32_counts(input.point(), v.len(), |i| v[i])
 }
 
+/// The textbook crossing count computed in f64 on the f32 input
+/// (converted exactly, vertex by vertex: no allocation).
+pub fn textbook_f64(input: &PointInput) -> Counts {
+    let v = input.polygon().vertices();
+    counts_of::<f64>(v2_from_f32::<f64>(input.point()), v.len(), |i| {
+        v2_from_f32::<f64>(v[i])
+    })
+}
+
+/// [`certified_near_of`] for [`textbook_f64`]: the same bound with
+/// `u = 2^-53`.
+pub fn textbook_f64_certified(input: &PointInput) -> bool {
+    let v = input.polygon().vertices();
+    certified_near_of::<f64>(
+        v2_from_f32::<f64>(input.point()),
+        [0.0, 0.0],
+        v.len(),
+        |i| v2_from_f32::<f64>(v[i]),
+    )
+}
+
 /// The true location of the point: `boundary`, or `inside`/`outside` by
 /// the given fill rule (applied to the unperturbed point, where it is
 /// unambiguous).
@@ -548,6 +608,16 @@ pub fn location(e: &ExactCounts, inside: bool) -> Location {
 
 /// Decides a [`PointInput`] by crossing parity.
 pub struct Crossing;
+
+/// A form's answer from its crossing count: inside iff odd.
+fn parity(c: Counts) -> Answer {
+    Answer {
+        hit: c.crossings % 2 == 1,
+        t: None,
+        winding: None,
+        crossings: Some(c.crossings),
+    }
+}
 
 /// The verdict of crossing counts (`winding`: by the nonzero rule,
 /// reporting the winding number; else by parity, reporting the count).
@@ -589,19 +659,19 @@ impl Test for Crossing {
         ExactVerdict::from_robust(&verdict_of(&exact_full(input, c.tie), false), None, None)
     }
     fn forms() -> &'static [Form<PointInput>] {
-        &[Form {
-            name: "textbook",
-            precision: "f32",
-            run: |i| {
-                let c = textbook(i);
-                Answer {
-                    hit: c.crossings % 2 == 1,
-                    t: None,
-                    winding: None,
-                    crossings: Some(c.crossings),
-                }
+        &[
+            Form {
+                name: "textbook",
+                precision: "f32",
+                run: |i| parity(textbook(i)),
+                certified: textbook_certified,
             },
-            certified: textbook_certified,
-        }]
+            Form {
+                name: "textbook_f64",
+                precision: "f64",
+                run: |i| parity(textbook_f64(i)),
+                certified: textbook_f64_certified,
+            },
+        ]
     }
 }

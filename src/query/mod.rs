@@ -312,6 +312,19 @@ pub struct TriangleInputOf<F: Real> {
 /// An f32 ray–triangle query.
 pub type TriangleInput = TriangleInputOf<f32>;
 
+impl TriangleInput {
+    /// The same query in precision `F` (exact: every f32 is an `F`), for
+    /// the forms that compute in f64.
+    #[inline]
+    pub fn to_precision<F: Real>(&self) -> TriangleInputOf<F> {
+        TriangleInputOf {
+            ray: self.ray.to_precision(),
+            interval: self.interval.to_precision(),
+            triangle: self.triangle.to_precision(),
+        }
+    }
+}
+
 /// A 2D point against a polygon: the input of the crossing and winding
 /// tests. Built by [`PointInputOf::new`], so the point is finite.
 #[derive(Debug, Clone, PartialEq)]

@@ -22,10 +22,19 @@
 //! barycentric test decides (each `sᵢ / (n · D)` is a barycentric
 //! coordinate), which the test suite checks.
 //!
-//! # Error bound of the f32 form
+//! # The forms
+//!
+//! * `textbook` ([`textbook`]): the side products in f32.
+//! * `textbook_f64` ([`textbook_f64`]): the same formula (written once,
+//!   [`textbook_of`], over [`Real`]) in f64 on the f32 inputs converted
+//!   exactly; the bound below with `u = 2^-53`
+//!   ([`textbook_f64_certified`]).
+//!
+//! # Error bound of the textbook forms
 //!
 //! Each `sᵢ` is two triple products of inputs: within about
-//! `10 · 2^-24 · (|D| |p| |q| + |q − p| |R| |D|)` of its exact value.
+//! `10 · u · (|D| |p| |q| + |q − p| |R| |D|)` of its exact value
+//! (`u = 2^-24` in f32, `2^-53` in f64).
 //! A wrong sign needs the exact `sᵢ` within that bound of zero, i.e. the ray
 //! passes that close to an edge line; large `|R|` (a ray from far away)
 //! widens it, a known weakness of the Plücker form.
@@ -34,10 +43,10 @@ use super::{
     Answer, Conventions, Cull, ExactVerdict, Form, Location, Test, TriangleInput, TriangleInputOf,
     in_interval,
 };
-use crate::arith::{Fraction, Real};
-use crate::bound::{cross_products_normal, f64x3, permanent3, sum_of_products};
+use crate::arith::real::v3_f64;
+use crate::arith::{Fraction, Real, Vec3Like};
+use crate::bound::{cross_products_normal_of, permanent3, sum_of_products_of};
 use crate::exact::{cross3, dot3, interval_of, q3_of, sub3};
-use glam::Vec3;
 use rug::Rational;
 use std::cmp::Ordering;
 
@@ -124,19 +133,24 @@ pub fn robust(input: &TriangleInput) -> crate::query::Robust {
     super::triangle::robust_f32(input, Cull::None)
 }
 
-/// The f32 side products.
-pub fn f32_sides(input: &TriangleInput) -> [f32; 3] {
+/// The side products in precision `F`.
+pub fn sides_of<F: Real>(input: &TriangleInputOf<F>) -> [F; 3] {
     let [a, b, c] = input.triangle.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let moment = o.cross(d);
-    let side = |p: Vec3, q: Vec3| d.dot(p.cross(q)) + (q - p).dot(moment);
+    let side = |p: F::V3, q: F::V3| d.dot(p.cross(q)) + (q - p).dot(moment);
     [side(a, b), side(b, c), side(c, a)]
 }
 
-/// The f32 Plücker test: `Some(t)` on a hit.
-pub fn textbook(input: &TriangleInput) -> Option<f32> {
-    let s = f32_sides(input);
-    let signs = s.map(|x| x.partial_cmp(&0.0).unwrap_or(Ordering::Equal));
+/// The f32 side products.
+pub fn f32_sides(input: &TriangleInput) -> [f32; 3] {
+    sides_of(input)
+}
+
+/// The Plücker test in precision `F`: `Some(t)` on a hit.
+pub fn textbook_of<F: Real>(input: &TriangleInputOf<F>) -> Option<F> {
+    let s = sides_of(input);
+    let signs = s.map(|x| x.partial_cmp(&F::ZERO).unwrap_or(Ordering::Equal));
     if !signs_hit(signs) {
         return None;
     }
@@ -146,7 +160,18 @@ pub fn textbook(input: &TriangleInput) -> Option<f32> {
     (t >= input.interval.tmin() && t <= input.interval.tmax()).then_some(t)
 }
 
-/// Whether the f32 form's answer is guaranteed by its error bound.
+/// The f32 Plücker test: `Some(t)` on a hit.
+pub fn textbook(input: &TriangleInput) -> Option<f32> {
+    textbook_of(input)
+}
+
+/// The Plücker test computed in f64 on the f32 input (converted exactly).
+pub fn textbook_f64(input: &TriangleInput) -> Option<f64> {
+    textbook_of(&input.to_precision::<f64>())
+}
+
+/// Whether the form's answer in precision `F` is guaranteed by its error
+/// bound.
 ///
 /// Each side `d · (p × q) + (q − p) · (R × D)` is enclosed with
 /// `γ(7)` times the sum of the two triple products' permanents (the second
@@ -156,25 +181,25 @@ pub fn textbook(input: &TriangleInput) -> Option<f32> {
 /// when all three signs are certain and the plane parameter `t`, enclosed as
 /// the quotient of two determinant ranges (see
 /// [`super::barycentric::det3_range`]), is certainly inside or outside
-/// `[tmin, tmax]` as the f32 form decided.
-pub fn textbook_certified(input: &TriangleInput) -> bool {
+/// `[tmin, tmax]` as the form decided.
+pub fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
     let [a, b, c] = input.triangle.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
-    let s = f32_sides(input);
-    let (fo, fd) = (f64x3(o), f64x3(d));
-    let moment_ok = cross_products_normal(fo, fd);
-    let range = |p: Vec3, q: Vec3, computed: f32| {
-        let (fp, fq) = (f64x3(p), f64x3(q));
-        if !moment_ok || !cross_products_normal(fp, fq) {
+    let s = sides_of(input);
+    let (fo, fd) = (v3_f64::<F>(o), v3_f64::<F>(d));
+    let moment_ok = cross_products_normal_of::<F>(fo, fd);
+    let range = |p: F::V3, q: F::V3, computed: F| {
+        let (fp, fq) = (v3_f64::<F>(p), v3_f64::<F>(q));
+        if !moment_ok || !cross_products_normal_of::<F>(fp, fq) {
             return None;
         }
-        let perm = permanent3(fd, fp, fq) + permanent3(f64x3(q - p), fo, fd);
-        sum_of_products(computed, perm, 7, 25)?.sign()
+        let perm = permanent3(fd, fp, fq) + permanent3(v3_f64::<F>(q - p), fo, fd);
+        sum_of_products_of::<F>(computed, perm, 7, 25)?.sign()
     };
     let signs = [range(a, b, s[0]), range(b, c, s[1]), range(c, a, s[2])];
-    let certain: Vec<i8> = signs.iter().flatten().copied().collect();
-    if certain.contains(&1) && certain.contains(&-1) {
-        // Certainly a miss; the f32 signs are the certain ones.
+    let certain = |x: i8| signs.contains(&Some(x));
+    if certain(1) && certain(-1) {
+        // Certainly a miss; the computed signs are the certain ones.
         return true;
     }
     let [Some(s0), Some(s1), Some(s2)] = signs else {
@@ -188,16 +213,27 @@ pub fn textbook_certified(input: &TriangleInput) -> bool {
     let n = ba.cross(ca);
     let (num, den) = (n.dot(ao), n.dot(d));
     let (Some(rn), Some(rd)) = (
-        super::barycentric::det3_range(ao, ba, ca, num, 3),
-        super::barycentric::det3_range(d, ba, ca, den, 2),
+        super::barycentric::det3_range::<F>(ao, ba, ca, num, 3),
+        super::barycentric::det3_range::<F>(d, ba, ca, den, 2),
     ) else {
         return false;
     };
-    // The f32 quotient rounds once more.
-    let Some(t) = rn.div(&rd).map(|t| t.with_rounding(1)) else {
+    // The computed quotient rounds once more.
+    let Some(t) = rn.div(&rd).map(|t| t.with_rounding_of::<F>(1)) else {
         return false;
     };
     t.within(&input.interval).is_some()
+}
+
+/// [`textbook_certified_of`] for the f32 form.
+pub fn textbook_certified(input: &TriangleInput) -> bool {
+    textbook_certified_of(input)
+}
+
+/// [`textbook_certified_of`] for [`textbook_f64`]: the same bound with
+/// `u = 2^-53`.
+pub fn textbook_f64_certified(input: &TriangleInput) -> bool {
+    textbook_certified_of(&input.to_precision::<f64>())
 }
 
 /// Decides a [`TriangleInput`] by Plücker side products.
@@ -221,11 +257,19 @@ impl Test for Plucker {
         reference_of(input, c.cull)
     }
     fn forms() -> &'static [Form<TriangleInput>] {
-        &[Form {
-            name: "textbook",
-            precision: "f32",
-            run: |i| Answer::hit_at(textbook(i)),
-            certified: textbook_certified,
-        }]
+        &[
+            Form {
+                name: "textbook",
+                precision: "f32",
+                run: |i| Answer::hit_at(textbook(i)),
+                certified: textbook_certified,
+            },
+            Form {
+                name: "textbook_f64",
+                precision: "f64",
+                run: |i| Answer::hit_at(textbook_f64(i)),
+                certified: textbook_f64_certified,
+            },
+        ]
     }
 }

@@ -23,6 +23,11 @@
 //!   `R < X1 or R > X2`, `t1`, `t2` with a swap, `tnear > tfar → miss`,
 //!   `tfar < tmin → miss`. For a ray along a face it answers **hit**, as the
 //!   closed box does, because the parallel test uses strict comparisons.
+//! * [`textbook_f64`] (`textbook_f64`): the same algorithm (written once,
+//!   [`textbook_of`], over [`Real`]) in f64 on the f32 inputs converted
+//!   exactly; the bound below with `u = 2^-53`
+//!   ([`textbook_f64_certified`]). It decides the along-face rays as the
+//!   f32 textbook form does (the parallel test is exact in both).
 //! * [`fast`]: precomputed `1/D` ([`FastRay`], shared across boxes), the
 //!   loop unrolled, and IEEE infinities for `D = 0` instead of a branch.
 //!   For a ray along a face with `D_i = 0` the product `0 × ∞` is NaN, and
@@ -34,10 +39,11 @@
 //!   overflows), the fast form reports a **hit at `t = +∞`** for a ray that
 //!   misses (found by the `slab` fuzz target).
 //!
-//! # Error bound of the f32 forms
+//! # Error bound of the textbook and fast forms
 //!
 //! Each `t1 = (X1 - R) / D` is computed with two roundings, so it is within
-//! about `2^-23 |t1|` (relative) of the exact slab end; the fast form's
+//! about `2u |t1|` (relative; `u = 2^-24` in f32, `2^-53` in f64) of the
+//! exact slab end; the fast form's
 //! reciprocal adds one more rounding (about `3 · 2^-24` in all). A wrong
 //! hit/miss therefore needs two slab ends of different axes (or a slab end
 //! and `tmin`/`tmax`) within a few ulps of each other: the ray passes within
@@ -62,7 +68,7 @@
 use super::{Answer, ExactVerdict, Form, Location, RobustOf, Test, in_interval};
 use crate::arith::Real;
 use crate::arith::{Fraction, Int, Scaled, ratio_cmp, ratio_round};
-use crate::bound::{Range, UNDERFLOW, gamma};
+use crate::bound::{Range, gamma_of};
 use crate::exact::{interval_of, q3_of};
 use crate::geom::{Aabb, AabbOf, Interval, IntervalOf, Ray, RayOf};
 use glam::Vec3;
@@ -83,6 +89,18 @@ pub struct InputOf<F: Real> {
 /// An f32 slab query.
 pub type Input = InputOf<f32>;
 
+impl Input {
+    /// The same query in precision `F` (exact: every f32 is an `F`).
+    #[inline]
+    pub fn to_precision<F: Real>(&self) -> InputOf<F> {
+        InputOf {
+            ray: self.ray.to_precision(),
+            interval: self.interval.to_precision(),
+            aabb: self.aabb.to_precision(),
+        }
+    }
+}
+
 /// An exact hit: entry and exit parameters, and where the entry lies.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExactHit {
@@ -94,14 +112,17 @@ pub struct ExactHit {
     pub location: Location,
 }
 
-/// An f32 hit.
+/// A hit of a form computing in precision `F`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hit {
+pub struct HitOf<F> {
     /// Entry parameter, clipped to `tmin`.
-    pub tnear: f32,
+    pub tnear: F,
     /// Exit parameter, clipped to `tmax`.
-    pub tfar: f32,
+    pub tfar: F,
 }
+
+/// An f32 hit.
+pub type Hit = HitOf<f32>;
 
 /// The slab test in exact rational arithmetic (the rug reference).
 pub fn exact<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
@@ -217,15 +238,15 @@ pub fn exact_naive<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
     })
 }
 
-/// The slides' f32 slab test, branch for branch.
-pub fn textbook(input: &Input) -> Option<Hit> {
+/// The slides' slab test in precision `F`, branch for branch.
+pub fn textbook_of<F: Real>(input: &InputOf<F>) -> Option<HitOf<F>> {
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
     let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
-    let mut tnear = f32::NEG_INFINITY;
-    let mut tfar = f32::INFINITY;
+    let mut tnear = F::NEG_INFINITY;
+    let mut tfar = F::INFINITY;
     for i in 0..3 {
-        if d[i] == 0.0 {
+        if d[i] == F::ZERO {
             // Parallel to this pair of planes: inside the slab or a miss.
             if o[i] < lo[i] || o[i] > hi[i] {
                 return None;
@@ -250,10 +271,21 @@ pub fn textbook(input: &Input) -> Option<Hit> {
     if tnear > tmax {
         return None;
     }
-    Some(Hit {
+    Some(HitOf {
         tnear: tnear.max(tmin),
         tfar: tfar.min(tmax),
     })
+}
+
+/// The slides' f32 slab test, branch for branch.
+pub fn textbook(input: &Input) -> Option<Hit> {
+    textbook_of(input)
+}
+
+/// The slides' slab test computed in f64 on the f32 input (converted
+/// exactly).
+pub fn textbook_f64(input: &Input) -> Option<HitOf<f64>> {
+    textbook_of(&input.to_precision::<f64>())
 }
 
 /// A ray prepared for many slab tests: `1/D` computed once.
@@ -307,15 +339,16 @@ pub fn fast(ray: &FastRay, aabb: &Aabb) -> Option<Hit> {
     })
 }
 
-/// The enclosures of one axis' slab ends from f32 values `t1`, `t2` that
-/// carry `roundings` roundings each: the entry in `[min lo, min hi]`, the
-/// exit in `[max lo, max hi]`. `None` if either is not finite.
-fn slab_ends(t1: f32, t2: f32, roundings: u32) -> Option<(Range, Range)> {
+/// The enclosures of one axis' slab ends from values `t1`, `t2` computed
+/// in precision `F` that carry `roundings` roundings each: the entry in
+/// `[min lo, min hi]`, the exit in `[max lo, max hi]`. `None` if either is
+/// not finite.
+fn slab_ends<F: Real>(t1: F, t2: F, roundings: u32) -> Option<(Range, Range)> {
     // |t̂ − t| ≤ γₙ |t| ≤ γₙ₊₁ |t̂|, plus an underflow in the last operation.
-    let r = |t: f32| {
+    let r = |t: F| {
         Range::around(
-            f64::from(t),
-            gamma(roundings + 1) * f64::from(t.abs()) + 2.0 * UNDERFLOW,
+            t.to_f64(),
+            gamma_of::<F>(roundings + 1) * t.abs().to_f64() + 2.0 * F::SMALLEST_SUBNORMAL,
         )
     };
     let (a, b) = (r(t1)?, r(t2)?);
@@ -343,8 +376,8 @@ struct Ends {
 
 impl Ends {
     /// The interval's ends: `tmin` is the first entry, a finite `tmax` the first exit.
-    fn new(interval: &Interval) -> Ends {
-        let (tmin, tmax) = (f64::from(interval.tmin()), f64::from(interval.tmax()));
+    fn new<F: Real>(interval: &IntervalOf<F>) -> Ends {
+        let (tmin, tmax) = (interval.tmin().to_f64(), interval.tmax().to_f64());
         Ends {
             entry_lo: tmin,
             entry_hi: tmin,
@@ -372,16 +405,17 @@ impl Ends {
     }
 }
 
-/// Whether the textbook form's answer is guaranteed by its error bound:
-/// each `t = (X − R) / D` (two roundings) enclosed by `γ(3) |t̂|`, the
-/// parallel test exact, and the hit decision `max(entries) ≤ min(exits)`
-/// (with `tmin`, `tmax`) the same for every value in the ranges.
-pub fn textbook_certified(input: &Input) -> bool {
+/// Whether the textbook form's answer in precision `F` is guaranteed by
+/// its error bound: each `t = (X − R) / D` (two roundings) enclosed by
+/// `γ(3) |t̂|`, the parallel test exact, and the hit decision
+/// `max(entries) ≤ min(exits)` (with `tmin`, `tmax`) the same for every
+/// value in the ranges.
+pub fn textbook_certified_of<F: Real>(input: &InputOf<F>) -> bool {
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
     let mut ends = Ends::new(&input.interval);
     for i in 0..3 {
-        if d[i] == 0.0 {
+        if d[i] == F::ZERO {
             if o[i] < lo[i] || o[i] > hi[i] {
                 // Decided exactly, by both: a miss.
                 return true;
@@ -394,6 +428,17 @@ pub fn textbook_certified(input: &Input) -> bool {
         ends.push(entry, exit);
     }
     ends.decided().is_some()
+}
+
+/// [`textbook_certified_of`] for the f32 form.
+pub fn textbook_certified(input: &Input) -> bool {
+    textbook_certified_of(input)
+}
+
+/// [`textbook_certified_of`] for [`textbook_f64`]: the same bound with
+/// `u = 2^-53`.
+pub fn textbook_f64_certified(input: &Input) -> bool {
+    textbook_certified_of(&input.to_precision::<f64>())
 }
 
 /// Whether the fast form's answer is guaranteed by its error bound: as
@@ -928,6 +973,12 @@ impl Test for Slab {
                 precision: "f32",
                 run: |i| verdict(fast(&FastRay::new(&i.ray, &i.interval), &i.aabb)),
                 certified: fast_certified,
+            },
+            Form {
+                name: "textbook_f64",
+                precision: "f64",
+                run: |i| Answer::hit_at(textbook_f64(i).map(|h| h.tnear)),
+                certified: textbook_f64_certified,
             },
         ]
     }

@@ -18,6 +18,9 @@
 //!
 //! * `textbook`: signed crossings in f32, the same arithmetic as the
 //!   crossing test (and the same error bound, see there).
+//! * `textbook_f64`: the same signed crossings in f64 on the f32 inputs
+//!   converted exactly ([`crossing::textbook_f64`], certified by the same
+//!   bound with `u = 2^-53`).
 //! * `angle_sum` (slide 32): the sum of the signed angles each edge subtends
 //!   at `p`, divided by `2π` and rounded. Each angle is an `atan2` with
 //!   about one ulp of error, so the sum is off by at most about
@@ -32,6 +35,12 @@ use glam::Vec2;
 /// The textbook f32 signed-crossing count.
 pub fn textbook(input: &PointInput) -> i64 {
     crossing::textbook(input).winding
+}
+
+/// The textbook signed-crossing count computed in f64 on the f32 input
+/// (converted exactly): [`crossing::textbook_f64`]'s arithmetic.
+pub fn textbook_f64(input: &PointInput) -> i64 {
+    crossing::textbook_f64(input).winding
 }
 
 /// The exact winding number under the default tie rules (the rug reference).
@@ -109,6 +118,12 @@ impl Test for Winding {
                 precision: "f32",
                 run: |i| verdict(angle_sum(i)),
                 certified: super::no_bound,
+            },
+            Form {
+                name: "textbook_f64",
+                precision: "f64",
+                run: |i| verdict(textbook_f64(i)),
+                certified: crossing::textbook_f64_certified,
             },
         ]
     }
