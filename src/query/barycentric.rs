@@ -28,6 +28,73 @@
 //!   the normal f64 range). Rays exactly through an edge or vertex still
 //!   depend on the rounding of the determinants: its answer there is not
 //!   certified.
+//! * `moller_trumbore` ([`moller_trumbore`]): T. Möller and B. Trumbore,
+//!   "Fast, minimum storage ray/triangle intersection", *Journal of
+//!   Graphics Tools* 2(1), 1997, the two-sided code of the paper in f32:
+//!   the same system with edges from `v0` (`edge1 = v1 − v0`,
+//!   `edge2 = v2 − v0`, `pvec = D × edge2`, `det = edge1 · pvec`,
+//!   `u = (tvec · pvec) · (1/det)`, `qvec = tvec × edge1`,
+//!   `v = (D · qvec) · (1/det)`, `t = (edge2 · qvec) · (1/det)`), misses
+//!   `u < 0 || u > 1`, `v < 0 || u + v > 1`, and a hit returned only for
+//!   `t` in `[tmin, tmax]`. Its `EPSILON = 0.000001` test
+//!   (`det > −EPSILON && det < EPSILON` → miss) is an *absolute* threshold
+//!   on `det = D · (edge2 × edge1)`, which scales with `|D|` times twice
+//!   the area seen along `D`: a triangle with edges of about `1e-3` seen
+//!   along a unit direction, or any triangle seen at a grazing angle, is
+//!   missed whatever the ray. That is a different statement from the
+//!   closed triangle, not an error bound. Bound ([`moller_trumbore_certified`]):
+//!   `det` and the three numerators are triple products of differences,
+//!   enclosed as the textbook determinants are; each quotient takes two
+//!   more roundings (the reciprocal, the product), `u + v` one more. It is
+//!   not watertight: the edge tests of two triangles sharing an edge are
+//!   different roundings of different expressions (the campaign finds
+//!   holes in `mesh_edge` and `mesh_fan`).
+//! * `watertight` ([`watertight`]): S. Woop, C. Benthin and I. Wald,
+//!   "Watertight Ray/Triangle Intersection", *Journal of Computer Graphics
+//!   Techniques* 2(1), 2013, two-sided, in f32 with the paper's f64
+//!   fallback. The vertices are taken relative to `R` and sheared so that
+//!   the ray becomes the `+z` axis ([`Shear`]: `kz` the dominant axis of
+//!   `|D|`, `kx`, `ky` the next two, swapped when `D[kz] < 0`;
+//!   `Sx = D[kx]/D[kz]`, `Sy = D[ky]/D[kz]`, `Sz = 1/D[kz]`;
+//!   `Ax = A[kx] − Sx·A[kz]`, `Ay = A[ky] − Sy·A[kz]`, …); the scaled
+//!   barycentrics are the 2D edge functions `U = Cx·By − Cy·Bx`,
+//!   `V = Ax·Cy − Ay·Cx`, `W = Bx·Ay − By·Ax`, recomputed in f64 (whose
+//!   products of two f32 are exact) when any is exactly 0; mixed signs
+//!   miss, `det = U + V + W = 0` misses, `T = U·Az + V·Bz + W·Cz` with
+//!   `Az = Sz·A[kz]` is compared, with `det`'s sign flipped into both
+//!   (the paper's `xorf` trick), against `|det|·tmin` and `|det|·tmax`, and
+//!   `t = T / det` (the paper multiplies by `1/det`: one more rounding).
+//!
+//!   *Watertight where the ray crosses a closed mesh.* A sheared vertex
+//!   depends only on the vertex and the ray, not on the triangle, so two
+//!   triangles sharing an edge compute its edge function from the same two
+//!   f32 points, with exactly opposite signs (`fl(p·q − r·s)` is
+//!   `−fl(r·s − p·q)`), and exactly when it is 0 (the fallback). Their
+//!   edge decisions are therefore exact and complementary for the ray's
+//!   rounded, sheared copy of the mesh: a ray crossing the surface through
+//!   a shared edge or vertex hits at least one of the triangles. The
+//!   campaign finds no hole in `mesh_fan` and none among the `mesh_edge`
+//!   pairs facing the ray the same way.
+//!
+//!   *Where it still differs from the closed exact triangle.* (1) The
+//!   sheared vertices are rounded: a ray exactly through a shared edge
+//!   usually hits one triangle, not both (the `1 hit` column of the
+//!   watertightness table); both only when the rounded origin lies on the
+//!   rounded edge. (2) Single-edge rays: an edge or vertex that no other
+//!   triangle completes (a border, or a silhouette, where both faces lie
+//!   on one side of the edge as the ray sees them) is decided either way
+//!   for a ray exactly through it, and a few ulps (of the sheared
+//!   coordinates) from it; at a silhouette edge the ray may miss both
+//!   faces (57 of the 141 silhouette pairs in the campaign's `mesh_edge`).
+//!   (3) Grazes and interval ends: `det` and `T` are rounded, so a ray
+//!   nearly in the plane, or a hit within a few ulps of `tmin` or `tmax`,
+//!   may be decided either way, and `t` may lie an ulp outside the interval
+//!   the `T` test accepted. (4) There is no epsilon: a tiny or grazing
+//!   triangle is hit. (5) Overflow: with sheared coordinates beyond about
+//!   `1e19` a product overflows, NaN passes every test, and the form
+//!   reports a hit at `t = NaN`, as the paper's code does. Bound
+//!   ([`watertight_certified`]): interval arithmetic through every step
+//!   of the computation (see its doc).
 //!
 //! # Error bound of the textbook forms
 //!
@@ -61,8 +128,11 @@ use super::{
 };
 use crate::arith::real::v3_f64;
 use crate::arith::{Fraction, Real, Vec3Like};
-use crate::bound::{Range, all, cross_products_normal_of, permanent3, sum_of_products_of};
+use crate::bound::{
+    Range, UNDERFLOW, all, cross_products_normal_of, gamma, permanent3, sum_of_products_of,
+};
 use crate::exact::{ZVec3, cross3i, dot3i, dyadic_integers, interval_of, sub3i};
+use glam::Vec3;
 use rug::{Integer, Rational};
 
 /// The solution of the system, or why there is none.
@@ -264,7 +334,7 @@ pub(crate) fn det3_range<F: Real>(
 
 /// Whether the textbook form's answer in precision `F` is guaranteed by
 /// its error bound (module doc): every determinant enclosed by
-/// [`det3_range`], `|A|`'s range clear of zero, and each comparison
+/// `det3_range`, `|A|`'s range clear of zero, and each comparison
 /// (`β ≥ 0`, `γ ≥ 0`, `β + γ ≤ 1`, `tmin ≤ t ≤ tmax`) decided by the
 /// quotient ranges the same way the form decided it. A quotient that
 /// underflows to `−0` is not certified.
@@ -336,6 +406,445 @@ pub fn textbook_f64(input: &TriangleInput) -> Option<f64> {
 /// `u = 2^-53`.
 pub fn textbook_f64_certified(input: &TriangleInput) -> bool {
     textbook_certified_of(&input.to_precision::<f64>())
+}
+
+// ------------------------------------------------------ Möller–Trumbore
+
+/// Möller and Trumbore's `EPSILON` (their `#define EPSILON 0.000001`): a
+/// determinant `|det| < EPSILON` is a miss.
+pub const MT_EPSILON: f32 = 0.000001;
+
+/// The quantities of Möller–Trumbore's test as its code computes them.
+struct MtParts {
+    edge1: Vec3,
+    edge2: Vec3,
+    tvec: Vec3,
+    dir: Vec3,
+    det: f32,
+    /// `tvec · pvec`, `dir · qvec`, `edge2 · qvec`: `u`, `v`, `t` times `det`.
+    num: [f32; 3],
+}
+
+fn mt_parts(input: &TriangleInput) -> MtParts {
+    let [v0, v1, v2] = input.triangle.vertices();
+    let (orig, dir) = (input.ray.origin(), input.ray.dir());
+    let edge1 = v1 - v0;
+    let edge2 = v2 - v0;
+    let pvec = dir.cross(edge2);
+    let det = edge1.dot(pvec);
+    let tvec = orig - v0;
+    let qvec = tvec.cross(edge1);
+    MtParts {
+        edge1,
+        edge2,
+        tvec,
+        dir,
+        det,
+        num: [tvec.dot(pvec), dir.dot(qvec), edge2.dot(qvec)],
+    }
+}
+
+/// Möller and Trumbore's test (1997), two-sided, in f32, as the paper's
+/// code writes it (its `CROSS` and `DOT` macros are glam's `cross` and
+/// `dot`, product for product): `Some(t)` on a hit with `t` in
+/// `[tmin, tmax]` (the paper returns every hit; the interval test is the
+/// caller's, done here on the returned `t`).
+#[allow(clippy::manual_range_contains)] // `u < 0 || u > 1` lets NaN through, as the paper's C does
+pub fn moller_trumbore(input: &TriangleInput) -> Option<f32> {
+    let [v0, v1, v2] = input.triangle.vertices();
+    let (orig, dir) = (input.ray.origin(), input.ray.dir());
+    // Find vectors for two edges sharing vert0.
+    let edge1 = v1 - v0;
+    let edge2 = v2 - v0;
+    // Begin calculating the determinant, also used for u.
+    let pvec = dir.cross(edge2);
+    // If the determinant is near zero, the ray lies in the plane.
+    let det = edge1.dot(pvec);
+    if det > -MT_EPSILON && det < MT_EPSILON {
+        return None;
+    }
+    let inv_det = 1.0 / det;
+    // Distance from vert0 to the ray origin.
+    let tvec = orig - v0;
+    let u = tvec.dot(pvec) * inv_det;
+    if u < 0.0 || u > 1.0 {
+        return None;
+    }
+    let qvec = tvec.cross(edge1);
+    let v = dir.dot(qvec) * inv_det;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = edge2.dot(qvec) * inv_det;
+    (t >= input.interval.tmin() && t <= input.interval.tmax()).then_some(t)
+}
+
+/// Whether Möller–Trumbore's answer is guaranteed by its error bound
+/// (module doc): `det`, `u·det`, `v·det`, `t·det` enclosed as triple
+/// products by `det3_range` (two difference columns each, three for
+/// `t`), each quotient by the ranges' quotient widened by the reciprocal's
+/// and the product's roundings, `u + v` by one more, and every comparison
+/// (`u ≥ 0`, `u ≤ 1`, `v ≥ 0`, `u + v ≤ 1`, `tmin ≤ t ≤ tmax`) decided the
+/// same way for the computed and the true values. With `|det| < EPSILON`
+/// the form misses whatever the geometry: certified only if the exact
+/// test certainly misses too. A reciprocal `1/det` outside the normal
+/// range (its absolute underflow error would be amplified) or a
+/// non-finite intermediate is not certified.
+pub fn moller_trumbore_certified(input: &TriangleInput) -> bool {
+    let MtParts {
+        edge1,
+        edge2,
+        tvec,
+        dir,
+        det,
+        num,
+    } = mt_parts(input);
+    let Some(rdet) = det3_range::<f32>(edge1, dir, edge2, det, 2) else {
+        return false;
+    };
+    if rdet.contains_zero() {
+        return false;
+    }
+    let (Some(ru), Some(rv), Some(rt)) = (
+        det3_range::<f32>(tvec, dir, edge2, num[0], 2),
+        det3_range::<f32>(dir, tvec, edge1, num[1], 2),
+        det3_range::<f32>(edge2, tvec, edge1, num[2], 3),
+    ) else {
+        return false;
+    };
+    // The true quotients lie in num/det; the computed ones, num · fl(1/det)
+    // rounded, within two more roundings of a value there.
+    let (Some(u), Some(v), Some(t)) = (ru.div(&rdet), rv.div(&rdet), rt.div(&rdet)) else {
+        return false;
+    };
+    let (u, v, t) = (u.with_rounding(2), v.with_rounding(2), t.with_rounding(2));
+    let Some(sum) = u.add(&v).map(|s| s.with_rounding(1)) else {
+        return false;
+    };
+    let decided = all(&[
+        u.ge(0.0),
+        u.le(1.0),
+        v.ge(0.0),
+        sum.le(1.0),
+        t.within(&input.interval),
+    ]);
+    if det > -MT_EPSILON && det < MT_EPSILON {
+        // The form misses: right only where the exact test misses.
+        return decided == Some(false);
+    }
+    let inv_det = 1.0 / det;
+    let computed_finite = num.iter().all(|n| (n * inv_det).is_finite());
+    inv_det.is_finite()
+        && inv_det.abs() >= f32::MIN_POSITIVE
+        && computed_finite
+        && decided.is_some()
+}
+
+// ------------------------------------------------------------ watertight
+
+/// Woop, Benthin and Wald's shear of the ray onto the `+z` axis: the
+/// dominant axis `kz` of `D`, the other two `kx`, `ky` (swapped when
+/// `D[kz] < 0`, to keep the winding), and the constants `Sx = D[kx]/D[kz]`,
+/// `Sy = D[ky]/D[kz]`, `Sz = 1/D[kz]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Shear {
+    /// The axis that becomes x.
+    pub kx: usize,
+    /// The axis that becomes y.
+    pub ky: usize,
+    /// The dominant axis of `D`, which becomes z.
+    pub kz: usize,
+    /// `D[kx] / D[kz]`.
+    pub sx: f32,
+    /// `D[ky] / D[kz]`.
+    pub sy: f32,
+    /// `1 / D[kz]`.
+    pub sz: f32,
+}
+
+impl Shear {
+    /// The shear of a ray direction, as the paper computes it (`max_dim`
+    /// breaks ties towards the later axis, as Embree's and pbrt's do).
+    pub fn of(dir: Vec3) -> Shear {
+        let a = dir.abs();
+        let kz = if a.x > a.y {
+            if a.x > a.z { 0 } else { 2 }
+        } else if a.y > a.z {
+            1
+        } else {
+            2
+        };
+        let mut kx = kz + 1;
+        if kx == 3 {
+            kx = 0;
+        }
+        let mut ky = kx + 1;
+        if ky == 3 {
+            ky = 0;
+        }
+        if dir[kz] < 0.0 {
+            std::mem::swap(&mut kx, &mut ky);
+        }
+        Shear {
+            kx,
+            ky,
+            kz,
+            sx: dir[kx] / dir[kz],
+            sy: dir[ky] / dir[kz],
+            sz: 1.0 / dir[kz],
+        }
+    }
+}
+
+/// The quantities of the watertight test as its code computes them.
+struct WtParts {
+    shear: Shear,
+    /// The vertices relative to the ray origin.
+    rel: [Vec3; 3],
+    /// The sheared `(x, y)` of `A`, `B`, `C`.
+    xy: [[f32; 2]; 3],
+    /// `U, V, W` after the double-precision fallback, if it ran.
+    uvw: [f32; 3],
+    /// Whether the fallback ran (some f32 `U`, `V` or `W` was exactly 0).
+    fallback: bool,
+}
+
+fn wt_parts(input: &TriangleInput) -> WtParts {
+    let shear = Shear::of(input.ray.dir());
+    let Shear {
+        kx, ky, kz, sx, sy, ..
+    } = shear;
+    let org = input.ray.origin();
+    let rel = input.triangle.vertices().map(|p| p - org);
+    let xy = rel.map(|p| [p[kx] - sx * p[kz], p[ky] - sy * p[kz]]);
+    let [[ax, ay], [bx, by], [cx, cy]] = xy;
+    let mut uvw = [cx * by - cy * bx, ax * cy - ay * cx, bx * ay - by * ax];
+    let fallback = uvw.contains(&0.0);
+    if fallback {
+        // Products of two f32 are exact in f64: the signs are exact.
+        let d = |x: f32| f64::from(x);
+        uvw = [
+            (d(cx) * d(by) - d(cy) * d(bx)) as f32,
+            (d(ax) * d(cy) - d(ay) * d(cx)) as f32,
+            (d(bx) * d(ay) - d(by) * d(ax)) as f32,
+        ];
+    }
+    WtParts {
+        shear,
+        rel,
+        xy,
+        uvw,
+        fallback,
+    }
+}
+
+/// `x` with its sign bit flipped where `sign` (a sign bit) is set: the
+/// paper's `xorf(x, sign_mask(det))`.
+#[inline]
+fn xorf(x: f32, sign: u32) -> f32 {
+    f32::from_bits(x.to_bits() ^ sign)
+}
+
+/// The watertight ray–triangle test of Woop, Benthin and Wald (JCGT 2013),
+/// two-sided, in f32 with the paper's f64 fallback, as the paper's code
+/// writes it: `Some(t)` on a hit, `t = T / det`.
+pub fn watertight(input: &TriangleInput) -> Option<f32> {
+    let WtParts {
+        shear, rel, uvw, ..
+    } = wt_parts(input);
+    let [u, v, w] = uvw;
+    // Two-sided edge tests.
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
+        return None;
+    }
+    let det = u + v + w;
+    if det == 0.0 {
+        return None;
+    }
+    // Scaled z-coordinates and the scaled hit distance.
+    let [az, bz, cz] = rel.map(|p| shear.sz * p[shear.kz]);
+    let t_scaled = u * az + v * bz + w * cz;
+    // The sign trick: T·sign(det) against |det|·tmin and |det|·tmax, no division.
+    let sign = det.to_bits() & 0x8000_0000;
+    let (ts, det_abs) = (xorf(t_scaled, sign), xorf(det, sign));
+    if ts < det_abs * input.interval.tmin() || ts > det_abs * input.interval.tmax() {
+        return None;
+    }
+    Some(t_scaled / det)
+}
+
+/// Three-valued `or`: certainly true if any part is, certainly false if
+/// all are.
+fn any(parts: &[Option<bool>]) -> Option<bool> {
+    if parts.contains(&Some(true)) {
+        Some(true)
+    } else if parts.iter().all(|p| *p == Some(false)) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// `x < y` decided for every pair of values in the ranges, or `None`.
+fn lt(x: &Range, y: &Range) -> Option<bool> {
+    if x.hi < y.lo {
+        Some(true)
+    } else if x.lo > y.hi {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// Whether the watertight form's answer is guaranteed by its error bound
+/// (module doc): every quantity it computes enclosed, by interval
+/// arithmetic over [`Range`]s that hold both the computed and the true
+/// value, from the inputs through the shear (`A = a − R` one rounding;
+/// `Sx`, `Sy`, `Sz` one each; a sheared coordinate two more), `U, V, W`
+/// (two products and a difference, or the fallback's exact products, an
+/// f64 and an f32 rounding), `det` and `T` (each product and sum one
+/// rounding) to the two `T` comparisons; certified when the signs of
+/// `U, V, W` and those comparisons are decided for every value in the
+/// ranges. A non-finite intermediate is not certified.
+pub fn watertight_certified(input: &TriangleInput) -> bool {
+    let WtParts {
+        shear,
+        rel,
+        xy,
+        uvw,
+        fallback,
+    } = wt_parts(input);
+    let finite = |x: f32| x.is_finite();
+    if !(rel.iter().all(|p| p.is_finite())
+        && xy.iter().flatten().copied().all(finite)
+        && uvw.iter().copied().all(finite)
+        && finite(shear.sx)
+        && finite(shear.sy)
+        && finite(shear.sz))
+    {
+        return false;
+    }
+    let one = |x: f32| Range::around(f64::from(x), gamma(1) * f64::from(x.abs()) + UNDERFLOW);
+    let (Some(rsx), Some(rsy), Some(rsz)) = (one(shear.sx), one(shear.sy), one(shear.sz)) else {
+        return false;
+    };
+    // a − R rounds once; a difference that lands in the subnormal range is exact.
+    let rel_range = |p: Vec3| -> Option<[Range; 3]> {
+        let r = |x: f32| Range::around(f64::from(x), gamma(1) * f64::from(x.abs()));
+        Some([r(p.x)?, r(p.y)?, r(p.z)?])
+    };
+    let (Some(ra), Some(rb), Some(rc)) = (rel_range(rel[0]), rel_range(rel[1]), rel_range(rel[2]))
+    else {
+        return false;
+    };
+    let Shear { kx, ky, kz, .. } = shear;
+    // x = p[kx] − fl(Sx · p[kz]), rounded.
+    let sheared = |p: &[Range; 3], s: &Range, k: usize| -> Option<Range> {
+        Some(p[k].sub(&s.mul(&p[kz])?.with_rounding(1))?.with_rounding(1))
+    };
+    let xy_range = |p: &[Range; 3]| -> Option<[Range; 2]> {
+        Some([sheared(p, &rsx, kx)?, sheared(p, &rsy, ky)?])
+    };
+    let (Some([ax, ay]), Some([bx, by]), Some([cx, cy])) =
+        (xy_range(&ra), xy_range(&rb), xy_range(&rc))
+    else {
+        return false;
+    };
+    // p·q − r·s as computed: in f32 (each product and the difference
+    // rounded), or by the fallback (exact products, an f64 and an f32
+    // rounding).
+    let edge = |p: &Range, q: &Range, r: &Range, s: &Range| -> Option<Range> {
+        if fallback {
+            Some(p.mul(q)?.sub(&r.mul(s)?)?.with_rounding(2))
+        } else {
+            Some(
+                p.mul(q)?
+                    .with_rounding(1)
+                    .sub(&r.mul(s)?.with_rounding(1))?
+                    .with_rounding(1),
+            )
+        }
+    };
+    let (Some(ru), Some(rv), Some(rw)) = (
+        edge(&cx, &by, &cy, &bx),
+        edge(&ax, &cy, &ay, &cx),
+        edge(&bx, &ay, &by, &ax),
+    ) else {
+        return false;
+    };
+    let (Some(su), Some(sv), Some(sw)) = (ru.sign(), rv.sign(), rw.sign()) else {
+        return false;
+    };
+    let signs = [su, sv, sw];
+    if signs.contains(&-1) && signs.contains(&1) {
+        // Both the form and the exact test miss.
+        return true;
+    }
+    if signs.contains(&0) {
+        // Exactly zero ranges do not occur (every rounding adds an
+        // underflow step); leave them undecided.
+        return false;
+    }
+    let Some(rdet) = ru
+        .add(&rv)
+        .map(|s| s.with_rounding(1))
+        .and_then(|s| s.add(&rw))
+        .map(|s| s.with_rounding(1))
+    else {
+        return false;
+    };
+    let Some(s) = rdet.sign().filter(|&s| s != 0) else {
+        return false;
+    };
+    let z = |p: &[Range; 3]| rsz.mul(&p[kz]).map(|r| r.with_rounding(1));
+    let (Some(raz), Some(rbz), Some(rcz)) = (z(&ra), z(&rb), z(&rc)) else {
+        return false;
+    };
+    let term = |x: &Range, y: &Range| x.mul(y).map(|r| r.with_rounding(1));
+    let Some(rt) = (|| {
+        let t = term(&ru, &raz)?.add(&term(&rv, &rbz)?)?.with_rounding(1);
+        Some(t.add(&term(&rw, &rcz)?)?.with_rounding(1))
+    })() else {
+        return false;
+    };
+    // The computed T and det must be finite for the ranges to hold them.
+    let det = uvw[0] + uvw[1] + uvw[2];
+    let [az, bz, cz] = rel.map(|p| shear.sz * p[kz]);
+    let t_scaled = uvw[0] * az + uvw[1] * bz + uvw[2] * cz;
+    if !(det.is_finite() && t_scaled.is_finite()) {
+        return false;
+    }
+    let (ts, det_abs) = if s > 0 {
+        (rt, rdet)
+    } else {
+        (rt.neg(), rdet.neg())
+    };
+    let bound = |tlim: f32| -> Option<Range> {
+        let computed = det.abs() * tlim;
+        if !computed.is_finite() {
+            return None;
+        }
+        Some(
+            det_abs
+                .mul(&Range::exact(f64::from(tlim)))?
+                .with_rounding(1),
+        )
+    };
+    let Some(low) = bound(input.interval.tmin()) else {
+        return false;
+    };
+    let below = lt(&ts, &low);
+    let tmax = input.interval.tmax();
+    let above = if tmax.is_finite() {
+        let Some(high) = bound(tmax) else {
+            return false;
+        };
+        lt(&high, &ts)
+    } else {
+        // |det| · ∞ = ∞: never above, for either.
+        Some(false)
+    };
+    any(&[below, above]).is_some()
 }
 
 /// The rug reference's verdict: the hit, or a miss located `parallel` or
@@ -429,6 +938,18 @@ impl Test for Barycentric {
                 run: |i| Answer::hit_at(textbook_f64(i)),
                 certified: textbook_f64_certified,
             },
+            Form {
+                name: "moller_trumbore",
+                precision: "f32",
+                run: |i| Answer::hit_at(moller_trumbore(i)),
+                certified: moller_trumbore_certified,
+            },
+            Form {
+                name: "watertight",
+                precision: "f32",
+                run: |i| Answer::hit_at(watertight(i)),
+                certified: watertight_certified,
+            },
         ]
     }
 }
@@ -473,5 +994,163 @@ mod tests {
         assert_eq!(textbook(&i).map(f64::from), Some(1.0));
         assert_eq!(textbook_f64(&i), Some(1.0));
         assert!(textbook_certified(&i) && textbook_f64_certified(&i));
+    }
+
+    type F32Form = fn(&TriangleInput) -> Option<f32>;
+
+    const UNIT_TRI: [[f32; 3]; 3] = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+
+    #[test]
+    fn moller_trumbore_and_watertight_decide_the_lecture_examples() {
+        let forms: [(&str, F32Form); 2] = [("mt", moller_trumbore), ("wt", watertight)];
+        for (name, form) in forms {
+            // The spec example: interior, t = 1, certified.
+            let i = input([0.2, 0.2, -1.0], [0.0, 0.0, 1.0], UNIT_TRI);
+            assert_eq!(form(&i), Some(1.0), "{name}");
+            // Through each vertex (small integers: exact arithmetic).
+            for v in UNIT_TRI {
+                let i = input([v[0], v[1], -1.0], [0.0, 0.0, 1.0], UNIT_TRI);
+                assert_eq!(form(&i), Some(1.0), "{name} {v:?}");
+            }
+            // Through the hypotenuse's midpoint, on the axis.
+            let i = input([0.5, 0.5, -1.0], [0.0, 0.0, 1.0], UNIT_TRI);
+            assert_eq!(form(&i), Some(1.0), "{name}");
+            // Just outside an edge, parallel, in the plane, degenerate.
+            for i in [
+                input([0.5, -0.25, -1.0], [0.0, 0.0, 1.0], UNIT_TRI),
+                input([0.25, 0.25, -1.0], [1.0, 2.0, 0.0], UNIT_TRI),
+                input([-1.0, 0.25, 0.0], [1.0, 0.0, 0.0], UNIT_TRI),
+                input(
+                    [0.5, 0.5, -1.0],
+                    [0.0, 0.0, 1.0],
+                    [[0.0, 0.0, 0.0], [1.0, 1.0, 1.0], [2.0, 2.0, 2.0]],
+                ),
+            ] {
+                assert_eq!(form(&i), None, "{name} {i:?}");
+            }
+            // The interval is closed, and a hit outside it misses.
+            let mut i = input([0.2, 0.2, -1.0], [0.0, 0.0, 1.0], UNIT_TRI);
+            i.interval = Interval::new(1.0, 1.0).unwrap();
+            assert_eq!(form(&i), Some(1.0), "{name}");
+            i.interval = Interval::new(0.0, 0.5).unwrap();
+            assert_eq!(form(&i), None, "{name}");
+            i.interval = Interval::new(1.5, 9.0).unwrap();
+            assert_eq!(form(&i), None, "{name}");
+        }
+        let i = input([0.2, 0.2, -1.0], [0.0, 0.0, 1.0], UNIT_TRI);
+        assert!(moller_trumbore_certified(&i) && watertight_certified(&i));
+    }
+
+    #[test]
+    fn moller_trumbore_misses_a_tiny_triangle_its_epsilon_rejects() {
+        // Edges of 2^-13 (about 1.2e-4) seen along a unit direction:
+        // det = -2^-26, inside (-EPSILON, EPSILON). The closed triangle is
+        // hit in its interior, and every value here is exact.
+        let e = 2f32.powi(-13);
+        let tiny = [[0.0, 0.0, 0.0], [e, 0.0, 0.0], [0.0, e, 0.0]];
+        let i = input([e / 4.0, e / 4.0, -1.0], [0.0, 0.0, 1.0], tiny);
+        assert!(robust(&i).hit);
+        assert_eq!(textbook(&i), Some(1.0));
+        assert_eq!(watertight(&i), Some(1.0));
+        assert_eq!(moller_trumbore(&i), None);
+        assert!(
+            !moller_trumbore_certified(&i),
+            "a wrong miss is never certified"
+        );
+        // The same triangle, the direction 1024 times longer: det = -2^-16.
+        let i = input([e / 4.0, e / 4.0, -1024.0], [0.0, 0.0, 1024.0], tiny);
+        assert_eq!(moller_trumbore(&i), Some(1.0));
+        assert!(moller_trumbore_certified(&i));
+        // A tiny determinant where the exact test certainly misses too.
+        let i = input([1.0, 1.0, -1.0], [0.0, 0.0, 1.0], tiny);
+        assert_eq!(moller_trumbore(&i), None);
+        assert!(moller_trumbore_certified(&i));
+    }
+
+    /// A small LCG for deterministic test geometry.
+    struct Lcg(u64);
+
+    impl Lcg {
+        fn unit(&mut self) -> f32 {
+            self.0 = self
+                .0
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (self.0 >> 40) as f32 / (1u64 << 24) as f32
+        }
+        /// A point on the 2^-12 grid in [-4, 4]³.
+        fn grid3(&mut self) -> Vec3 {
+            Vec3::new(self.unit(), self.unit(), self.unit())
+                .map(|x| ((x * 8.0 - 4.0) * 4096.0).round() / 4096.0)
+        }
+        fn vec3(&mut self, spread: f32) -> Vec3 {
+            Vec3::new(self.unit(), self.unit(), self.unit()).map(|x| (x * 2.0 - 1.0) * spread)
+        }
+    }
+
+    fn with(o: Vec3, d: Vec3, t: [Vec3; 3]) -> TriangleInput {
+        input(o.to_array(), d.to_array(), t.map(|v| v.to_array()))
+    }
+
+    #[test]
+    fn watertight_hits_a_shared_edge_from_at_least_one_of_its_triangles() {
+        // Two triangles (a, b, c) and (b, a, d) sharing the edge ab, and a
+        // ray from a grid point exactly through a grid point of ab: the
+        // closed triangles both contain the hit; c and d round. Where the
+        // ray crosses the surface (both faces turned the same way to it),
+        // watertight never misses both; the textbook form does.
+        let mut rng = Lcg(12);
+        let (mut holes_wt, mut holes_textbook, mut cases) = (0, 0, 0);
+        let (mut folds, mut fold_misses) = (0, 0);
+        while cases < 400 {
+            let (a, b) = (rng.grid3(), rng.grid3());
+            let side = (b - a).cross(rng.vec3(1.0));
+            if side.length_squared() < 1e-2 {
+                continue;
+            }
+            let mid = (a + b) * 0.5;
+            let (c, d) = (mid + side + rng.vec3(0.3), mid - side + rng.vec3(0.3));
+            let aim = a + (b - a) * 0.25;
+            let o = rng.grid3() * 3.0;
+            let pair = [with(o, aim - o, [a, b, c]), with(o, aim - o, [b, a, d])];
+            if pair.iter().any(|i| !robust(i).hit) {
+                continue; // parallel to a plane, or the edge behind the origin
+            }
+            cases += 1;
+            let hole = |f: F32Form| pair.iter().all(|i| f(i).is_none());
+            if robust(&pair[0]).front_face != robust(&pair[1]).front_face {
+                // A silhouette: both faces on one side of the edge as the
+                // ray sees them, so a ray through the edge grazes the
+                // surface; watertight may miss both, as a single edge.
+                folds += 1;
+                fold_misses += usize::from(hole(watertight));
+                continue;
+            }
+            holes_wt += usize::from(hole(watertight));
+            holes_textbook += usize::from(hole(textbook));
+        }
+        assert_eq!(holes_wt, 0);
+        assert!(holes_textbook > 0, "the construction must be able to crack");
+        assert!(folds > 0 && fold_misses > 0, "{folds} {fold_misses}");
+    }
+
+    #[test]
+    fn watertight_hits_a_shared_vertex_of_a_closed_fan() {
+        let mut rng = Lcg(34);
+        for _ in 0..200 {
+            let v = rng.grid3();
+            let k = 3 + (rng.unit() * 5.0) as usize;
+            let ring: Vec<Vec3> = (0..k)
+                .map(|i| {
+                    let ang = std::f32::consts::TAU * (i as f32 + 0.3 * rng.unit()) / k as f32;
+                    v + Vec3::new(ang.cos(), ang.sin(), 0.3 * rng.unit()) * (0.5 + rng.unit())
+                })
+                .collect();
+            let o = v + Vec3::new(1.0, -2.0, 5.0);
+            let hits = (0..k)
+                .filter(|&i| watertight(&with(o, v - o, [v, ring[i], ring[(i + 1) % k]])).is_some())
+                .count();
+            assert!(hits > 0, "a hole at the fan's centre {v:?}");
+        }
     }
 }

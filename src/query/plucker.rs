@@ -180,7 +180,7 @@ pub fn textbook_f64(input: &TriangleInput) -> Option<f64> {
 /// certified as soon as two sides are certainly of opposite signs; a hit
 /// when all three signs are certain and the plane parameter `t`, enclosed as
 /// the quotient of two determinant ranges (see
-/// [`super::barycentric::det3_range`]), is certainly inside or outside
+/// `barycentric::det3_range`), is certainly inside or outside
 /// `[tmin, tmax]` as the form decided.
 pub fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
     let [a, b, c] = input.triangle.vertices();
