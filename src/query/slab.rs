@@ -39,6 +39,49 @@
 //!   overflows), the fast form reports a **hit at `t = +∞`** for a ray that
 //!   misses (found by the `slab` fuzz target).
 //!
+//! * [`pbrt`] (`pbrt`): pbrt-v4's `Bounds3::IntersectP` (M. Pharr,
+//!   W. Jakob, G. Humphreys, *Physically Based Rendering*, 4th ed., 2023,
+//!   "Bounding boxes" and "Robust ray–bounds intersections"), in f32:
+//!   `invRayDir = 1 / d[i]`, `tNear`, `tFar`, a swap, then
+//!   `tFar *= 1 + 2 * gamma(3)` with pbrt's `gamma(n) = nε/(1 − nε)`,
+//!   `ε = 2^-24` ([`PBRT_WIDEN`] `= 1 + 3 · 2^-23`), and
+//!   `t0 = tNear > t0 ? tNear : t0; t1 = tFar < t1 ? tFar : t1;
+//!   if (t0 > t1) return false`. Each end carries about `γ₃` of relative
+//!   error; widening every exit by `2γ₃` is pbrt's way of never missing a
+//!   box the ray truly touches (it may hit one the ray passes within
+//!   about `3 · 2^-23 |t|` of: a conservative test, which is what a BVH
+//!   traversal needs). The widening scales `|tFar|`, so a negative exit
+//!   moves *down*; and `D = 0` gives `±∞` ends or NaN (`0 × ∞` on a face
+//!   plane), which the `?:` comparisons drop: along a face with `D = +0`
+//!   the axis is ignored (a hit, as the closed box), with `D = −0` an end
+//!   of `−∞` or `+∞` empties the interval (a false miss). A subnormal
+//!   `D[i]` (below `2^-128`) makes `1/D[i]` overflow to `∞`, so the axis is
+//!   treated as parallel: from an origin on that face plane the NaN end is
+//!   dropped and the ray, which truly leaves the slab at once, hits (the
+//!   campaign's `nearly_parallel` false hits, far from any boundary in `t`).
+//!   Bound
+//!   ([`pbrt_certified`]): the ends as [`fast`]'s, the widened exit one
+//!   more rounding.
+//! * [`williams`] (`williams`): A. Williams, S. Barrus, R. K. Morley and
+//!   P. Shirley, "An Efficient and Robust Ray–Box Intersection Algorithm",
+//!   *Journal of Graphics Tools* 10(1), 2005, the optimized version, in
+//!   f32: the ray stores `inv_direction` and `sign[i] = inv_direction[i] < 0`
+//!   ([`WilliamsRay`]), the box its corners as `parameters[2]`, the entry
+//!   of each axis is `(parameters[sign[i]][i] − R[i]) · inv_direction[i]`
+//!   and the exit the other corner's, with the paper's early outs and its
+//!   final test `(tmin < t1) && (tmax > t0)` kept as written. That test is
+//!   an **open** interval: a box whose entry is exactly `t1` (`tmax`), or
+//!   whose exit is exactly `t0` (`tmin`: a ray starting on the far face,
+//!   leaving), is a miss, where the closed statement hits. The sign array
+//!   makes `D = −0` pick the corners `1/−0 = −∞` calls for, so a ray
+//!   parallel to a slab and inside it gets the ends `−∞, +∞` with either
+//!   zero. On a face plane with `D = 0` the end is NaN: the `y` and `z`
+//!   comparisons drop it (a hit, as the closed box), but a NaN `x` end is
+//!   kept as `tmin` or `tmax`, and the final test fails (a false miss).
+//!   A subnormal `D[i]` overflows `1/D[i]` as in pbrt's form (false hits
+//!   and misses in `nearly_parallel`). Bound ([`williams_certified`]): the ends as [`fast`]'s; the interval
+//!   comparisons decided strictly.
+//!
 //! # Error bound of the textbook and fast forms
 //!
 //! Each `t1 = (X1 - R) / D` is computed with two roundings, so it is within
@@ -481,6 +524,269 @@ pub fn fast_certified(input: &Input) -> bool {
         ends.push(entry, exit);
     }
     ends.decided().is_some()
+}
+
+// --------------------------------------------------------------- pbrt-v4
+
+/// pbrt's `gamma(n) = n ε / (1 − n ε)` with its `MachineEpsilon`
+/// `ε = 2^-24`, evaluated in f32 as pbrt's `constexpr Float` is.
+pub const fn pbrt_gamma(n: i32) -> f32 {
+    let eps = f32::EPSILON * 0.5;
+    (n as f32 * eps) / (1.0 - n as f32 * eps)
+}
+
+/// The factor pbrt-v4 widens each `tFar` by: `1 + 2 * gamma(3)` in f32,
+/// which is `1 + 3 · 2^-23`.
+pub const PBRT_WIDEN: f32 = 1.0 + 2.0 * pbrt_gamma(3);
+
+/// pbrt-v4's conservative slab test (`Bounds3::IntersectP`), in f32, as
+/// pbrt writes it, with `t0, t1` starting at `tmin, tmax` (pbrt starts
+/// `t0` at 0): per axis `invRayDir = 1 / d[i]`, `tNear`, `tFar`, a swap,
+/// `tFar *= 1 + 2 * gamma(3)`, then
+/// `t0 = tNear > t0 ? tNear : t0; t1 = tFar < t1 ? tFar : t1;` and
+/// `t0 > t1` a miss. The hit's `tnear`, `tfar` are pbrt's `*hitt0`,
+/// `*hitt1`.
+pub fn pbrt(input: &Input) -> Option<Hit> {
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let (p_min, p_max) = (input.aabb.min(), input.aabb.max());
+    let mut t0 = input.interval.tmin();
+    let mut t1 = input.interval.tmax();
+    for i in 0..3 {
+        // Update the interval for the i-th bounding box slab.
+        let inv_ray_dir = 1.0 / d[i];
+        let mut t_near = (p_min[i] - o[i]) * inv_ray_dir;
+        let mut t_far = (p_max[i] - o[i]) * inv_ray_dir;
+        if t_near > t_far {
+            std::mem::swap(&mut t_near, &mut t_far);
+        }
+        // Update tFar to ensure robust ray-bounds intersection.
+        t_far *= PBRT_WIDEN;
+        t0 = if t_near > t0 { t_near } else { t0 };
+        t1 = if t_far < t1 { t_far } else { t1 };
+        if t0 > t1 {
+            return None;
+        }
+    }
+    Some(Hit {
+        tnear: t0,
+        tfar: t1,
+    })
+}
+
+/// Whether a `D[i] = 0` axis leaves pbrt's and Williams's running
+/// interval alone: its near end NaN or `−∞`, its far end NaN or `+∞`.
+fn ignored(t_near: f32, t_far: f32) -> bool {
+    (t_near.is_nan() || t_near == f32::NEG_INFINITY) && (t_far.is_nan() || t_far == f32::INFINITY)
+}
+
+/// Whether pbrt's answer is guaranteed by its error bound: each `tNear`,
+/// `tFar` is `(X − R) · (1/D)` with three roundings (as [`fast`]'s), the
+/// widened `tFar` one more rounding of `tFar · PBRT_WIDEN` (its range the
+/// hull of the true exit and the widened value), and the decision
+/// `max(entries) ≤ min(widened exits)` (with `tmin`, `tmax`) the same for
+/// the true and the computed values. A `D[i] = 0` axis computes exact
+/// infinities or NaN: with `R` outside the slab the exact test misses and
+/// the answer is checked directly; on or inside the slab the axis is
+/// certified only where pbrt ignores it (as the closed box does). A
+/// reciprocal outside the normal range, or a non-finite end, is not
+/// certified.
+pub fn pbrt_certified(input: &Input) -> bool {
+    let (o, d) = (input.ray.origin(), input.ray.dir());
+    let (lo, hi) = (input.aabb.min(), input.aabb.max());
+    let mut ends = Ends::new(&input.interval);
+    for i in 0..3 {
+        let inv = 1.0 / d[i];
+        let (a, b) = ((lo[i] - o[i]) * inv, (hi[i] - o[i]) * inv);
+        let (t_near, t_far) = if a > b { (b, a) } else { (a, b) };
+        if d[i] == 0.0 {
+            if o[i] < lo[i] || o[i] > hi[i] {
+                // The exact test certainly misses.
+                return pbrt(input).is_none();
+            }
+            if ignored(t_near, t_far * PBRT_WIDEN) {
+                continue;
+            }
+            return false;
+        }
+        if !inv.is_finite() || inv.abs() < f32::MIN_POSITIVE {
+            return false;
+        }
+        let widened = t_far * PBRT_WIDEN;
+        if !widened.is_finite() {
+            return false;
+        }
+        let Some((entry, exit)) = slab_ends(a, b, 3) else {
+            return false;
+        };
+        let Some(exit_widened) = exit
+            .mul(&Range::exact(f64::from(PBRT_WIDEN)))
+            .map(|r| r.with_rounding(1))
+        else {
+            return false;
+        };
+        ends.push(entry, exit.hull(&exit_widened));
+    }
+    ends.decided().is_some()
+}
+
+// ------------------------------------------------- Williams et al. (2005)
+
+/// A ray as Williams, Barrus, Morley and Shirley prepare it: the
+/// reciprocal direction and, per axis, whether it is negative (`sign[i]`
+/// selects the box corner of the entry; `1/−0 = −∞`, so a `−0` component
+/// counts as negative).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WilliamsRay {
+    /// `R`.
+    pub origin: Vec3,
+    /// `D`.
+    pub direction: Vec3,
+    /// `(1/D.x, 1/D.y, 1/D.z)`.
+    pub inv_direction: Vec3,
+    /// `inv_direction[i] < 0`, as 0 or 1.
+    pub sign: [usize; 3],
+}
+
+impl WilliamsRay {
+    /// The paper's `Ray` constructor.
+    pub fn new(ray: &Ray) -> Self {
+        let (o, d) = (ray.origin(), ray.dir());
+        let inv_direction = Vec3::new(1.0 / d.x, 1.0 / d.y, 1.0 / d.z);
+        WilliamsRay {
+            origin: o,
+            direction: d,
+            inv_direction,
+            sign: [
+                usize::from(inv_direction.x < 0.0),
+                usize::from(inv_direction.y < 0.0),
+                usize::from(inv_direction.z < 0.0),
+            ],
+        }
+    }
+}
+
+/// The entry and exit ends of one axis by Williams's corner selection.
+#[inline(always)]
+fn williams_axis(r: &WilliamsRay, parameters: &[Vec3; 2], i: usize) -> (f32, f32) {
+    let s = r.sign[i];
+    (
+        (parameters[s][i] - r.origin[i]) * r.inv_direction[i],
+        (parameters[1 - s][i] - r.origin[i]) * r.inv_direction[i],
+    )
+}
+
+/// Williams et al., "An Efficient and Robust Ray–Box Intersection
+/// Algorithm" (JGT 10(1), 2005): the optimized `Box::intersect` with the
+/// box corners `parameters[2]` and the ray's `sign[3]`, in f32, as the
+/// paper writes it, for the interval `(t0, t1)`. The paper returns only
+/// `(tmin < t1) && (tmax > t0)`; a hit here also carries the entry and
+/// exit it computed, clipped to `t0`, `t1`.
+pub fn williams(r: &WilliamsRay, aabb: &Aabb, t0: f32, t1: f32) -> Option<Hit> {
+    let parameters = [aabb.min(), aabb.max()];
+    let (mut tmin, mut tmax) = williams_axis(r, &parameters, 0);
+    let (tymin, tymax) = williams_axis(r, &parameters, 1);
+    if (tmin > tymax) || (tymin > tmax) {
+        return None;
+    }
+    if tymin > tmin {
+        tmin = tymin;
+    }
+    if tymax < tmax {
+        tmax = tymax;
+    }
+    let (tzmin, tzmax) = williams_axis(r, &parameters, 2);
+    if (tmin > tzmax) || (tzmin > tmax) {
+        return None;
+    }
+    if tzmin > tmin {
+        tmin = tzmin;
+    }
+    if tzmax < tmax {
+        tmax = tzmax;
+    }
+    ((tmin < t1) && (tmax > t0)).then_some(Hit {
+        tnear: tmin.max(t0),
+        tfar: tmax.min(t1),
+    })
+}
+
+/// [`williams`] for a slab query: the interval `(tmin, tmax)`.
+pub fn williams_query(input: &Input) -> Option<Hit> {
+    williams(
+        &WilliamsRay::new(&input.ray),
+        &input.aabb,
+        input.interval.tmin(),
+        input.interval.tmax(),
+    )
+}
+
+/// Whether Williams's answer is guaranteed by its error bound: each end
+/// `(X − R) · (1/D)` with three roundings (as [`fast`]'s); the box's entry
+/// `E = max(entries)` and exit `X = min(exits)`; and each of `E ≤ X`,
+/// `E < tmax`, `X > tmin` decided for the true and the computed values
+/// alike, strictly at the interval ends (where the paper's open test and
+/// the closed box differ). A `D[i] = 0` axis: with `R` outside the slab
+/// the exact test misses and the answer is checked directly; inside the
+/// slab the ends are `−∞`, `+∞` and change nothing; on a face plane the
+/// NaN is dropped by the `y` and `z` comparisons (certified as ignored)
+/// but poisons `tmin` or `tmax` on the `x` axis (not certified). A
+/// reciprocal outside the normal range, or a non-finite end, is not
+/// certified.
+pub fn williams_certified(input: &Input) -> bool {
+    let r = WilliamsRay::new(&input.ray);
+    let parameters = [input.aabb.min(), input.aabb.max()];
+    let (o, d) = (r.origin, r.direction);
+    let mut entry = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let mut exit = (f64::INFINITY, f64::INFINITY);
+    for i in 0..3 {
+        let (t_near, t_far) = williams_axis(&r, &parameters, i);
+        if d[i] == 0.0 {
+            if o[i] < parameters[0][i] || o[i] > parameters[1][i] {
+                return williams_query(input).is_none();
+            }
+            if (t_near, t_far) == (f32::NEG_INFINITY, f32::INFINITY)
+                || (i > 0 && ignored(t_near, t_far))
+            {
+                continue;
+            }
+            return false;
+        }
+        let inv = r.inv_direction[i];
+        if !inv.is_finite() || inv.abs() < f32::MIN_POSITIVE {
+            return false;
+        }
+        let Some((en, ex)) = slab_ends(t_near, t_far, 3) else {
+            return false;
+        };
+        entry = (entry.0.max(en.lo), entry.1.max(en.hi));
+        exit = (exit.0.min(ex.lo), exit.1.min(ex.hi));
+    }
+    let (t0, t1) = (
+        f64::from(input.interval.tmin()),
+        f64::from(input.interval.tmax()),
+    );
+    let (entry, exit) = (
+        Range {
+            lo: entry.0,
+            hi: entry.1,
+        },
+        Range {
+            lo: exit.0,
+            hi: exit.1,
+        },
+    );
+    let ordered = if entry.hi <= exit.lo {
+        Some(true)
+    } else if entry.lo > exit.hi {
+        Some(false)
+    } else {
+        None
+    };
+    // Strict on both sides: the open `E < t1`, `X > t0` and the closed
+    // `E ≤ tmax`, `X ≥ tmin` agree wherever the range excludes the end.
+    let before_t1 = entry.gt(t1).map(|above| !above);
+    let after_t0 = exit.gt(t0);
+    crate::bound::all(&[ordered, before_t1, after_t0]).is_some()
 }
 
 // ------------------------------------------------------------ robust form
@@ -980,6 +1286,153 @@ impl Test for Slab {
                 run: |i| Answer::hit_at(textbook_f64(i).map(|h| h.tnear)),
                 certified: textbook_f64_certified,
             },
+            Form {
+                name: "pbrt",
+                precision: "f32",
+                run: |i| verdict(pbrt(i)),
+                certified: pbrt_certified,
+            },
+            Form {
+                name: "williams",
+                precision: "f32",
+                run: |i| verdict(williams_query(i)),
+                certified: williams_certified,
+            },
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn input(o: [f32; 3], d: [f32; 3]) -> Input {
+        Input {
+            ray: Ray::new(Vec3::from(o), Vec3::from(d)).unwrap(),
+            interval: Interval::default(),
+            aabb: Aabb::new(Vec3::ZERO, Vec3::ONE).unwrap(),
+        }
+    }
+
+    type SlabForm = fn(&Input) -> Option<Hit>;
+
+    fn hits(f: SlabForm, i: &Input) -> Option<(f32, f32)> {
+        f(i).map(|h| (h.tnear, h.tfar))
+    }
+
+    #[test]
+    fn pbrt_and_williams_decide_the_lecture_examples() {
+        let forms: [(&str, SlabForm); 2] = [("pbrt", pbrt), ("williams", williams_query)];
+        for (name, f) in forms {
+            // The spec example: enters the x face at t = 1, leaves at 2
+            // (pbrt's exit is widened).
+            let i = input([-1.0, 0.5, 0.5], [1.0, 0.0, 0.0]);
+            let (tnear, tfar) = hits(f, &i).unwrap();
+            assert_eq!(tnear, 1.0, "{name}");
+            assert!(tfar == 2.0 || tfar == 2.0 * PBRT_WIDEN, "{name} {tfar}");
+            // Through a box edge and a box corner: the closed box is hit.
+            assert!(
+                f(&input([-1.0, -1.0, 0.5], [1.0, 1.0, 0.0])).is_some(),
+                "{name}"
+            );
+            assert!(f(&input([-1.0; 3], [1.0; 3])).is_some(), "{name}");
+            // Parallel to a face, outside its slab; behind the ray.
+            assert_eq!(f(&input([-1.0, 0.5, 1.5], [1.0, 0.0, 0.0])), None, "{name}");
+            assert_eq!(f(&input([3.0, 0.5, 0.5], [1.0, 0.0, 0.0])), None, "{name}");
+            // Starting inside: the entry is clipped to tmin.
+            assert_eq!(
+                hits(f, &input([0.5; 3], [1.0, 0.0, 0.0])).map(|h| h.0),
+                Some(0.0),
+                "{name}"
+            );
+            assert!(pbrt_certified(&i) && williams_certified(&i));
+        }
+    }
+
+    #[test]
+    fn pbrt_widens_tfar_into_a_false_hit_just_outside_a_box_edge() {
+        assert_eq!(PBRT_WIDEN, 1.0 + 3.0 * f32::EPSILON);
+        // x's slab ends at t = 1, y's begins at t = 1 + 2^-22: the ray
+        // passes 2^-22 outside the edge x = y = 1 (every value exact).
+        let i = input([0.0, 2.0 + 2f32.powi(-22), 0.5], [1.0, -1.0, 0.0]);
+        assert_eq!(exact(&i), None);
+        assert_eq!(textbook(&i), None);
+        // tFar = 1 · (1 + 3·2^-23) reaches the entry: pbrt hits.
+        assert_eq!(
+            hits(pbrt, &i),
+            Some((1.0 + 2f32.powi(-22), 1.0 + 3.0 * f32::EPSILON))
+        );
+        assert!(!pbrt_certified(&i), "a false hit is never certified");
+        // Twice as far out, the widening no longer reaches.
+        let i = input([0.0, 2.0 + 2f32.powi(-21), 0.5], [1.0, -1.0, 0.0]);
+        assert_eq!(pbrt(&i), None);
+    }
+
+    #[test]
+    fn williams_sign_array_counts_a_negative_zero_direction_as_negative() {
+        let r = WilliamsRay::new(
+            &Ray::new(Vec3::new(0.5, 0.5, -1.0), Vec3::new(-0.0, 0.0, 1.0)).unwrap(),
+        );
+        assert_eq!(r.sign, [1, 0, 0]);
+        assert_eq!(r.inv_direction.x, f32::NEG_INFINITY);
+        // Parallel and inside the x and y slabs, with either zero: a hit,
+        // the infinite ends chosen by the sign array.
+        for dx in [0.0, -0.0] {
+            for dy in [0.0, -0.0] {
+                let i = input([0.5, 0.5, -1.0], [dx, dy, 1.0]);
+                assert_eq!(hits(williams_query, &i), Some((1.0, 2.0)), "{dx} {dy}");
+                assert!(williams_certified(&i));
+            }
+        }
+        // Along a face plane, 0 × ∞ is NaN: dropped by the y and z
+        // comparisons (a hit, as the closed box), but kept as tmin or tmax
+        // on the x axis, where the final test fails (a false miss).
+        for d in [0.0, -0.0] {
+            let on_y_face = input([0.5, 0.0, -1.0], [0.0, d, 1.0]);
+            assert!(exact(&on_y_face).is_some());
+            assert!(williams_query(&on_y_face).is_some(), "y face, dy = {d}");
+            assert!(williams_certified(&on_y_face));
+            let on_x_face = input([0.0, 0.5, -1.0], [d, 0.0, 1.0]);
+            assert!(exact(&on_x_face).is_some());
+            assert_eq!(williams_query(&on_x_face), None, "x face, dx = {d}");
+            assert!(!williams_certified(&on_x_face));
+        }
+    }
+
+    #[test]
+    fn williams_open_interval_misses_a_box_touching_either_end() {
+        // The box's exit is t = 0 = tmin: the closed statement hits (at the
+        // far face), the paper's `tmax > t0` does not.
+        let i = input([1.0, 0.5, 0.5], [1.0, 0.0, 0.0]);
+        assert!(exact(&i).is_some());
+        assert_eq!(williams_query(&i), None);
+        // The entry is t = 1 = tmax: `tmin < t1` fails.
+        let mut i = input([-1.0, 0.5, 0.5], [1.0, 0.0, 0.0]);
+        i.interval = Interval::new(0.0, 1.0).unwrap();
+        assert!(exact(&i).is_some());
+        assert_eq!(williams_query(&i), None);
+        assert!(!williams_certified(&i));
+        // pbrt's closed comparisons hit both.
+        assert!(pbrt(&i).is_some());
+        assert!(pbrt(&input([1.0, 0.5, 0.5], [1.0, 0.0, 0.0])).is_some());
+    }
+
+    #[test]
+    fn pbrt_along_a_face_depends_on_the_sign_of_a_zero_direction() {
+        // +0: 0 × +∞ = NaN is dropped by pbrt's comparisons on both faces.
+        // −0: on the min face tFar = −∞ empties the interval; on the max
+        // face tNear = +∞ does.
+        for (o, d, hit) in [
+            ([0.5, 0.0, -1.0], 0.0, true),
+            ([0.5, 1.0, -1.0], 0.0, true),
+            ([0.5, 0.0, -1.0], -0.0, false),
+            ([0.5, 1.0, -1.0], -0.0, false),
+        ] {
+            let i = input(o, [0.0, d, 1.0]);
+            assert!(exact(&i).is_some());
+            assert_eq!(pbrt(&i).is_some(), hit, "{o:?} {d}");
+            assert_eq!(pbrt_certified(&i), hit, "{o:?} {d}");
+        }
     }
 }
