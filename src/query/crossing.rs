@@ -39,6 +39,28 @@
 //!   [`counts_of`], over [`Real`]) in f64 on the f32 inputs converted
 //!   exactly; the bound below with `u = 2^-53`
 //!   ([`textbook_f64_certified`]).
+//! * `pnpoly` ([`pnpoly`], [`pnpoly_count`]): W. Randolph Franklin's
+//!   PNPOLY ("PNPOLY – Point Inclusion in Polygon Test",
+//!   <https://wrfranklin.org/Research/Short_Notes/pnpoly.html>), in f32, as
+//!   commonly copied (the C loop is in [`pnpoly_count`]'s doc). Its tie
+//!   rule is the **mirror** of this module's: a vertex is above the ray
+//!   only when strictly above (`verty > testy`), so a vertex level with
+//!   `p` counts as *below* it, and an edge counts only when its
+//!   intersection is strictly right of `p` (`testx < x`), so a point
+//!   exactly on a crossed edge acts as if nudged *right*. With exact
+//!   arithmetic that is the parity of `p + (δ, ε)`, `0 < ε ≪ δ`: the
+//!   exact test under [`Tie::RightUp`]. On the boundary of an axis-aligned
+//!   rectangle it puts the left and bottom edges and the lower-left corner
+//!   inside and the rest of the boundary outside (the half-open
+//!   `[x0, x1) × [y0, y1)`, so polygons tiling the plane count each point
+//!   once), where the default rule takes the right and top edges and the
+//!   upper-right corner. The campaign compares it with the default rule,
+//!   so its boundary answers show as disagreements (`on_edge`,
+//!   `on_vertex`). Its `x`, `(vx[j] − vx[i])(testy − vy[i])/(vy[j] − vy[i]) + vx[i]`,
+//!   is the textbook's expression for the edge taken from `v[i]` (IEEE `+`
+//!   and `×` commute: the same bits), with the same bound
+//!   ([`pnpoly_certified`]: off the boundary only, where the two tie rules
+//!   agree).
 //!
 //! # Error bound of the textbook forms
 //!
@@ -543,6 +565,81 @@ pub fn textbook_certified(input: &PointInput) -> bool {
     f32_certified(input.point(), v.len(), |i| v[i])
 }
 
+// ---------------------------------------------------------------- PNPOLY
+
+/// W. Randolph Franklin's `pnpoly`, as commonly copied, in f32, for `p`
+/// against the polygon whose `i`-th of `n` vertices is `vertex(i)`:
+///
+/// ```c
+/// for (i = 0, j = nvert-1; i < nvert; j = i++)
+///   if (((verty[i]>testy) != (verty[j]>testy)) &&
+///       (testx < (vertx[j]-vertx[i]) * (testy-verty[i]) / (verty[j]-verty[i]) + vertx[i]))
+///     c = !c;
+/// ```
+///
+/// Returns how many times `c` is toggled (inside iff odd).
+pub fn pnpoly_count(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> u64 {
+    let (testx, testy) = (p.x, p.y);
+    let mut toggles = 0;
+    if n == 0 {
+        return toggles;
+    }
+    let mut j = n - 1;
+    for i in 0..n {
+        let (vi, vj) = (vertex(i), vertex(j));
+        if ((vi.y > testy) != (vj.y > testy))
+            && (testx < (vj.x - vi.x) * (testy - vi.y) / (vj.y - vi.y) + vi.x)
+        {
+            toggles += 1;
+        }
+        j = i;
+    }
+    toggles
+}
+
+/// PNPOLY for a point query: `true` for inside (`c` after the loop).
+pub fn pnpoly(input: &PointInput) -> bool {
+    let v = input.polygon().vertices();
+    pnpoly_count(input.point(), v.len(), |i| v[i]) % 2 == 1
+}
+
+/// Whether PNPOLY's answer is guaranteed by its error bound to be the
+/// exact one (under the default rule, which agrees with PNPOLY's right/up
+/// rule everywhere off the boundary).
+///
+/// Its `y` comparisons are exact. Its `x` is the textbook's expression for
+/// the edge taken from `v[i]` (IEEE `+` and `×` commute, so the bits are
+/// the same), enclosed as [`f32_certified`] encloses it; every counted
+/// comparison must be decided strictly for the whole enclosure, so a point
+/// on a crossed edge is never certified. The boundary points no crossed
+/// edge sees are the vertices and the points of horizontal edges at the
+/// point's height: those are not certified either.
+pub fn pnpoly_certified(input: &PointInput) -> bool {
+    let v = input.polygon().vertices();
+    let p = input.point();
+    let n = v.len();
+    for k in 0..n {
+        let (a, b) = (v[k], v[(k + 1) % n]);
+        let on_horizontal = a.y == p.y && b.y == p.y && p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x);
+        if a == p || on_horizontal {
+            return false;
+        }
+    }
+    let mut j = n - 1;
+    for i in 0..n {
+        if (v[i].y > p.y) != (v[j].y > p.y) {
+            let Some(range) = crossing_x_range::<f32>(p, v[i], v[j], [0.0, 0.0]) else {
+                return false;
+            };
+            if range.gt(f64::from(p.x)).is_none() {
+                return false;
+            }
+        }
+        j = i;
+    }
+    true
+}
+
 /// Exact crossing counts for a point query (the rug reference, default tie rule).
 pub fn exact(input: &PointInput) -> Counts {
     exact_full(input, Tie::LeftDown).counts
@@ -672,6 +769,143 @@ impl Test for Crossing {
                 run: |i| parity(textbook_f64(i)),
                 certified: textbook_f64_certified,
             },
+            Form {
+                name: "pnpoly",
+                precision: "f32",
+                run: |i| {
+                    let v = i.polygon().vertices();
+                    let toggles = pnpoly_count(i.point(), v.len(), |k| v[k]);
+                    parity(Counts {
+                        crossings: toggles,
+                        winding: 0,
+                    })
+                },
+                certified: pnpoly_certified,
+            },
         ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::Polygon2;
+
+    fn input(p: [f32; 2], v: &[[f32; 2]]) -> PointInput {
+        let polygon = Polygon2::new(v.iter().map(|&q| Vec2::from(q)).collect()).unwrap();
+        PointInput::new(Vec2::from(p), polygon).unwrap()
+    }
+
+    fn exact_under(i: &PointInput, tie: Tie) -> bool {
+        let c = Conventions {
+            tie,
+            ..Conventions::default()
+        };
+        <Crossing as Test>::exact(i, &c).hit
+    }
+
+    const SQUARE: [[f32; 2]; 4] = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+
+    #[test]
+    fn pnpoly_decides_the_lecture_examples() {
+        assert!(pnpoly(&input([0.5, 0.5], &SQUARE)));
+        assert!(!pnpoly(&input([1.5, 0.5], &SQUARE)));
+        // The star pentagon's centre: two crossings, outside by parity.
+        let star = [
+            [0.0, 10.0],
+            [-6.0, -8.0],
+            [10.0, 3.0],
+            [-10.0, 3.0],
+            [6.0, -8.0],
+        ];
+        let centre = input([0.0, 0.0], &star);
+        assert!(!pnpoly(&centre));
+        let v = centre.polygon().vertices();
+        assert_eq!(pnpoly_count(centre.point(), v.len(), |k| v[k]), 2);
+        assert!(pnpoly(&input([0.0, 8.0], &star)), "a tip of the star");
+        // A vertex on the ray whose edges go down and up: counted once.
+        assert!(pnpoly(&input(
+            [0.0, 0.0],
+            &[[-1.0, -1.0], [2.0, 0.0], [-1.0, 1.0]]
+        )));
+        // Spikes touching the ray from above and from below: parity kept.
+        assert!(!pnpoly(&input(
+            [0.0, 0.0],
+            &[[2.0, 0.0], [3.0, 1.0], [1.0, 1.0]]
+        )));
+        assert!(!pnpoly(&input(
+            [0.0, 0.0],
+            &[[2.0, 0.0], [1.0, -1.0], [3.0, -1.0]]
+        )));
+        assert!(pnpoly_certified(&input([0.5, 0.5], &SQUARE)));
+        assert!(pnpoly_certified(&centre));
+    }
+
+    #[test]
+    fn pnpoly_decides_the_boundary_as_the_point_nudged_right_and_up() {
+        // The unit square's left and bottom edges and its (0, 0) corner are
+        // inside, the right and top edges and the other corners outside:
+        // the half-open [0, 1) × [0, 1). The default rule decides the
+        // mirror, (0, 1] × (0, 1]; the corners (1, 0) and (0, 1) are
+        // outside by both.
+        for (p, inside, by_default) in [
+            ([0.0, 0.5], true, false),
+            ([1.0, 0.5], false, true),
+            ([0.5, 0.0], true, false),
+            ([0.5, 1.0], false, true),
+            ([0.0, 0.0], true, false),
+            ([1.0, 1.0], false, true),
+            ([1.0, 0.0], false, false),
+            ([0.0, 1.0], false, false),
+        ] {
+            let i = input(p, &SQUARE);
+            assert_eq!(pnpoly(&i), inside, "{p:?}");
+            assert_eq!(exact_under(&i, Tie::RightUp), inside, "{p:?}");
+            assert_eq!(exact_under(&i, Tie::LeftDown), by_default, "{p:?}");
+            assert!(!pnpoly_certified(&i), "{p:?} is on the boundary");
+        }
+    }
+
+    #[test]
+    fn pnpoly_agrees_with_the_exact_right_up_rule_where_its_arithmetic_is_exact() {
+        // Polygons on a small grid with slopes that divide exactly, every
+        // point of a finer grid (boundary points included): the
+        // intersection x is computed exactly, so PNPOLY is the exact
+        // right/up rule.
+        let polygons: [&[[f32; 2]]; 4] = [
+            &[[0.0, 0.0], [4.0, 0.0], [4.0, 2.0], [2.0, 4.0], [0.0, 2.0]],
+            &[[0.0, 0.0], [4.0, 4.0], [0.0, 4.0], [4.0, 0.0]],
+            &[
+                [-2.0, -2.0],
+                [2.0, -2.0],
+                [2.0, 0.0],
+                [0.0, 0.0],
+                [0.0, 2.0],
+                [-2.0, 2.0],
+            ],
+            &[[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [1.0, 0.0], [0.0, 2.0]],
+        ];
+        let (mut boundary, mut differs_from_default) = (0, 0);
+        for v in polygons {
+            for xi in -6..=10 {
+                for yi in -6..=10 {
+                    let p = [xi as f32 * 0.5, yi as f32 * 0.5];
+                    let i = input(p, v);
+                    let right_up = exact_under(&i, Tie::RightUp);
+                    assert_eq!(pnpoly(&i), right_up, "{p:?} in {v:?}");
+                    if <Crossing as Test>::robust(&i, &Conventions::default()).location
+                        == Some(Location::Boundary)
+                    {
+                        boundary += 1;
+                        differs_from_default +=
+                            usize::from(right_up != exact_under(&i, Tie::LeftDown));
+                    }
+                }
+            }
+        }
+        assert!(
+            boundary > 50 && differs_from_default > 20,
+            "{boundary} {differs_from_default}"
+        );
     }
 }
