@@ -89,8 +89,17 @@ fn the_lit_scene_renders_to_its_snapshot_in_f32_and_exact() {
 #[test]
 fn the_edge_scene_renders_to_its_snapshot_in_f32_and_exact_with_both_triangle_tests() {
     let w = world("edges.txt");
-    for triangle in [TriangleTest::Barycentric, TriangleTest::Plucker] {
+    for triangle in TriangleTest::ALL {
         for arith in [Arith::F32, Arith::Exact] {
+            if arith == Arith::Exact
+                && matches!(
+                    triangle,
+                    TriangleTest::MollerTrumbore | TriangleTest::Watertight
+                )
+            {
+                // The exact image does not depend on the f32 test.
+                continue;
+            }
             let r = render(&w, &opts(128, arith, triangle));
             insta::assert_json_snapshot!(
                 format!("edges_{}_{}", triangle.name(), arith.name()),
@@ -701,7 +710,7 @@ fn the_committed_images_are_what_the_commands_of_scripts_render_images_make() {
 fn the_certified_filter_changes_no_exact_decision_only_the_work() {
     for (name, size) in [("edges.txt", 128), ("mesh.txt", 32), ("lit.txt", 24)] {
         let w = world(name);
-        for triangle in [TriangleTest::Barycentric, TriangleTest::Plucker] {
+        for triangle in TriangleTest::ALL {
             let plain = render(
                 &w,
                 &Options {

@@ -4,7 +4,7 @@
 //! rayproof render -input scene.txt -size 200 200 [-output out.png]
 //!     [-depth NEAR FAR depth.png] [-normals normals.png]
 //!     [-shadows] [-bounces N] [-weight W] [-shade_back]
-//!     [--arith f32|exact|both] [--triangle barycentric|plucker]
+//!     [--arith f32|exact|both] [--triangle barycentric|plucker|moller_trumbore|watertight]
 //!     [--diff diff.png] [--stats] [--filter] [--to-json scene.json]
 //! ```
 //!
@@ -32,7 +32,7 @@ use std::time::Instant;
 
 const USAGE: &str = "usage: rayproof render -input SCENE -size W H [-output IMG] [-depth NEAR FAR IMG] [-normals IMG]
                        [-shadows] [-bounces N] [-weight W] [-shade_back]
-                       [--arith f32|exact|both] [--triangle barycentric|plucker] [--diff IMG] [--stats]
+                       [--arith f32|exact|both] [--triangle barycentric|plucker|moller_trumbore|watertight] [--diff IMG] [--stats]
                        [--filter] [--to-json FILE]
 SCENE: the course's text format, or JSON (.json). IMG: .png or .tga.";
 
@@ -159,15 +159,10 @@ pub fn parse_args(args: &[String]) -> Result<Option<Args>, String> {
                 }
             }
             "--triangle" => {
-                a.triangle = match value(&mut it, flag, "barycentric or plucker")?.as_str() {
-                    "barycentric" => TriangleTest::Barycentric,
-                    "plucker" => TriangleTest::Plucker,
-                    other => {
-                        return Err(format!(
-                            "--triangle: expected barycentric or plucker, found `{other}`"
-                        ));
-                    }
-                }
+                let names = "barycentric, plucker, moller_trumbore or watertight";
+                let name = value(&mut it, flag, names)?;
+                a.triangle = TriangleTest::from_name(name)
+                    .ok_or_else(|| format!("--triangle: expected {names}, found `{name}`"))?;
             }
             "--diff" => a.diff = Some(PathBuf::from(value(&mut it, flag, "an image file")?)),
             "--stats" => a.stats = true,

@@ -62,14 +62,61 @@ pub enum TriangleTest {
     Barycentric,
     /// [`plucker`]: Plücker side products.
     Plucker,
+    /// [`barycentric::moller_trumbore`]: Möller–Trumbore (1997).
+    MollerTrumbore,
+    /// [`barycentric::watertight`]: Woop, Benthin and Wald (2013).
+    Watertight,
 }
 
 impl TriangleTest {
-    /// `barycentric` or `plucker`.
+    /// Every triangle test, in the order `--triangle` lists them.
+    pub const ALL: [TriangleTest; 4] = [
+        TriangleTest::Barycentric,
+        TriangleTest::Plucker,
+        TriangleTest::MollerTrumbore,
+        TriangleTest::Watertight,
+    ];
+
+    /// `barycentric`, `plucker`, `moller_trumbore` or `watertight`.
     pub fn name(self) -> &'static str {
         match self {
             TriangleTest::Barycentric => "barycentric",
             TriangleTest::Plucker => "plucker",
+            TriangleTest::MollerTrumbore => "moller_trumbore",
+            TriangleTest::Watertight => "watertight",
+        }
+    }
+
+    /// The test of that [`TriangleTest::name`].
+    ///
+    /// ```
+    /// use rayproof::render::trace::TriangleTest;
+    /// assert_eq!(TriangleTest::from_name("watertight"), Some(TriangleTest::Watertight));
+    /// assert_eq!(TriangleTest::from_name("cramer"), None);
+    /// ```
+    pub fn from_name(name: &str) -> Option<TriangleTest> {
+        TriangleTest::ALL.into_iter().find(|t| t.name() == name)
+    }
+
+    /// The f32 test.
+    #[inline]
+    pub fn run(self, input: &TriangleInput) -> Option<f32> {
+        match self {
+            TriangleTest::Barycentric => barycentric::textbook(input),
+            TriangleTest::Plucker => plucker::textbook(input),
+            TriangleTest::MollerTrumbore => barycentric::moller_trumbore(input),
+            TriangleTest::Watertight => barycentric::watertight(input),
+        }
+    }
+
+    /// Whether the f32 test's answer is certified by its error bound.
+    #[inline]
+    pub fn certified(self, input: &TriangleInput) -> bool {
+        match self {
+            TriangleTest::Barycentric => barycentric::textbook_certified(input),
+            TriangleTest::Plucker => plucker::textbook_certified(input),
+            TriangleTest::MollerTrumbore => barycentric::moller_trumbore_certified(input),
+            TriangleTest::Watertight => barycentric::watertight_certified(input),
         }
     }
 }
@@ -289,10 +336,7 @@ impl<'w> Tracer<'w> {
                     interval,
                     triangle,
                 };
-                match self.settings.triangle {
-                    TriangleTest::Barycentric => barycentric::textbook(&input),
-                    TriangleTest::Plucker => plucker::textbook(&input),
-                }
+                self.settings.triangle.run(&input)
             }
             Shape::Polygon(k) => {
                 let input = &mut self.polys[k as usize];
@@ -339,16 +383,8 @@ impl<'w> Tracer<'w> {
                     triangle,
                 };
                 if self.settings.filter {
-                    let certified_miss = match self.settings.triangle {
-                        TriangleTest::Barycentric => {
-                            barycentric::textbook(&input).is_none()
-                                && barycentric::textbook_certified(&input)
-                        }
-                        TriangleTest::Plucker => {
-                            plucker::textbook(&input).is_none()
-                                && plucker::textbook_certified(&input)
-                        }
-                    };
+                    let test = self.settings.triangle;
+                    let certified_miss = test.run(&input).is_none() && test.certified(&input);
                     if certified_miss {
                         self.stats.certified_misses += 1;
                         return None;
