@@ -8,7 +8,9 @@
 //! rays). Each benchmark runs the whole batch; the throughput is the batch
 //! size, so criterion reports time per query.
 //!
-//! rayproof's forms: `textbook` (the slides, f32), `fast` (slab), `f32_certified`
+//! rayproof's forms: `textbook` (the slides, f32; `*_f64` the same formula in
+//! f64), `fast` (slab), the shipped forms (`pbrt`, `williams`,
+//! `moller_trumbore`, `watertight`, `pnpoly`), `f32_certified`
 //! (the f32 form and its certificate), `robust` (the exact verdict: f64
 //! filter, exact stage when needed), `exact_stage` (the fast exact
 //! arithmetic alone, no filter), `rug` (the GMP reference).
@@ -36,7 +38,7 @@ use rayproof::Query;
 use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
 use rayproof::harness::generate;
 use rayproof::query::ray_polygon::{self, Rule};
-use rayproof::query::slab::{self, FastRay};
+use rayproof::query::slab::{self, FastRay, WilliamsRay};
 use rayproof::query::{
     PointInput, TriangleInput, barycentric, crossing, plucker, triangle, winding,
 };
@@ -314,8 +316,20 @@ fn slab_benches(c: &mut Criterion, mix: &str, inputs: &[slab::Input]) {
     peers::check_slab(inputs);
     let mut g = group(c, &format!("slab-{mix}"));
     bench_batch(&mut g, "textbook", inputs, slab::textbook);
+    bench_batch(&mut g, "textbook_f64", inputs, slab::textbook_f64);
     bench_batch(&mut g, "fast", &fast_inputs, |(ray, aabb)| {
         slab::fast(ray, aabb)
+    });
+    bench_batch(&mut g, "pbrt", inputs, slab::pbrt);
+    let williams_inputs: Vec<(WilliamsRay, Aabb, f32, f32)> = inputs
+        .iter()
+        .map(|i| {
+            let r = WilliamsRay::new(&i.ray);
+            (r, i.aabb, i.interval.tmin(), i.interval.tmax())
+        })
+        .collect();
+    bench_batch(&mut g, "williams", &williams_inputs, |(r, aabb, t0, t1)| {
+        slab::williams(r, aabb, *t0, *t1)
     });
     bench_batch(&mut g, "f32_certified", inputs, |i| {
         (slab::textbook(i), slab::textbook_certified(i))
@@ -342,11 +356,32 @@ fn triangle_benches(c: &mut Criterion, mix: &str, inputs: &[TriangleInput]) {
     let mut g = group(c, &format!("triangle-{mix}"));
     bench_batch(&mut g, "barycentric", inputs, barycentric::textbook);
     bench_batch(&mut g, "plucker", inputs, plucker::textbook);
+    bench_batch(&mut g, "barycentric_f64", inputs, barycentric::textbook_f64);
+    bench_batch(&mut g, "plucker_f64", inputs, plucker::textbook_f64);
+    bench_batch(
+        &mut g,
+        "moller_trumbore",
+        inputs,
+        barycentric::moller_trumbore,
+    );
+    bench_batch(&mut g, "watertight", inputs, barycentric::watertight);
     bench_batch(&mut g, "barycentric_certified", inputs, |i| {
         (barycentric::textbook(i), barycentric::textbook_certified(i))
     });
     bench_batch(&mut g, "plucker_certified", inputs, |i| {
         (plucker::textbook(i), plucker::textbook_certified(i))
+    });
+    bench_batch(&mut g, "moller_trumbore_certified", inputs, |i| {
+        (
+            barycentric::moller_trumbore(i),
+            barycentric::moller_trumbore_certified(i),
+        )
+    });
+    bench_batch(&mut g, "watertight_certified", inputs, |i| {
+        (
+            barycentric::watertight(i),
+            barycentric::watertight_certified(i),
+        )
     });
     bench_batch(&mut g, "robust", inputs, barycentric::robust);
     bench_batch(&mut g, "exact_stage", inputs, |i| {
@@ -370,7 +405,10 @@ fn point_benches(c: &mut Criterion, mix: &str, inputs: &[PointInput]) {
     peers::check_point(inputs);
     let mut g = group(c, &format!("point-{mix}"));
     bench_batch(&mut g, "crossing", inputs, crossing::textbook);
+    bench_batch(&mut g, "crossing_f64", inputs, crossing::textbook_f64);
+    bench_batch(&mut g, "pnpoly", inputs, crossing::pnpoly);
     bench_batch(&mut g, "winding", inputs, winding::textbook);
+    bench_batch(&mut g, "winding_f64", inputs, winding::textbook_f64);
     bench_batch(&mut g, "angle_sum", inputs, winding::angle_sum);
     bench_batch(&mut g, "crossing_certified", inputs, |i| {
         (crossing::textbook(i), crossing::textbook_certified(i))
