@@ -90,9 +90,12 @@
 //!   nearly in the plane, or a hit within a few ulps of `tmin` or `tmax`,
 //!   may be decided either way, and `t` may lie an ulp outside the interval
 //!   the `T` test accepted. (4) There is no epsilon: a tiny or grazing
-//!   triangle is hit. (5) Overflow: with sheared coordinates beyond about
-//!   `1e19` a product overflows, NaN passes every test, and the form
-//!   reports a hit at `t = NaN`, as the paper's code does. Bound
+//!   triangle is hit. (5) Overflow and underflow: with sheared coordinates
+//!   beyond about `1e19` a product overflows, NaN passes every test, and
+//!   the form reports a hit at `t = NaN`, as the paper's code does; below
+//!   about `1e-19` the products underflow, and the fallback's exact f64
+//!   values round to 0 or a subnormal when cast back to f32, so the signs
+//!   are lost (the campaign's `huge_tiny` disagreements, 59%). Bound
 //!   ([`watertight_certified`]): interval arithmetic through every step
 //!   of the computation (see its doc).
 //!
