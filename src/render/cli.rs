@@ -379,8 +379,7 @@ pub fn parse_args(args: &[String]) -> Result<Option<Args>, CliError> {
             "--triangle" => {
                 const NAMES: &str = "barycentric, plucker, moller_trumbore or watertight";
                 let name = value(&mut it, flag, NAMES)?;
-                a.triangle =
-                    TriangleTest::from_name(&name).ok_or_else(|| bad(flag, NAMES, &name))?;
+                a.triangle = TriangleTest::from_name(name).ok_or_else(|| bad(flag, NAMES, name))?;
             }
             "--diff" => a.diff = Some(PathBuf::from(value(&mut it, flag, "an image file")?)),
             "--stats" => a.stats = true,
