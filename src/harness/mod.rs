@@ -1,8 +1,10 @@
 //! The differential harness: generators of hard cases ([`generate`]), exact
 //! margins ([`margin`]), the campaign ([`campaign`]) and its reports
-//! ([`report`]).
+//! ([`report`]), and the export of generated cases ([`export`], what
+//! `rayproof cases` and the bindings write).
 
 pub mod campaign;
+pub mod export;
 pub mod generate;
 pub mod generate64;
 pub mod margin;
