@@ -28,10 +28,12 @@ pub mod arith;
 pub mod bound;
 pub mod case;
 pub mod check;
+#[cfg(feature = "rug")]
 pub mod exact;
 pub mod geom;
 pub mod json;
 pub mod judge;
+#[cfg(feature = "rug")]
 pub mod map;
 pub mod query;
 pub mod stream;
@@ -250,4 +252,5 @@ impl Query {
 }
 
 pub mod harness;
+#[cfg(feature = "rug")]
 pub mod render;

@@ -186,6 +186,7 @@ pub fn generate64(test: &str, class: &str, seed: u64, index: u64) -> Option<Vec<
 mod tests {
     use super::*;
 
+    #[cfg(feature = "rug")]
     #[test]
     fn f64_classes_are_deterministic_and_decided_alike_by_both_exact_oracles() {
         for test in crate::TEST_NAMES {

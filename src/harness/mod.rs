@@ -2,9 +2,13 @@
 //! margins ([`margin`]), the campaign ([`campaign`]) and its reports
 //! ([`report`]).
 
+#[cfg(feature = "rug")]
 pub mod campaign;
 pub mod generate;
 pub mod generate64;
+#[cfg(feature = "rug")]
 pub mod margin;
+#[cfg(feature = "rug")]
 pub mod minimise;
+#[cfg(feature = "rug")]
 pub mod report;

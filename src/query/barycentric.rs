@@ -119,23 +119,28 @@
 //!     interval: Interval::default(),
 //!     triangle: Triangle::new(Vec3::ZERO, Vec3::X, Vec3::Y).unwrap(),
 //! };
-//! let hit = barycentric::exact(&input).unwrap();
-//! assert_eq!(hit.t, 1);
-//! assert_eq!(hit.location, Location::Interior);
+//! // The robust form: the exact decision, t correctly rounded.
+//! let hit = barycentric::robust(&input);
+//! assert!(hit.hit);
+//! assert_eq!(hit.t, Some(1.0));
+//! assert_eq!(hit.location, Some(Location::Interior));
 //! assert_eq!(barycentric::textbook(&input), Some(1.0));
 //! ```
 
-use super::{
-    Answer, Conventions, Cull, ExactVerdict, Form, Location, Test, TriangleInput, TriangleInputOf,
-    in_interval,
-};
+use super::{Answer, Conventions, Cull, ExactVerdict, Form, Test, TriangleInput, TriangleInputOf};
+#[cfg(feature = "rug")]
+use super::{Location, in_interval};
+#[cfg(feature = "rug")]
+use crate::arith::Fraction;
 use crate::arith::real::v3_f64;
-use crate::arith::{Fraction, Real, Vec3Like};
+use crate::arith::{Real, Vec3Like};
 use crate::bound::{
     Range, UNDERFLOW, all, cross_products_normal_of, gamma, permanent3, sum_of_products_of,
 };
+#[cfg(feature = "rug")]
 use crate::exact::{ZVec3, cross3i, dot3i, dyadic_integers, interval_of, sub3i};
 use glam::Vec3;
+#[cfg(feature = "rug")]
 use rug::{Integer, Rational};
 
 /// The solution of the system, or why there is none.
@@ -160,6 +165,7 @@ pub enum Solve<T> {
 
 /// An exact hit.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg(feature = "rug")]
 pub struct ExactHit {
     /// The ray parameter.
     pub t: Rational,
@@ -172,6 +178,7 @@ pub struct ExactHit {
 }
 
 /// `u · (v × w)`: the determinant of the columns `u, v, w`.
+#[cfg(feature = "rug")]
 fn det(u: &ZVec3, v: &ZVec3, w: &ZVec3) -> Integer {
     dot3i(u, &cross3i(v, w))
 }
@@ -180,6 +187,7 @@ fn det(u: &ZVec3, v: &ZVec3, w: &ZVec3) -> Integer {
 /// coordinates are dyadic, so divided by a common power of two `2^e` they
 /// are integers: the four determinants are integers (scaled by `2^-3e`,
 /// which cancels in each quotient), and only the quotients are rationals.
+#[cfg(feature = "rug")]
 pub fn exact_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
     let [a, b, c] = input
         .triangle
@@ -224,6 +232,7 @@ pub fn exact_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
 
 /// The location of the plane point with barycentrics `beta, gamma`, when it
 /// is in the closed triangle.
+#[cfg(feature = "rug")]
 pub fn location(beta: &Rational, gamma: &Rational) -> Option<Location> {
     let alpha = Rational::from(1) - beta - gamma;
     if beta.is_negative() || gamma.is_negative() || alpha.is_negative() {
@@ -238,10 +247,12 @@ pub fn location(beta: &Rational, gamma: &Rational) -> Option<Location> {
 }
 
 /// The exact test (the rug reference): the hit, or `None` for a miss.
+#[cfg(feature = "rug")]
 pub fn exact<F: Real>(input: &TriangleInputOf<F>) -> Option<ExactHit> {
     decide(exact_solve(input), input)
 }
 
+#[cfg(feature = "rug")]
 fn decide<F: Real>(solve: Solve<Rational>, input: &TriangleInputOf<F>) -> Option<ExactHit> {
     let Solve::Solved { beta, gamma, t, .. } = solve else {
         return None;
@@ -853,12 +864,14 @@ pub fn watertight_certified(input: &TriangleInput) -> bool {
 /// The rug reference's verdict: the hit, or a miss located `parallel` or
 /// `degenerate` when `|A| = 0`; with `cull: back`, a back face (`|A| > 0`)
 /// is a miss located nowhere.
+#[cfg(feature = "rug")]
 pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
     reference_from(exact_solve(input), input, cull)
 }
 
 /// [`reference_of`] from the solved system (for callers that also need
 /// the solution, as the campaign's margins do).
+#[cfg(feature = "rug")]
 pub fn reference_from<F: Real>(
     solve: Solve<Rational>,
     input: &TriangleInputOf<F>,
@@ -881,6 +894,7 @@ pub fn reference_from<F: Real>(
 }
 
 /// The rug reference's verdict, two-sided.
+#[cfg(feature = "rug")]
 pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
     reference_of(input, Cull::None)
 }

@@ -76,7 +76,7 @@
 //! use glam::Vec2;
 //! let square = Polygon2::new(vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]).unwrap();
 //! let input = PointInput::new(Vec2::new(0.5, 0.5), square).unwrap();
-//! assert_eq!(crossing::exact(&input).crossings, 1);
+//! assert_eq!(crossing::robust(&input).crossings, Some(1));
 //! assert_eq!(crossing::textbook(&input).crossings, 1);
 //! ```
 
@@ -87,9 +87,12 @@ use crate::arith::Real;
 use crate::arith::Vec2Like;
 use crate::arith::real::v2_from_f32;
 use crate::bound::{Range, gamma_of};
+#[cfg(feature = "rug")]
 use crate::exact::{QVec2, RugNum, orient2, orient2_of};
 use glam::Vec2;
+#[cfg(feature = "rug")]
 use rug::Rational;
+#[cfg(feature = "rug")]
 use std::cmp::Ordering;
 
 /// Crossings counted by the tie rules, and the signed sum of them.
@@ -116,6 +119,7 @@ pub struct ExactCounts {
 /// Counts crossings exactly for `p` against the closed polygon `vertices`
 /// under the tie rule `tie` (the rug reference), over rationals or, for
 /// dyadic inputs over a common denominator, integers.
+#[cfg(feature = "rug")]
 pub fn exact_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> ExactCounts {
     let n = vertices.len();
     let right_up = tie == Tie::RightUp;
@@ -171,6 +175,7 @@ pub fn exact_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> Exa
 /// perturbation, so the two must agree everywhere, on the boundary too.
 /// Returns `None` if a tie appears at `p'` anyway (which would mean `δ`,
 /// `ε` were chosen too large).
+#[cfg(feature = "rug")]
 pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Counts> {
     let n = vertices.len();
     let edges = || (0..n).map(|i| (&vertices[i], &vertices[(i + 1) % n]));
@@ -249,6 +254,7 @@ pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Count
     Some(counts)
 }
 
+#[cfg(feature = "rug")]
 fn within<T: Ord>(a: &T, b: &T, x: &T) -> bool {
     let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
     lo <= x && x <= hi
@@ -641,12 +647,14 @@ pub fn pnpoly_certified(input: &PointInput) -> bool {
 }
 
 /// Exact crossing counts for a point query (the rug reference, default tie rule).
+#[cfg(feature = "rug")]
 pub fn exact(input: &PointInput) -> Counts {
     exact_full(input, Tie::LeftDown).counts
 }
 
 /// Exact crossing counts plus the boundary facts (the rug reference), in
 /// integers over the coordinates' common power-of-two denominator.
+#[cfg(feature = "rug")]
 pub fn exact_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
     let v = input.polygon().vertices();
     let mut values = Vec::with_capacity(2 * v.len() + 2);

@@ -9,15 +9,18 @@
 
 pub mod barycentric;
 pub mod crossing;
+#[cfg(feature = "rug")]
 pub mod plane;
 pub mod plucker;
 pub mod ray_polygon;
 pub mod slab;
+#[cfg(feature = "rug")]
 pub mod sphere;
 pub mod triangle;
 pub mod winding;
 
 use crate::arith::{Fraction, Real};
+#[cfg(feature = "rug")]
 use rug::Rational;
 use serde::{Deserialize, Serialize};
 
@@ -281,6 +284,7 @@ pub trait Test {
 }
 
 /// The exact parameter interval: `tmin` and `tmax` (None for +inf).
+#[cfg(feature = "rug")]
 pub(crate) fn exact_interval(i: &crate::geom::Interval) -> (Rational, Option<Rational>) {
     let tmax = i.tmax();
     (
@@ -294,6 +298,7 @@ pub(crate) fn exact_interval(i: &crate::geom::Interval) -> (Rational, Option<Rat
 }
 
 /// `tmin <= t <= tmax` exactly.
+#[cfg(feature = "rug")]
 pub(crate) fn in_interval(t: &Rational, tmin: &Rational, tmax: &Option<Rational>) -> bool {
     t >= tmin && tmax.as_ref().is_none_or(|m| t <= m)
 }

@@ -30,8 +30,10 @@
 //! ```
 
 use super::{ExactVerdict, Location, exact_interval, in_interval};
+#[cfg(feature = "rug")]
 use crate::exact::{dot3, q, q3};
 use crate::geom::{Interval, Plane, Ray};
+#[cfg(feature = "rug")]
 use rug::Rational;
 
 /// A ray against a plane.

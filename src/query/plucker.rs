@@ -39,19 +39,23 @@
 //! passes that close to an edge line; large `|R|` (a ray from far away)
 //! widens it, a known weakness of the Plücker form.
 
-use super::{
-    Answer, Conventions, Cull, ExactVerdict, Form, Location, Test, TriangleInput, TriangleInputOf,
-    in_interval,
-};
+use super::{Answer, Conventions, Cull, ExactVerdict, Form, Test, TriangleInput, TriangleInputOf};
+#[cfg(feature = "rug")]
+use super::{Location, in_interval};
+#[cfg(feature = "rug")]
+use crate::arith::Fraction;
 use crate::arith::real::v3_f64;
-use crate::arith::{Fraction, Real, Vec3Like};
+use crate::arith::{Real, Vec3Like};
 use crate::bound::{cross_products_normal_of, permanent3, sum_of_products_of};
+#[cfg(feature = "rug")]
 use crate::exact::{cross3, dot3, interval_of, q3_of, sub3};
+#[cfg(feature = "rug")]
 use rug::Rational;
 use std::cmp::Ordering;
 
 /// The exact side products `s₀, s₁, s₂` and the plane normal.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg(feature = "rug")]
 pub struct ExactSides {
     /// `side(L, a→b), side(L, b→c), side(L, c→a)`.
     pub s: [Rational; 3],
@@ -60,6 +64,7 @@ pub struct ExactSides {
 }
 
 /// The three exact side products (the rug reference).
+#[cfg(feature = "rug")]
 pub fn exact_sides<F: Real>(input: &TriangleInputOf<F>) -> ExactSides {
     let v = input.triangle.vertices().map(q3_of::<F>);
     let o = q3_of::<F>(input.ray.origin());
@@ -83,6 +88,7 @@ fn signs_hit(signs: [Ordering; 3]) -> bool {
 
 /// The rug reference's verdict; with `cull: back` a back face
 /// (`s₀ + s₁ + s₂ = n · D > 0`) is a miss located nowhere.
+#[cfg(feature = "rug")]
 pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
     let sides = exact_sides(input);
     let mut verdict = ExactVerdict::miss();
@@ -122,6 +128,7 @@ pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVer
 }
 
 /// The rug reference's verdict, two-sided.
+#[cfg(feature = "rug")]
 pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
     reference_of(input, Cull::None)
 }

@@ -35,13 +35,17 @@
 //! certified.
 
 use super::crossing::{self, Counts};
-use super::{Answer, Cull, ExactVerdict, Form, Location, RobustOf, Test, in_interval};
+#[cfg(feature = "rug")]
+use super::in_interval;
+use super::{Answer, Cull, ExactVerdict, Form, Location, RobustOf, Test};
 use crate::arith::Real;
 use crate::arith::{Fraction, Int, Scale, ratio_cmp, ratio_round};
 use crate::bound::{F64_SLACK, Range, U, UNDERFLOW, f64x3, gamma};
+#[cfg(feature = "rug")]
 use crate::exact::{QVec2, QVec3, axpy3, cross3, dot3, interval_of, q3_of, sub3};
 use crate::geom::{IntervalOf, Polygon3Of, RayOf};
 use glam::{Vec2, Vec3};
+#[cfg(feature = "rug")]
 use rug::Rational;
 use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
@@ -106,6 +110,7 @@ fn kept(k: usize) -> (usize, usize) {
 
 /// The exact plane hit and projection, before the 2D test.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg(feature = "rug")]
 pub struct ExactPlaneHit {
     /// Ray parameter of the plane hit.
     pub t: Rational,
@@ -135,6 +140,7 @@ pub struct PlaneMiss {
 }
 
 /// Ray–plane intersection and projection, exactly (the rug reference).
+#[cfg(feature = "rug")]
 pub fn exact_plane<F: Real>(input: &InputOf<F>, cull: Cull) -> Result<ExactPlaneHit, PlaneMiss> {
     let v: Vec<QVec3> = input
         .polygon
@@ -188,12 +194,14 @@ pub fn exact_plane<F: Real>(input: &InputOf<F>, cull: Cull) -> Result<ExactPlane
 }
 
 /// The rug reference's verdict under the given conventions.
+#[cfg(feature = "rug")]
 pub fn reference_of<F: Real>(input: &InputOf<F>, conventions: &super::Conventions) -> ExactVerdict {
     reference_from(exact_plane(input, conventions.cull), input, conventions)
 }
 
 /// [`reference_of`] from the plane step's result (for callers that also
 /// need it, as the campaign's margins do).
+#[cfg(feature = "rug")]
 pub fn reference_from<F: Real>(
     plane: Result<ExactPlaneHit, PlaneMiss>,
     input: &InputOf<F>,
@@ -235,6 +243,7 @@ pub fn reference_from<F: Real>(
 }
 
 /// The rug reference's verdict under the default conventions.
+#[cfg(feature = "rug")]
 pub fn exact_verdict(input: &Input) -> ExactVerdict {
     reference_of(input, &super::Conventions::default())
 }

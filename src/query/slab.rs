@@ -103,18 +103,22 @@
 //!     interval: Interval::default(),
 //!     aabb: Aabb::new(Vec3::new(1.0, -1.0, -1.0), Vec3::new(2.0, 1.0, 1.0)).unwrap(),
 //! };
-//! let hit = slab::exact(&input).unwrap();
-//! assert_eq!(hit.tnear, 1);
+//! let hit = slab::robust(&input);
+//! assert_eq!((hit.t, hit.t_exit), (Some(1.0), Some(2.0)));
 //! assert_eq!(slab::textbook(&input).unwrap().tnear, 1.0);
 //! ```
 
-use super::{Answer, ExactVerdict, Form, Location, RobustOf, Test, in_interval};
+#[cfg(feature = "rug")]
+use super::in_interval;
+use super::{Answer, ExactVerdict, Form, Location, RobustOf, Test};
 use crate::arith::Real;
 use crate::arith::{Fraction, Int, Scaled, ratio_cmp, ratio_round};
 use crate::bound::{Range, gamma_of};
+#[cfg(feature = "rug")]
 use crate::exact::{interval_of, q3_of};
 use crate::geom::{Aabb, AabbOf, Interval, IntervalOf, Ray, RayOf};
 use glam::Vec3;
+#[cfg(feature = "rug")]
 use rug::Rational;
 use std::cmp::Ordering;
 
@@ -146,6 +150,7 @@ impl Input {
 
 /// An exact hit: entry and exit parameters, and where the entry lies.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg(feature = "rug")]
 pub struct ExactHit {
     /// Smallest `t` in `[tmin, tmax]` with `P(t)` in the box.
     pub tnear: Rational,
@@ -168,6 +173,7 @@ pub struct HitOf<F> {
 pub type Hit = HitOf<f32>;
 
 /// The slab test in exact rational arithmetic (the rug reference).
+#[cfg(feature = "rug")]
 pub fn exact<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
     let (tmin, tmax) = interval_of(&input.interval);
     let o = q3_of::<F>(input.ray.origin());
@@ -209,6 +215,7 @@ pub fn exact<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
 }
 
 /// Where `R + tD` lies relative to the closed box (which it is known to be in).
+#[cfg(feature = "rug")]
 fn location_at(
     o: &[Rational; 3],
     d: &[Rational; 3],
@@ -231,6 +238,7 @@ fn location_at(
     }
 }
 
+#[cfg(feature = "rug")]
 fn point_in_box(
     o: &[Rational; 3],
     d: &[Rational; 3],
@@ -248,6 +256,7 @@ fn point_in_box(
 /// the intersection points inside the closed box, plus `tmin` and `tmax`
 /// when their points are inside; the smallest and largest kept `t` are the
 /// entry and exit.
+#[cfg(feature = "rug")]
 pub fn exact_naive<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
     let (tmin, tmax) = interval_of(&input.interval);
     let o = q3_of::<F>(input.ray.origin());
@@ -1231,6 +1240,7 @@ fn verdict(hit: Option<Hit>) -> Answer {
 }
 
 /// The exact verdict of a rug hit record, shared by both rug forms.
+#[cfg(feature = "rug")]
 pub fn exact_verdict(hit: Option<ExactHit>) -> ExactVerdict {
     ExactVerdict {
         hit: hit.is_some(),
@@ -1350,6 +1360,7 @@ mod tests {
         }
     }
 
+    #[cfg(feature = "rug")]
     #[test]
     fn pbrt_widens_tfar_into_a_false_hit_just_outside_a_box_edge() {
         assert_eq!(PBRT_WIDEN, 1.0 + 3.0 * f32::EPSILON);
@@ -1369,6 +1380,7 @@ mod tests {
         assert_eq!(pbrt(&i), None);
     }
 
+    #[cfg(feature = "rug")]
     #[test]
     fn williams_sign_array_counts_a_negative_zero_direction_as_negative() {
         let r = WilliamsRay::new(
@@ -1400,6 +1412,7 @@ mod tests {
         }
     }
 
+    #[cfg(feature = "rug")]
     #[test]
     fn williams_open_interval_misses_a_box_touching_either_end() {
         // The box's exit is t = 0 = tmin: the closed statement hits (at the
@@ -1418,6 +1431,7 @@ mod tests {
         assert!(pbrt(&input([1.0, 0.5, 0.5], [1.0, 0.0, 0.0])).is_some());
     }
 
+    #[cfg(feature = "rug")]
     #[test]
     fn pbrt_along_a_face_depends_on_the_sign_of_a_zero_direction() {
         // +0: 0 × +∞ = NaN is dropped by pbrt's comparisons on both faces.

@@ -61,8 +61,10 @@
 //! ```
 
 use super::{ExactVerdict, Location, exact_interval};
+#[cfg(feature = "rug")]
 use crate::exact::{dot3, q, q3, round_to_f32, sub3};
 use crate::geom::{Interval, Ray, Sphere};
+#[cfg(feature = "rug")]
 use rug::{Integer, Rational};
 use std::cmp::Ordering;
 

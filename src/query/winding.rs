@@ -44,6 +44,7 @@ pub fn textbook_f64(input: &PointInput) -> i64 {
 }
 
 /// The exact winding number under the default tie rules (the rug reference).
+#[cfg(feature = "rug")]
 pub fn exact(input: &PointInput) -> i64 {
     crossing::exact(input).winding
 }
