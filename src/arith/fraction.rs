@@ -23,6 +23,28 @@ pub struct Fraction {
     den: BigUint,
 }
 
+/// The greatest common divisor (Stein's binary algorithm); `gcd(0, d) = d`.
+fn gcd_u128(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 {
+        return b;
+    }
+    if b == 0 {
+        return a;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
 impl Fraction {
     /// `num / den` reduced; `None` when `den` is zero.
     pub fn new(num: BigInt, den: BigInt) -> Option<Fraction> {
@@ -86,6 +108,28 @@ impl Fraction {
 
     /// `num / den` for exact-stage integers (`den ≠ 0`).
     pub fn from_ints<N: Int>(num: N, den: N) -> Fraction {
+        // Most exact parameters fit 128 bits: reduce them there (Stein's
+        // binary gcd), not in BigUint.
+        let small = |x: N| -> Option<u128> {
+            let mut limbs = [0u64; MAX_LIMBS];
+            match x.magnitude(&mut limbs) {
+                0 => Some(0),
+                1 => Some(u128::from(limbs[0])),
+                2 => Some(u128::from(limbs[0]) | (u128::from(limbs[1]) << 64)),
+                _ => None,
+            }
+        };
+        if let (Some(n), Some(d)) = (small(num), small(den))
+            && d != 0
+        {
+            let g = gcd_u128(n, d);
+            let negative = (num.signum() < 0) != (den.signum() < 0);
+            let n = BigInt::from(n / g);
+            return Fraction {
+                num: if negative { -n } else { n },
+                den: BigUint::from(d / g),
+            };
+        }
         let big = |x: N| {
             let mut limbs = [0u64; MAX_LIMBS];
             let n = x.magnitude(&mut limbs);
@@ -244,6 +288,33 @@ mod tests {
         assert!(Fraction::parse("-3/2").unwrap() < Fraction::from_int(-1));
         assert_eq!(f.round::<f32>(), -1.5);
         assert_eq!(f.cmp_float(-1.5), Ordering::Equal);
+    }
+
+    #[test]
+    fn the_128_bit_reduction_equals_the_bigint_one() {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            x
+        };
+        for i in 0..20_000 {
+            // Shared powers of two and odd factors, both signs, zero.
+            let shift = (next() % 60) as u32;
+            let common = i128::from(next() % 1000 + 1) << (i % 3);
+            let a = (i128::from(next() as i64) >> (next() % 40)) * common << (shift % 20);
+            let b = (i128::from((next() >> 1) as i64 + 1) >> (next() % 40)).max(1) * common;
+            let b = if next() % 2 == 0 { -b } else { b };
+            let fast = Fraction::from_ints::<i128>(a, b);
+            let slow = Fraction::new(BigInt::from(a), BigInt::from(b)).unwrap();
+            assert_eq!(fast, slow, "{a}/{b}");
+        }
+        assert_eq!(Fraction::from_ints::<i128>(0, -7).to_string(), "0/1");
+        assert_eq!(
+            Fraction::from_ints::<i128>(i128::MIN, 2).to_string(),
+            format!("{}/1", i128::MIN / 2)
+        );
     }
 
     #[test]
