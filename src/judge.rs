@@ -453,23 +453,30 @@ pub struct GroupTotals {
     pub misses: u64,
 }
 
-/// Everything `judge` gathers for its summary, in memory that does not
-/// grow with the input: counts per test × class, and the group being read
-/// (a group is a run of consecutive lines sharing a `group` id, as
-/// `rayproof cases` writes them; when the id changes the group is closed
-/// and counted, and only a hole's census is kept).
+/// What is kept of one group while claims stream in: counts, and the
+/// exactly hit members only while no member is claimed (they are needed
+/// to class a hole as a crack or a graze, and only a hole needs them).
+#[derive(Debug, Clone, Default)]
+struct GroupState {
+    members: u64,
+    claimed: u64,
+    exact_hits: u64,
+    touched: Vec<Member>,
+}
+
+/// Everything `judge` gathers for its summary: counts per test × class,
+/// and per group id (members sharing an id anywhere in the input, as the
+/// spec has it) a few counts — memory grows with the number of groups
+/// (tens of bytes each) and the members of unclaimed groups, never with
+/// the number of lines.
 #[derive(Debug, Default)]
 pub struct Summary {
     /// test → class → counts.
     pub cells: BTreeMap<&'static str, BTreeMap<String, Counts>>,
     /// Error rows.
     pub errors: u64,
-    /// The group being read: its id and members so far.
-    open: Option<(String, Vec<Member>)>,
-    /// Totals over closed groups.
-    totals: GroupTotals,
-    /// Census of every closed group that is a hole.
-    holes: BTreeMap<String, GroupCensus>,
+    /// Group id → what is kept of it.
+    groups: std::collections::HashMap<String, GroupState>,
     /// The tolerance used.
     pub t_ulps: u64,
 }
@@ -525,25 +532,17 @@ impl Summary {
             c.t_within += u64::from(u <= self.t_ulps);
         }
         if let Some(m) = &j.member {
-            match &mut self.open {
-                Some((id, members)) if *id == m.group => members.push(m.clone()),
-                _ => {
-                    self.close_group();
-                    self.open = Some((m.group.clone(), vec![m.clone()]));
-                }
-            }
-        } else {
-            self.close_group();
-        }
-    }
-
-    /// Counts the open group, if any.
-    fn close_group(&mut self) {
-        if let Some((id, members)) = self.open.take() {
-            let g = census_of(&members);
-            count(&mut self.totals, &g);
-            if g.outcome == "hole" {
-                self.holes.insert(id, g);
+            let g = match self.groups.get_mut(m.group.as_str()) {
+                Some(g) => g,
+                None => self.groups.entry(m.group.clone()).or_default(),
+            };
+            g.members += 1;
+            g.claimed += u64::from(m.claimed);
+            g.exact_hits += u64::from(m.exact_hit);
+            if g.claimed > 0 {
+                g.touched = Vec::new();
+            } else if m.exact_hit {
+                g.touched.push(m.clone());
             }
         }
     }
@@ -558,12 +557,12 @@ impl Summary {
                 .any(|c| c.verdicts.iter().any(|(k, n)| *k != "correct" && *n > 0))
     }
 
-    /// The group totals and the holes' census, the open group included.
+    /// The group totals and the census of every hole.
     pub fn census(&self) -> (GroupTotals, BTreeMap<String, GroupCensus>) {
-        let mut totals = self.totals.clone();
-        let mut holes = self.holes.clone();
-        if let Some((id, members)) = &self.open {
-            let g = census_of(members);
+        let mut totals = GroupTotals::default();
+        let mut holes = BTreeMap::new();
+        for (id, state) in &self.groups {
+            let g = census_of(state);
             count(&mut totals, &g);
             if g.outcome == "hole" {
                 holes.insert(id.clone(), g);
@@ -599,15 +598,13 @@ impl Summary {
 
 /// One group's census: its outcome and, for a hole of triangles, whether
 /// it is a crack or a graze.
-fn census_of(members: &[Member]) -> GroupCensus {
-    let claimed = members.iter().filter(|m| m.claimed).count() as u64;
-    let exact = members.iter().filter(|m| m.exact_hit).count() as u64;
+fn census_of(state: &GroupState) -> GroupCensus {
     let mut g = GroupCensus {
-        members: members.len() as u64,
-        exact_hits: exact,
-        claimed_hits: claimed,
-        outcome: match claimed {
-            0 if exact > 0 => "hole",
+        members: state.members,
+        exact_hits: state.exact_hits,
+        claimed_hits: state.claimed,
+        outcome: match state.claimed {
+            0 if state.exact_hits > 0 => "hole",
             0 => "miss",
             1 => "single",
             _ => "multiple",
@@ -615,9 +612,8 @@ fn census_of(members: &[Member]) -> GroupCensus {
         hole: None,
     };
     if g.outcome == "hole" {
-        let touched: Vec<&Member> = members.iter().filter(|m| m.exact_hit).collect();
-        let tris: Option<Vec<_>> = touched.iter().map(|m| m.triangle).collect();
-        if let (Some(tris), Some(t)) = (tris, touched[0].t.as_ref()) {
+        let tris: Option<Vec<_>> = state.touched.iter().map(|m| m.triangle).collect();
+        if let (Some(tris), Some(t)) = (tris, state.touched[0].t.as_ref()) {
             let verts: Vec<TriangleCoords> = tris.iter().map(|x| x.1).collect();
             g.hole = Some(crate::query::triangle::hole_kind(tris[0].0, &verts, t));
         }
@@ -860,11 +856,31 @@ mod tests {
                 s.add(&judge_line(1, &line, &Options::default()));
             }
         }
+        // A group's members need not be consecutive: a second crack
+        // member elsewhere, claimed, turns that group into a single hit.
+        let line = format!(
+            r#"{{"query": "barycentric", "group": "late", "ray": {{"origin": [0.5, 0.5, -1], "dir": [0, 0, 1]}}, "triangle": {}, "claim": {{"hit": false}}}}"#,
+            crack[0]
+        );
+        s.add(&judge_line(1, &line, &Options::default()));
+        s.add(&judge_line(
+            2,
+            &line
+                .replace("\"hit\": false", "\"hit\": true")
+                .replace(crack[0], crack[1]),
+            &Options::default(),
+        ));
         let r = s.report();
+        assert!(!r.groups.contains_key("late"), "{:?}", r.groups.get("late"));
+        assert_eq!(r.group_totals.single, 1);
         assert_eq!(r.groups["crack"].hole, Some(HoleKind::Crack));
         assert_eq!(r.groups["graze"].hole, Some(HoleKind::Graze));
         assert_eq!((r.group_totals.cracks, r.group_totals.grazes), (1, 1));
-        assert!(r.markdown().contains("| 2 | 1 | 1 |"), "{}", r.markdown());
+        assert!(
+            r.markdown().contains("| 3 | 1 | 1 | 0 | 1 |"),
+            "{}",
+            r.markdown()
+        );
         assert!(s.failed(), "false misses make the run fail");
     }
 }
