@@ -3,10 +3,14 @@
 //! ([`report`]), and the export of generated cases ([`export`], what
 //! `rayproof cases` and the bindings write).
 
+#[cfg(feature = "rug")]
 pub mod campaign;
 pub mod export;
 pub mod generate;
 pub mod generate64;
+#[cfg(feature = "rug")]
 pub mod margin;
+#[cfg(feature = "rug")]
 pub mod minimise;
+#[cfg(feature = "rug")]
 pub mod report;
