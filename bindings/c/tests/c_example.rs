@@ -259,3 +259,22 @@ fn the_example_refuses_a_missing_file_with_status_2() {
     let out = run(&exe, &[Path::new("/nonexistent/cases.jsonl")]);
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn the_readme_quickstart_is_this_example_and_prints_what_it_says() {
+    let source = crate_dir().join("examples/quickstart.c");
+    let readme = std::fs::read_to_string(crate_dir().join("../../README.md")).unwrap();
+    let code = std::fs::read_to_string(&source).unwrap();
+    assert!(
+        readme.contains(&format!("```c\n{code}```")),
+        "README.md does not show examples/quickstart.c as it is"
+    );
+    let out = run(&compile(&source, "quickstart", Link::Dynamic), &[]);
+    assert!(out.status.success());
+    let stdout = text(&out);
+    let mut lines = stdout.lines();
+    assert_eq!(lines.next(), Some("hit 1, t 1, edge"));
+    let row: serde_json::Value = serde_json::from_str(lines.next().unwrap()).unwrap();
+    assert_eq!(row["verdict"], "false_miss");
+    assert_eq!(row["exact"]["location"], "edge");
+}

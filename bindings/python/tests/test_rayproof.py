@@ -8,6 +8,7 @@ import os
 import pathlib
 import struct
 import subprocess
+import sys
 
 import pytest
 
@@ -195,3 +196,11 @@ def test_moller_trumbore_in_python_is_judged_on_f64_hard_cases():
     # Its EPSILON takes tiny triangles' rays for parallel ones: false misses.
     assert verdicts["huge_tiny_f64", "false_miss"] + verdicts["huge_tiny", "false_miss"] > 0
 
+
+
+def test_the_readme_shows_the_quickstart_the_tests_run():
+    readme = (ROOT / "README.md").read_text()
+    example = HERE.parent / "examples" / "quickstart.py"
+    assert "```python\n" + example.read_text() + "```" in readme
+    out = subprocess.run([sys.executable, str(example)], capture_output=True, text=True, check=True).stdout
+    assert out.splitlines() == ["True 1.0 edge", "false_miss", "2 barycentric/mesh_edge/0"]

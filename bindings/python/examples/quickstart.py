@@ -1,0 +1,14 @@
+import rayproof
+
+# A ray straight through the edge a-b of the triangle: exactly.
+case = {"query": "barycentric", "ray": {"origin": [0.5, 0, -1], "dir": [0, 0, 1]},
+        "triangle": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}
+exact = rayproof.exact(case)["exact"]
+print(exact["hit"], exact["t_f32"], exact["location"])
+
+# A renderer that missed it, judged.
+print(rayproof.judge(dict(case, claim={"hit": False}))["verdict"])
+
+# The hard cases, as rayproof cases writes them (coordinates exact).
+mesh = rayproof.cases(tests="barycentric", classes="mesh_edge", count=1)
+print(len(mesh), mesh[0]["group"])
