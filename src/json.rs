@@ -227,7 +227,8 @@ impl<'a> Parser<'a> {
             return Err(JsonError::TooDeep);
         }
         self.i += 1;
-        let mut items = Vec::new();
+        // Case arrays are short (coordinates, vertices): no regrowth.
+        let mut items = Vec::with_capacity(4);
         self.ws();
         if self.eat(b']') {
             return Ok(Raw::Arr(items));
@@ -251,7 +252,7 @@ impl<'a> Parser<'a> {
             return Err(JsonError::TooDeep);
         }
         self.i += 1;
-        let mut fields: Vec<(Cow<'a, str>, Raw<'a>)> = Vec::new();
+        let mut fields: Vec<(Cow<'a, str>, Raw<'a>)> = Vec::with_capacity(8);
         self.ws();
         if self.eat(b'}') {
             return Ok(Raw::Obj(fields));
@@ -328,14 +329,21 @@ impl<'a> Parser<'a> {
         self.i += 1;
         let start = self.i;
         // The common case: no escape, borrowed.
+        if let Some(n) = memchr::memchr2(b'"', b'\\', &self.b[start..]) {
+            let end = start + n;
+            if self.b[end] == b'"' {
+                if let Some(bad) = self.b[start..end].iter().position(|&c| c < 0x20) {
+                    self.i = start + bad;
+                    return Err(self.err("control character in a string"));
+                }
+                self.i = end + 1;
+                return Ok(Cow::Borrowed(&self.s[start..end]));
+            }
+        }
         while let Some(&c) = self.b.get(self.i) {
             match c {
-                b'"' => {
-                    let s = &self.s[start..self.i];
-                    self.i += 1;
-                    return Ok(Cow::Borrowed(s));
-                }
                 b'\\' => break,
+                b'"' => unreachable!("a quote before any escape was taken above"),
                 0..=0x1f => return Err(self.err("control character in a string")),
                 _ => self.i += 1,
             }

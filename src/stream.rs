@@ -160,7 +160,7 @@ fn read_line(
             *skipping = false;
             return Ok(Ok(!buf.is_empty()));
         }
-        let (chunk, done) = match available.iter().position(|&b| b == b'\n') {
+        let (chunk, done) = match memchr::memchr(b'\n', available) {
             Some(i) => (&available[..i], Some(i + 1)),
             None => (available, None),
         };
