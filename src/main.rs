@@ -10,6 +10,12 @@ macro_rules! note {
 
 mod cmd;
 
+/// The workers allocate rows, cases and partial counts that other threads
+/// free: mimalloc does that without the lock contention of glibc's malloc
+/// (measured: the campaign about 1.1×, check and judge about 1.1× faster).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 use clap::{Parser, Subcommand};
 use rayproof::TEST_NAMES;
 use rayproof::harness::campaign;

@@ -303,7 +303,7 @@ mod tests {
             // Shared powers of two and odd factors, both signs, zero.
             let shift = (next() % 60) as u32;
             let common = i128::from(next() % 1000 + 1) << (i % 3);
-            let a = (i128::from(next() as i64) >> (next() % 40)) * common << (shift % 20);
+            let a = ((i128::from(next() as i64) >> (next() % 40)) * common) << (shift % 20);
             let b = (i128::from((next() >> 1) as i64 + 1) >> (next() % 40)).max(1) * common;
             let b = if next() % 2 == 0 { -b } else { b };
             let fast = Fraction::from_ints::<i128>(a, b);

@@ -356,6 +356,52 @@ fn case_value(query: &Query, extra: Vec<(&str, Value)>) -> Value {
     Value::Object(m)
 }
 
+/// The case line of a kept sample: its query regenerated from the seed
+/// and index, with the form's answer and the exact one in the note and
+/// the exact verdict as `expect` (so `rayproof check` reproduces it).
+fn sample_case(test: &str, form: &str, class: &str, seed: u64, s: &Sample) -> Value {
+    let Some(query) = generate::generate(test, class, seed, s.index)
+        .and_then(|g| g.queries.into_iter().nth(s.member))
+    else {
+        return Value::Null;
+    };
+    let group = generate::generate(test, class, seed, s.index).is_some_and(|g| g.queries.len() > 1);
+    let name = format!("{test}/{class}/{}", s.index)
+        + &if group {
+            format!("/{}", s.member)
+        } else {
+            String::new()
+        };
+    let Some(f) = query.run_forms().into_iter().find(|f| f.form == form) else {
+        return Value::Null;
+    };
+    let exact = query.exact();
+    let tu = (s.t_ulps > 0).then_some(s.t_ulps);
+    let note = format!(
+        "campaign seed {seed}: {} {form} says {}, exact says {}{}",
+        f.precision,
+        describe(&f),
+        describe_exact(&exact),
+        tu.map(|u| format!(", t off by {u} ulps"))
+            .unwrap_or_default()
+    );
+    let mut expect = exact_value(
+        &exact,
+        matches!(query, Query::Crossing(_) | Query::Winding(_)),
+    );
+    if let Some(o) = expect.as_object_mut() {
+        o.remove("t_f32");
+    }
+    case_value(
+        &query,
+        vec![
+            ("name", json!(format!("{name}/{form}"))),
+            ("note", json!(note)),
+            ("expect", expect),
+        ],
+    )
+}
+
 /// A form's answer in words, for notes and failure messages: its `t` as
 /// its own precision prints it.
 pub fn describe(f: &FormVerdict) -> String {
@@ -751,36 +797,14 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
                     member,
                 );
                 if cell.samples.len() < SAMPLES_PER_CELL || worst_kept.is_some_and(|w| key < w) {
-                    let exact = query.exact();
-                    let note = format!(
-                        "campaign seed {seed}: {} {} says {}, exact says {}{}",
-                        f.precision,
-                        f.form,
-                        describe(f),
-                        describe_exact(&exact),
-                        tu.map(|u| format!(", t off by {u} ulps"))
-                            .unwrap_or_default()
-                    );
-                    let mut expect = exact_value(
-                        &exact,
-                        matches!(query, Query::Crossing(_) | Query::Winding(_)),
-                    );
-                    if let Some(o) = expect.as_object_mut() {
-                        o.remove("t_f32");
-                    }
+                    // The case itself is written when the test is done
+                    // (sample_case): most samples kept here are dropped.
                     cell.add_sample(Sample {
                         severity,
                         t_ulps: tu.unwrap_or(0),
                         index,
                         member,
-                        case: case_value(
-                            query,
-                            vec![
-                                ("name", json!(format!("{}/{}", name(), f.form))),
-                                ("note", json!(note)),
-                                ("expect", expect),
-                            ],
-                        ),
+                        case: Value::Null,
                     });
                 }
             }
@@ -885,6 +909,11 @@ pub fn run(plan: &Plan, progress: Progress) -> Report {
                 seconds: start.elapsed().as_secs_f64(),
             },
         );
+        for ((form, class), cell) in total.cells.iter_mut() {
+            for sample in &mut cell.samples {
+                sample.case = sample_case(test, form, class, plan.seed, sample);
+            }
+        }
         let failures_total = total.failures_total;
         let failures = std::mem::take(&mut total.failures);
         let part_report = Report {
