@@ -20,7 +20,7 @@
 use plotters::prelude::*;
 use serde_json::Value;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Inputs per criterion iteration in `benches/peers.rs`.
 const BATCH: f64 = 256.0;
@@ -75,7 +75,7 @@ fn kind(group: &str, bench: &str) -> Kind {
 /// `group-mix` → bench → ns/query.
 type Estimates = BTreeMap<String, BTreeMap<String, f64>>;
 
-fn read_criterion(dir: &PathBuf) -> Result<Estimates, String> {
+fn read_criterion(dir: &Path) -> Result<Estimates, String> {
     let mut out = Estimates::new();
     for (group, ..) in GROUPS {
         for mix in ["generic", "hard"] {
@@ -165,11 +165,11 @@ fn table(est: &Estimates) -> String {
     s
 }
 
-/// Every plotted form: (label, test colour index, ns/query, wrong share).
-fn points(
-    est: &Estimates,
-    campaign: &Value,
-) -> (Vec<(String, usize, f64, f64)>, Vec<(String, f64)>) {
+/// A plotted form: label, test (colour) index, ns/query, wrong share.
+type Point = (String, usize, f64, f64);
+
+/// Every plotted form, and the peers without a campaign row (label, ns).
+fn points(est: &Estimates, campaign: &Value) -> (Vec<Point>, Vec<(String, f64)>) {
     let mut pts = Vec::new();
     let mut peers = Vec::new();
     for (gi, (group, ..)) in GROUPS.iter().enumerate() {
