@@ -416,18 +416,49 @@ pub fn run(test: &str, data: &[u8]) {
 
 /// The `case_parser` target: any bytes parse or give an error; what parses
 /// is checked, written, re-read, and must come back the same, bit for bit.
+/// Each line is also judged as a claim (nothing may panic), and rayproof's
+/// strict JSON reader must accept exactly what serde_json accepts, but for
+/// a key given twice and nesting deeper than its bound, which only it
+/// refuses, and must read the same value.
 pub fn run_case_parser(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
-    for (line, item) in rayproof::case::parse_file(&text) {
+    for line in text.lines() {
+        json_agrees_with_serde(line);
+        let j = rayproof::judge::judge_line(1, line, &rayproof::judge::Options { t_ulps: 1 });
+        let _ = serde_json::to_vec(&j.row).expect("a verdict row serializes");
+    }
+    json_agrees_with_serde(&text);
+    for (line, item) in rayproof::case::parse_file_any(&text) {
         let Ok(case) = item else { continue };
         // Reporting a case runs every test on it: it must not panic.
-        let _ = rayproof::check::report(line, &case);
-        let written = rayproof::case::write_case(&case);
-        let again = rayproof::case::parse_line(&written)
+        let _ = rayproof::check::report_any(line, &case);
+        let written = rayproof::case::write_any(&case);
+        let again = rayproof::case::parse_any(&written)
             .unwrap_or_else(|e| panic!("written case does not re-read: {e}\n{written}"));
-        let rewritten = rayproof::case::write_case(&again);
+        let rewritten = rayproof::case::write_any(&again);
         assert_eq!(written, rewritten, "a case changed on a round trip");
         assert_eq!(again, case, "a case changed on a round trip: {written}");
+    }
+}
+
+fn json_agrees_with_serde(text: &str) {
+    use rayproof::json::{JsonError, parse};
+    let ours = parse(text);
+    let theirs = serde_json::from_str::<serde_json::Value>(text);
+    match (&ours, &theirs) {
+        (Ok(raw), Ok(v)) => assert_eq!(
+            &raw.to_value(),
+            v,
+            "the JSON readers read {text:?} differently"
+        ),
+        (Err(JsonError::DuplicateKey(_) | JsonError::TooDeep), _) => {}
+        (Err(e), Ok(_)) => {
+            panic!("rayproof's JSON reader refuses {text:?} ({e}), serde_json reads it")
+        }
+        (Ok(_), Err(e)) => {
+            panic!("rayproof's JSON reader reads {text:?}, serde_json refuses it ({e})")
+        }
+        (Err(_), Err(_)) => {}
     }
 }
 
