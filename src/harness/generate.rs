@@ -507,7 +507,8 @@ fn mesh_fan(rng: &mut Rng) -> Option<Built<TriangleInput>> {
     let ring: Vec<Vec3> = (0..k)
         .map(|i| {
             let ang = std::f32::consts::TAU * (i as f32 + start + rng.range(-0.2, 0.2)) / k as f32;
-            v + Vec3::new(ang.cos(), ang.sin(), rng.range(-0.3, 0.3)) * rng.range(0.5, 2.0)
+            let (c, s) = cos_sin(ang);
+            v + Vec3::new(c, s, rng.range(-0.3, 0.3)) * rng.range(0.5, 2.0)
         })
         .collect();
     let o = v + Vec3::new(
@@ -652,7 +653,7 @@ fn float_convex(rng: &mut Rng, centre: Vec2, radius: f32) -> Vec<Vec2> {
     (0..n)
         .map(|i| {
             let ang = std::f32::consts::TAU * (i as f32 + start + rng.range(-0.3, 0.3)) / n as f32;
-            centre + Vec2::new(ang.cos(), ang.sin()) * radius
+            centre + Vec2::from(cos_sin(ang)) * radius
         })
         .collect()
 }
@@ -775,12 +776,21 @@ fn poly_repeated(rng: &mut Rng) -> Option<Built<PointInput>> {
     built2(p, poly, true, None)
 }
 
+/// `(cos a, sin a)`, the same on every platform: `f32::cos` and `f32::sin`
+/// call the platform's libm (glibc, macOS, the wasm32 port of musl), whose
+/// last bits differ, and a case generator must give the same cases for the
+/// same seed everywhere (`rayproof cases`, the WebAssembly build, shards run
+/// on other machines). The `libm` crate is pure Rust: one answer.
+pub fn cos_sin(a: f32) -> (f32, f32) {
+    (libm::cosf(a), libm::sinf(a))
+}
+
 /// The regular star polygon `{n/k}` (`k` coprime to `n`).
 pub fn star(n: usize, k: usize, centre: Vec2, radius: f32, phase: f32) -> Vec<Vec2> {
     (0..n)
         .map(|i| {
             let ang = phase + std::f32::consts::TAU * ((i * k) % n) as f32 / n as f32;
-            centre + Vec2::new(ang.cos(), ang.sin()) * radius
+            centre + Vec2::from(cos_sin(ang)) * radius
         })
         .collect()
 }
