@@ -237,6 +237,15 @@ impl Query {
         with_test!(self, |T, i| <T as Test>::reference(i, c))
     }
 
+    /// The name and the precision (`"f32"` or `"f64"`) of each form
+    /// [`Query::run_forms`] runs, in its order, without running them.
+    pub fn form_precisions(&self) -> Vec<(&'static str, &'static str)> {
+        with_test!(self, |T, _i| <T as Test>::forms()
+            .iter()
+            .map(|f| (f.name, f.precision))
+            .collect())
+    }
+
     /// Runs every f32 form of the test, primary first.
     pub fn run_forms(&self) -> Vec<FormVerdict> {
         with_test!(self, |T, i| <T as Test>::forms()

@@ -267,7 +267,7 @@ fn entries() -> Vec<Value> {
     for _ in 0..150 {
         let digits = 1 + rng.next() % 30;
         let mut s = String::new();
-        if rng.next() % 2 == 0 {
+        if rng.next().is_multiple_of(2) {
             s.push('-');
         }
         for i in 0..digits {

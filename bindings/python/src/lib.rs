@@ -282,13 +282,6 @@ fn parse_float<F: FromStr>(text: &str) -> PyResult<F> {
         .map_err(|_| PyValueError::new_err(format!("internal error: {text} is not a number")))
 }
 
-fn precision_of(case: &AnyCase) -> Precision {
-    match case {
-        AnyCase::F32(_) => Precision::F32,
-        AnyCase::F64(_) => Precision::F64,
-    }
-}
-
 fn precision_named(p: &str) -> Precision {
     if p == "f64" {
         Precision::F64
@@ -324,24 +317,7 @@ fn error_row(message: &str) -> Value {
 fn exact<'py>(py: Python<'py>, case: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let line = line_of(case)?;
     let (case, row) = check_row(&line).map_err(PyValueError::new_err)?;
-    let precision = precision_of(&case);
-    // The precision of each form's `t`, by the name the row gives it.
-    let forms: Vec<(&'static str, Precision)> = match &case {
-        AnyCase::F32(c) => c
-            .query
-            .run_forms()
-            .iter()
-            .map(|f| (f.form, precision_named(f.precision)))
-            .collect(),
-        AnyCase::F64(_) => Vec::new(),
-    };
-    let rule = move |p: &[&str]| match p {
-        ["exact", "t_f32"] => Some(Precision::F32),
-        ["exact", "t_nearest"] => Some(precision),
-        ["f32", "t"] => forms.first().map(|f| f.1),
-        ["variants", name, "t"] => forms.iter().find(|f| f.0 == *name).map(|f| f.1),
-        _ => None,
-    };
+    let rule = move |p: &[&str]| oracle::check::row_float_precision(&case, p).map(precision_named);
     to_py(py, &row, &mut Vec::new(), &rule)
 }
 
