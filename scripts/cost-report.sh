@@ -15,14 +15,18 @@
 # inlining, and so their speed, changes by up to 3x otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release -q --example cost_report
-report=target/release/examples/cost_report
 if [ "${1:-}" = "--ci" ]; then
+  # The debug build `cargo test` made: drawing needs no speed, and CI skips
+  # a release build of plotters.
+  cargo build -q --example cost_report
+  report=target/debug/examples/cost_report
   cargo run --release -q -- campaign --out target/cost-campaign > /dev/null
   "$report" --from-summary docs/bench/estimates.json \
     --campaign target/cost-campaign/report.json --svg target/ci-frontier.svg > /dev/null
   exit 0
 fi
+cargo build --release -q --example cost_report
+report=target/release/examples/cost_report
 cargo bench --features peers --bench peers
 cargo run --release -q -- campaign --out target/cost-campaign > /dev/null
 "$report" --criterion target/criterion --campaign target/cost-campaign/report.json \
