@@ -6,9 +6,10 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
-import { existsSync, readFileSync } from "node:fs";
+import { readFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
+import { noBinary, runRayproof } from "./cli.mjs";
 import {
   CaseError,
   JsonNumber,
@@ -165,20 +166,7 @@ test("bad numbers and bad values are errors naming the field", () => {
   assert.ok(parseJson("1.5") instanceof JsonNumber);
 });
 
-function rayproofBinary() {
-  if (process.env.RAYPROOF_BIN) return process.env.RAYPROOF_BIN; // CI: it must exist
-  for (const profile of ["release", "debug"]) {
-    const p = join(root, "target", profile, "rayproof");
-    if (existsSync(p)) return p;
-  }
-  return null;
-}
-const bin = rayproofBinary();
-const noBinary = bin ? false : "no rayproof binary (set RAYPROOF_BIN or cargo build)";
-
-function run(args, input) {
-  return execFileSync(bin, args, { input, encoding: "utf8", maxBuffer: 1 << 28, stdio: ["pipe", "pipe", "pipe"] });
-}
+const run = runRayproof;
 
 for (const arith of ["f32", "f64"]) {
   test(`rayproof check decides the JS-written ${arith} cases as the originals`, { skip: noBinary }, () => {

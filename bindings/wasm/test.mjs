@@ -5,9 +5,10 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync } from "node:child_process";
-import { existsSync, readFileSync } from "node:fs";
+import { readFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
+import { noBinary, runRayproof } from "../js/cli.mjs";
 import { load, OracleError } from "./rayproof.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
@@ -100,17 +101,7 @@ test("bad input is an exception naming the problem, never a trap", () => {
   assert.equal(rp.exact(triangleCase([0.5, 0, -1])).exact.hit, true);
 });
 
-function binary() {
-  if (process.env.RAYPROOF_BIN) return process.env.RAYPROOF_BIN; // CI: it must exist
-  for (const profile of ["release", "debug"]) {
-    const p = join(root, "target", profile, "rayproof");
-    if (existsSync(p)) return p;
-  }
-  return null;
-}
-const bin = binary();
-const noBinary = bin ? false : "no rayproof binary (set RAYPROOF_BIN or cargo build)";
-const cli = (args, input) => execFileSync(bin, args, { input, maxBuffer: 1 << 28 }).toString();
+const cli = runRayproof;
 const unnumbered = (row) => row.replace(/^\{"line":\d+,/, "{");
 
 for (const arith of ["f32", "f64"]) {
