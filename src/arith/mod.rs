@@ -9,7 +9,7 @@
 //! * [`Int`] (`i128`, [`Wide<L>`]): the exact stage of a *robust* form. An
 //!   exact formula (an edge function, a determinant, an orientation) is
 //!   written once over `N: Int` and instantiated at the narrowest width
-//!   its bit bound allows ([`with_width!`]).
+//!   its bit bound allows (`with_width!` in `arith::scaled`).
 //!
 //! # Why integers over a common exponent, not floating-point expansions
 //!

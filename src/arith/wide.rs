@@ -3,7 +3,7 @@
 //! [`Int`] is what an exact formula is written over; it is implemented by
 //! the machine's `i128` and by [`Wide<L>`], `L` 64-bit limbs. A formula is
 //! instantiated at the narrowest width its bit bound allows (see
-//! [`crate::arith::with_width`]): addition, subtraction and multiplication
+//! `with_width!` in `arith::scaled`): addition, subtraction and multiplication
 //! never overflow there, so two's-complement arithmetic modulo `2^(64L)`
 //! is exact integer arithmetic. (In debug builds `i128` panics on overflow,
 //! so the tests would catch a wrong bound.)

@@ -401,7 +401,7 @@ pub fn exact(input: &Input) -> Option<ExactHit> {
 /// The robust form (the renderer's): the exact decision and `t` the f32
 /// nearest to the exact root, with where the hit lies. An f64 filter
 /// encloses `Δ`, the roots and their comparisons with `tmin`, `tmax` (each
-/// quantity a [`Range`] from the f64 value and its forward error bound:
+/// quantity a `Range` (an interval) from the f64 value and its forward error bound:
 /// `D · D` two roundings, `D · (R − C)` four, `|R − C|² − r²` five, then
 /// the interval arithmetic of `Δ = b² − a c` and `(−b ± √Δ) / a`, each
 /// step widened by its rounding). What the enclosures cannot decide —

@@ -572,7 +572,7 @@ impl<'w> Tracer<'w> {
     /// The exact closest hit: exact `t`s compared exactly, equal `t` to the
     /// lowest index. Rounding is monotonic, so a smaller nearest-f32 `t`
     /// is a smaller exact `t`; only hits whose `t` round alike are compared
-    /// exactly ([`Tracer::exact_t`]).
+    /// exactly (`Tracer::exact_t`).
     pub fn closest_exact(
         &mut self,
         ray: &Ray,
