@@ -2,6 +2,7 @@
 //! change in any form's answers near its boundary shows here), and the
 //! robust form's map has no wrong cell anywhere.
 
+use rayproof::TEST_NAMES;
 use rayproof::map::{self, Spec, arounds, class_around, form_names};
 
 fn spec(test: &str, around: &str, form: &str, ulps: u32) -> Spec {
@@ -15,18 +16,9 @@ fn spec(test: &str, around: &str, form: &str, ulps: u32) -> Spec {
     }
 }
 
-const TESTS: [&str; 6] = [
-    "slab",
-    "crossing",
-    "winding",
-    "barycentric",
-    "plucker",
-    "ray_polygon",
-];
-
 #[test]
 fn the_robust_form_has_no_wrong_cell_in_any_preset_map() {
-    for test in TESTS {
+    for test in TEST_NAMES {
         for around in arounds(test) {
             let m = map::compute(&spec(test, around, "robust", 64)).unwrap();
             let c = m.counts();
@@ -39,7 +31,7 @@ fn the_robust_form_has_no_wrong_cell_in_any_preset_map() {
 #[test]
 fn preset_map_counts_of_every_form() {
     let mut lines = Vec::new();
-    for test in TESTS {
+    for test in TEST_NAMES {
         for around in arounds(test) {
             for form in form_names(test) {
                 let m = map::compute(&spec(test, around, form, 64)).unwrap();
