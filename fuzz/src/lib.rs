@@ -23,12 +23,17 @@
 //!   boundary, the tie rules vs an explicitly perturbed point everywhere,
 //!   ray_polygon on triangles vs barycentric, the sphere's rug surds vs
 //!   its discriminant by Lagrange's identity, the plane's hit point on the
-//!   plane), and for `sphere` and `plane` the query widened to f64, scaled
-//!   across the f64 exponent range and nudged by an f64 ulp is decided
-//!   alike by the fast exact stage and the rug reference; for
-//!   `closest_hit`, the exact engine (its hierarchy traversed with the
-//!   conservative box test) equals the exact brute force over every
-//!   triangle under every checked convention, and the rug reference;
+//!   plane); for `closest_hit`, the exact engine (its hierarchy traversed
+//!   with the conservative box test) equals the exact brute force over
+//!   every triangle under every checked convention, and the rug reference;
+//! * f64 inputs: every query target also builds f64 queries from its input
+//!   (see [`f64_variants`]: widened, scaled across the whole exponent
+//!   range, positions and directions in different binades, a coordinate
+//!   replaced by an extreme or by raw bits, nudged by an f64 ulp), and on
+//!   each the fast exact stage equals the rug reference under every
+//!   checked convention (and on triangles the Cramer and Plücker
+//!   references agree). f64 queries have no f32 forms, so the certificate
+//!   checks below are f32-only, as are the other cross-checks above;
 //! * every f32 answer is explainable: an answer its form's error bound
 //!   certifies (`rayproof::bound`) equals the exact one. Where a form has
 //!   no bound (the angle-sum winding number) a disagreement is only recorded.
@@ -38,10 +43,10 @@
 
 use arbitrary::{Arbitrary, Unstructured};
 use glam::{Vec2, Vec3};
-use rayproof::Query;
 use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
 use rayproof::harness::campaign::check_invariants;
 use rayproof::query::{PointInput, TriangleInput, ray_polygon, slab};
+use rayproof::{Query, Query64};
 
 /// A coordinate: mostly on grids where boundaries are exact, sometimes raw.
 #[derive(Arbitrary, Debug, Clone, Copy)]
@@ -571,9 +576,7 @@ pub fn run(test: &str, data: &[u8]) {
         return;
     };
     let mut problems = check_invariants(&query, simple);
-    if matches!(query, Query::Sphere(_) | Query::Plane(_)) {
-        problems.extend(f64_checks(&query, data));
-    }
+    problems.extend(f64_checks(&query, data));
     if !problems.is_empty() {
         let case = rayproof::case::write_case(&rayproof::case::Case::new(query));
         panic!(
@@ -583,23 +586,130 @@ pub fn run(test: &str, data: &[u8]) {
     }
 }
 
-/// The f64 cross-checks of the sphere and plane targets: the query
-/// widened to f64 and scaled by `2^k` (exact; `k` from the input's last
-/// byte, up to `±1016`, across the whole f64 exponent range), and with its
-/// direction nudged by an f64 ulp, decided alike by the fast exact stage
-/// and the rug reference under every checked convention.
+/// The f64 inputs a query target builds from its f32 query (each a valid
+/// f64 query or skipped), from the input's last two bytes and its first
+/// eight: the widened query and two of the others:
+///
+/// * the query widened (every coordinate exact);
+/// * scaled by `2^k` (exact; `k` up to `±1016`: the whole exponent range);
+/// * mixed binades: positions scaled by `2^a`, directions by `2^b`
+///   (`a`, `b` anywhere in `[-1074, 1023]`), so a ray's parameters move
+///   across the range as well, down to below the least f64 (`t` about
+///   `2^-2000`) and past the largest; what rounds keeps no structure but
+///   is still an input the exact paths must decide;
+/// * extremes: one coordinate (picked by a byte) replaced by `±f64::MAX`,
+///   the least subnormal, the least normal, `1e300` or `1e-300`, so that
+///   `1e-300` sits beside `1e300` in one query;
+/// * raw bits: one coordinate replaced by the f64 of the first eight
+///   bytes (NaN and infinities are refused by the constructors: skipped);
+/// * the direction nudged by one f64 ulp.
+pub fn f64_variants(query: &Query, data: &[u8]) -> Vec<Query64> {
+    let byte = |i: usize| {
+        data.get(data.len().wrapping_sub(i + 1))
+            .copied()
+            .unwrap_or(0)
+    };
+    let (b0, b1) = (byte(0), byte(1));
+    let pick = usize::from(b1);
+    let raw = f64::from_bits(u64::from_le_bytes(std::array::from_fn(|i| {
+        data.get(i).copied().unwrap_or(0)
+    })));
+    // `2^e` for any exponent of the f64 range, subnormal ones included.
+    let pow2 = |e: i32| {
+        if e >= -1022 {
+            f64::from_bits(((e.min(1023) + 1023) as u64) << 52)
+        } else {
+            f64::from_bits(1u64 << (e.max(-1074) + 1074))
+        }
+    };
+    let s = pow2(i32::from(b0 as i8) * 8);
+    let spread = |b: u8| -1074 + (i32::from(b) * 2097) / 255;
+    let (sa, sb) = (pow2(spread(b0)), pow2(spread(b1.wrapping_mul(37))));
+    const EXTREMES: [f64; 8] = [
+        f64::MAX,
+        -f64::MAX,
+        5e-324,
+        -5e-324,
+        f64::MIN_POSITIVE,
+        1e300,
+        1e-300,
+        -1e300,
+    ];
+    let extreme = EXTREMES[usize::from(b0) % EXTREMES.len()];
+    // Replaces the coordinate the mapping visits `pick`-th (modulo the
+    // count, positions and directions alike) by `v`.
+    let replace = |v: f64| {
+        let seen = std::cell::Cell::new(0usize);
+        let count = std::cell::Cell::new(0usize);
+        let _ = query.map(
+            &|x: f32| {
+                count.set(count.get() + 1);
+                f64::from(x)
+            },
+            &|x: f32| {
+                count.set(count.get() + 1);
+                f64::from(x)
+            },
+        );
+        let k = pick % count.get().max(1);
+        let f = |x: f32| {
+            let n = seen.get();
+            seen.set(n + 1);
+            if n == k { v } else { f64::from(x) }
+        };
+        query.map(&f, &f)
+    };
+    // The widened query, then two of the five others (picked by the
+    // input's second-to-last byte, so that the fuzzer reaches each; five
+    // on every input would cost twice the time for the same reach).
+    let derived = |k: u8| match k % 5 {
+        0 => query.map(&|x: f32| f64::from(x) * s, &|x: f32| f64::from(x) * s),
+        1 => query.map(&|x: f32| f64::from(x) * sa, &|x: f32| f64::from(x) * sb),
+        2 => replace(extreme),
+        3 => replace(raw),
+        _ => query.map(&f64::from, &|x: f32| f64::from(x).next_up()),
+    };
+    [
+        Some(query.widen()),
+        derived(b1),
+        derived(b1 % 5 + 1 + (b1 / 5) % 4),
+    ]
+    .into_iter()
+    .flatten()
+    .collect()
+}
+
+/// The f64 checks of every query target, on each of [`f64_variants`]:
+/// the fast exact stage and the rug reference decide alike under every
+/// checked convention; on a triangle, the two independent rug references
+/// (Cramer's rule and Plücker coordinates) decide alike (but for a
+/// degenerate triangle, where only the former says why).
 fn f64_checks(query: &Query, data: &[u8]) -> Vec<String> {
-    let last = i32::from(data.last().copied().unwrap_or(0) as i8);
-    let s = 2f64.powi(last * 8);
+    use rayproof::query::Location;
     let mut out = Vec::new();
-    let scaled = query.map(&|x: f32| f64::from(x) * s, &|x: f32| f64::from(x) * s);
-    let nudged = query.map(&f64::from, &|x: f32| f64::from(x).next_up());
-    for q in [Some(query.widen()), scaled, nudged].into_iter().flatten() {
+    for q in f64_variants(query, data) {
         for c in rayproof::harness::campaign::CHECKED_CONVENTIONS {
             let (e, r) = (q.exact_with(&c), q.reference_with(&c));
             if e != r {
                 out.push(format!(
                     "f64 fast exact {e:?} != rug reference {r:?} under {c:?}: {q:?}"
+                ));
+            }
+        }
+        let other = match &q {
+            Query64::Barycentric(i) => Some(Query64::Plucker(i.clone())),
+            Query64::Plucker(i) => Some(Query64::Barycentric(i.clone())),
+            _ => None,
+        };
+        if let Some(o) = other {
+            let c = rayproof::query::Conventions::default();
+            let (a, b) = (q.reference_with(&c), o.reference_with(&c));
+            let degenerate = [&a, &b]
+                .iter()
+                .any(|v| v.location == Some(Location::Degenerate));
+            if a != b && !degenerate {
+                out.push(format!(
+                    "f64 rug references of barycentric and plucker differ: {a:?} vs {b:?}: {q:?}"
                 ));
             }
         }
