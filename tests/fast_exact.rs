@@ -584,6 +584,59 @@ proptest! {
     }
 }
 
+/// Found by the f64 inputs of the `barycentric` and `plucker` fuzz targets
+/// (issue 16): a subnormal direction against vertices near 2^350. The
+/// filter's bound `E · |D| · M²`, multiplied in that order, underflowed to
+/// 0 and certified the sign of `D · n`: a front face called back (so a
+/// culled miss), and a face exactly parallel to the ray called back.
+#[test]
+fn a_subnormal_direction_against_huge_vertices_keeps_its_exact_face_and_parallel_verdicts() {
+    use rayproof::query::Location;
+    let tri = |d: [f64; 3], v: [[f64; 3]; 3]| TriangleInputOf::<f64> {
+        ray: RayOf::<f64>::new(DVec3::ZERO, DVec3::from(d)).unwrap(),
+        interval: IntervalOf::<f64>::default(),
+        triangle: TriangleOf::<f64>::new(v[0].into(), v[1].into(), v[2].into()).unwrap(),
+    };
+    let front = tri(
+        [3.5e-323, 1.40394e-319, 1.151e-319],
+        [
+            [
+                1.559564448038407e103,
+                6.3644586593724484e106,
+                5.217709351377413e106,
+            ],
+            [
+                6.8804958479702145e106,
+                -4.920700624228989e81,
+                -4.920700624228989e81,
+            ],
+            [-4.920700624228989e81, 0.0, 0.0],
+        ],
+    );
+    let parallel = tri(
+        [-5.20096977e-316, -1.6909867e-316, -5.20096977e-316],
+        [
+            [
+                -2.3577524131536684e110,
+                -7.66573960380299e109,
+                -2.3577524131536684e110,
+            ],
+            [-2.3577524131536684e110, -2.3577524131536684e110, 0.0],
+            [0.0, 0.0, 0.0],
+        ],
+    );
+    for q in [
+        Query64::Barycentric(front.clone()),
+        Query64::Plucker(front),
+        Query64::Barycentric(parallel.clone()),
+        Query64::Plucker(parallel.clone()),
+    ] {
+        agree64(&q).unwrap_or_else(|e| panic!("{e}"));
+    }
+    let v = Query64::Plucker(parallel).exact_with(&Conventions::default());
+    assert_eq!(v.location, Some(Location::Parallel), "{v:?}");
+}
+
 /// The claim of `arith::scaled`'s table: queries spanning the whole f64
 /// range (the least subnormal and `f64::MAX` in one query, and the issue's
 /// `1e-300` beside `1e300`) need the widest types, and every test decides

@@ -47,6 +47,30 @@ pub const TINY: f64 = 1.0
     / (1u128 << 120) as f64
     / (1u128 << 120) as f64;
 
+/// `c · x₁ ⋯ xₙ` (factors not negative, `c` a bound constant in
+/// `[2^-60, 1]`) for a filter's error bound, never below the true product
+/// by more than an underflow. In the common case (every factor in
+/// `[2^-300, 2^300]`, as every f32 input is) no partial product can
+/// underflow or overflow, and the product is taken in order. Otherwise
+/// (f64 inputs only) the factors of at least 1 come first, which can only
+/// overflow (to +∞: the filter then defers to the exact stage), then the
+/// others, each of which only shrinks what it multiplies, so an underflow
+/// is never scaled up: in the other order `E · |D| · M²` with a subnormal
+/// `|D|` and `M` near 2^350 underflowed to 0 and certified a wrong sign.
+#[inline(always)]
+pub fn bound_product<const N: usize>(c: f64, xs: [f64; N]) -> f64 {
+    const LO: f64 = 1.0 / (1u128 << 100) as f64 / (1u128 << 100) as f64 / (1u128 << 100) as f64;
+    const HI: f64 = 1.0 / LO;
+    let plain = xs.iter().fold(true, |ok, &x| ok & (x >= LO) & (x <= HI));
+    if plain {
+        xs.iter().fold(c, |p, &x| p * x)
+    } else {
+        // `!(x < 1)`: a NaN factor goes in first, and makes the bound NaN.
+        let big = xs.iter().filter(|&&x| !(x < 1.0)).fold(c, |p, &x| p * x);
+        xs.iter().filter(|&&x| x < 1.0).fold(big, |p, &x| p * x)
+    }
+}
+
 /// Whether the sign of `x`, known to within `bound`, is certain; the sign
 /// then (`-1` or `1`; a filter never certifies zero).
 #[inline(always)]
@@ -73,6 +97,26 @@ pub fn max_abs<const N: usize>(vs: &[[f64; 3]; N]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_bound_product_never_underflows_below_its_true_value() {
+        use super::bound_product;
+        let pow2 = |e: i64| f64::from_bits(((1023 + e) as u64) << 52);
+        // |D| = 7 · 2^-1074 (subnormal), M = 2^350: in the written order
+        // (c · |D| first) the product underflows to 0; its true value is
+        // c · 7 · 2^-374, which the ordered product gets exactly.
+        let (c, d, m) = (6.0 * gamma64(7), f64::from_bits(7), pow2(350));
+        assert_eq!(c * d * m * m, 0.0);
+        assert_eq!(bound_product(c, [d, m, m]), c * 7.0 * pow2(-374));
+        // M tiny, |D| huge: squaring M first would underflow.
+        let (d, m) = (pow2(900), pow2(-600));
+        assert_eq!(m * m * d, 0.0);
+        assert_eq!(bound_product(c, [d, m, m]), c * pow2(-300));
+        // In range: the plain product.
+        assert_eq!(bound_product(c, [3.0, 0.5, 1e10]), c * 3.0 * 0.5 * 1e10);
+        assert!(bound_product(c, [f64::MAX, f64::MAX, 0.5]).is_infinite());
+        assert!(bound_product(c, [f64::NAN, 1e-310, 1.0]).is_nan());
+    }
 
     #[test]
     fn gamma_grows_linearly_in_the_unit_roundoff() {

@@ -39,7 +39,8 @@
 //!
 //! f64 inputs can underflow and overflow in f64: each bound adds
 //! [`TINY`] per operation that can underflow (times the factors that
-//! scale it later), `t̂ = Ṽ · fl(1/s̃)` one more for its product; a
+//! scale it later), and the bounds themselves are products taken so that
+//! no underflow is scaled up ([`crate::arith::filter::bound_product`]), `t̂ = Ṽ · fl(1/s̃)` one more for its product; a
 //! subnormal `fl(1/s̃)` (no relative bound) or a non-finite value is left
 //! to the exact stage. So a hit whose `t` underflows (to 0 or a
 //! subnormal) is never taken from the filter: its interval test and its
@@ -56,7 +57,7 @@
 //! table in `arith::scaled`).
 
 use super::{Cull, Location, RobustOf};
-use crate::arith::filter::{SLACK, TINY, gamma64};
+use crate::arith::filter::{SLACK, TINY, bound_product, gamma64};
 use crate::arith::vec::{add, cross, dot, is_zero, sub};
 use crate::arith::{Fraction, Int, Real, Scaled, certain_round, ratio_cmp, ratio_round};
 use std::cmp::Ordering;
@@ -218,7 +219,7 @@ fn filter<P: Real>(q: &Query) -> Filtered<P> {
         m = fmax(fmax(fmax(m, v[0].abs()), v[1].abs()), v[2].abs());
     }
     let md = fmax(fmax(d[0].abs(), d[1].abs()), d[2].abs());
-    let eb = E_BOUND * md * m * m + TINY * (1.0 + md);
+    let eb = bound_product(E_BOUND, [md, m, m]) + TINY * (1.0 + md);
     let sum = e[0] + e[1] + e[2];
     let sb = (3.0 * eb + gamma64(2) * (e[0].abs() + e[1].abs() + e[2].abs())) * SLACK;
     // Comparisons are combined with `&` and `|`, not `&&` and `||`: on
@@ -252,7 +253,7 @@ fn filter<P: Real>(q: &Query) -> Filtered<P> {
         return Filtered::Exact(None);
     }
     let v = dot(a, bc);
-    let vb = V_BOUND * m * m * m + TINY * (1.0 + m);
+    let vb = bound_product(V_BOUND, [m, m, m]) + TINY * (1.0 + m);
     let t = v * r;
     // The product t̂ = Ṽ · r may underflow (f64 inputs): TINY for it.
     let err = ((vb + t.abs() * sb) * ra * (1.0 + 2.0 * sb * ra)
@@ -637,6 +638,7 @@ pub fn front_face_f64(input: &super::TriangleInput) -> (bool, bool) {
 
 /// The generator classes.
 pub mod classes;
+pub mod hole;
 /// The margin (how far from the decision's boundary).
 #[cfg(feature = "rug")]
 pub mod margin;
