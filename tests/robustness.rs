@@ -1896,6 +1896,76 @@ fn render_refuses_a_mesh_that_is_not_a_regular_file_or_over_its_limit_before_rea
     std::fs::remove_dir_all(&dir).ok();
 }
 
+// --- judge's memory (issue 16, row 7)
+
+/// Runs `cmd` to its end; its exit code and its own peak resident memory
+/// in KiB (`wait4`'s `ru_maxrss`: this child only, whatever other tests
+/// run at the time).
+fn exit_and_peak_kib(cmd: &mut Command) -> (i32, i64) {
+    let child = cmd
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let pid = child.id() as libc::pid_t;
+    let mut status = 0;
+    // SAFETY: a zeroed rusage is a valid value for wait4 to fill in.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: `pid` is our child, not yet waited for; the pointers are to
+    // live locals.
+    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(r, pid, "wait4: {}", std::io::Error::last_os_error());
+    assert!(libc::WIFEXITED(status), "judge did not exit: {status}");
+    (libc::WEXITSTATUS(status), usage.ru_maxrss)
+}
+
+#[test]
+fn judge_keeps_a_fixed_record_per_group_however_many_groups_and_members() {
+    use std::io::Write;
+    const N: usize = 100_000;
+    let dir = temp_dir("judge_memory");
+    // N claims of a miss where the exact test hits inside (each group a
+    // hole: its triangle kept to be classed, the worst case), without
+    // groups, each its own group, and all in one group.
+    let line = |k: usize, group: &str| {
+        let z = k as f64 / 1024.0;
+        format!(
+            r#"{{"query":"barycentric",{group}"ray":{{"origin":[0.25,0.25,-1],"dir":[0,0,1]}},"triangle":[[0,0,{z}],[1,0,{z}],[0,1,{z}]],"claim":{{"hit":false}}}}"#
+        )
+    };
+    let write = |name: &str, group: &dyn Fn(usize) -> String| {
+        let path = dir.join(name);
+        let mut w = std::io::BufWriter::new(std::fs::File::create(&path).unwrap());
+        for k in 0..N {
+            writeln!(w, "{}", line(k, &group(k))).unwrap();
+        }
+        w.flush().unwrap();
+        path
+    };
+    let none = write("none.jsonl", &|_| String::new());
+    let own = write("own.jsonl", &|k| format!(r#""group":"g{k}","#));
+    let one = write("one.jsonl", &|_| r#""group":"one","#.to_string());
+    let peak = |path: &Path| {
+        let (code, kib) = exit_and_peak_kib(rayproof().arg("judge").arg(path).arg("--no-fail"));
+        assert_eq!(code, 0, "judge {}", path.display());
+        kib
+    };
+    let (base, own, one) = (peak(&none), peak(&own), peak(&one));
+    // About 70 bytes a group (src/judge/groups.rs); the members kept for
+    // the holes go to a temporary file. Before: about 950 bytes a group.
+    let per_group = (own - base) * 1024 / N as i64;
+    assert!(
+        per_group <= 160,
+        "{per_group} bytes a group ({own} KiB with {N} groups, {base} KiB without)"
+    );
+    // One group of N members costs what no group does, give or take 8 MiB.
+    assert!(
+        one <= base + 8 * 1024,
+        "{one} KiB in one group, {base} KiB without"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 // --- judge's groups (issue 16, row 8)
 
 #[test]

@@ -70,14 +70,24 @@ pub fn run(
     if let Err(e) = result {
         return output_failure(e, "standard output");
     }
-    let r = summary.report();
+    // The first 50 holes for report.md; report.json gets every one,
+    // written one at a time.
+    let r = summary.report_with(50);
     if r.claims == 0 && r.errors == 0 {
         bail!("the input holds no claim line (a case with a `claim`): nothing was judged");
     }
+    if let Some(e) = &r.error {
+        bail!("{e}");
+    }
     note!("{}", r.text());
     if let Some(dir) = report {
-        std::fs::write(dir.join("report.json"), serde_json::to_string_pretty(&r)?)
-            .with_context(|| format!("writing {}/report.json", dir.display()))?;
+        let path = dir.join("report.json");
+        let write = || -> std::io::Result<()> {
+            let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);
+            summary.write_report_json(&r, &mut w)?;
+            std::io::Write::flush(&mut w)
+        };
+        write().with_context(|| format!("writing {}", path.display()))?;
         let mut md = r.markdown();
         md.push_str(&pictures(&summary, dir)?);
         std::fs::write(dir.join("report.md"), md)

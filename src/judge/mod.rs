@@ -38,8 +38,11 @@ use crate::query::triangle::{HoleKind, RayCoords, TriangleCoords};
 use crate::query::{ExactVerdict, Location};
 use serde::Serialize;
 use serde_json::Value;
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::fmt::Write;
+
+pub mod groups;
 
 /// How claims are judged.
 #[derive(Debug, Clone, Copy, Default)]
@@ -690,24 +693,11 @@ pub struct GroupTotals {
     pub misses: u64,
 }
 
-/// What is kept of one group while claims stream in: counts, and the
-/// exactly hit members only while no member is claimed (they are needed
-/// to class a hole as a crack or a graze, and only a hole needs them).
-#[derive(Debug, Clone, Default)]
-struct GroupState {
-    /// The first member's [`Member::key`].
-    key: u64,
-    members: u64,
-    claimed: u64,
-    exact_hits: u64,
-    touched: Vec<Member>,
-}
-
 /// Everything `judge` gathers for its summary: counts per test × class,
 /// and per group id (members sharing an id anywhere in the input, as the
 /// spec has it) a few counts — memory grows with the number of groups
-/// (tens of bytes each) and the members of unclaimed groups, never with
-/// the number of lines.
+/// (about 70 bytes each, see [`groups`](self::groups)), never with the number of lines
+/// or of a group's members.
 #[derive(Debug, Default)]
 pub struct Summary {
     /// test → class → counts.
@@ -715,7 +705,7 @@ pub struct Summary {
     /// Error rows.
     pub errors: u64,
     /// Group id → what is kept of it.
-    groups: std::collections::HashMap<String, GroupState>,
+    groups: groups::Groups,
     /// The tolerance used.
     pub t_ulps: u64,
     /// Wrong claims' points by mesh path, for the pictures.
@@ -740,8 +730,29 @@ pub struct Report {
     pub cells: BTreeMap<String, Counts>,
     /// Totals over groups.
     pub group_totals: GroupTotals,
-    /// Group id → census, for every group that is a hole.
+    /// Why some holes could not be classed (judge's temporary file of
+    /// group members could not be read back): then counted as other.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// Group id → census, for every group that is a hole (the first ones
+    /// by id only, from [`Summary::report_with`]).
     pub groups: BTreeMap<String, GroupCensus>,
+}
+
+impl Report {
+    /// The report without its holes.
+    fn shallow(&self) -> Report {
+        Report {
+            t_ulps_tolerance: self.t_ulps_tolerance,
+            claims: self.claims,
+            errors: self.errors,
+            verdicts: self.verdicts.clone(),
+            cells: self.cells.clone(),
+            group_totals: self.group_totals.clone(),
+            error: self.error.clone(),
+            groups: BTreeMap::new(),
+        }
+    }
 }
 
 impl Summary {
@@ -766,8 +777,8 @@ impl Summary {
             return Ok(());
         };
         if let Some(m) = &j.member
-            && let Some(g) = self.groups.get(m.group.as_str())
-            && g.key != m.key
+            && let Some(g) = self.groups.find(&m.group)
+            && self.groups.get(g).key != m.key
         {
             self.errors += 1;
             return Err(format!(
@@ -814,20 +825,9 @@ impl Summary {
             c.t_within += u64::from(u <= self.t_ulps);
         }
         if let Some(m) = &j.member {
-            let g = match self.groups.get_mut(m.group.as_str()) {
-                Some(g) => g,
-                None => self.groups.entry(m.group.clone()).or_insert(GroupState {
-                    key: m.key,
-                    ..GroupState::default()
-                }),
-            };
-            g.members += 1;
-            g.claimed += u64::from(m.claimed);
-            g.exact_hits += u64::from(m.exact_hit);
-            if g.claimed > 0 {
-                g.touched = Vec::new();
-            } else if m.exact_hit {
-                g.touched.push(m.clone());
+            if let Err(why) = self.groups.add(&m.group, m.key, m) {
+                self.errors += 1;
+                return Err(why);
             }
         }
         Ok(())
@@ -843,23 +843,67 @@ impl Summary {
                 .any(|c| c.verdicts.iter().any(|(k, n)| *k != "correct" && *n > 0))
     }
 
-    /// The group totals and the census of every hole.
-    pub fn census(&self) -> (GroupTotals, BTreeMap<String, GroupCensus>) {
+    /// The census of group `i`: its outcome and, for a hole of
+    /// triangles, whether it is a crack or a graze.
+    fn census_of(&self, i: usize, error: &RefCell<Option<String>>) -> GroupCensus {
+        let state = self.groups.get(i);
+        let outcome = match state.claimed {
+            0 if state.exact_hits > 0 => "hole",
+            0 => "miss",
+            1 => "single",
+            _ => "multiple",
+        };
+        GroupCensus {
+            members: state.members,
+            exact_hits: state.exact_hits,
+            claimed_hits: u64::from(state.claimed),
+            outcome,
+            hole: if outcome == "hole" {
+                self.groups.hole_kind(i, error)
+            } else {
+                None
+            },
+        }
+    }
+
+    /// The group totals, and the holes (as group indices) in id order.
+    fn holes(&self, error: &RefCell<Option<String>>) -> (GroupTotals, Vec<u32>) {
         let mut totals = GroupTotals::default();
-        let mut holes = BTreeMap::new();
-        for (id, state) in &self.groups {
-            let g = census_of(state);
+        let mut holes = Vec::new();
+        for i in 0..self.groups.len() {
+            let g = self.census_of(i, error);
             count(&mut totals, &g);
             if g.outcome == "hole" {
-                holes.insert(id.clone(), g);
+                holes.push(i as u32);
             }
         }
+        holes.sort_unstable_by(|&a, &b| {
+            let id = |i: u32| &self.groups.get(i as usize).id;
+            id(a).cmp(id(b))
+        });
         (totals, holes)
     }
 
-    /// The report.
+    /// The report, with every hole in [`Report::groups`] (memory then
+    /// grows with the holes: the command line writes them with
+    /// [`Summary::write_report_json`] instead).
     pub fn report(&self) -> Report {
-        let (group_totals, groups) = self.census();
+        self.report_with(usize::MAX)
+    }
+
+    /// The report, with the first `max_holes` holes (by id) in
+    /// [`Report::groups`]: the totals count them all.
+    pub fn report_with(&self, max_holes: usize) -> Report {
+        let error = RefCell::new(None);
+        let (group_totals, holes) = self.holes(&error);
+        let groups = holes
+            .iter()
+            .take(max_holes)
+            .map(|&i| {
+                let i = i as usize;
+                (self.groups.get(i).id.to_string(), self.census_of(i, &error))
+            })
+            .collect();
         let mut verdicts = BTreeMap::new();
         let mut cells = BTreeMap::new();
         for (t, classes) in &self.cells {
@@ -877,34 +921,43 @@ impl Summary {
             verdicts,
             cells,
             group_totals,
+            error: error.into_inner(),
             groups,
         }
     }
-}
 
-/// One group's census: its outcome and, for a hole of triangles, whether
-/// it is a crack or a graze.
-fn census_of(state: &GroupState) -> GroupCensus {
-    let mut g = GroupCensus {
-        members: state.members,
-        exact_hits: state.exact_hits,
-        claimed_hits: state.claimed,
-        outcome: match state.claimed {
-            0 if state.exact_hits > 0 => "hole",
-            0 => "miss",
-            1 => "single",
-            _ => "multiple",
-        },
-        hole: None,
-    };
-    if g.outcome == "hole" {
-        let tris: Option<Vec<_>> = state.touched.iter().map(|m| m.triangle).collect();
-        if let (Some(tris), Some(t)) = (tris, state.touched[0].t.as_ref()) {
-            let verts: Vec<TriangleCoords> = tris.iter().map(|x| x.1).collect();
-            g.hole = Some(crate::query::triangle::hole_kind(tris[0].0, &verts, t));
+    /// Writes `report.json` (what `serde_json::to_string_pretty` writes
+    /// for [`Summary::report`], byte for byte) with every hole, one at a
+    /// time: memory does not grow with the holes. `head` is a report of
+    /// this summary (its `groups` are not used).
+    pub fn write_report_json(
+        &self,
+        head: &Report,
+        w: &mut impl std::io::Write,
+    ) -> std::io::Result<()> {
+        let error = RefCell::new(head.error.clone());
+        let (_, holes) = self.holes(&error);
+        let bare = Report {
+            error: error.borrow().clone(),
+            ..head.shallow()
+        };
+        let text = serde_json::to_string_pretty(&bare).map_err(std::io::Error::other)?;
+        let Some(start) = text.strip_suffix("{}\n}").filter(|_| !holes.is_empty()) else {
+            return w.write_all(text.as_bytes());
+        };
+        w.write_all(start.as_bytes())?;
+        w.write_all(b"{")?;
+        for (k, &i) in holes.iter().enumerate() {
+            let i = i as usize;
+            let id =
+                serde_json::to_string(&*self.groups.get(i).id).map_err(std::io::Error::other)?;
+            let census = serde_json::to_string_pretty(&self.census_of(i, &error))
+                .map_err(std::io::Error::other)?;
+            let sep = if k == 0 { "\n" } else { ",\n" };
+            write!(w, "{sep}    {id}: {}", census.replace('\n', "\n    "))?;
         }
+        w.write_all(b"\n  }\n}")
     }
-    g
 }
 
 /// Adds a group's census to the totals.
@@ -976,11 +1029,14 @@ impl Report {
                         c.exact_hits, c.members
                     );
                 }
-                if holes.len() > 50 {
+                // The report may hold the first holes only: the totals
+                // count them all.
+                let (all, shown) = (g.cracks + g.grazes + g.holes_other, holes.len().min(50));
+                if all > shown as u64 {
                     let _ = writeln!(
                         s,
                         "- … and {} more (report.json lists all)",
-                        holes.len() - 50
+                        all - shown as u64
                     );
                 }
             }
@@ -1463,5 +1519,56 @@ mod tests {
             r.markdown()
         );
         assert!(s.failed(), "false misses make the run fail");
+    }
+
+    /// The command line writes `report.json` one hole at a time; it must
+    /// be the pretty JSON of the whole report, byte for byte, with and
+    /// without holes, and `report_with` must keep the totals whole.
+    #[test]
+    fn the_streamed_report_json_is_the_whole_report_byte_for_byte() {
+        let mut s = Summary::new(0);
+        let mut lines = Vec::new();
+        for k in 0..40 {
+            // Holes of triangles (an interior hit: a crack), holes of
+            // boxes (not classed), single hits, and ids that sort
+            // otherwise than they arrive.
+            let (tri, slab) = (
+                r#"[[0, 0, 0], [1, 0, 0], [0, 1, 0]]"#,
+                r#""box": {"min": [0, 0, 0], "max": [1, 1, 1]}"#,
+            );
+            let hit = k % 3 == 0;
+            lines.push(format!(
+                r#"{{"query": "barycentric", "group": "t\"{}", "ray": {{"origin": [0.25, 0.25, -1], "dir": [0, 0, 1]}}, "triangle": {tri}, "claim": {{"hit": {hit}}}}}"#,
+                40 - k
+            ));
+            lines.push(format!(
+                r#"{{"query": "slab", "group": "s{k}", "ray": {{"origin": [0.5, 0.5, -1], "dir": [0, 0, 1]}}, {slab}, "claim": {{"hit": false}}}}"#
+            ));
+        }
+        // A summary without groups: `"groups": {}`, as serde writes it.
+        let mut empty = Summary::new(0);
+        let no_group = r#"{"query": "slab", "ray": {"origin": [0.5, 0.5, -1], "dir": [0, 0, 1]}, "box": {"min": [0, 0, 0], "max": [1, 1, 1]}, "claim": {"hit": true}}"#;
+        empty
+            .add(&judge_line(1, no_group, &Options::default()))
+            .unwrap();
+        for l in &lines {
+            s.add(&judge_line(1, l, &Options::default())).unwrap();
+        }
+        for s in [&s, &empty] {
+            let whole = serde_json::to_string_pretty(&s.report()).unwrap();
+            let mut streamed = Vec::new();
+            s.write_report_json(&s.report_with(3), &mut streamed)
+                .unwrap();
+            assert_eq!(String::from_utf8(streamed).unwrap(), whole);
+        }
+        let (all, few) = (s.report(), s.report_with(3));
+        assert_eq!(all.groups.len(), 66, "26 triangle holes and 40 box holes");
+        assert_eq!(few.groups.len(), 3);
+        assert_eq!(few.group_totals, all.group_totals);
+        assert_eq!(
+            (all.group_totals.cracks, all.group_totals.holes_other),
+            (26, 40)
+        );
+        assert!(few.markdown().contains("and 63 more"), "{}", few.markdown());
     }
 }
