@@ -18,13 +18,19 @@ static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 use clap::{Parser, Subcommand};
 use rayproof::TEST_NAMES;
-use rayproof::harness::campaign;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Verified ray-casting predicates: f32 against exact rational arithmetic.
 #[derive(Parser)]
 #[command(version, about, long_about = None)]
+#[cfg_attr(
+    not(feature = "rug"),
+    command(
+        after_help = "This rayproof was built without the `rug` feature (no GMP): campaign, \
+        corpus, map and render need the full build (`cargo build --release`)."
+    )
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -141,11 +147,13 @@ enum Command {
         #[command(flatten)]
         conventions: cmd::ConventionArgs,
     },
+    #[cfg(feature = "rug")]
     /// Manage the curated corpus of hard cases (corpus/TEST/*.jsonl).
     Corpus {
         #[command(subcommand)]
         command: CorpusCommand,
     },
+    #[cfg(feature = "rug")]
     /// Run the differential campaign: hard cases against every f32 form and the exact oracles.
     ///
     /// For every test and every class of generated hard case (rays through
@@ -175,6 +183,7 @@ enum Command {
         #[command(flatten)]
         args: cmd::campaign::Args,
     },
+    #[cfg(feature = "rug")]
     /// Draw a robustness map: where a form decides wrongly around a hard case.
     ///
     /// Takes one hard case (a ray through a mesh's shared edge or vertex, a
@@ -196,6 +205,7 @@ enum Command {
     ///
     /// rayproof map --test barycentric --form textbook --around edge --ulps 256 --out map.png
     Map(cmd::map::Args),
+    #[cfg(feature = "rug")]
     /// Render a scene with the course's ray-caster command line (`rayproof render -help`).
     ///
     /// rayproof render -input scene.txt -size 200 200 -output out.png
@@ -207,8 +217,18 @@ enum Command {
         #[arg(trailing_var_arg = true, allow_hyphen_values = true)]
         args: Vec<String>,
     },
+    /// The commands of the full build, in a build without `rug`: named, so
+    /// that the error says how to get them.
+    #[cfg(not(feature = "rug"))]
+    #[command(external_subcommand)]
+    NeedsRug(Vec<String>),
 }
 
+/// The commands only the full build has (they need the GMP reference).
+#[cfg(not(feature = "rug"))]
+const RUG_COMMANDS: [&str; 4] = ["campaign", "corpus", "map", "render"];
+
+#[cfg(feature = "rug")]
 #[derive(Subcommand)]
 enum CorpusCommand {
     /// Add cases to the corpus: minimised, with `expect` from the exact oracle.
@@ -248,6 +268,7 @@ enum CorpusCommand {
     },
 }
 
+#[cfg(feature = "rug")]
 #[derive(Subcommand)]
 enum CampaignCommand {
     /// Merge shard reports (report.json files) into one report.
@@ -267,7 +288,7 @@ enum CampaignCommand {
 
 /// `--shard K/N`, parsed as the reports record it.
 pub fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
-    campaign::parse_shard_label(s)
+    rayproof::harness::generate::parse_shard_label(s)
 }
 
 fn main() -> ExitCode {
@@ -324,6 +345,7 @@ fn main() -> ExitCode {
             },
             out.as_deref(),
         ),
+        #[cfg(feature = "rug")]
         Command::Corpus {
             command:
                 CorpusCommand::Add {
@@ -342,6 +364,7 @@ fn main() -> ExitCode {
             topic,
             !no_minimise,
         ),
+        #[cfg(feature = "rug")]
         Command::Campaign {
             merge:
                 Some(CampaignCommand::Merge {
@@ -351,11 +374,27 @@ fn main() -> ExitCode {
                 }),
             ..
         } => cmd::campaign::merge(reports, out, *partial),
+        #[cfg(feature = "rug")]
         Command::Campaign { merge: None, args } => cmd::campaign::run(args),
+        #[cfg(feature = "rug")]
         Command::Map(args) => cmd::map::run(args),
+        #[cfg(feature = "rug")]
         Command::Render { args } => {
             rayproof::render::cli::run(args).map_err(|e| anyhow::anyhow!("{e}"))
         }
+        #[cfg(not(feature = "rug"))]
+        Command::NeedsRug(args) => Err(match args.first().map(String::as_str) {
+            Some(c) if RUG_COMMANDS.contains(&c) => anyhow::anyhow!(
+                "`{c}` needs the GMP reference oracle, and this rayproof was built without \
+                 the `rug` feature (check, judge and cases only): build the full one with \
+                 `cargo build --release` (GMP needs m4; see the README's Prerequisites)"
+            ),
+            Some(c) => anyhow::anyhow!(
+                "no command `{c}`: this rayproof (built without `rug`) has check, judge and \
+                 cases; see `rayproof --help`"
+            ),
+            None => anyhow::anyhow!("no command given: see `rayproof --help`"),
+        }),
     };
     match result {
         Ok(code) => code,

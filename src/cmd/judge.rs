@@ -102,8 +102,21 @@ pub fn run(
 }
 
 /// The side of a failure picture, in pixels.
+#[cfg(feature = "rug")]
 const PICTURE_SIZE: u32 = 512;
 
+/// Without `rug` the renderer is not built: the report says so instead
+/// of drawing.
+#[cfg(not(feature = "rug"))]
+fn pictures(summary: &Summary, _dir: &Path) -> Result<String> {
+    Ok(if summary.marks.is_empty() {
+        String::new()
+    } else {
+        "\n## Where the claims fail\n\nNot drawn: this rayproof was built without the `rug` feature, which the renderer needs (`cargo build --release` builds it with).\n".to_string()
+    })
+}
+
+#[cfg(feature = "rug")]
 /// Draws, for each mesh the claims name by path, where they fail
 /// ([`rayproof::render::judged`]) as DIR/NAME-failures.png, and returns
 /// the report's section on them (empty when no claim on a mesh failed).

@@ -1,11 +1,14 @@
 //! The commands of the `rayproof` binary that stream case files:
 //! `check`, `judge`, `cases`, and what they share.
 
+#[cfg(feature = "rug")]
 pub mod campaign;
 pub mod cases;
 pub mod check;
+#[cfg(feature = "rug")]
 pub mod corpus;
 pub mod judge;
+#[cfg(feature = "rug")]
 pub mod map;
 
 use anyhow::{Context, Result, bail};

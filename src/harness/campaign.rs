@@ -935,30 +935,7 @@ pub fn sample_cases(report: &Report, test: &str) -> Vec<String> {
     lines
 }
 
-/// Parses a shard label strictly: `K/N` in plain decimal digits (no sign,
-/// no space), `N ≥ 1`, `K < N`.
-pub fn parse_shard_label(s: &str) -> Result<(u64, u64), String> {
-    let digits = |x: &str| !x.is_empty() && x.bytes().all(|b| b.is_ascii_digit());
-    let bad = || format!("shard {s:?} is not K/N with 0 <= K < N");
-    let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    if !digits(k) || !digits(n) {
-        return Err(bad());
-    }
-    let (k, n): (u64, u64) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
-    if n == 0 || k >= n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
-
-/// How many of the global indices `0..cases` shard `k` of `n` runs.
-pub fn shard_cases(cases: u64, (k, n): (u64, u64)) -> u64 {
-    if cases > k {
-        (cases - k).div_ceil(n)
-    } else {
-        0
-    }
-}
+pub use super::generate::{parse_shard_label, shard_cases};
 
 /// Checks one report on its own: well-formed shards of one `N`, known
 /// tests and classes, every count within the cases it counts, one group per
