@@ -626,10 +626,10 @@ fn a_subnormal_direction_against_huge_vertices_keeps_its_exact_face_and_parallel
         ],
     );
     for q in [
-        Query64::Barycentric(front.clone()),
+        Query64::Barycentric(front),
         Query64::Plucker(front),
-        Query64::Barycentric(parallel.clone()),
-        Query64::Plucker(parallel.clone()),
+        Query64::Barycentric(parallel),
+        Query64::Plucker(parallel),
     ] {
         agree64(&q).unwrap_or_else(|e| panic!("{e}"));
     }

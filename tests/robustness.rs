@@ -1901,6 +1901,10 @@ fn render_refuses_a_mesh_that_is_not_a_regular_file_or_over_its_limit_before_rea
 /// Runs `cmd` to its end; its exit code and its own peak resident memory
 /// in KiB (`wait4`'s `ru_maxrss`: this child only, whatever other tests
 /// run at the time).
+#[expect(
+    clippy::zombie_processes,
+    reason = "the child is waited for by wait4, which clippy does not see"
+)]
 fn exit_and_peak_kib(cmd: &mut Command) -> (i32, i64) {
     let child = cmd
         .stdout(Stdio::null())

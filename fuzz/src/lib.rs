@@ -697,8 +697,8 @@ fn f64_checks(query: &Query, data: &[u8]) -> Vec<String> {
             }
         }
         let other = match &q {
-            Query64::Barycentric(i) => Some(Query64::Plucker(i.clone())),
-            Query64::Plucker(i) => Some(Query64::Barycentric(i.clone())),
+            Query64::Barycentric(i) => Some(Query64::Plucker(*i)),
+            Query64::Plucker(i) => Some(Query64::Barycentric(*i)),
             _ => None,
         };
         if let Some(o) = other {

@@ -61,12 +61,15 @@ pub const TINY: f64 = 1.0
 pub fn bound_product<const N: usize>(c: f64, xs: [f64; N]) -> f64 {
     const LO: f64 = 1.0 / (1u128 << 100) as f64 / (1u128 << 100) as f64 / (1u128 << 100) as f64;
     const HI: f64 = 1.0 / LO;
-    let plain = xs.iter().fold(true, |ok, &x| ok & (x >= LO) & (x <= HI));
+    let plain = xs.iter().fold(true, |ok, &x| ok & (LO..=HI).contains(&x));
     if plain {
         xs.iter().fold(c, |p, &x| p * x)
     } else {
-        // `!(x < 1)`: a NaN factor goes in first, and makes the bound NaN.
-        let big = xs.iter().filter(|&&x| !(x < 1.0)).fold(c, |p, &x| p * x);
+        // A NaN factor goes in first, and makes the bound NaN.
+        let big = xs
+            .iter()
+            .filter(|&&x| x >= 1.0 || x.is_nan())
+            .fold(c, |p, &x| p * x);
         xs.iter().filter(|&&x| x < 1.0).fold(big, |p, &x| p * x)
     }
 }

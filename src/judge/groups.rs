@@ -2,7 +2,7 @@
 //! per group and never anything per member in memory.
 //!
 //! A group's members may come anywhere in the input (the spec), so every
-//! group stays open to the end. Each keeps one [`GroupState`] — its id,
+//! group stays open to the end. Each keeps one record — its id,
 //! the hash of what its members share, three counts and the offset of its
 //! newest spilled member: 56 bytes, plus the id's bytes and about 5 bytes
 //! of index (a `hashbrown` table of `u32`s at most 7/8 full) — about 70
@@ -89,7 +89,7 @@ impl Groups {
                 let i = u32::try_from(self.len).map_err(|_| {
                     "more than 2^32 groups: judge keeps at most that many".to_string()
                 })?;
-                if self.len % CHUNK == 0 {
+                if self.len.is_multiple_of(CHUNK) {
                     self.chunks.push(Vec::with_capacity(CHUNK));
                 }
                 self.chunks.last_mut().expect("a chunk").push(GroupState {

@@ -696,7 +696,7 @@ pub struct GroupTotals {
 /// Everything `judge` gathers for its summary: counts per test × class,
 /// and per group id (members sharing an id anywhere in the input, as the
 /// spec has it) a few counts — memory grows with the number of groups
-/// (about 70 bytes each, see [`groups`](self::groups)), never with the number of lines
+/// (about 70 bytes each, see [`groups`]), never with the number of lines
 /// or of a group's members.
 #[derive(Debug, Default)]
 pub struct Summary {
@@ -824,11 +824,11 @@ impl Summary {
             c.t_ulps_max = c.t_ulps_max.max(u);
             c.t_within += u64::from(u <= self.t_ulps);
         }
-        if let Some(m) = &j.member {
-            if let Err(why) = self.groups.add(&m.group, m.key, m) {
-                self.errors += 1;
-                return Err(why);
-            }
+        if let Some(m) = &j.member
+            && let Err(why) = self.groups.add(&m.group, m.key, m)
+        {
+            self.errors += 1;
+            return Err(why);
         }
         Ok(())
     }
