@@ -88,7 +88,7 @@ proptest! {
             return Err(TestCaseError::reject("no ray"));
         };
         let interval = Interval::new(tmin, f32::INFINITY).unwrap();
-        let scene = Scene::new(mesh);
+        let scene = rayproof::scene::SceneOf::new(mesh);
         for c in &CHECKED_CONVENTIONS {
             let engine = scene.closest_hit(&ray, &interval, c);
             let brute = brute_force(scene.mesh(), &ray, &interval, c);
@@ -126,4 +126,54 @@ fn on_the_bunny_every_class_agrees_with_the_rug_reference() {
         }
     }
     assert!(hits > 30, "the rays hit the bunny ({hits} hits)");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// The same meshes and rays in f64, positions scaled by `2^a` and
+    /// directions by `2^b` anywhere in the f64 range (exact where the
+    /// scaled values are representable, rounded to subnormals or
+    /// overflowing where not), so that the hits' `t` run from far below
+    /// the least f64 to past the largest: the engine equals the brute force
+    /// and the rug reference under every checked convention (issue 16).
+    #[test]
+    fn the_engine_equals_both_oracles_over_the_whole_f64_range(
+        mesh in mesh_strategy(),
+        aim in 0u8..4,
+        which in 0usize..64,
+        origin in (-8i32..9, -8i32..9, -3i32..4),
+        nudge in 0u8..9,
+        (a, b) in (-1074i32..=1023, -1074i32..=1023),
+    ) {
+        use rayproof::geom::{IntervalOf, RayOf};
+        let Some(ray) = ray_at(&mesh, aim, which, origin, nudge) else {
+            return Err(TestCaseError::reject("no ray"));
+        };
+        // 2^e for any exponent of the range, subnormal ones included.
+        let pow2 = |e: i32| {
+            if e >= -1022 {
+                f64::from_bits(((e + 1023) as u64) << 52)
+            } else {
+                f64::from_bits(1u64 << (e + 1074))
+            }
+        };
+        let (sa, sb) = (pow2(a), pow2(b));
+        let Some(mesh) = mesh.map(&|x: f32| f64::from(x) * sa) else {
+            return Err(TestCaseError::reject("overflow"));
+        };
+        let (o, d) = (ray.origin().as_dvec3() * sa, ray.dir().as_dvec3() * sb);
+        let Ok(ray) = RayOf::<f64>::new(o, d) else {
+            return Err(TestCaseError::reject("no ray in f64"));
+        };
+        let interval = IntervalOf::<f64>::default();
+        let scene = rayproof::scene::SceneOf::new(mesh);
+        for c in &CHECKED_CONVENTIONS {
+            let engine = scene.closest_hit(&ray, &interval, c);
+            let brute = brute_force(scene.mesh(), &ray, &interval, c);
+            prop_assert_eq!(&engine, &brute, "brute force under {:?}", c);
+            let rug = reference(scene.mesh(), &ray, &interval, c);
+            prop_assert_eq!(&engine, &rug, "rug reference under {:?}", c);
+        }
+    }
 }
