@@ -10,7 +10,7 @@ use proptest::prelude::*;
 use rayproof::geom::{Interval, Ray};
 use rayproof::harness::campaign::CHECKED_CONVENTIONS;
 use rayproof::scene::mesh::Mesh;
-use rayproof::scene::{Scene, brute_force, reference};
+use rayproof::scene::{Scene, SceneOf, brute_force, reference};
 
 /// A mesh of `n × n` grid cells (two triangles each, sharing the cell's
 /// diagonal and every grid edge) with integer heights, and a few loose
@@ -88,7 +88,7 @@ proptest! {
             return Err(TestCaseError::reject("no ray"));
         };
         let interval = Interval::new(tmin, f32::INFINITY).unwrap();
-        let scene = rayproof::scene::SceneOf::new(mesh);
+        let scene = Scene::new(mesh);
         for c in &CHECKED_CONVENTIONS {
             let engine = scene.closest_hit(&ray, &interval, c);
             let brute = brute_force(scene.mesh(), &ray, &interval, c);
@@ -167,7 +167,7 @@ proptest! {
             return Err(TestCaseError::reject("no ray in f64"));
         };
         let interval = IntervalOf::<f64>::default();
-        let scene = rayproof::scene::SceneOf::new(mesh);
+        let scene = SceneOf::new(mesh);
         for c in &CHECKED_CONVENTIONS {
             let engine = scene.closest_hit(&ray, &interval, c);
             let brute = brute_force(scene.mesh(), &ray, &interval, c);
