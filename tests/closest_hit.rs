@@ -72,6 +72,23 @@ fn ray_at(mesh: &Mesh, aim: u8, which: usize, origin: (i32, i32, i32), nudge: u8
     Ray::new(o, d).ok()
 }
 
+/// The engine's closest hit equals the brute force's and the rug
+/// reference's under every checked convention.
+fn engine_equals_both_oracles<F: rayproof::arith::Real>(
+    scene: &SceneOf<F>,
+    ray: &rayproof::geom::RayOf<F>,
+    interval: &rayproof::geom::IntervalOf<F>,
+) -> Result<(), TestCaseError> {
+    for c in &CHECKED_CONVENTIONS {
+        let engine = scene.closest_hit(ray, interval, c);
+        let brute = brute_force(scene.mesh(), ray, interval, c);
+        prop_assert_eq!(&engine, &brute, "brute force under {:?}", c);
+        let rug = reference(scene.mesh(), ray, interval, c);
+        prop_assert_eq!(&engine, &rug, "rug reference under {:?}", c);
+    }
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
 
@@ -88,14 +105,7 @@ proptest! {
             return Err(TestCaseError::reject("no ray"));
         };
         let interval = Interval::new(tmin, f32::INFINITY).unwrap();
-        let scene = Scene::new(mesh);
-        for c in &CHECKED_CONVENTIONS {
-            let engine = scene.closest_hit(&ray, &interval, c);
-            let brute = brute_force(scene.mesh(), &ray, &interval, c);
-            prop_assert_eq!(&engine, &brute, "brute force under {:?}", c);
-            let rug = reference(scene.mesh(), &ray, &interval, c);
-            prop_assert_eq!(&engine, &rug, "rug reference under {:?}", c);
-        }
+        engine_equals_both_oracles(&Scene::new(mesh), &ray, &interval)?;
     }
 }
 
@@ -167,13 +177,6 @@ proptest! {
             return Err(TestCaseError::reject("no ray in f64"));
         };
         let interval = IntervalOf::<f64>::default();
-        let scene = SceneOf::new(mesh);
-        for c in &CHECKED_CONVENTIONS {
-            let engine = scene.closest_hit(&ray, &interval, c);
-            let brute = brute_force(scene.mesh(), &ray, &interval, c);
-            prop_assert_eq!(&engine, &brute, "brute force under {:?}", c);
-            let rug = reference(scene.mesh(), &ray, &interval, c);
-            prop_assert_eq!(&engine, &rug, "rug reference under {:?}", c);
-        }
+        engine_equals_both_oracles(&SceneOf::new(mesh), &ray, &interval)?;
     }
 }

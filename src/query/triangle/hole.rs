@@ -136,16 +136,7 @@ pub fn hole_kind_streaming<I: Iterator<Item = TriangleCoords>>(
         .filter_map(exponent)
         .min()
         .unwrap_or(0);
-    let big = |x: f64| -> BigInt {
-        match crate::arith::split(x) {
-            None => BigInt::from(0),
-            Some((m, e, neg)) => {
-                let v = BigInt::from(m) << (e - lo) as usize;
-                if neg { -v } else { v }
-            }
-        }
-    };
-    let big3 = |v: [f64; 3]| -> V { v.map(big) };
+    let big3 = |v: [f64; 3]| -> V { v.map(|x| super::dyadic_int(x, lo)) };
     let (ob, db) = (big3(o), big3(d));
     let (p, q) = (t.numer().clone(), BigInt::from(t.denom().clone()));
     let hq: V = std::array::from_fn(|k| &ob[k] * &q + &p * &db[k]);

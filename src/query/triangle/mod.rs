@@ -401,6 +401,18 @@ pub type RayCoords = ([f64; 3], [f64; 3]);
 /// A triangle's vertices in f64 coordinates.
 pub type TriangleCoords = [[f64; 3]; 3];
 
+/// The dyadic `x` as an integer over `2^lo` (`lo` at most the exponent of
+/// `x`'s last bit): what the hole tests compare exactly.
+pub(crate) fn dyadic_int(x: f64, lo: i32) -> num_bigint::BigInt {
+    match crate::arith::split(x) {
+        None => num_bigint::BigInt::from(0),
+        Some((m, e, neg)) => {
+            let v = num_bigint::BigInt::from(m) << (e - lo) as usize;
+            if neg { -v } else { v }
+        }
+    }
+}
+
 /// How a ray that some triangles of a group touch exactly, and none is
 /// claimed to hit, passes the group: [`HoleKind::Crack`] or
 /// [`HoleKind::Graze`]. `ray` is `(R, D)`; `touched` holds the vertices of
@@ -430,16 +442,7 @@ pub fn hole_kind(ray: RayCoords, touched: &[TriangleCoords], t: &Fraction) -> Ho
         .map(|p| p.1)
         .min()
         .unwrap_or(0);
-    let big = |x: f64| -> BigInt {
-        match crate::arith::split(x) {
-            None => BigInt::from(0),
-            Some((m, e, neg)) => {
-                let v = BigInt::from(m) << (e - lo) as usize;
-                if neg { -v } else { v }
-            }
-        }
-    };
-    let big3 = |v: [f64; 3]| [big(v[0]), big(v[1]), big(v[2])];
+    let big3 = |v: [f64; 3]| v.map(|x| dyadic_int(x, lo));
     let (ob, db) = (big3(o), big3(d));
     let (p, q) = (t.numer().clone(), BigInt::from(t.denom().clone()));
     // H·q = R·q + p·D, and each direction (V − H)·q.
