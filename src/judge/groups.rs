@@ -346,7 +346,16 @@ fn lengths(head: &[u8; HEAD]) -> (usize, usize) {
 }
 
 /// A new temporary file, unlinked at once where the system allows (it
+/// goes when the process does). None in WebAssembly, which has no files
+/// (and whose clock and process id would panic): the spill stays in memory.
+#[cfg(target_arch = "wasm32")]
+fn temp_file() -> io::Result<std::fs::File> {
+    Err(io::Error::from(io::ErrorKind::Unsupported))
+}
+
+/// A new temporary file, unlinked at once where the system allows (it
 /// goes when the process does).
+#[cfg(not(target_arch = "wasm32"))]
 fn temp_file() -> io::Result<std::fs::File> {
     static COUNT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let nanos = std::time::SystemTime::now()
