@@ -73,7 +73,10 @@ impl Groups {
 
     /// The index of group `id`, if seen.
     pub(super) fn find(&self, id: &str) -> Option<usize> {
-        let h = self.hash(id);
+        self.find_hashed(id, self.hash(id))
+    }
+
+    fn find_hashed(&self, id: &str, h: u64) -> Option<usize> {
         self.index
             .find(h, |&i| &*self.get(i as usize).id == id)
             .map(|&i| i as usize)
@@ -83,7 +86,8 @@ impl Groups {
     /// and spills it while it is an exact hit and none is claimed.
     /// `Err` only when the 2^32nd group is made.
     pub(super) fn add(&mut self, id: &str, key: u64, m: &super::Member) -> Result<(), String> {
-        let i = match self.find(id) {
+        let h = self.hash(id);
+        let i = match self.find_hashed(id, h) {
             Some(i) => i,
             None => {
                 let i = u32::try_from(self.len).map_err(|_| {
@@ -102,7 +106,6 @@ impl Groups {
                     hole: Cell::new(0),
                 });
                 self.len += 1;
-                let h = self.hash(id);
                 let (chunks, hasher) = (&self.chunks, &self.hasher);
                 self.index.insert_unique(h, i, |&j| {
                     hasher.hash_one(&*chunks[j as usize / CHUNK][j as usize % CHUNK].id)
