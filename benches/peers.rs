@@ -337,9 +337,9 @@ fn slab_benches(c: &mut Criterion, mix: &str, inputs: &[slab::Input]) {
     });
     bench_batch(&mut g, "robust", inputs, slab::robust);
     bench_batch(&mut g, "exact_stage", inputs, |i| {
-        slab::robust_exact::<f32>(&slab::Query::of(i), false)
+        slab::robust_exact::<f32>(&slab::Coords::of(i), false)
     });
-    bench_batch(&mut g, "rug", inputs, slab::exact);
+    bench_batch(&mut g, "rug", inputs, slab::reference);
     #[cfg(feature = "peers")]
     peers::slab(&mut g, inputs);
     g.finish();
@@ -386,9 +386,9 @@ fn triangle_benches(c: &mut Criterion, mix: &str, inputs: &[TriangleInput]) {
     });
     bench_batch(&mut g, "robust", inputs, barycentric::robust);
     bench_batch(&mut g, "exact_stage", inputs, |i| {
-        triangle::exact::<f32>(&triangle::query_of(i, Default::default()), false)
+        triangle::robust_exact::<f32>(&triangle::query_of(i, Default::default()), false)
     });
-    bench_batch(&mut g, "rug_barycentric", inputs, barycentric::exact);
+    bench_batch(&mut g, "rug_barycentric", inputs, barycentric::reference);
     bench_batch(&mut g, "rug_plucker", inputs, plucker::exact_verdict);
     #[cfg(feature = "peers")]
     peers::triangle(&mut g, inputs);
@@ -425,7 +425,7 @@ fn point_benches(c: &mut Criterion, mix: &str, inputs: &[PointInput]) {
         }
         n
     });
-    bench_batch(&mut g, "rug", inputs, crossing::exact);
+    bench_batch(&mut g, "rug", inputs, crossing::reference);
     #[cfg(feature = "peers")]
     peers::point(&mut g, inputs);
     g.finish();

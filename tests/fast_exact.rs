@@ -355,19 +355,21 @@ fn free3() -> BoxedStrategy<[f64; 3]> {
 /// `t` rounded to `P`.
 fn robust64<P: Real>(q: &Query64, c: &Conventions) -> RobustOf<P> {
     match q {
-        QueryOf::Slab(i) => slab::robust_query::<P>(&slab::Query::of(i)).unwrap(),
+        QueryOf::Slab(i) => slab::robust_query::<P>(&slab::Coords::of(i)).unwrap(),
         QueryOf::Barycentric(i) | QueryOf::Plucker(i) => {
             triangle::robust::<P>(&triangle::query_of(i, c.cull)).unwrap()
         }
         QueryOf::RayPolygon(i) => {
             ray_polygon::robust_query::<P, _>(&ray_polygon::query_of(i, *c)).unwrap()
         }
-        QueryOf::Crossing(i) => {
-            without_t(&crossing::verdict_of(&crossing::robust_of(i, c.tie), false))
-        }
-        QueryOf::Winding(i) => {
-            without_t(&crossing::verdict_of(&crossing::robust_of(i, c.tie), true))
-        }
+        QueryOf::Crossing(i) => without_t(&crossing::verdict_from_counts(
+            &crossing::robust_of(i, c.tie),
+            false,
+        )),
+        QueryOf::Winding(i) => without_t(&crossing::verdict_from_counts(
+            &crossing::robust_of(i, c.tie),
+            true,
+        )),
         QueryOf::Sphere(_) | QueryOf::Plane(_) | QueryOf::ClosestHit(_) => {
             unreachable!("not generated here: their modules' tests cover the f64 range")
         }
@@ -382,12 +384,12 @@ fn exact_stage64<P: Real>(
 ) -> (RobustOf<P>, Option<Fraction>, Option<Fraction>) {
     match q {
         QueryOf::Slab(i) => {
-            let (r, f) = slab::robust_exact::<P>(&slab::Query::of(i), true).unwrap();
+            let (r, f) = slab::robust_exact::<P>(&slab::Coords::of(i), true).unwrap();
             let (t, t_exit) = f.map_or((None, None), |(a, b)| (Some(a), Some(b)));
             (r, t, t_exit)
         }
         QueryOf::Barycentric(i) | QueryOf::Plucker(i) => {
-            let (r, t) = triangle::exact::<P>(&triangle::query_of(i, c.cull), true).unwrap();
+            let (r, t) = triangle::robust_exact::<P>(&triangle::query_of(i, c.cull), true).unwrap();
             (r, t, None)
         }
         QueryOf::RayPolygon(i) => {

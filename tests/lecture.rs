@@ -114,7 +114,7 @@ const INT_PENTAGRAM: [[f32; 2]; 5] = [
 fn star_pentagon_centre_is_outside_by_crossing_parity_with_two_crossings() {
     for star in [pentagram(), INT_PENTAGRAM.to_vec()] {
         let input = point_input([0.0, 0.0], &star);
-        let e = crossing::exact_full(&input, Tie::LeftDown);
+        let e = crossing::reference_full(&input, Tie::LeftDown);
         assert_eq!(e.counts.crossings, 2, "{star:?}");
         assert!(!e.on_boundary);
         assert_eq!(crossing::textbook(&input).crossings, 2);
@@ -132,7 +132,7 @@ fn star_pentagon_centre_is_outside_by_crossing_parity_with_two_crossings() {
 fn star_pentagon_centre_has_winding_number_two_exactly_and_in_every_f32_form() {
     for star in [pentagram(), INT_PENTAGRAM.to_vec()] {
         let input = point_input([0.0, 0.0], &star);
-        assert_eq!(winding::exact(&input), 2);
+        assert_eq!(winding::reference(&input), 2);
         assert_eq!(winding::textbook(&input), 2);
         assert_eq!(winding::angle_sum(&input), 2);
         let q = Query::Winding(input);
@@ -157,10 +157,10 @@ fn reversed_star_pentagon_centre_has_winding_number_minus_two() {
     for mut star in [pentagram(), INT_PENTAGRAM.to_vec()] {
         star.reverse();
         let input = point_input([0.0, 0.0], &star);
-        assert_eq!(winding::exact(&input), -2);
+        assert_eq!(winding::reference(&input), -2);
         assert_eq!(winding::textbook(&input), -2);
         assert_eq!(winding::angle_sum(&input), -2);
-        assert_eq!(crossing::exact(&input).crossings, 2);
+        assert_eq!(crossing::reference(&input).crossings, 2);
     }
 }
 
@@ -168,9 +168,9 @@ fn reversed_star_pentagon_centre_has_winding_number_minus_two() {
 fn star_pentagon_tip_is_inside_by_both_rules_with_winding_one() {
     // A point in the top tip, above the horizontal edge at y = sin 18°.
     let input = point_input([0.0, 0.6], &pentagram());
-    assert_eq!(crossing::exact(&input).crossings, 1);
+    assert_eq!(crossing::reference(&input).crossings, 1);
     assert_eq!(crossing::textbook(&input).crossings, 1);
-    assert_eq!(winding::exact(&input), 1);
+    assert_eq!(winding::reference(&input), 1);
     assert_eq!(winding::textbook(&input), 1);
     assert_eq!(winding::angle_sum(&input), 1);
 }
@@ -181,7 +181,7 @@ fn star_pentagon_tip_is_inside_by_both_rules_with_winding_one() {
 
 /// Crossings counted exactly and in f32, asserting they are the same.
 fn crossings_both(input: &PointInput) -> u64 {
-    let exact = crossing::exact(input);
+    let exact = crossing::reference(input);
     let f = crossing::textbook(input);
     assert_eq!(exact, f, "exact and f32 counts differ for {input:?}");
     exact.crossings
@@ -192,11 +192,11 @@ fn crossing_counts_a_vertex_on_the_ray_once_when_its_edges_go_to_opposite_sides(
     // Vertex (2, 0) is on the ray y = 0 from (0, 0); its edges go down and up.
     let inside = point_input([0.0, 0.0], &[[-1.0, -1.0], [2.0, 0.0], [-1.0, 1.0]]);
     assert_eq!(crossings_both(&inside), 1);
-    assert_eq!(winding::exact(&inside), 1);
+    assert_eq!(winding::reference(&inside), 1);
     // From the left of the whole triangle: the left edge plus the vertex, once.
     let outside = point_input([-5.0, 0.0], &[[-1.0, -1.0], [2.0, 0.0], [-1.0, 1.0]]);
     assert_eq!(crossings_both(&outside), 2);
-    assert_eq!(winding::exact(&outside), 0);
+    assert_eq!(winding::reference(&outside), 0);
     assert_eq!(
         Query::Crossing(outside).exact().location,
         Some(Location::Outside)
@@ -208,7 +208,7 @@ fn crossing_counts_a_spike_vertex_touching_the_ray_from_above_zero_times() {
     // Vertex (2, 0) is the lowest point of the triangle: both edges stay above.
     let input = point_input([0.0, 0.0], &[[2.0, 0.0], [3.0, 1.0], [1.0, 1.0]]);
     assert_eq!(crossings_both(&input), 0);
-    assert_eq!(winding::exact(&input), 0);
+    assert_eq!(winding::reference(&input), 0);
     // The same spike on the bottom of a box around the point: only the box's
     // right side is counted.
     let boxed = point_input(
@@ -224,7 +224,7 @@ fn crossing_counts_a_spike_vertex_touching_the_ray_from_above_zero_times() {
         ],
     );
     assert_eq!(crossings_both(&boxed), 1);
-    assert_eq!(winding::exact(&boxed), 1);
+    assert_eq!(winding::reference(&boxed), 1);
 }
 
 #[test]
@@ -233,7 +233,7 @@ fn crossing_counts_a_spike_vertex_touching_the_ray_from_below_twice_keeping_pari
     // it, so both edges are crossed (the count of the point nudged down).
     let input = point_input([0.0, 0.0], &[[2.0, 0.0], [1.0, -1.0], [3.0, -1.0]]);
     assert_eq!(crossings_both(&input), 2);
-    assert_eq!(winding::exact(&input), 0);
+    assert_eq!(winding::reference(&input), 0);
     let boxed = point_input(
         [0.0, 0.0],
         &[
@@ -247,7 +247,7 @@ fn crossing_counts_a_spike_vertex_touching_the_ray_from_below_twice_keeping_pari
         ],
     );
     assert_eq!(crossings_both(&boxed), 3);
-    assert_eq!(winding::exact(&boxed), 1);
+    assert_eq!(winding::reference(&boxed), 1);
     assert!(Query::Crossing(boxed).exact().hit);
 }
 
@@ -267,7 +267,7 @@ fn crossing_never_counts_a_horizontal_edge_lying_on_the_ray() {
         ],
     );
     assert_eq!(crossings_both(&step), 1);
-    assert_eq!(winding::exact(&step), 1);
+    assert_eq!(winding::reference(&step), 1);
     assert_eq!(winding::textbook(&step), 1);
     // A ray along a rectangle's bottom edge, from outside: nothing is counted.
     let along = point_input(
@@ -315,9 +315,9 @@ fn point_on_an_edge_is_decided_as_if_nudged_left_and_down_in_f32_and_exact() {
             assert!(f.agrees(&e));
         }
         assert_eq!(crossings_both(&input), count, "{p:?}");
-        assert_eq!(winding::exact(&input), i64::from(inside), "{p:?}");
+        assert_eq!(winding::reference(&input), i64::from(inside), "{p:?}");
         assert_eq!(winding::textbook(&input), i64::from(inside), "{p:?}");
-        let e = crossing::exact_full(&input, Tie::LeftDown);
+        let e = crossing::reference_full(&input, Tie::LeftDown);
         assert!(e.on_boundary);
         assert_eq!(
             e.at_vertex,
@@ -336,7 +336,7 @@ fn ray_along_the_min_face_hits_the_closed_box_exactly_and_in_textbook_but_fast_m
     // D.z = 0 and R.z = box.min.z: the ray runs along the face z = 0.
     for dz in [0.0f32, -0.0] {
         let input = slab_input([-1.0, 0.5, 0.0], [1.0, 0.0, dz], [0.0; 3], [1.0; 3]);
-        let hit = slab::exact(&input).expect("the closed box is hit");
+        let hit = slab::reference(&input).expect("the closed box is hit");
         assert_eq!(hit.tnear, 1);
         assert_eq!(hit.tfar, 2);
         // Entry (0, 0.5, 0) is on the planes x = 0 and z = 0.
@@ -351,7 +351,7 @@ fn ray_along_the_min_face_hits_the_closed_box_exactly_and_in_textbook_but_fast_m
         );
         // Starting on the face itself: the entry is a face point at tmin.
         let on_face = slab_input([0.5, 0.5, 0.0], [1.0, 0.0, dz], [0.0; 3], [1.0; 3]);
-        let hit = slab::exact(&on_face).unwrap();
+        let hit = slab::reference(&on_face).unwrap();
         assert_eq!(
             (hit.tnear.clone(), hit.tfar.clone(), hit.location),
             (r(0, 1), r(1, 2), Location::Face)
@@ -367,7 +367,7 @@ fn ray_along_the_max_face_hits_the_closed_box_exactly_and_in_textbook_but_fast_m
     for dy in [0.0f32, -0.0] {
         // D.y = 0 and R.y = box.max.y = 1.
         let input = slab_input([-1.0, 1.0, 0.5], [1.0, dy, 0.0], [0.0; 3], [1.0; 3]);
-        let hit = slab::exact(&input).expect("the closed box is hit");
+        let hit = slab::reference(&input).expect("the closed box is hit");
         assert_eq!(
             (hit.tnear.clone(), hit.tfar.clone(), hit.location),
             (r(1, 1), r(2, 1), Location::Edge)
@@ -392,7 +392,7 @@ fn ray_along_the_max_face_hits_the_closed_box_exactly_and_in_textbook_but_fast_m
 #[test]
 fn ray_parallel_to_a_face_but_outside_its_slab_misses_in_every_form() {
     let input = slab_input([-1.0, 0.5, 1.5], [1.0, 0.0, 0.0], [0.0; 3], [1.0; 3]);
-    assert_eq!(slab::exact(&input), None);
+    assert_eq!(slab::reference(&input), None);
     assert_eq!(slab::exact_naive(&input), None);
     assert_eq!(slab::textbook(&input), None);
     assert_eq!(fast_slab(&input), None);
@@ -401,7 +401,7 @@ fn ray_parallel_to_a_face_but_outside_its_slab_misses_in_every_form() {
 #[test]
 fn slab_ray_starting_inside_the_box_clips_tnear_to_tmin_and_is_interior() {
     let mut input = slab_input([0.0; 3], [1.0, 0.0, 0.0], [-1.0; 3], [1.0; 3]);
-    let hit = slab::exact(&input).unwrap();
+    let hit = slab::reference(&input).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(0, 1), r(1, 1), Location::Interior)
@@ -422,7 +422,7 @@ fn slab_ray_starting_inside_the_box_clips_tnear_to_tmin_and_is_interior() {
         })
     );
     input.interval = Interval::new(0.25, 0.75).unwrap();
-    let hit = slab::exact(&input).unwrap();
+    let hit = slab::reference(&input).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(1, 4), r(3, 4), Location::Interior)
@@ -452,14 +452,14 @@ fn slab_box_behind_the_ray_is_a_miss() {
         [1.0, -1.0, -1.0],
         [2.0, 1.0, 1.0],
     );
-    assert_eq!(slab::exact(&input), None);
+    assert_eq!(slab::reference(&input), None);
     assert_eq!(slab::exact_naive(&input), None);
     assert_eq!(slab::textbook(&input), None);
     assert_eq!(fast_slab(&input), None);
     // With tmin = -10 the box is in the interval again.
     let mut back = input;
     back.interval = Interval::new(-10.0, f32::INFINITY).unwrap();
-    let hit = slab::exact(&back).unwrap();
+    let hit = slab::reference(&back).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(-4, 1), r(-3, 1), Location::Face)
@@ -476,13 +476,13 @@ fn slab_interval_ending_before_the_box_is_a_miss() {
         [2.0, 1.0, 1.0],
     );
     input.interval = Interval::new(0.0, 0.5).unwrap();
-    assert_eq!(slab::exact(&input), None);
+    assert_eq!(slab::reference(&input), None);
     assert_eq!(slab::exact_naive(&input), None);
     assert_eq!(slab::textbook(&input), None);
     assert_eq!(fast_slab(&input), None);
     // tmax exactly at the entry face: the closed interval still touches it.
     input.interval = Interval::new(0.0, 1.0).unwrap();
-    let hit = slab::exact(&input).unwrap();
+    let hit = slab::reference(&input).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(1, 1), r(1, 1), Location::Face)
@@ -494,7 +494,7 @@ fn slab_interval_ending_before_the_box_is_a_miss() {
 fn slab_entry_exactly_through_a_box_edge_is_located_edge() {
     // Enters at (0, 0, 0.5): on the planes x = 0 and y = 0.
     let input = slab_input([-1.0, -1.0, 0.5], [1.0, 1.0, 0.0], [0.0; 3], [1.0; 3]);
-    let hit = slab::exact(&input).unwrap();
+    let hit = slab::reference(&input).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(1, 1), r(2, 1), Location::Edge)
@@ -502,7 +502,7 @@ fn slab_entry_exactly_through_a_box_edge_is_located_edge() {
     assert_eq!(slab::exact_naive(&input), Some(hit));
     // Grazing the edge only: tnear = tfar.
     let graze = slab_input([-1.0, 1.0, 0.5], [1.0, -1.0, 0.0], [0.0; 3], [1.0; 3]);
-    let hit = slab::exact(&graze).unwrap();
+    let hit = slab::reference(&graze).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(1, 1), r(1, 1), Location::Edge)
@@ -517,7 +517,7 @@ fn slab_entry_exactly_through_a_box_edge_is_located_edge() {
 #[test]
 fn slab_entry_exactly_through_a_box_corner_is_located_corner() {
     let input = slab_input([-1.0; 3], [1.0; 3], [0.0; 3], [1.0; 3]);
-    let hit = slab::exact(&input).unwrap();
+    let hit = slab::reference(&input).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(1, 1), r(2, 1), Location::Corner)
@@ -533,7 +533,7 @@ fn slab_entry_exactly_through_a_box_corner_is_located_corner() {
     );
     // Grazing the corner (0, 0, 0) only.
     let graze = slab_input([-1.0, 1.0, 1.0], [1.0, -1.0, -1.0], [0.0; 3], [1.0; 3]);
-    let hit = slab::exact(&graze).unwrap();
+    let hit = slab::reference(&graze).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(1, 1), r(1, 1), Location::Corner)
@@ -549,7 +549,7 @@ fn slab_spec_example_enters_the_x_face_at_t_one() {
         [1.0, -1.0, -1.0],
         [2.0, 1.0, 1.0],
     );
-    let hit = slab::exact(&input).unwrap();
+    let hit = slab::reference(&input).unwrap();
     assert_eq!(
         (hit.tnear.clone(), hit.tfar.clone(), hit.location),
         (r(1, 1), r(2, 1), Location::Face)
@@ -612,7 +612,7 @@ fn ray_through_a_triangle_edge_point_hits_both_exact_tests_located_edge() {
         assert!(e.hit, "{p:?}");
         assert_eq!(e.t, Some(fr(1, 1)), "{p:?}");
         assert_eq!(e.location, Some(Location::Edge), "{p:?}");
-        let h = barycentric::exact(&input).unwrap();
+        let h = barycentric::reference(&input).unwrap();
         let alpha = Rational::from(1) - &h.beta - &h.gamma;
         assert_eq!(
             [&h.beta, &h.gamma, &alpha]
@@ -644,7 +644,7 @@ fn ray_parallel_to_a_triangle_plane_misses_located_parallel() {
     assert!(!e.hit);
     assert_eq!(e.location, Some(Location::Parallel));
     assert_eq!(
-        barycentric::exact_solve(&input),
+        barycentric::reference_solve(&input),
         barycentric::Solve::Parallel
     );
     assert_eq!(barycentric::textbook(&input), None);
@@ -658,7 +658,12 @@ fn ray_lying_in_the_triangle_plane_through_the_triangle_misses() {
     let e = both_triangle_tests(&input);
     assert!(!e.hit);
     assert_eq!(e.location, Some(Location::Parallel));
-    assert!(plucker::exact_sides(&input).s.iter().all(|s| s.is_zero()));
+    assert!(
+        plucker::reference_sides(&input)
+            .s
+            .iter()
+            .all(|s| s.is_zero())
+    );
     assert_eq!(barycentric::textbook(&input), None);
     assert_eq!(plucker::textbook(&input), None);
 }
@@ -675,10 +680,10 @@ fn degenerate_triangle_misses_located_degenerate() {
         assert!(!e.hit, "{t:?}");
         assert_eq!(e.location, Some(Location::Degenerate), "{t:?}");
         assert_eq!(
-            barycentric::exact_solve(&input),
+            barycentric::reference_solve(&input),
             barycentric::Solve::Degenerate
         );
-        assert!(plucker::exact_sides(&input).degenerate);
+        assert!(plucker::reference_sides(&input).degenerate);
         assert_eq!(barycentric::textbook(&input), None);
         assert_eq!(plucker::textbook(&input), None);
     }
@@ -728,7 +733,7 @@ fn ray_polygon_square_hit_in_the_interior() {
         assert!(f.hit);
         assert_eq!(f.t, Some(1.0));
         assert!(f.agrees(&e));
-        let plane = ray_polygon::exact_plane(&input, Cull::None).unwrap();
+        let plane = ray_polygon::reference_plane(&input, Cull::None).unwrap();
         assert_eq!(plane.axis, 2, "normal along z: z is dropped");
     }
 }
@@ -795,7 +800,7 @@ fn ray_polygon_in_an_x_const_plane_drops_the_x_axis_and_hits() {
             ([5.0, 0.25, 0.5], [-1.0, 0.0, 0.0], 3),
         ] {
             let input = rp_input(o, d, &poly, ray_polygon::Rule::Winding);
-            let plane = ray_polygon::exact_plane(&input, Cull::None).unwrap();
+            let plane = ray_polygon::reference_plane(&input, Cull::None).unwrap();
             assert_eq!(plane.axis, 0, "dominant axis x");
             assert_eq!(plane.flipped, flipped);
             assert_eq!(plane.point2, [r(1, 4), r(1, 2)], "kept (y, z)");
@@ -839,7 +844,7 @@ fn ray_polygon_behind_the_ray_or_past_tmax_misses() {
     let e = ray_polygon::exact_verdict(&behind);
     assert_eq!((e.hit, e.t, e.location), (false, None, None));
     assert_eq!(
-        ray_polygon::exact_plane(&behind, Cull::None)
+        ray_polygon::reference_plane(&behind, Cull::None)
             .unwrap_err()
             .location,
         None,

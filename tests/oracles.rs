@@ -374,7 +374,7 @@ fn check_aim(case: &TriCase) -> Result<(), TestCaseError> {
         ..case.input
     };
     let [a, b, c] = case.input.triangle.vertices().map(q3);
-    match barycentric::exact_solve(&at) {
+    match barycentric::reference_solve(&at) {
         Solve::Solved { beta, gamma, t, .. } => {
             prop_assert_eq!(t, 1);
             prop_assert_eq!(beta, rat(w.0.into(), 8));
@@ -765,7 +765,7 @@ fn generic_barycentric_margin(i: &TriangleInput) -> Option<(bool, Rational, f64)
         .map(|v| norm_q(v))
         .fold(0.0, f64::max);
     let bound = 8.0 * 2f64.powi(-24) * m.powi(3) / abs_f64(&det_a);
-    let Solve::Solved { beta, gamma, t, .. } = barycentric::exact_solve(i) else {
+    let Solve::Solved { beta, gamma, t, .. } = barycentric::reference_solve(i) else {
         return None;
     };
     let alpha = Rational::from(1) - &beta - &gamma;
@@ -792,7 +792,7 @@ fn generic_barycentric_margin(i: &TriangleInput) -> Option<(bool, Rational, f64)
 fn generic_plucker_margin(i: &TriangleInput) -> Option<(bool, Rational)> {
     let v = i.triangle.vertices();
     let (o, d) = (i.ray.origin(), i.ray.dir());
-    let sides = plucker::exact_sides(i);
+    let sides = plucker::reference_sides(i);
     for (k, s) in sides.s.iter().enumerate() {
         let (p, r) = (v[k], v[(k + 1) % 3]);
         let bound = 10.0
@@ -884,7 +884,7 @@ fn generic_ray_polygon_margin(i: &ray_polygon::Input) -> Option<ray_polygon::Exa
         interval: Interval::new(-1e30, f32::INFINITY).unwrap(),
         ..i.clone()
     };
-    let plane = ray_polygon::exact_plane(&whole_line, Cull::None).ok()?;
+    let plane = ray_polygon::reference_plane(&whole_line, Cull::None).ok()?;
     let v: Vec<QVec3> = i.polygon.vertices().iter().map(|p| q3(*p)).collect();
     let mut n: QVec3 = Default::default();
     for k in 0..v.len() {
@@ -913,7 +913,7 @@ proptest! {
     #[test]
     fn exact_slab_equals_exact_naive_slab(case in slab_case()) {
         let i = &case.input;
-        let fast = slab::exact(i);
+        let fast = slab::reference(i);
         prop_assert_eq!(&fast, &slab::exact_naive(i));
         if let Some(h) = &fast {
             prop_assert!(h.tnear <= h.tfar);
@@ -925,7 +925,7 @@ proptest! {
         if let Some(expected) = case.aimed_at {
             // The generator's claim: P(1) is the chosen corner/edge/face/interior point.
             let at1 = slab::Input { interval: Interval::new(1.0, 1.0).unwrap(), ..*i };
-            let h = slab::exact(&at1).expect("the aimed point is in the box");
+            let h = slab::reference(&at1).expect("the aimed point is in the box");
             prop_assert_eq!((&h.tnear, &h.tfar, h.location), (&rat(1, 1), &rat(1, 1), expected));
             prop_assert_eq!(slab::exact_naive(&at1), Some(h));
         }
@@ -942,7 +942,7 @@ proptest! {
         prop_assert_eq!(&b, &p);
         if let (true, Some(t)) = (b.hit, &b.t) {
             // The hit point is the barycentric combination, exactly.
-            let h = barycentric::exact(i).unwrap();
+            let h = barycentric::reference(i).unwrap();
             let [va, vb, vc] = i.triangle.vertices().map(q3);
             let on_ray = axpy3(&q3(i.ray.origin()), &t.to_rug(), &q3(i.ray.dir()));
             let in_plane = axpy3(&axpy3(&va, &h.beta, &sub3(&vb, &va)), &h.gamma, &sub3(&vc, &va));
@@ -961,7 +961,7 @@ proptest! {
     fn exact_ray_polygon_on_a_triangle_matches_exact_barycentric(case in tri_case()) {
         let i = &case.input;
         let bary = barycentric::exact_verdict(i);
-        let solve = barycentric::exact_solve(i);
+        let solve = barycentric::reference_solve(i);
         let mut hits = Vec::new();
         for rule in [ray_polygon::Rule::Crossing, ray_polygon::Rule::Winding] {
             let rp_in = ray_polygon::Input {
@@ -971,7 +971,7 @@ proptest! {
                 rule,
             };
             let rp = ray_polygon::exact_verdict(&rp_in);
-            let plane = ray_polygon::exact_plane(&rp_in, Cull::None);
+            let plane = ray_polygon::reference_plane(&rp_in, Cull::None);
             prop_assert_eq!(rp.location, bary.location);
             match (&solve, &plane) {
                 (Solve::Solved { t, .. }, Ok(plane)) => prop_assert_eq!(t, &plane.t),
@@ -1012,7 +1012,7 @@ proptest! {
     #[test]
     fn simple_polygon_crossing_parity_equals_nonzero_winding((poly, p, claim) in with_point(simple_polygon())) {
         let input = point_input(&poly, p);
-        let e = crossing::exact_full(&input, Tie::LeftDown);
+        let e = crossing::reference_full(&input, Tie::LeftDown);
         check_claim(&e, claim)?;
         let odd = e.counts.crossings % 2 == 1;
         prop_assert_eq!(odd, e.counts.winding != 0);
@@ -1033,11 +1033,11 @@ proptest! {
     #[test]
     fn any_polygon_crossing_count_parity_equals_winding_parity((poly, p, claim) in with_point(any_polygon())) {
         let input = point_input(&poly, p);
-        let e = crossing::exact_full(&input, Tie::LeftDown);
+        let e = crossing::reference_full(&input, Tie::LeftDown);
         check_claim(&e, claim)?;
         prop_assert_eq!((e.counts.crossings % 2) as i64, e.counts.winding.rem_euclid(2));
         prop_assert!(e.counts.winding.unsigned_abs() <= e.counts.crossings);
-        prop_assert_eq!(winding::exact(&input), e.counts.winding);
+        prop_assert_eq!(winding::reference(&input), e.counts.winding);
     }
 
     /// Both f32 slab forms agree with the exact slab test away from every
@@ -1047,7 +1047,7 @@ proptest! {
         let Some((hit, tnear)) = generic_slab_margin(&i) else {
             return Err(TestCaseError::reject("near a decision"));
         };
-        let exact = slab::exact(&i);
+        let exact = slab::reference(&i);
         prop_assert_eq!(exact.is_some(), hit);
         let fast = slab::fast(&slab::FastRay::new(&i.ray, &i.interval), &i.aabb);
         for (form, f32_hit) in [("textbook", slab::textbook(&i)), ("fast", fast)] {
@@ -1069,7 +1069,7 @@ proptest! {
         let Some((hit, t, bound)) = generic_barycentric_margin(&i) else {
             return Err(TestCaseError::reject("near a decision"));
         };
-        let exact = barycentric::exact(&i);
+        let exact = barycentric::reference(&i);
         prop_assert_eq!(exact.is_some(), hit);
         let f = barycentric::textbook(&i);
         prop_assert_eq!(f.is_some(), hit);
@@ -1108,7 +1108,7 @@ proptest! {
         if min_dist2(&p, &poly) <= 1e-6 {
             return Err(TestCaseError::reject("near an edge"));
         }
-        let e = crossing::exact_full(&i, Tie::LeftDown);
+        let e = crossing::reference_full(&i, Tie::LeftDown);
         prop_assert!(!e.on_boundary);
         prop_assert_eq!(crossing::textbook(&i), e.counts);
         prop_assert_eq!(winding::textbook(&i), e.counts.winding);
@@ -1181,7 +1181,7 @@ fn generators_hit_every_boundary_kind_often() {
     const N: usize = 2000;
 
     let slabs = sample(&slab_case(), N);
-    let counts = tally(&slabs, |c| match slab::exact(&c.input) {
+    let counts = tally(&slabs, |c| match slab::reference(&c.input) {
         None => "miss",
         Some(h) => h.location.name(),
     });
@@ -1192,7 +1192,7 @@ fn generators_hit_every_boundary_kind_often() {
         &["miss", "interior", "face", "edge", "corner"],
     );
     let along = tally(&slabs, |c| {
-        match (along_a_face(&c.input), slab::exact(&c.input).is_some()) {
+        match (along_a_face(&c.input), slab::reference(&c.input).is_some()) {
             (true, true) => "along a face, hit",
             (true, false) => "along a face, miss",
             _ => "other",
@@ -1228,7 +1228,7 @@ fn generators_hit_every_boundary_kind_often() {
 
     let simple = sample(&with_point(simple_polygon()), N);
     let counts = tally(&simple, |(poly, p, _)| {
-        let e = crossing::exact_full(&point_input(poly, *p), Tie::LeftDown);
+        let e = crossing::reference_full(&point_input(poly, *p), Tie::LeftDown);
         let on_vertex_line = poly.v.iter().any(|v| v[1] == p[1]);
         match (
             e.at_vertex,
@@ -1288,7 +1288,7 @@ fn generators_hit_every_boundary_kind_often() {
         let poly: Vec<QVec2> = i.polygon().vertices().iter().map(|v| q2(*v)).collect();
         if min_dist2(&p, &poly) <= 1e-6 {
             "rejected"
-        } else if crossing::exact(i).winding != 0 {
+        } else if crossing::reference(i).winding != 0 {
             "inside"
         } else {
             "outside"

@@ -415,7 +415,7 @@ fn exact_closest_hit_finds_two_spheres_meeting_the_ray_at_the_same_irrational_po
         assert_eq!(prim, 0);
         assert_eq!(t, (5.0f64 - 2f64.sqrt()) as f32);
         // The tie is at an irrational t, decided exactly.
-        let exact = rayproof::query::sphere::exact(&rayproof::query::sphere::Input {
+        let exact = rayproof::query::sphere::reference(&rayproof::query::sphere::Input {
             ray,
             interval: rayproof::geom::Interval::default(),
             sphere: rayproof::geom::Sphere::new(glam::Vec3::ZERO, 2.0).unwrap(),

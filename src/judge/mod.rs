@@ -1266,7 +1266,7 @@ mod tests {
         )
     }
 
-    fn verdict_of(j: &Judged) -> (String, Value, Value) {
+    fn verdict_from_counts(j: &Judged) -> (String, Value, Value) {
         let v = j.value();
         (
             v["verdict"].as_str().unwrap_or("error").to_string(),
@@ -1286,7 +1286,12 @@ mod tests {
                 &format!(r#"{{"hit": true, "prim": {prim}, "t": 1}}"#),
                 "",
             );
-            assert_eq!(verdict_of(&j).0, "correct", "prim {prim}: {:?}", j.row);
+            assert_eq!(
+                verdict_from_counts(&j).0,
+                "correct",
+                "prim {prim}: {:?}",
+                j.row
+            );
             assert_eq!(j.value()["exact"]["prims"], json!([0, 1]));
             assert_eq!(j.value()["exact"]["location"], json!("edge"));
             assert_eq!(j.value()["t_ulps"], json!(0));
@@ -1297,12 +1302,12 @@ mod tests {
     fn a_claim_of_a_farther_or_a_missed_triangle_is_a_wrong_prim() {
         let farther = closest(THROUGH_EDGE, r#"{"hit": true, "prim": 2, "t": 2}"#, "");
         assert_eq!(
-            verdict_of(&farther),
+            verdict_from_counts(&farther),
             ("wrong_prim".into(), json!("farther"), Value::Null)
         );
         let missed = closest(THROUGH_EDGE, r#"{"hit": true, "prim": 3}"#, "");
         assert_eq!(
-            verdict_of(&missed),
+            verdict_from_counts(&missed),
             ("wrong_prim".into(), json!("missed"), Value::Null)
         );
         let out_of_range = closest(THROUGH_EDGE, r#"{"hit": true, "prim": 4}"#, "");
@@ -1320,7 +1325,7 @@ mod tests {
     fn a_missed_closest_hit_is_a_crack_inside_the_surface_and_a_graze_at_its_rim() {
         let crack = closest(THROUGH_EDGE, r#"{"hit": false}"#, "");
         assert_eq!(
-            verdict_of(&crack),
+            verdict_from_counts(&crack),
             ("false_miss".into(), Value::Null, json!("crack"))
         );
         // Along the square's outer edge x = 0 (and past triangle 2's rim
@@ -1331,7 +1336,7 @@ mod tests {
             "",
         );
         assert_eq!(
-            verdict_of(&rim),
+            verdict_from_counts(&rim),
             ("false_miss".into(), Value::Null, json!("graze"))
         );
         let miss = closest(
@@ -1339,13 +1344,13 @@ mod tests {
             r#"{"hit": true, "prim": 0}"#,
             "",
         );
-        assert_eq!(verdict_of(&miss).0, "false_hit");
+        assert_eq!(verdict_from_counts(&miss).0, "false_hit");
         let right_miss = closest(
             r#"{"origin": [3, 3, -1], "dir": [0, 0, 1]}"#,
             r#"{"hit": false}"#,
             "",
         );
-        assert_eq!(verdict_of(&right_miss).0, "correct");
+        assert_eq!(verdict_from_counts(&right_miss).0, "correct");
     }
 
     #[test]
@@ -1355,19 +1360,19 @@ mod tests {
         let down = r#"{"origin": [0.25, 0.25, 3], "dir": [0, 0, -1]}"#;
         let j = closest(down, r#"{"hit": true, "prim": 2}"#, r#", "cull": "back""#);
         // Triangle 2 (z = 1) is hit first, on its front face.
-        assert_eq!(verdict_of(&j).0, "correct", "{:?}", j.row);
+        assert_eq!(verdict_from_counts(&j).0, "correct", "{:?}", j.row);
         // From below every face is seen from the back: culled, nothing is hit.
         let up = closest(
             THROUGH_EDGE,
             r#"{"hit": true, "prim": 0}"#,
             r#", "cull": "back""#,
         );
-        assert_eq!(verdict_of(&up).0, "false_hit");
+        assert_eq!(verdict_from_counts(&up).0, "false_hit");
         // Origin on the square: closed, the hit is at t = 0; open, the next
         // triangle up (t = 1) is the closest.
         let on = r#"{"origin": [0.25, 0.25, 0], "dir": [0, 0, 1]}"#;
         let closed = closest(on, r#"{"hit": true, "prim": 0, "t": 0}"#, "");
-        assert_eq!(verdict_of(&closed).0, "correct");
+        assert_eq!(verdict_from_counts(&closed).0, "correct");
         assert_eq!(closed.value()["exact"]["t"], json!("0/1"));
         let open = closest(
             on,
@@ -1375,7 +1380,7 @@ mod tests {
             r#", "tmin_open": true"#,
         );
         assert_eq!(
-            verdict_of(&open),
+            verdict_from_counts(&open),
             ("wrong_prim".into(), json!("missed"), Value::Null)
         );
         let open_right = closest(
@@ -1383,7 +1388,7 @@ mod tests {
             r#"{"hit": true, "prim": 2, "t": 1}"#,
             r#", "tmin_open": true"#,
         );
-        assert_eq!(verdict_of(&open_right).0, "correct");
+        assert_eq!(verdict_from_counts(&open_right).0, "correct");
     }
 
     #[test]

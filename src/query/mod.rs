@@ -2,10 +2,27 @@
 //! exact rational arithmetic, with the statement of what it decides in the
 //! module doc.
 //!
-//! Each module exposes typed functions (`slab::exact`, `slab::textbook`, …)
+//! Each module exposes typed functions (`slab::reference`, `slab::textbook`, …)
 //! returning rich records, plus a [`Test`] implementation that reduces them
 //! to the common [`ExactVerdict`] / [`Answer`] the harness, the fuzz
 //! targets and `check` compare.
+//!
+//! # Names
+//!
+//! * `reference…`: the statement in `rug` rationals, the oracle (with
+//!   `exact_naive`, an independent second statement, where a test has one).
+//!   [`Test::reference`] is it.
+//! * `robust…`: the exact answer at near-f32 speed, an f64 filter with an
+//!   integer exact stage behind it; `robust_exact` is that stage alone.
+//!   [`Test::robust`] is it in f32, and [`Test::exact`] its verdict with
+//!   `t` as a fraction (what `check` and `judge` compare claims with).
+//! * the forms under study (`textbook`, `fast`, `pbrt`, …), each with its
+//!   `…_certified` error bound.
+//! * `…_of<F>` (a function with a precision parameter): the same function
+//!   generic over the precision `F`.
+//! * `Coords`: the f64 coordinates a robust form reads (every f32 and f64
+//!   input converts exactly); [`crate::Query`] is a case's input, of any
+//!   test.
 
 pub mod barycentric;
 pub mod closest_hit;

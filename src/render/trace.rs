@@ -459,19 +459,19 @@ impl<'w> Tracer<'w> {
         let shape = self.world.prims[prim as usize].shape;
         let ray = self.local_ray(prim, ray)?;
         match shape {
-            Shape::Sphere(s) => sphere::exact(&sphere::Input {
+            Shape::Sphere(s) => sphere::reference(&sphere::Input {
                 ray,
                 interval,
                 sphere: s,
             })
             .map(|h| h.t),
-            Shape::Plane(p) => plane::exact(&plane::Input {
+            Shape::Plane(p) => plane::reference(&plane::Input {
                 ray,
                 interval,
                 plane: p,
             })
             .map(Surd::rational),
-            Shape::Triangle(triangle) => barycentric::exact(&TriangleInput {
+            Shape::Triangle(triangle) => barycentric::reference(&TriangleInput {
                 ray,
                 interval,
                 triangle,
@@ -486,7 +486,7 @@ impl<'w> Tracer<'w> {
                 let v = ray_polygon::exact_verdict(&input);
                 v.t.filter(|_| v.hit).map(|t| Surd::rational(t.to_rug()))
             }
-            Shape::Box(aabb) => slab::exact(&slab::Input {
+            Shape::Box(aabb) => slab::reference(&slab::Input {
                 ray,
                 interval,
                 aabb,
@@ -533,7 +533,7 @@ impl<'w> Tracer<'w> {
             let enter = if exact_nodes {
                 self.stats.bvh_exact_nodes += 1;
                 match Interval::new(tmin, *bound) {
-                    Ok(interval) => slab::exact(&slab::Input {
+                    Ok(interval) => slab::reference(&slab::Input {
                         ray: *ray,
                         interval,
                         aabb: node.bounds,

@@ -914,7 +914,7 @@ mod tests {
                 interval,
                 aabb,
             };
-            if slab::exact(&input).is_some() && bvh.padded_ok(&ray) {
+            if slab::reference(&input).is_some() && bvh.padded_ok(&ray) {
                 let fast = slab::FastRay::new(&ray, &interval);
                 assert!(
                     slab::fast(&fast, &bvh.padding(&aabb)).is_some(),

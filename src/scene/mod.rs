@@ -59,7 +59,7 @@ pub mod mesh;
 use crate::arith::real::v3_f64;
 use crate::arith::{Fraction, Real};
 use crate::geom::{IntervalOf, RayOf};
-use crate::query::triangle::{self, Query as TriangleQuery};
+use crate::query::triangle::{self, Coords as TriangleCoords};
 use crate::query::{Conventions, Cull, Location, RobustOf};
 use bvh::{BvhOf, ConservativeRay};
 use mesh::MeshOf;
@@ -111,7 +111,7 @@ pub struct Work {
 struct Candidate {
     prim: u32,
     robust: RobustOf<f64>,
-    query: TriangleQuery,
+    query: TriangleCoords,
     fraction: Option<Fraction>,
 }
 
@@ -125,24 +125,24 @@ impl Candidate {
 }
 
 /// The exact `t` of a triangle the exact verdict hits.
-fn exact_t(q: &TriangleQuery) -> Fraction {
+fn exact_t(q: &TriangleCoords) -> Fraction {
     triangle::robust_with_fraction::<f64>(q)
         .and_then(|(_, t)| t)
         .unwrap_or_else(|| fallback_t(q))
 }
 
 #[cfg(feature = "rug")]
-fn fallback_t(q: &TriangleQuery) -> Fraction {
+fn fallback_t(q: &TriangleCoords) -> Fraction {
     reference_triangle(q).t.expect("a hit has a t")
 }
 
 #[cfg(not(feature = "rug"))]
-fn fallback_t(_: &TriangleQuery) -> Fraction {
+fn fallback_t(_: &TriangleCoords) -> Fraction {
     panic!("f64 inputs beyond the exact stage's widths need the rug feature")
 }
 
 /// The exact decision of one triangle under the conventions.
-fn decide(q: &TriangleQuery, c: &Conventions) -> Option<(RobustOf<f64>, Option<Fraction>)> {
+fn decide(q: &TriangleCoords, c: &Conventions) -> Option<(RobustOf<f64>, Option<Fraction>)> {
     let r = triangle::robust::<f64>(q).unwrap_or_else(|| fallback_robust(q));
     if !r.hit {
         return None;
@@ -159,18 +159,18 @@ fn decide(q: &TriangleQuery, c: &Conventions) -> Option<(RobustOf<f64>, Option<F
 }
 
 #[cfg(feature = "rug")]
-fn fallback_robust(q: &TriangleQuery) -> RobustOf<f64> {
+fn fallback_robust(q: &TriangleCoords) -> RobustOf<f64> {
     reference_triangle(q).rounded::<f64>()
 }
 
 #[cfg(not(feature = "rug"))]
-fn fallback_robust(_: &TriangleQuery) -> RobustOf<f64> {
+fn fallback_robust(_: &TriangleCoords) -> RobustOf<f64> {
     panic!("f64 inputs beyond the exact stage's widths need the rug feature")
 }
 
 /// The rug reference of one triangle query (Cramer's rule over rationals).
 #[cfg(feature = "rug")]
-fn reference_triangle(q: &TriangleQuery) -> crate::query::ExactVerdict {
+fn reference_triangle(q: &TriangleCoords) -> crate::query::ExactVerdict {
     use glam::DVec3;
     let input = crate::query::TriangleInputOf::<f64> {
         ray: RayOf::new(DVec3::from(q.origin), DVec3::from(q.dir)).expect("a valid ray"),
@@ -275,8 +275,8 @@ impl<F: Real> SceneOf<F> {
         tmin: f64,
         tmax: f64,
         cull: Cull,
-    ) -> TriangleQuery {
-        TriangleQuery {
+    ) -> TriangleCoords {
+        TriangleCoords {
             origin,
             dir,
             vertices: tri.map(v3_f64::<F>),

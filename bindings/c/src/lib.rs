@@ -433,7 +433,7 @@ unsafe fn decide_slab<F: Real>(
         interval,
         aabb: AabbOf::new(lo, hi).map_err(invalid)?,
     };
-    Ok(slab::robust_query::<F>(&slab::Query::of(&input))
+    Ok(slab::robust_query::<F>(&slab::Coords::of(&input))
         .unwrap_or_else(|| slab::exact_verdict_of(&input).rounded::<F>()))
 }
 
@@ -448,7 +448,7 @@ fn front(f: Option<bool>) -> i8 {
 /// The verdict of a claimed hit against the exact one, and the `t`
 /// distance where both hit and a `t` is claimed (`rayproof judge`'s rule:
 /// a wrong `t` alone is no wrong verdict).
-fn verdict_of<F: Real>(
+fn verdict_from_counts<F: Real>(
     claim_hit: bool,
     claim_t: F,
     exact: &RobustOf<F>,
@@ -523,7 +523,7 @@ macro_rules! judgement {
     ($ty:ident, $exact:ident, $f:ty) => {
         impl $ty {
             fn of(r: &RobustOf<$f>, claim_hit: bool, claim_t: $f, tolerance: u64) -> Self {
-                let (verdict, ulps) = verdict_of(claim_hit, claim_t, r);
+                let (verdict, ulps) = verdict_from_counts(claim_hit, claim_t, r);
                 $ty {
                     status: RayproofStatus::Ok,
                     verdict,

@@ -189,7 +189,7 @@ fn det(u: &ZVec3, v: &ZVec3, w: &ZVec3) -> Integer {
 /// are integers: the four determinants are integers (scaled by `2^-3e`,
 /// which cancels in each quotient), and only the quotients are rationals.
 #[cfg(feature = "rug")]
-pub fn exact_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
+pub fn reference_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
     let [a, b, c] = input
         .triangle
         .vertices()
@@ -249,8 +249,8 @@ pub fn location(beta: &Rational, gamma: &Rational) -> Option<Location> {
 
 /// The exact test (the rug reference): the hit, or `None` for a miss.
 #[cfg(feature = "rug")]
-pub fn exact<F: Real>(input: &TriangleInputOf<F>) -> Option<ExactHit> {
-    decide(exact_solve(input), input)
+pub fn reference<F: Real>(input: &TriangleInputOf<F>) -> Option<ExactHit> {
+    decide(reference_solve(input), input)
 }
 
 #[cfg(feature = "rug")]
@@ -867,7 +867,7 @@ pub fn watertight_certified(input: &TriangleInput) -> bool {
 /// is a miss located nowhere.
 #[cfg(feature = "rug")]
 pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
-    reference_from(exact_solve(input), input, cull)
+    reference_from(reference_solve(input), input, cull)
 }
 
 /// [`reference_of`] from the solved system (for callers that also need

@@ -121,7 +121,7 @@ pub struct ExactCounts {
 /// under the tie rule `tie` (the rug reference), over rationals or, for
 /// dyadic inputs over a common denominator, integers.
 #[cfg(feature = "rug")]
-pub fn exact_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> ExactCounts {
+pub fn reference_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> ExactCounts {
     let n = vertices.len();
     let right_up = tie == Tie::RightUp;
     let mut counts = Counts {
@@ -172,7 +172,7 @@ pub fn exact_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> Exa
 /// explicit rationals `δ` and `ε` small enough that no vertex height lies
 /// between `p.y` and `p'.y` and no intersection moves across `p'.x`,
 /// decided with strict comparisons only (nothing is tied at `p'`). The
-/// symbolic rules of [`exact_counts`] claim to be exactly this
+/// symbolic rules of [`reference_counts`] claim to be exactly this
 /// perturbation, so the two must agree everywhere, on the boundary too.
 /// Returns `None` if a tie appears at `p'` anyway (which would mean `δ`,
 /// `ε` were chosen too large).
@@ -634,14 +634,14 @@ pub fn pnpoly_certified(input: &PointInput) -> bool {
 
 /// Exact crossing counts for a point query (the rug reference, default tie rule).
 #[cfg(feature = "rug")]
-pub fn exact(input: &PointInput) -> Counts {
-    exact_full(input, Tie::LeftDown).counts
+pub fn reference(input: &PointInput) -> Counts {
+    reference_full(input, Tie::LeftDown).counts
 }
 
 /// Exact crossing counts plus the boundary facts (the rug reference), in
 /// integers over the coordinates' common power-of-two denominator.
 #[cfg(feature = "rug")]
-pub fn exact_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
+pub fn reference_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
     let v = input.polygon().vertices();
     let mut values = Vec::with_capacity(2 * v.len() + 2);
     values.extend(crate::arith::real::v2_f64::<F>(input.point()));
@@ -654,7 +654,7 @@ pub fn exact_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
         .chunks(2)
         .map(|c| [c[0].clone(), c[1].clone()])
         .collect();
-    exact_counts(&p, &vertices, tie)
+    reference_counts(&p, &vertices, tie)
 }
 
 /// The textbook f32 crossing count.
@@ -714,7 +714,7 @@ fn parity(c: Counts) -> Answer {
 
 /// The verdict of crossing counts (`winding`: by the nonzero rule,
 /// reporting the winding number; else by parity, reporting the count).
-pub fn verdict_of(e: &ExactCounts, winding: bool) -> super::Robust {
+pub fn verdict_from_counts(e: &ExactCounts, winding: bool) -> super::Robust {
     let hit = if winding {
         e.counts.winding != 0
     } else {
@@ -732,7 +732,7 @@ pub fn verdict_of(e: &ExactCounts, winding: bool) -> super::Robust {
 /// The robust form: the exact crossing count and location, by
 /// [`robust_counts`] under the default tie rule.
 pub fn robust(input: &PointInput) -> super::Robust {
-    verdict_of(&robust_of(input, Tie::LeftDown), false)
+    verdict_from_counts(&robust_of(input, Tie::LeftDown), false)
 }
 
 impl Test for Crossing {
@@ -764,17 +764,25 @@ impl Test for Crossing {
         i.with_probe(p)
     }
     fn exact<F: Real>(input: &PointInputOf<F>, c: &Conventions) -> ExactVerdict {
-        ExactVerdict::from_robust(&verdict_of(&robust_of(input, c.tie), false), None, None)
+        ExactVerdict::from_robust(
+            &verdict_from_counts(&robust_of(input, c.tie), false),
+            None,
+            None,
+        )
     }
     fn robust(input: &PointInput, c: &Conventions) -> super::Robust {
-        verdict_of(&robust_of(input, c.tie), false)
+        verdict_from_counts(&robust_of(input, c.tie), false)
     }
     fn robust64(input: &PointInput, c: &Conventions) -> super::RobustOf<f64> {
         super::without_t(&Self::robust(input, c))
     }
     #[cfg(feature = "rug")]
     fn reference<F: Real>(input: &PointInputOf<F>, c: &Conventions) -> ExactVerdict {
-        ExactVerdict::from_robust(&verdict_of(&exact_full(input, c.tie), false), None, None)
+        ExactVerdict::from_robust(
+            &verdict_from_counts(&reference_full(input, c.tie), false),
+            None,
+            None,
+        )
     }
     fn forms() -> &'static [Form<PointInput>] {
         const FORMS: &[Form<PointInput>] = &[
@@ -842,7 +850,7 @@ pub(crate) const AROUND: &[(&str, &str)] = &[("edge", "on_edge"), ("vertex", "on
 #[cfg(feature = "rug")]
 pub(crate) fn oracle_checks(i: &PointInput, simple: bool) -> Vec<String> {
     let mut problems = Vec::new();
-    let e = exact_full(i, Tie::LeftDown);
+    let e = reference_full(i, Tie::LeftDown);
     let c = e.counts;
     if c.crossings % 2 != c.winding.rem_euclid(2) as u64 {
         problems.push(format!(
@@ -858,7 +866,7 @@ pub(crate) fn oracle_checks(i: &PointInput, simple: bool) -> Vec<String> {
         .map(|&v| crate::exact::q2(v))
         .collect();
     for tie in [Tie::LeftDown, Tie::RightUp] {
-        let rules = exact_counts(&p, &v, tie).counts;
+        let rules = reference_counts(&p, &v, tie).counts;
         let perturbed = perturbed_counts(&p, &v, tie);
         if perturbed != Some(rules) {
             problems.push(format!(
@@ -883,7 +891,7 @@ pub(crate) fn oracle_checks(i: &PointInput, simple: bool) -> Vec<String> {
         let transposed = polygon
             .and_then(|p| PointInput::new(swap(i.point()), p))
             .expect("swapping keeps the input valid");
-        let t = exact(&transposed);
+        let t = reference(&transposed);
         if t.winding != -c.winding || t.crossings % 2 != c.crossings % 2 {
             problems.push(format!(
                 "ray towards +x gives winding {} ({} crossings), towards +y {} ({})",

@@ -280,7 +280,7 @@ pub fn robust(input: &Input) -> Option<f32> {
 /// The exact plane parameter `t` by rug, or `Err(Location::Parallel)` when
 /// `n · D = 0`. The interval is not checked.
 #[cfg(feature = "rug")]
-pub fn exact_t<F: Real>(ray: &RayOf<F>, plane: &PlaneOf<F>) -> Result<rug::Rational, Location> {
+pub fn reference_t<F: Real>(ray: &RayOf<F>, plane: &PlaneOf<F>) -> Result<rug::Rational, Location> {
     use crate::exact::{dot3, q3_of, q64};
     let n = q3_of::<F>(plane.normal());
     let denom = dot3(&n, &q3_of::<F>(ray.dir()));
@@ -293,8 +293,8 @@ pub fn exact_t<F: Real>(ray: &RayOf<F>, plane: &PlaneOf<F>) -> Result<rug::Ratio
 /// The rug reference test of an f32 input: `Some(t)` on a hit (closed
 /// interval).
 #[cfg(feature = "rug")]
-pub fn exact(input: &Input) -> Option<rug::Rational> {
-    let t = exact_t(&input.ray, &input.plane).ok()?;
+pub fn reference(input: &Input) -> Option<rug::Rational> {
+    let t = reference_t(&input.ray, &input.plane).ok()?;
     let (tmin, tmax) = crate::exact::interval_of(&input.interval);
     super::in_interval(&t, &tmin, &tmax).then_some(t)
 }
@@ -303,7 +303,7 @@ pub fn exact(input: &Input) -> Option<rug::Rational> {
 /// `interior`, or a miss located `parallel` when `n · D = 0`.
 #[cfg(feature = "rug")]
 pub fn reference_verdict<F: Real>(input: &InputOf<F>) -> ExactVerdict {
-    match exact_t(&input.ray, &input.plane) {
+    match reference_t(&input.ray, &input.plane) {
         Err(parallel) => ExactVerdict {
             location: Some(parallel),
             ..ExactVerdict::miss()
@@ -537,7 +537,7 @@ fn margin(i: &Input) -> f64 {
     } else {
         den.to_f64().abs() / perm / ROUNDING
     };
-    if let Ok(t) = exact_t(&i.ray, &i.plane) {
+    if let Ok(t) = reference_t(&i.ray, &i.plane) {
         let (tmin, tmax) = crate::exact::interval_of(&i.interval);
         for end in std::iter::once(&tmin).chain(tmax.as_ref()) {
             let gap = rug::Rational::from(&t - end).to_f64().abs();

@@ -66,7 +66,7 @@ pub struct ExactSides {
 
 /// The three exact side products (the rug reference).
 #[cfg(feature = "rug")]
-pub fn exact_sides<F: Real>(input: &TriangleInputOf<F>) -> ExactSides {
+pub fn reference_sides<F: Real>(input: &TriangleInputOf<F>) -> ExactSides {
     let v = input.triangle.vertices().map(q3_of::<F>);
     let o = q3_of::<F>(input.ray.origin());
     let d = q3_of::<F>(input.ray.dir());
@@ -91,7 +91,7 @@ fn signs_hit(signs: [Ordering; 3]) -> bool {
 /// (`s₀ + s₁ + s₂ = n · D > 0`) is a miss located nowhere.
 #[cfg(feature = "rug")]
 pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
-    let sides = exact_sides(input);
+    let sides = reference_sides(input);
     let mut verdict = ExactVerdict::miss();
     let sum = Rational::from(&sides.s[0] + &sides.s[1]) + &sides.s[2];
     if sides.degenerate {

@@ -6,7 +6,10 @@ use crate::query::ray_polygon;
 
 /// The margin of a ray–polygon input.
 pub(crate) fn ray_polygon_margin(i: &ray_polygon::Input) -> f64 {
-    ray_polygon_margin_of(&ray_polygon::exact_plane(i, crate::query::Cull::None), i)
+    ray_polygon_margin_of(
+        &ray_polygon::reference_plane(i, crate::query::Cull::None),
+        i,
+    )
 }
 
 fn ray_polygon_margin_of(
@@ -35,7 +38,7 @@ pub(crate) fn ray_polygon_reference_and_margin(
     i: &ray_polygon::Input,
     on_boundary: bool,
 ) -> (crate::query::Robust, f64) {
-    let plane = ray_polygon::exact_plane(i, crate::query::Cull::None);
+    let plane = ray_polygon::reference_plane(i, crate::query::Cull::None);
     let m = if on_boundary {
         0.0
     } else {

@@ -142,7 +142,10 @@ pub struct PlaneMiss {
 
 /// Ray–plane intersection and projection, exactly (the rug reference).
 #[cfg(feature = "rug")]
-pub fn exact_plane<F: Real>(input: &InputOf<F>, cull: Cull) -> Result<ExactPlaneHit, PlaneMiss> {
+pub fn reference_plane<F: Real>(
+    input: &InputOf<F>,
+    cull: Cull,
+) -> Result<ExactPlaneHit, PlaneMiss> {
     let v: Vec<QVec3> = input
         .polygon
         .vertices()
@@ -197,7 +200,7 @@ pub fn exact_plane<F: Real>(input: &InputOf<F>, cull: Cull) -> Result<ExactPlane
 /// The rug reference's verdict under the given conventions.
 #[cfg(feature = "rug")]
 pub fn reference_of<F: Real>(input: &InputOf<F>, conventions: &super::Conventions) -> ExactVerdict {
-    reference_from(exact_plane(input, conventions.cull), input, conventions)
+    reference_from(reference_plane(input, conventions.cull), input, conventions)
 }
 
 /// [`reference_of`] from the plane step's result (for callers that also
@@ -217,7 +220,7 @@ pub fn reference_from<F: Real>(
             return verdict;
         }
     };
-    let e = crossing::exact_counts(&plane.point2, &plane.polygon2, conventions.tie);
+    let e = crossing::reference_counts(&plane.point2, &plane.polygon2, conventions.tie);
     let inside = input.rule.inside(&e.counts);
     verdict.front_face = Some(plane.front);
     verdict.location = if e.at_vertex {
@@ -393,7 +396,7 @@ pub fn textbook_certified(input: &Input) -> bool {
 /// the polygon as its vertex count and an accessor, so that no copy of it
 /// is made.
 #[derive(Clone, Copy)]
-pub struct Query<V: Fn(usize) -> [f64; 3]> {
+pub struct Coords<V: Fn(usize) -> [f64; 3]> {
     /// `R`.
     pub origin: [f64; 3],
     /// `D`.
@@ -416,7 +419,7 @@ pub struct Query<V: Fn(usize) -> [f64; 3]> {
 type Decided<P> = (RobustOf<P>, Option<Fraction>);
 
 /// The verdict of a decided plane hit and 2D count: shared by both stages.
-fn verdict_of<P: Real>(
+fn verdict_from_counts<P: Real>(
     rule: Rule,
     e: &crossing::ExactCounts,
     flipped: bool,
@@ -447,7 +450,7 @@ fn verdict_of<P: Real>(
 
 /// The f64 filter (module doc: the same enclosures as the f32
 /// certificate, in f64). `None` when some decision is left to the exact stage.
-fn filter<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Query<V>) -> Option<RobustOf<P>> {
+fn filter<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Coords<V>) -> Option<RobustOf<P>> {
     use crate::arith::filter::{SLACK, TINY, U64, gamma64 as g64, sign};
     use crate::arith::vec::{cross, dot, sub};
     let m = q.n;
@@ -543,13 +546,17 @@ fn filter<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Query<V>) -> Option<RobustOf<P>
     if q.rule.inside(&e.counts) && known_t.is_none() {
         return None;
     }
-    Some(verdict_of(q.rule, &e, nrm[axis] < 0.0, front, || {
-        known_t.expect("checked above")
-    }))
+    Some(verdict_from_counts(
+        q.rule,
+        &e,
+        nrm[axis] < 0.0,
+        front,
+        || known_t.expect("checked above"),
+    ))
 }
 
 fn exact_run<N: Int, P: Real, V: Fn(usize) -> [f64; 3]>(
-    q: &Query<V>,
+    q: &Coords<V>,
     s: &Scale,
     fraction: bool,
 ) -> Decided<P> {
@@ -637,7 +644,7 @@ fn exact_run<N: Int, P: Real, V: Fn(usize) -> [f64; 3]>(
     };
     let e =
         crossing::count_with(m, q.conventions.tie, side_y, side_x, orient).expect("exact oracles");
-    let r = verdict_of(q.rule, &e, nrm[axis].signum() < 0, front, || {
+    let r = verdict_from_counts(q.rule, &e, nrm[axis].signum() < 0, front, || {
         ratio_round::<N, P>(num, den)
     });
     let f = (fraction && r.hit).then(|| Fraction::from_ints(num, den));
@@ -645,7 +652,7 @@ fn exact_run<N: Int, P: Real, V: Fn(usize) -> [f64; 3]>(
 }
 
 fn exact_stage<P: Real, V: Fn(usize) -> [f64; 3]>(
-    q: &Query<V>,
+    q: &Coords<V>,
     fraction: bool,
 ) -> Option<Decided<P>> {
     let s = Scale::of(
@@ -678,14 +685,14 @@ fn exact_stage<P: Real, V: Fn(usize) -> [f64; 3]>(
 /// that can underflow (the quotient `t̂` included), so a hit at a `t`
 /// that rounds to 0 or to a subnormal is decided by the exact stage,
 /// which compares and rounds the exact ratio.
-pub fn robust_query<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Query<V>) -> Option<RobustOf<P>> {
+pub fn robust_query<P: Real, V: Fn(usize) -> [f64; 3]>(q: &Coords<V>) -> Option<RobustOf<P>> {
     filter::<P, V>(q).or_else(|| exact_stage::<P, V>(q, false).map(|x| x.0))
 }
 
 /// The exact stage alone (no filter), with the exact `t` of a hit as a
 /// fraction when `fraction`.
 pub fn robust_exact<P: Real, V: Fn(usize) -> [f64; 3]>(
-    q: &Query<V>,
+    q: &Coords<V>,
     fraction: bool,
 ) -> Option<Decided<P>> {
     exact_stage::<P, V>(q, fraction)
@@ -695,10 +702,10 @@ pub fn robust_exact<P: Real, V: Fn(usize) -> [f64; 3]>(
 pub fn query_of<F: Real>(
     input: &InputOf<F>,
     conventions: super::Conventions,
-) -> Query<impl Fn(usize) -> [f64; 3] + '_> {
+) -> Coords<impl Fn(usize) -> [f64; 3] + '_> {
     use crate::arith::real::v3_f64;
     let v = input.polygon.vertices();
-    Query {
+    Coords {
         origin: v3_f64::<F>(input.ray.origin()),
         dir: v3_f64::<F>(input.ray.dir()),
         n: v.len(),
@@ -846,8 +853,8 @@ fn oracle_checks(i: &Input, exact: &ExactVerdict) -> Vec<String> {
     use crate::harness::campaign::describe_exact;
     use crate::query::Tie;
     let mut problems = Vec::new();
-    if let Ok(plane) = exact_plane(i, Cull::None) {
-        let c = crossing::exact_counts(&plane.point2, &plane.polygon2, Tie::LeftDown).counts;
+    if let Ok(plane) = reference_plane(i, Cull::None) {
+        let c = crossing::reference_counts(&plane.point2, &plane.polygon2, Tie::LeftDown).counts;
         let perturbed = crossing::perturbed_counts(&plane.point2, &plane.polygon2, Tie::LeftDown);
         if perturbed != Some(c) {
             problems.push(format!(

@@ -15,7 +15,7 @@
 //!
 //! # The forms
 //!
-//! * [`exact`]: the slab algorithm over rationals, the reference.
+//! * [`reference()`]: the slab algorithm over rationals, the reference.
 //! * [`exact_naive`]: an independent oracle (slide 18): intersect the six
 //!   face planes, keep the points that lie in the box, and take the smallest
 //!   and largest parameter; the two exact forms must agree everywhere.
@@ -176,8 +176,8 @@ mod walk;
 
 pub use forms::*;
 #[cfg(feature = "rug")]
-pub use reference::{exact, exact_naive};
-pub use robust::{Query, exact_verdict_of, robust, robust_exact, robust_query};
+pub use reference::{exact_naive, reference};
+pub use robust::{Coords, exact_verdict_of, robust, robust_exact, robust_query};
 
 /// Decides [`Input`] exactly and with the textbook and fast f32 forms.
 pub struct Slab;
@@ -262,14 +262,14 @@ impl Test for Slab {
     }
     fn robust64(input: &Input, c: &super::Conventions) -> RobustOf<f64> {
         open_slab_robust(
-            robust_query::<f64>(&Query::of(input)).expect("always decided"),
+            robust_query::<f64>(&Coords::of(input)).expect("always decided"),
             input,
             c,
         )
     }
     #[cfg(feature = "rug")]
     fn reference<F: Real>(input: &InputOf<F>, c: &super::Conventions) -> ExactVerdict {
-        open_slab(exact_verdict(exact(input)), input.interval.tmin(), c)
+        open_slab(exact_verdict(reference(input)), input.interval.tmin(), c)
     }
     fn forms() -> &'static [Form<Input>] {
         const FORMS: &[Form<Input>] = &[
@@ -315,7 +315,7 @@ impl Test for Slab {
     }
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &Input, _: &ExactVerdict, _: bool) -> Vec<String> {
-        let (a, b) = (exact(i), exact_naive(i));
+        let (a, b) = (reference(i), exact_naive(i));
         if a != b {
             vec![format!("exact slab {a:?} != exact naive slab {b:?}")]
         } else {
@@ -450,7 +450,7 @@ mod tests {
         // x's slab ends at t = 1, y's begins at t = 1 + 2^-22: the ray
         // passes 2^-22 outside the edge x = y = 1 (every value exact).
         let i = input([0.0, 2.0 + 2f32.powi(-22), 0.5], [1.0, -1.0, 0.0]);
-        assert_eq!(exact(&i), None);
+        assert_eq!(reference(&i), None);
         assert_eq!(textbook(&i), None);
         // tFar = 1 · (1 + 3·2^-23) reaches the entry: pbrt hits.
         assert_eq!(
@@ -485,11 +485,11 @@ mod tests {
         // on the x axis, where the final test fails (a false miss).
         for d in [0.0, -0.0] {
             let on_y_face = input([0.5, 0.0, -1.0], [0.0, d, 1.0]);
-            assert!(exact(&on_y_face).is_some());
+            assert!(reference(&on_y_face).is_some());
             assert!(williams_query(&on_y_face).is_some(), "y face, dy = {d}");
             assert!(williams_certified(&on_y_face));
             let on_x_face = input([0.0, 0.5, -1.0], [d, 0.0, 1.0]);
-            assert!(exact(&on_x_face).is_some());
+            assert!(reference(&on_x_face).is_some());
             assert_eq!(williams_query(&on_x_face), None, "x face, dx = {d}");
             assert!(!williams_certified(&on_x_face));
         }
@@ -501,12 +501,12 @@ mod tests {
         // The box's exit is t = 0 = tmin: the closed statement hits (at the
         // far face), the paper's `tmax > t0` does not.
         let i = input([1.0, 0.5, 0.5], [1.0, 0.0, 0.0]);
-        assert!(exact(&i).is_some());
+        assert!(reference(&i).is_some());
         assert_eq!(williams_query(&i), None);
         // The entry is t = 1 = tmax: `tmin < t1` fails.
         let mut i = input([-1.0, 0.5, 0.5], [1.0, 0.0, 0.0]);
         i.interval = Interval::new(0.0, 1.0).unwrap();
-        assert!(exact(&i).is_some());
+        assert!(reference(&i).is_some());
         assert_eq!(williams_query(&i), None);
         assert!(!williams_certified(&i));
         // pbrt's closed comparisons hit both.
@@ -527,7 +527,7 @@ mod tests {
             ([0.5, 1.0, -1.0], -0.0, false),
         ] {
             let i = input(o, [0.0, d, 1.0]);
-            assert!(exact(&i).is_some());
+            assert!(reference(&i).is_some());
             assert_eq!(pbrt(&i).is_some(), hit, "{o:?} {d}");
             assert_eq!(pbrt_certified(&i), hit, "{o:?} {d}");
         }
@@ -559,10 +559,10 @@ mod tests {
     #[test]
     fn an_f64_slab_end_through_a_subnormal_reciprocal_is_decided_exactly() {
         let i = through_a_subnormal_reciprocal();
-        let reference = exact_verdict(exact(&i));
+        let reference = exact_verdict(reference(&i));
         assert!(reference.hit, "{reference:?}");
         assert_eq!(exact_verdict_of(&i), reference);
-        let q = Query::of(&i);
+        let q = Coords::of(&i);
         let t = reference.t.as_ref().unwrap().round::<f64>();
         assert_eq!(t, 0.7645283469193437);
         for r in [

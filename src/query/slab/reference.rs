@@ -69,7 +69,7 @@ pub(crate) fn slabs<F: Real>(input: &InputOf<F>) -> Slabs {
 }
 
 /// The slab test in exact rational arithmetic (the rug reference).
-pub fn exact<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
+pub fn reference<F: Real>(input: &InputOf<F>) -> Option<ExactHit> {
     let s = slabs(input);
     let outside = |(below, above): &(Rational, Rational)| *below < 0 || *above > 0;
     if s.parallel.iter().flatten().any(outside) {

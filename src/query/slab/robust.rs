@@ -9,9 +9,10 @@ use crate::query::ExactVerdict;
 use crate::query::{Location, RobustOf};
 use std::cmp::Ordering;
 
-/// A slab query in f64 coordinates (f32 inputs convert exactly).
+/// The coordinates of a slab query in f64, as the robust form reads them
+/// (f32 inputs convert exactly).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Query {
+pub struct Coords {
     /// `R`.
     pub origin: [f64; 3],
     /// `D`.
@@ -26,11 +27,11 @@ pub struct Query {
     pub tmax: f64,
 }
 
-impl Query {
+impl Coords {
     /// The query of a slab input of any precision.
-    pub fn of<F: Real>(input: &InputOf<F>) -> Query {
+    pub fn of<F: Real>(input: &InputOf<F>) -> Coords {
         use crate::arith::real::v3_f64;
-        Query {
+        Coords {
             origin: v3_f64::<F>(input.ray.origin()),
             dir: v3_f64::<F>(input.ray.dir()),
             min: v3_f64::<F>(input.aabb.min()),
@@ -60,7 +61,7 @@ struct End {
     source: Source,
 }
 
-impl Query {
+impl Coords {
     /// The exact values `(X, R, D)` of a plane end.
     fn plane_values(&self, axis: u8, max: bool) -> (f64, f64, f64) {
         let k = usize::from(axis);
@@ -144,7 +145,7 @@ impl End {
     }
 
     /// The nearest float of precision `P` to the exact end.
-    fn round<P: Real>(&self, q: &Query) -> P {
+    fn round<P: Real>(&self, q: &Coords) -> P {
         match self.source {
             Source::Param => P::from_f64(self.t),
             Source::Plane { axis, max } => {
@@ -163,7 +164,7 @@ impl End {
     }
 
     /// The exact end as a fraction.
-    fn fraction(&self, q: &Query) -> Fraction {
+    fn fraction(&self, q: &Coords) -> Fraction {
         match self.source {
             Source::Param => Fraction::from_float(self.t),
             Source::Plane { axis, max } => with_exact(q.plane_values(axis, max), |r| r.fraction()),
@@ -176,7 +177,7 @@ impl End {
 /// ends by the sign of `(xa − oa) db − (xb − ob) da` (times the sign of
 /// `da db`) in integers over their common exponent (`2w + 4` bits).
 #[inline(always)]
-fn cmp(q: &Query, a: &End, b: &End) -> Ordering {
+fn cmp(q: &Coords, a: &End, b: &End) -> Ordering {
     if a.t + a.err < b.t - b.err {
         Ordering::Less
     } else if a.t - a.err > b.t + b.err {
@@ -188,7 +189,7 @@ fn cmp(q: &Query, a: &End, b: &End) -> Ordering {
 
 #[cold]
 #[inline(never)]
-fn cmp_exact(q: &Query, a: &End, b: &End) -> Ordering {
+fn cmp_exact(q: &Coords, a: &End, b: &End) -> Ordering {
     match (a.source, b.source) {
         (Source::Param, Source::Param) => a.t.partial_cmp(&b.t).expect("finite parameters"),
         (Source::Plane { axis, max }, Source::Param) => {
@@ -231,7 +232,7 @@ struct Decision {
 /// apart, else exactly); each axis' face ends and whether it is parallel
 /// are kept for the entry's location.
 struct Deciding<'q> {
-    q: &'q Query,
+    q: &'q Coords,
     forced: bool,
     ends: [(End, End); 3],
     parallel: [bool; 3],
@@ -287,7 +288,7 @@ impl Slabs for Deciding<'_> {
 /// where they are apart and exactly where they are not.
 /// `forced` skips the enclosures (the exact stage alone).
 #[inline(always)]
-fn decide(q: &Query, forced: bool) -> Option<Decision> {
+fn decide(q: &Coords, forced: bool) -> Option<Decision> {
     let mut s = Deciding {
         q,
         forced,
@@ -331,7 +332,7 @@ fn location_of(planes: usize) -> Location {
 type ExactResult<P> = (RobustOf<P>, Option<(Fraction, Fraction)>);
 
 #[inline(always)]
-fn run<P: Real>(q: &Query, forced: bool, fractions: bool) -> ExactResult<P> {
+fn run<P: Real>(q: &Coords, forced: bool, fractions: bool) -> ExactResult<P> {
     match decide(q, forced) {
         None => (RobustOf::default(), None),
         Some(d) => (
@@ -380,7 +381,7 @@ fn filter_err(t: f64) -> f64 {
 /// bound, which only f64 inputs reach: a subnormal reciprocal, or an end
 /// that overflowed (`1/d` is never NaN: `d` is finite and not zero).
 struct Filtering<'q> {
-    q: &'q Query,
+    q: &'q Coords,
     en: [Est; 3],
     ex: [Est; 3],
     on_parallel: usize,
@@ -445,7 +446,7 @@ impl Slabs for Filtering<'_> {
 /// and whether the entry is before the exit. Anything else goes to
 /// [`decide`], which compares exactly where it must.
 #[inline(always)]
-fn filter<P: Real>(q: &Query) -> Option<RobustOf<P>> {
+fn filter<P: Real>(q: &Coords) -> Option<RobustOf<P>> {
     let mut s = Filtering {
         q,
         en: [Est::known(f64::NEG_INFINITY); 3],
@@ -505,10 +506,10 @@ fn filter<P: Real>(q: &Query) -> Option<RobustOf<P>> {
 /// `P`: each comparison by the f64 filter where its enclosures decide,
 /// else exactly. Always `Some` (the signature matches the other tests').
 #[inline]
-pub fn robust_query<P: Real>(q: &Query) -> Option<RobustOf<P>> {
+pub fn robust_query<P: Real>(q: &Coords) -> Option<RobustOf<P>> {
     #[cold]
     #[inline(never)]
-    fn exact<P: Real>(q: &Query) -> RobustOf<P> {
+    fn exact<P: Real>(q: &Coords) -> RobustOf<P> {
         run::<P>(q, false, false).0
     }
     Some(filter::<P>(q).unwrap_or_else(|| exact::<P>(q)))
@@ -516,7 +517,7 @@ pub fn robust_query<P: Real>(q: &Query) -> Option<RobustOf<P>> {
 
 /// The exact stage alone (every comparison exact, no filter), with the
 /// exact `tnear`, `tfar` as fractions when `fractions`.
-pub fn robust_exact<P: Real>(q: &Query, fractions: bool) -> Option<ExactResult<P>> {
+pub fn robust_exact<P: Real>(q: &Coords, fractions: bool) -> Option<ExactResult<P>> {
     Some(run::<P>(q, true, fractions))
 }
 
@@ -540,13 +541,13 @@ pub fn robust_exact<P: Real>(q: &Query, fractions: bool) -> Option<ExactResult<P
 /// ```
 #[inline]
 pub fn robust(input: &Input) -> crate::query::Robust {
-    robust_query::<f32>(&Query::of(input)).expect("f32 inputs always fit the exact stage")
+    robust_query::<f32>(&Coords::of(input)).expect("f32 inputs always fit the exact stage")
 }
 
 /// The exact verdict of an input of any precision by the fast exact
 /// arithmetic, `t` and `t_exit` as fractions.
 pub fn exact_verdict_of<F: Real>(input: &InputOf<F>) -> ExactVerdict {
-    match run::<F>(&Query::of(input), false, true) {
+    match run::<F>(&Coords::of(input), false, true) {
         (r, Some((t, t_exit))) => ExactVerdict::from_robust(&r, Some(t), Some(t_exit)),
         (r, None) => ExactVerdict::from_robust(&r, None, None),
     }

@@ -11,7 +11,7 @@
 //! enclosure) and its exact stage (an enclosure that falls back to
 //! integers where it cannot decide). The slides' textbook form
 //! ([`super::textbook_of`]) keeps its own loop, branch for branch as the
-//! slides write it, and the rug reference ([`super::exact`]) and the naive
+//! slides write it, and the rug reference ([`super::reference()`]) and the naive
 //! oracle ([`super::exact_naive`]) keep theirs: they are the independent
 //! statements every instance here is checked against.
 
@@ -43,16 +43,17 @@ pub(crate) trait Slabs {
     fn earlier(&mut self, a: Self::End, b: Self::End) -> Self::End;
 }
 
+/// A walk's outcome: `Ok(None)` a parallel axis' miss, `Ok(Some((entry,
+/// exit)))` the narrowed interval, `Err` an instance's early answer.
+pub(crate) type Walked<S> =
+    Result<Option<(<S as Slabs>::End, <S as Slabs>::End)>, <S as Slabs>::Stop>;
+
 /// The slab algorithm: from the entry `near` and exit `far` of the
 /// parameter interval, narrowed axis by axis. `Ok(None)` when a parallel
 /// axis misses; else the entry and exit, which the caller compares (the
 /// forms differ there: closed, open, with a tolerance).
 #[inline(always)]
-pub(crate) fn walk<S: Slabs>(
-    s: &mut S,
-    near: S::End,
-    far: S::End,
-) -> Result<Option<(S::End, S::End)>, S::Stop> {
+pub(crate) fn walk<S: Slabs>(s: &mut S, near: S::End, far: S::End) -> Walked<S> {
     let (mut near, mut far) = (near, far);
     for i in 0..3 {
         match s.axis(i)? {

@@ -152,9 +152,10 @@ pub type Input = InputOf<f32>;
 
 // ------------------------------------------------------------ exact stage
 
-/// A sphere query in f64 coordinates (f32 inputs convert exactly).
+/// The coordinates of a sphere query in f64, as the robust form reads
+/// them (f32 inputs convert exactly).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Query {
+pub struct Coords {
     /// `R`.
     pub origin: [f64; 3],
     /// `D`.
@@ -169,11 +170,11 @@ pub struct Query {
     pub tmax: f64,
 }
 
-impl Query {
+impl Coords {
     /// The query of an input of any precision.
-    pub fn of<F: Real>(i: &InputOf<F>) -> Query {
+    pub fn of<F: Real>(i: &InputOf<F>) -> Coords {
         use crate::arith::real::v3_f64;
-        Query {
+        Coords {
             origin: v3_f64::<F>(i.ray.origin()),
             dir: v3_f64::<F>(i.ray.dir()),
             center: v3_f64::<F>(i.sphere.center()),
@@ -193,7 +194,7 @@ struct Ints {
 }
 
 impl Ints {
-    fn of(q: &Query) -> Ints {
+    fn of(q: &Coords) -> Ints {
         let (o, d, c) = (q.origin, q.dir, q.center);
         let values = [
             o[0], o[1], o[2], d[0], d[1], d[2], c[0], c[1], c[2], q.radius,
@@ -273,7 +274,7 @@ fn inside(lo: Ordering, hi: Option<Ordering>, open: bool) -> bool {
 }
 
 /// The decision on integers alone.
-fn decide_exact(q: &Query, s: &Ints, open: bool) -> Option<Decision> {
+fn decide_exact(q: &Coords, s: &Ints, open: bool) -> Option<Decision> {
     let sign = s.discriminant_sign();
     if sign < 0 {
         return None;
@@ -300,7 +301,7 @@ enum Filtered {
 
 /// The f64 filter (see the module doc); `None` when undecided.
 #[inline]
-fn filter(q: &Query, open: bool) -> Option<Filtered> {
+fn filter(q: &Coords, open: bool) -> Option<Filtered> {
     type E = Rounded<f64>;
     let o = E::exact3(q.origin);
     let d = E::exact3(q.dir);
@@ -345,7 +346,7 @@ fn filter(q: &Query, open: bool) -> Option<Filtered> {
 
 /// An f64 estimate of a root from the f64 inputs (only where the search
 /// starts).
-fn estimate(q: &Query, larger: bool) -> f64 {
+fn estimate(q: &Coords, larger: bool) -> f64 {
     let oc: [f64; 3] = std::array::from_fn(|k| q.origin[k] - q.center[k]);
     let dot = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
     root::estimate(
@@ -357,7 +358,7 @@ fn estimate(q: &Query, larger: bool) -> f64 {
 }
 
 /// The exact root rounded to `P`.
-fn round_exact<P: Real>(q: &Query, s: &Ints, larger: bool) -> P {
+fn round_exact<P: Real>(q: &Coords, s: &Ints, larger: bool) -> P {
     round_root::<P>(|x| s.cmp(larger, x), estimate(q, larger))
 }
 
@@ -371,7 +372,7 @@ fn location(tangent: bool) -> Location {
 
 /// The robust verdict of a query, `t` correctly rounded to `P`, under an
 /// open (`open`) or closed lower end.
-pub fn robust_query<P: Real>(q: &Query, open: bool) -> RobustOf<P> {
+pub fn robust_query<P: Real>(q: &Coords, open: bool) -> RobustOf<P> {
     let hit = |t: P, tangent: bool| RobustOf {
         hit: true,
         t: Some(t),
@@ -399,7 +400,7 @@ pub fn robust_query<P: Real>(q: &Query, open: bool) -> RobustOf<P> {
 
 /// The exact stage alone (no filter): the robust verdict, `t` rounded to
 /// `P` by the exact search.
-pub fn robust_exact<P: Real>(q: &Query, open: bool) -> RobustOf<P> {
+pub fn robust_exact<P: Real>(q: &Coords, open: bool) -> RobustOf<P> {
     let s = Ints::of(q);
     match decide_exact(q, &s, open) {
         None => RobustOf::default(),
@@ -415,7 +416,7 @@ pub fn robust_exact<P: Real>(q: &Query, open: bool) -> RobustOf<P> {
 /// The robust form (the renderer's): the f32 nearest to the exact `t` of
 /// the hit and where it lies, or `None` on a miss (closed interval).
 pub fn robust(input: &Input) -> Option<(f32, Location)> {
-    let r = robust_query::<f32>(&Query::of(input), false);
+    let r = robust_query::<f32>(&Coords::of(input), false);
     Some((r.t?, r.location?)).filter(|_| r.hit)
 }
 
@@ -433,7 +434,7 @@ fn scaled(x: BigInt, exponent: i32) -> Fraction {
 /// The exact verdict by the fast exact stage: `t` as a fraction where the
 /// root is rational, else `t_root`.
 pub fn exact_verdict_of<F: Real>(input: &InputOf<F>, open: bool) -> ExactVerdict {
-    let q = Query::of(input);
+    let q = Coords::of(input);
     let s = Ints::of(&q);
     let decision = match filter(&q, open) {
         Some(Filtered::Miss) => None,
@@ -578,7 +579,7 @@ pub fn reference_hit<F: Real>(input: &InputOf<F>, open: bool) -> Option<ExactHit
 /// The rug reference's test of an f32 input, closed interval (what the
 /// renderer breaks ties of equal rounded `t` with).
 #[cfg(feature = "rug")]
-pub fn exact(input: &Input) -> Option<ExactHit> {
+pub fn reference(input: &Input) -> Option<ExactHit> {
     reference_hit(input, false)
 }
 
@@ -897,10 +898,10 @@ impl Test for SphereTest {
         exact_verdict_of(input, c.tmin_open)
     }
     fn robust(input: &Input, c: &super::Conventions) -> super::Robust {
-        robust_query::<f32>(&Query::of(input), c.tmin_open)
+        robust_query::<f32>(&Coords::of(input), c.tmin_open)
     }
     fn robust64(input: &Input, c: &super::Conventions) -> RobustOf<f64> {
-        robust_query::<f64>(&Query::of(input), c.tmin_open)
+        robust_query::<f64>(&Coords::of(input), c.tmin_open)
     }
     #[cfg(feature = "rug")]
     fn reference<F: Real>(input: &InputOf<F>, c: &super::Conventions) -> ExactVerdict {

@@ -30,7 +30,7 @@ impl Surd {
     }
 
     /// Whether the value is written without a root (`b = 0` or `d = 0`).
-    /// A surd built by [`super::exact`] has a perfect-square radicand folded into
+    /// A surd built by [`super::reference()`] has a perfect-square radicand folded into
     /// `a`, so there this is also whether the value is rational.
     pub fn is_rational(&self) -> bool {
         self.b.is_zero() || self.d.is_zero()

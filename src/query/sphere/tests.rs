@@ -119,7 +119,7 @@ fn the_exact_stage_alone_agrees_with_the_filtered_robust_form() {
             };
             let i = &b.inputs[0];
             for open in [false, true] {
-                let q = Query::of(i);
+                let q = Coords::of(i);
                 assert_eq!(
                     robust_query::<f32>(&q, open),
                     robust_exact::<f32>(&q, open),

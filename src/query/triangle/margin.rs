@@ -7,7 +7,7 @@ use rug::Rational;
 
 /// The margin of a ray–triangle input.
 pub(crate) fn triangle_margin(i: &crate::query::TriangleInput) -> f64 {
-    triangle_margin_of(&barycentric::exact_solve(i), i)
+    triangle_margin_of(&barycentric::reference_solve(i), i)
 }
 
 fn triangle_margin_of(
@@ -35,7 +35,7 @@ pub(crate) fn triangle_reference_and_margin(
     i: &crate::query::TriangleInput,
     on_boundary: bool,
 ) -> (crate::query::Robust, f64) {
-    let solve = barycentric::exact_solve(i);
+    let solve = barycentric::reference_solve(i);
     let m = if on_boundary {
         0.0
     } else {

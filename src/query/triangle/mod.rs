@@ -67,9 +67,10 @@ pub const E_BOUND: f64 = 6.0 * gamma64(7) * SLACK;
 /// `|Ṽ − V| ≤ V_BOUND · M³` (module doc).
 pub const V_BOUND: f64 = 6.0 * gamma64(8) * SLACK;
 
-/// A ray–triangle query in f64 coordinates (f32 inputs convert exactly).
+/// The coordinates of a ray–triangle query in f64, as the robust forms
+/// read them (f32 inputs convert exactly).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Query {
+pub struct Coords {
     /// `R`.
     pub origin: [f64; 3],
     /// `D`.
@@ -92,7 +93,7 @@ struct Exact<N> {
     degenerate: bool,
 }
 
-impl Query {
+impl Coords {
     fn scaled(&self) -> Scaled<15> {
         let [a, b, c] = self.vertices;
         let (o, d) = (self.origin, self.dir);
@@ -126,7 +127,7 @@ struct ExactOutcome<P> {
 }
 
 fn decide_exact<N: Int, P: Real>(
-    q: &Query,
+    q: &Coords,
     x: Exact<N>,
     known_t: Option<P>,
     fraction: bool,
@@ -181,7 +182,7 @@ fn decide_exact<N: Int, P: Real>(
 }
 
 /// Runs the exact stage at the width the query needs.
-fn exact_stage<P: Real>(q: &Query, known_t: Option<P>, fraction: bool) -> Option<ExactOutcome<P>> {
+fn exact_stage<P: Real>(q: &Coords, known_t: Option<P>, fraction: bool) -> Option<ExactOutcome<P>> {
     let s = q.scaled();
     crate::with_width!(3 * s.w() + 8, |N| Some(decide_exact::<N, P>(
         q,
@@ -206,7 +207,7 @@ fn fmax(a: f64, b: f64) -> f64 {
 }
 
 #[inline(always)]
-fn filter<P: Real>(q: &Query) -> Filtered<P> {
+fn filter<P: Real>(q: &Coords) -> Filtered<P> {
     let o = q.origin;
     let d = q.dir;
     let a = sub(q.vertices[0], o);
@@ -285,7 +286,7 @@ fn filter<P: Real>(q: &Query) -> Filtered<P> {
 /// Always `Some` for finite f32 or f64 inputs (`3w + 8 ≤ 6302` bits, which
 /// the widest exact integer type holds; the `Option` is the width test's).
 #[inline]
-pub fn robust<P: Real>(q: &Query) -> Option<RobustOf<P>> {
+pub fn robust<P: Real>(q: &Coords) -> Option<RobustOf<P>> {
     match filter::<P>(q) {
         Filtered::Done(r) => Some(r),
         Filtered::Exact(known_t) => exact_stage(q, known_t, false).map(|x| x.robust),
@@ -294,14 +295,17 @@ pub fn robust<P: Real>(q: &Query) -> Option<RobustOf<P>> {
 
 /// The exact stage alone, without the filter (for benchmarks and
 /// cross-checks), optionally with the exact `t` as a fraction.
-pub fn exact<P: Real>(q: &Query, fraction: bool) -> Option<(RobustOf<P>, Option<Fraction>)> {
+pub fn robust_exact<P: Real>(
+    q: &Coords,
+    fraction: bool,
+) -> Option<(RobustOf<P>, Option<Fraction>)> {
     exact_stage(q, None, fraction).map(|x| (x.robust, x.fraction))
 }
 
 /// The robust verdict and, on a hit, the exact `t` as a reduced fraction
 /// (what `check` and `judge` print): the filter decides, the exact stage
 /// supplies the fraction.
-pub fn robust_with_fraction<P: Real>(q: &Query) -> Option<(RobustOf<P>, Option<Fraction>)> {
+pub fn robust_with_fraction<P: Real>(q: &Coords) -> Option<(RobustOf<P>, Option<Fraction>)> {
     match filter::<P>(q) {
         Filtered::Done(r) if !r.hit => Some((r, None)),
         Filtered::Done(r) => exact_stage(q, r.t, true).map(|x| (x.robust, x.fraction)),
@@ -311,10 +315,10 @@ pub fn robust_with_fraction<P: Real>(q: &Query) -> Option<(RobustOf<P>, Option<F
 
 /// The robust query of a triangle input of any precision.
 #[inline]
-pub fn query_of<F: Real>(input: &super::TriangleInputOf<F>, cull: Cull) -> Query {
+pub fn query_of<F: Real>(input: &super::TriangleInputOf<F>, cull: Cull) -> Coords {
     use crate::arith::real::v3_f64;
     let [a, b, c] = input.triangle.vertices();
-    Query {
+    Coords {
         origin: v3_f64::<F>(input.ray.origin()),
         dir: v3_f64::<F>(input.ray.dir()),
         vertices: [v3_f64::<F>(a), v3_f64::<F>(b), v3_f64::<F>(c)],
@@ -655,9 +659,9 @@ mod tests {
     /// `|z| ≤ 2^-54`, at or below the least f64. The filter's bound for `t`
     /// was relative only (and underflowed to 0 with `t̂`), so whatever `t̂`
     /// rounded to was taken as exact.
-    fn plane_hit_near_the_least_f64(z: f64, tmin: f64) -> Query {
+    fn plane_hit_near_the_least_f64(z: f64, tmin: f64) -> Coords {
         let s = 2f64.powi(-60);
-        Query {
+        Coords {
             origin: [0.0; 3],
             dir: [0.0, 0.0, 2f64.powi(1020)],
             vertices: [[-s, -s, z], [s, -s, z], [0.0, s, z]],
@@ -674,13 +678,13 @@ mod tests {
         // t = 3 · 2^-1076 = 0.75 · least: t̂ rounds to `least`, yet the
         // exact t is below tmin = least: a miss (the filter hit).
         let q = plane_hit_near_the_least_f64(3.0 * 2f64.powi(-56), least);
-        let (decided, _) = exact::<f64>(&q, false).unwrap();
+        let (decided, _) = robust_exact::<f64>(&q, false).unwrap();
         assert!(!decided.hit, "{decided:?}");
         assert_eq!(robust::<f64>(&q).unwrap(), decided);
         assert!(!robust::<f32>(&q).unwrap().hit);
         // From tmin = 0 it is a hit, at the t that rounds to `least`.
         let q = plane_hit_near_the_least_f64(3.0 * 2f64.powi(-56), 0.0);
-        let (decided, t) = exact::<f64>(&q, true).unwrap();
+        let (decided, t) = robust_exact::<f64>(&q, true).unwrap();
         assert!(decided.hit && decided.t == Some(least), "{decided:?}");
         assert_eq!(t.unwrap().to_string(), format!("3/{}", two() << 1076));
         assert_eq!(robust::<f64>(&q).unwrap(), decided);
@@ -688,7 +692,7 @@ mod tests {
         // Behind the origin by 2^-1080: a miss, as in front a hit at +0.
         for (z, hit) in [(-2f64.powi(-60), false), (2f64.powi(-60), true)] {
             let q = plane_hit_near_the_least_f64(z, 0.0);
-            let (decided, _) = exact::<f64>(&q, false).unwrap();
+            let (decided, _) = robust_exact::<f64>(&q, false).unwrap();
             assert_eq!(decided.hit, hit, "{decided:?}");
             assert_eq!(robust::<f64>(&q).unwrap(), decided);
         }

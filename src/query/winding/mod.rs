@@ -46,13 +46,13 @@ pub fn textbook_f64(input: &PointInput) -> i64 {
 
 /// The exact winding number under the default tie rules (the rug reference).
 #[cfg(feature = "rug")]
-pub fn exact(input: &PointInput) -> i64 {
-    crossing::exact(input).winding
+pub fn reference(input: &PointInput) -> i64 {
+    crossing::reference(input).winding
 }
 
 /// The robust form: the exact winding number and location.
 pub fn robust(input: &PointInput) -> Robust {
-    crossing::verdict_of(&crossing::robust_of(input, Tie::LeftDown), true)
+    crossing::verdict_from_counts(&crossing::robust_of(input, Tie::LeftDown), true)
 }
 
 /// The winding number of the polygon whose `i`-th of `n` vertices is
@@ -128,21 +128,21 @@ impl Test for Winding {
     }
     fn exact<F: crate::arith::Real>(input: &PointInputOf<F>, c: &Conventions) -> ExactVerdict {
         ExactVerdict::from_robust(
-            &crossing::verdict_of(&crossing::robust_of(input, c.tie), true),
+            &crossing::verdict_from_counts(&crossing::robust_of(input, c.tie), true),
             None,
             None,
         )
     }
     fn robust(input: &PointInput, c: &Conventions) -> Robust {
-        crossing::verdict_of(&crossing::robust_of(input, c.tie), true)
+        crossing::verdict_from_counts(&crossing::robust_of(input, c.tie), true)
     }
     fn robust64(input: &PointInput, c: &Conventions) -> super::RobustOf<f64> {
         super::without_t(&Self::robust(input, c))
     }
     #[cfg(feature = "rug")]
     fn reference<F: crate::arith::Real>(input: &PointInputOf<F>, c: &Conventions) -> ExactVerdict {
-        let e = crossing::exact_full(input, c.tie);
-        ExactVerdict::from_robust(&crossing::verdict_of(&e, true), None, None)
+        let e = crossing::reference_full(input, c.tie);
+        ExactVerdict::from_robust(&crossing::verdict_from_counts(&e, true), None, None)
     }
     fn classes() -> &'static [crate::harness::generate::Class<PointInput>] {
         super::crossing::classes::POLYGON
