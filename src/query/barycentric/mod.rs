@@ -440,13 +440,20 @@ struct MtParts {
     num: [f32; 3],
 }
 
+/// Möller–Trumbore's quantities, as the paper's code computes them (its
+/// `CROSS` and `DOT` macros are glam's `cross` and `dot`, product for
+/// product): what the form decides from and its certificate encloses.
 fn mt_parts(input: &TriangleInput) -> MtParts {
     let [v0, v1, v2] = input.triangle.vertices();
     let (orig, dir) = (input.ray.origin(), input.ray.dir());
+    // Find vectors for two edges sharing vert0.
     let edge1 = v1 - v0;
     let edge2 = v2 - v0;
+    // Begin calculating the determinant, also used for u.
     let pvec = dir.cross(edge2);
+    // If the determinant is near zero, the ray lies in the plane.
     let det = edge1.dot(pvec);
+    // Distance from vert0 to the ray origin.
     let tvec = orig - v0;
     let qvec = tvec.cross(edge1);
     MtParts {
@@ -460,37 +467,25 @@ fn mt_parts(input: &TriangleInput) -> MtParts {
 }
 
 /// Möller and Trumbore's test (1997), two-sided, in f32, as the paper's
-/// code writes it (its `CROSS` and `DOT` macros are glam's `cross` and
-/// `dot`, product for product): `Some(t)` on a hit with `t` in
-/// `[tmin, tmax]` (the paper returns every hit; the interval test is the
-/// caller's, done here on the returned `t`).
+/// code writes it ([`mt_parts`]' products, then its tests in its order):
+/// `Some(t)` on a hit with `t` in `[tmin, tmax]` (the paper returns every
+/// hit; the interval test is the caller's, done here on the returned `t`).
 #[allow(clippy::manual_range_contains)] // `u < 0 || u > 1` lets NaN through, as the paper's C does
 pub fn moller_trumbore(input: &TriangleInput) -> Option<f32> {
-    let [v0, v1, v2] = input.triangle.vertices();
-    let (orig, dir) = (input.ray.origin(), input.ray.dir());
-    // Find vectors for two edges sharing vert0.
-    let edge1 = v1 - v0;
-    let edge2 = v2 - v0;
-    // Begin calculating the determinant, also used for u.
-    let pvec = dir.cross(edge2);
-    // If the determinant is near zero, the ray lies in the plane.
-    let det = edge1.dot(pvec);
+    let MtParts { det, num, .. } = mt_parts(input);
     if det > -MT_EPSILON && det < MT_EPSILON {
         return None;
     }
     let inv_det = 1.0 / det;
-    // Distance from vert0 to the ray origin.
-    let tvec = orig - v0;
-    let u = tvec.dot(pvec) * inv_det;
+    let u = num[0] * inv_det;
     if u < 0.0 || u > 1.0 {
         return None;
     }
-    let qvec = tvec.cross(edge1);
-    let v = dir.dot(qvec) * inv_det;
+    let v = num[1] * inv_det;
     if v < 0.0 || u + v > 1.0 {
         return None;
     }
-    let t = edge2.dot(qvec) * inv_det;
+    let t = num[2] * inv_det;
     (t >= input.interval.tmin() && t <= input.interval.tmax()).then_some(t)
 }
 

@@ -61,6 +61,7 @@ use crate::arith::filter::{SLACK, TINY, bound_product, gamma64};
 use crate::arith::vec::{add, cross, dot, is_zero, sub};
 use crate::arith::{Fraction, Int, Real, Scaled, certain_round, ratio_cmp, ratio_round};
 use std::cmp::Ordering;
+use std::ops::{Add, Mul, Sub};
 
 /// `|ẽ − e| ≤ E_BOUND · |D|∞ · M²` (module doc).
 pub const E_BOUND: f64 = 6.0 * gamma64(7) * SLACK;
@@ -104,14 +105,30 @@ impl Coords {
     }
 }
 
-fn exact_parts<N: Int>(s: &Scaled<15>) -> Exact<N> {
-    let o = s.get3::<N>(0);
-    let d = s.get3::<N>(3);
-    let a = sub(s.get3::<N>(6), o);
-    let b = sub(s.get3::<N>(9), o);
-    let c = sub(s.get3::<N>(12), o);
+/// The triangle relative to the origin (`A = a − R`, `B`, `C`), the cross
+/// products `B × C`, `C × A`, `A × B`, and the three edge functions
+/// `e = (D · (B × C), D · (C × A), D · (A × B))` (module doc): one formula
+/// over the number type, f64 in the filter, integers in the exact stage.
+type EdgeFunctions<T> = ([[T; 3]; 3], [[T; 3]; 3], [T; 3]);
+
+/// [`EdgeFunctions`] of the origin `o`, direction `d` and vertices `v`.
+#[inline(always)]
+fn edge_functions<T>(o: [T; 3], d: [T; 3], v: [[T; 3]; 3]) -> EdgeFunctions<T>
+where
+    T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T>,
+{
+    let [a, b, c] = v.map(|x| sub(x, o));
     let (bc, ca, ab) = (cross(b, c), cross(c, a), cross(a, b));
-    let e = [dot(d, bc), dot(d, ca), dot(d, ab)];
+    (
+        [a, b, c],
+        [bc, ca, ab],
+        [dot(d, bc), dot(d, ca), dot(d, ab)],
+    )
+}
+
+fn exact_parts<N: Int>(s: &Scaled<15>) -> Exact<N> {
+    let v = [s.get3::<N>(6), s.get3::<N>(9), s.get3::<N>(12)];
+    let ([a, _, _], [bc, ca, ab], e) = edge_functions(s.get3::<N>(0), s.get3::<N>(3), v);
     Exact {
         e,
         sum: e[0] + e[1] + e[2],
@@ -208,13 +225,8 @@ fn fmax(a: f64, b: f64) -> f64 {
 
 #[inline(always)]
 fn filter<P: Real>(q: &Coords) -> Filtered<P> {
-    let o = q.origin;
     let d = q.dir;
-    let a = sub(q.vertices[0], o);
-    let b = sub(q.vertices[1], o);
-    let c = sub(q.vertices[2], o);
-    let bc = cross(b, c);
-    let e = [dot(d, bc), dot(d, cross(c, a)), dot(d, cross(a, b))];
+    let ([a, b, c], [bc, _, _], e) = edge_functions(q.origin, d, q.vertices);
     let mut m = 0.0f64;
     for v in [a, b, c] {
         m = fmax(fmax(fmax(m, v[0].abs()), v[1].abs()), v[2].abs());
