@@ -126,8 +126,11 @@ enum Command {
         /// Seed of the deterministic generators.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Write only shard K of N (0-based): the indices i with i % N == K.
-        #[arg(long, value_parser = parse_shard, default_value = "0/1")]
+        /// Write only shard K of N (0-based): the indices i with i % N == K;
+        /// `auto` takes K and N from a Slurm array job or a Kubernetes
+        /// Indexed Job, as `campaign --shard auto` does (see `rayproof
+        /// campaign --help`).
+        #[arg(long, value_parser = parse_shard, default_value = "0/1", value_name = "K/N|auto")]
         shard: (u64, u64),
         /// The precision of the inputs written: f32 or f64.
         #[arg(long, default_value = "f32", value_parser = ["f32", "f64"])]
@@ -286,9 +289,21 @@ enum CampaignCommand {
     },
 }
 
-/// `--shard K/N`, parsed as the reports record it.
+/// `--shard K/N`, parsed as the reports record it, or `--shard auto`,
+/// read from the batch engine's variables (noted on standard error).
 pub fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
-    rayproof::harness::generate::parse_shard_label(s)
+    let a = rayproof::harness::shard::parse_arg(s, |v| {
+        std::env::var_os(v).map(|x| x.to_string_lossy().into_owned())
+    })?;
+    if s == "auto" {
+        note!(
+            "--shard auto: shard {}/{} ({})",
+            a.shard.0,
+            a.shard.1,
+            a.source
+        );
+    }
+    Ok(a.shard)
 }
 
 fn main() -> ExitCode {

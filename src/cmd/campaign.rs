@@ -31,8 +31,24 @@ pub struct Args {
     /// Worker threads (default: all cores; at most 8 × max(cores, 8)).
     #[arg(long)]
     pub threads: Option<usize>,
-    /// Run only shard K of N (0-based), a disjoint deterministic slice of every class.
-    #[arg(long, value_parser = crate::parse_shard, default_value = "0/1")]
+    /// Run only shard K of N (0-based), a disjoint deterministic slice of
+    /// every class; `auto` takes K and N from the batch engine.
+    ///
+    /// `auto` in a Slurm array job (sbatch --array=MIN-MAX[:STEP]): K =
+    /// (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN) / SLURM_ARRAY_TASK_STEP,
+    /// N = SLURM_ARRAY_TASK_COUNT (so --array=1-8 runs shards 0/8 .. 7/8;
+    /// IDs not evenly spaced, as in --array=1,2,5, are refused). In a
+    /// Kubernetes Indexed Job: K = JOB_COMPLETION_INDEX, N =
+    /// RAYPROOF_SHARD_COUNT, which the manifest sets to the Job's
+    /// completions (Kubernetes does not tell a pod the count). Set in a
+    /// Slurm array, RAYPROOF_SHARD_COUNT must equal SLURM_ARRAY_TASK_COUNT;
+    /// both engines' variables set must agree. No engine's variables, a
+    /// value that is not a number or an index not below the count is an
+    /// error (exit 2). The shard found is noted on standard error and
+    /// recorded in the report as K/N, so `campaign merge` takes the
+    /// reports as it takes given shards (scripts/campaign.sbatch,
+    /// scripts/campaign-job.yaml).
+    #[arg(long, value_parser = crate::parse_shard, default_value = "0/1", value_name = "K/N|auto")]
     pub shard: (u64, u64),
     /// Output folder.
     #[arg(long, default_value = "out/campaign")]

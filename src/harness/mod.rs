@@ -1,7 +1,8 @@
 //! The differential harness: generators of hard cases ([`generate`]), exact
 //! margins ([`margin`]), the campaign ([`campaign`]) and its reports
-//! ([`report`]), and the export of generated cases ([`export`], what
-//! `rayproof cases` and the bindings write).
+//! ([`report`]), the export of generated cases ([`export`], what
+//! `rayproof cases` and the bindings write), and `--shard auto`'s reading
+//! of a batch engine's variables ([`shard`]).
 
 #[cfg(feature = "rug")]
 pub mod campaign;
@@ -14,3 +15,4 @@ pub mod margin;
 pub mod minimise;
 #[cfg(feature = "rug")]
 pub mod report;
+pub mod shard;
