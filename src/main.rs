@@ -99,6 +99,20 @@ enum Command {
         /// Exit 0 even when claims are wrong (exploratory runs).
         #[arg(long)]
         no_fail: bool,
+        /// Judge only shard K of N (0-based) of the input: the claims whose
+        /// case index i (the INDEX of the `name` TEST/CLASS/INDEX[/MEMBER]
+        /// that `rayproof cases` writes) has i % N == K, the very claims of
+        /// `cases --shard K/N`, a mesh group whole; `auto` takes K and N
+        /// from a Slurm array job or a Kubernetes Indexed Job, as `campaign
+        /// --shard auto` does.
+        ///
+        /// Lines of other shards are read, not judged, and get no row (the
+        /// summary counts them). A line whose name gives no index is an
+        /// error row in the shard of its line number (l % N == K), so that
+        /// exactly one of the N shards reports it. The report records the
+        /// shard.
+        #[arg(long, value_parser = parse_shard, value_name = "K/N|auto")]
+        shard: Option<(u64, u64)>,
         /// Worker threads (default: all cores; at most 8 × max(cores, 8)).
         #[arg(long)]
         threads: Option<usize>,
@@ -319,6 +333,7 @@ fn main() -> ExitCode {
             t_ulps,
             report,
             no_fail,
+            shard,
             threads,
             conventions,
         } => cmd::threads(*threads).and_then(|n| {
@@ -327,6 +342,7 @@ fn main() -> ExitCode {
                 rayproof::judge::Options { t_ulps: *t_ulps },
                 report.as_deref(),
                 *no_fail,
+                *shard,
                 n,
                 conventions,
             )

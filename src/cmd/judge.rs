@@ -4,18 +4,48 @@
 use super::{output_failure, row_bytes, stdout, write_bytes};
 use anyhow::{Context, Result, bail};
 use rayproof::case::ReadContext;
+use rayproof::harness::shard::case_index;
 use rayproof::judge::{Judged, Options, Summary, judge_line_in};
 use rayproof::stream::{Records, catch_panic, internal_error, ordered_map, sources};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Judges every claim of `paths`. Exit status 1 when a line was in error
-/// or a verdict was not `correct` (0 with `no_fail`).
+/// What `judge --shard (k, n)` does with record `rec`.
+#[derive(PartialEq)]
+enum Take {
+    /// Judge it.
+    Judge,
+    /// Another shard's: skip it.
+    Skip,
+    /// A line that names no shard: its error row, in the shard of its
+    /// line number (so exactly one of the shards reports it).
+    NoIndex,
+}
+
+/// Which shard `rec` is of: its case index's, else its line number's; an
+/// error about a whole source (line 0) is every shard's.
+fn take(rec: &rayproof::stream::Record, (k, n): (u64, u64)) -> Take {
+    if rec.line == 0 {
+        return Take::Judge;
+    }
+    let index = rec.text.as_deref().ok().and_then(case_index);
+    match index {
+        _ if index.unwrap_or(rec.line as u64) % n != k => Take::Skip,
+        None if rec.text.is_ok() => Take::NoIndex,
+        _ => Take::Judge,
+    }
+}
+
+/// Judges every claim of `paths` (of `shard` only, when given). Exit
+/// status 1 when a line was in error or a verdict was not `correct` (0
+/// with `no_fail`).
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     paths: &[PathBuf],
     opts: Options,
     report: Option<&Path>,
     no_fail: bool,
+    shard: Option<(u64, u64)>,
     threads: usize,
     read: &super::ConventionArgs,
 ) -> Result<ExitCode> {
@@ -28,15 +58,27 @@ pub fn run(
     let records = Records::new(srcs);
     let out = std::cell::RefCell::new(stdout());
     let mut summary = Summary::new(opts.t_ulps);
+    summary.shard = shard;
     let result = ordered_map(
         records,
         |r: &Records| r.has_buffered(),
         threads,
         256,
         |rec| {
+            let taken = shard.map_or(Take::Judge, |s| take(&rec, s));
+            if taken == Take::Skip {
+                return None;
+            }
             // A bug that panics on one line costs that line's row only.
             let mut j = match &rec.text {
                 Err(e) => Judged::error(rec.line, e.clone()),
+                Ok(_) if taken == Take::NoIndex => Judged::error(
+                    rec.line,
+                    "judge --shard: this line's `name` is not TEST/CLASS/INDEX[/MEMBER] as \
+                     `rayproof cases` writes it, so it names no shard (reported by the shard \
+                     of its line number)"
+                        .into(),
+                ),
                 Ok(text) => catch_panic(|| {
                     judge_line_in(
                         rec.line,
@@ -55,14 +97,20 @@ pub fn run(
             let (line, file) = (j.row.line, j.row.file.clone());
             let row = row_bytes(&std::mem::take(&mut j.row));
             (j.row.line, j.row.file) = (line, file);
-            (row, j)
+            Some((row, j))
         },
-        |(row, j): (Vec<u8>, Judged)| match summary.add(&j) {
-            Ok(()) => write_bytes(&mut *out.borrow_mut(), &row),
-            Err(why) => {
-                let mut e = Judged::error(j.row.line.unwrap_or(0), why);
-                e.row.file = j.row.file.clone();
-                write_bytes(&mut *out.borrow_mut(), &row_bytes(&e.row))
+        |judged: Option<(Vec<u8>, Judged)>| {
+            let Some((row, j)) = judged else {
+                summary.other_shards += 1;
+                return Ok(());
+            };
+            match summary.add(&j) {
+                Ok(()) => write_bytes(&mut *out.borrow_mut(), &row),
+                Err(why) => {
+                    let mut e = Judged::error(j.row.line.unwrap_or(0), why);
+                    e.row.file = j.row.file.clone();
+                    write_bytes(&mut *out.borrow_mut(), &row_bytes(&e.row))
+                }
             }
         },
         || super::exit_if_gone(std::io::Write::flush(&mut *out.borrow_mut())),
@@ -73,7 +121,14 @@ pub fn run(
     // The first 50 holes for report.md; report.json gets every one,
     // written one at a time.
     let r = summary.report_with(50);
-    if r.claims == 0 && r.errors == 0 {
+    if r.claims == 0 && r.errors == 0 && summary.other_shards > 0 {
+        // A shard may hold no claim of a small input: an empty shard
+        // report, which a sum of the shards needs as much as any.
+        note!(
+            "judge --shard: none of the input's {} claim lines is of this shard",
+            summary.other_shards
+        );
+    } else if r.claims == 0 && r.errors == 0 {
         bail!("the input holds no claim line (a case with a `claim`): nothing was judged");
     }
     if let Some(e) = &r.error {

@@ -210,6 +210,33 @@ pub fn parse_arg(s: &str, var: impl Fn(&str) -> Option<String>) -> Result<Auto, 
     }
 }
 
+/// The generator index of a case line: the `INDEX` of its `name`
+/// `TEST/CLASS/INDEX` (or `TEST/CLASS/INDEX/MEMBER`, a mesh group's
+/// member; `MESH/CLASS/INDEX` for closest-hit cases), as `rayproof cases`
+/// writes it; `None` when the line is not a JSON object or its name is
+/// not of that form. `cases --shard K/N` writes the cases whose index `i`
+/// has `i % N == K`, and `judge --shard K/N` judges the same claims: a
+/// mesh group (one index) stays whole.
+pub fn case_index(line: &str) -> Option<u64> {
+    #[derive(serde::Deserialize)]
+    struct Named<'a> {
+        #[serde(borrow, default)]
+        name: Option<std::borrow::Cow<'a, str>>,
+    }
+    let named: Named = serde_json::from_str(line).ok()?;
+    let name = named.name?;
+    let mut parts = name.split('/');
+    let index = parts.nth(2)?;
+    let member_ok = match (parts.next(), parts.next()) {
+        (None, _) => true,
+        (Some(m), None) => !m.is_empty() && m.bytes().all(|b| b.is_ascii_digit()),
+        _ => false,
+    };
+    (member_ok && !index.is_empty() && index.bytes().all(|b| b.is_ascii_digit()))
+        .then(|| index.parse().ok())
+        .flatten()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -355,6 +382,46 @@ mod tests {
         assert!(e.contains("must agree"), "{e}");
         let e = from_env(env(&[(K8S_INDEX, "0"), (COUNT_VAR, "0")])).unwrap_err();
         assert!(e.contains("at least 1"), "{e}");
+    }
+
+    #[test]
+    fn a_case_index_is_read_from_the_name_cases_writes() {
+        use super::super::export::{Plan, case_lines};
+        let plan = Plan {
+            tests: vec!["barycentric".into(), "slab".into()],
+            classes: vec!["mesh_fan".into(), "corner".into()],
+            count: 6,
+            ..Plan::default()
+        };
+        let whole = case_lines(&plan).unwrap();
+        for n in [1, 2, 4] {
+            for k in 0..n {
+                let shard = case_lines(&Plan {
+                    shard: (k, n),
+                    ..plan.clone()
+                })
+                .unwrap();
+                let picked: Vec<&String> = whole
+                    .iter()
+                    .filter(|l| case_index(l).unwrap() % n == k)
+                    .collect();
+                assert_eq!(picked, shard.iter().collect::<Vec<_>>(), "shard {k}/{n}");
+            }
+        }
+        assert_eq!(case_index(r#"{"name":"slab/corner/12"}"#), Some(12));
+        assert_eq!(case_index(r#"{"name":"bunny/spawn/7/3"}"#), Some(7));
+        for bad in [
+            r#"{"name":"mine"}"#,
+            r#"{"name":"slab/corner/x"}"#,
+            r#"{"name":"slab/corner/-1"}"#,
+            r#"{"name":"slab/corner/1/2/3"}"#,
+            r#"{"name":"slab/corner/1/"}"#,
+            r#"{"name":5}"#,
+            r#"{"query":"slab"}"#,
+            "not json",
+        ] {
+            assert_eq!(case_index(bad), None, "{bad}");
+        }
     }
 
     #[test]

@@ -713,6 +713,10 @@ pub struct Summary {
     /// Marks past [`MAX_MARKS`], counted but not kept.
     pub marks_dropped: u64,
     marks_kept: usize,
+    /// `judge --shard K/N`: the shard judged.
+    pub shard: Option<(u64, u64)>,
+    /// Lines of the other shards, read but not judged.
+    pub other_shards: u64,
 }
 
 /// The report `--report DIR` writes as `report.json`.
@@ -730,6 +734,12 @@ pub struct Report {
     pub cells: BTreeMap<String, Counts>,
     /// Totals over groups.
     pub group_totals: GroupTotals,
+    /// `judge --shard K/N`: the shard judged, as `K/N`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
+    /// With `--shard`: the lines of the other shards, read but not judged.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub other_shards: Option<u64>,
     /// Why some holes could not be classed (judge's temporary file of
     /// group members could not be read back): then counted as other.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -749,6 +759,8 @@ impl Report {
             verdicts: self.verdicts.clone(),
             cells: self.cells.clone(),
             group_totals: self.group_totals.clone(),
+            shard: self.shard.clone(),
+            other_shards: self.other_shards,
             error: self.error.clone(),
             groups: BTreeMap::new(),
         }
@@ -921,6 +933,8 @@ impl Summary {
             verdicts,
             cells,
             group_totals,
+            shard: self.shard.map(|(k, n)| format!("{k}/{n}")),
+            other_shards: self.shard.map(|_| self.other_shards),
             error: error.into_inner(),
             groups,
         }
@@ -974,6 +988,14 @@ fn count(totals: &mut GroupTotals, g: &GroupCensus) {
 }
 
 impl Report {
+    /// What `--shard` judged, for the text and the Markdown.
+    fn shard_line(&self, shard: &str) -> String {
+        format!(
+            "shard {shard}: the claims whose case index i has i % N == K; {} lines of the other shards read, not judged",
+            self.other_shards.unwrap_or(0)
+        )
+    }
+
     /// The report as Markdown tables.
     pub fn markdown(&self) -> String {
         let mut s = String::new();
@@ -982,6 +1004,9 @@ impl Report {
             "# rayproof judge\n\n{} claims judged, {} error rows; `t` within {} ulps counts as `within`.\n",
             self.claims, self.errors, self.t_ulps_tolerance
         );
+        if let Some(shard) = &self.shard {
+            let _ = writeln!(s, "{}\n", self.shard_line(shard));
+        }
         s.push_str("| test | class | claims |");
         for v in Verdict::ALL {
             let _ = write!(s, " {} |", v.name());
@@ -1072,6 +1097,9 @@ impl Report {
                 .collect::<Vec<_>>()
                 .join(", ")
         );
+        if let Some(shard) = &self.shard {
+            let _ = write!(s, "\n{}", self.shard_line(shard));
+        }
         if !self.cells.is_empty() {
             s.push_str("\nby test × class:");
             for (key, c) in &self.cells {
