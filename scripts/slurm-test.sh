@@ -59,9 +59,16 @@ slurmctld -V
 
 step "configure and start munged, slurmctld, slurmd"
 started=()
+# Stops the daemons this script started, newest first (munged last: the
+# others use it), and waits until each has exited, so that a next run or
+# the next CI step finds none half stopped.
 cleanup() {
-  for pidfile in "${started[@]}"; do
-    [ -s "$pidfile" ] && kill "$(cat "$pidfile")" 2>/dev/null || true
+  local i pid
+  for ((i = ${#started[@]} - 1; i >= 0; i--)); do
+    [ -s "${started[i]}" ] || continue
+    pid=$(cat "${started[i]}")
+    kill "$pid" 2>/dev/null || continue
+    for _ in $(seq 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
   done
 }
 trap cleanup EXIT
