@@ -99,6 +99,20 @@ enum Command {
         /// Exit 0 even when claims are wrong (exploratory runs).
         #[arg(long)]
         no_fail: bool,
+        /// Judge only shard K of N (0-based) of the input: the claims whose
+        /// case index i (the INDEX of the `name` TEST/CLASS/INDEX[/MEMBER]
+        /// that `rayproof cases` writes) has i % N == K, the very claims of
+        /// `cases --shard K/N`, a mesh group whole; `auto` takes K and N
+        /// from a Slurm array job or a Kubernetes Indexed Job, as `campaign
+        /// --shard auto` does.
+        ///
+        /// Lines of other shards are read, not judged, and get no row (the
+        /// summary counts them). A line whose name gives no index is an
+        /// error row in the shard of its line number (l % N == K), so that
+        /// exactly one of the N shards reports it. The report records the
+        /// shard.
+        #[arg(long, value_parser = parse_shard, value_name = "K/N|auto")]
+        shard: Option<(u64, u64)>,
         /// Worker threads (default: all cores; at most 8 × max(cores, 8)).
         #[arg(long)]
         threads: Option<usize>,
@@ -126,8 +140,11 @@ enum Command {
         /// Seed of the deterministic generators.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Write only shard K of N (0-based): the indices i with i % N == K.
-        #[arg(long, value_parser = parse_shard, default_value = "0/1")]
+        /// Write only shard K of N (0-based): the indices i with i % N == K;
+        /// `auto` takes K and N from a Slurm array job or a Kubernetes
+        /// Indexed Job, as `campaign --shard auto` does (see `rayproof
+        /// campaign --help`).
+        #[arg(long, value_parser = parse_shard, default_value = "0/1", value_name = "K/N|auto")]
         shard: (u64, u64),
         /// The precision of the inputs written: f32 or f64.
         #[arg(long, default_value = "f32", value_parser = ["f32", "f64"])]
@@ -286,9 +303,21 @@ enum CampaignCommand {
     },
 }
 
-/// `--shard K/N`, parsed as the reports record it.
+/// `--shard K/N`, parsed as the reports record it, or `--shard auto`,
+/// read from the batch engine's variables (noted on standard error).
 pub fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
-    rayproof::harness::generate::parse_shard_label(s)
+    let a = rayproof::harness::shard::parse_arg(s, |v| {
+        std::env::var_os(v).map(|x| x.to_string_lossy().into_owned())
+    })?;
+    if s == "auto" {
+        note!(
+            "--shard auto: shard {}/{} ({})",
+            a.shard.0,
+            a.shard.1,
+            a.source
+        );
+    }
+    Ok(a.shard)
 }
 
 fn main() -> ExitCode {
@@ -304,6 +333,7 @@ fn main() -> ExitCode {
             t_ulps,
             report,
             no_fail,
+            shard,
             threads,
             conventions,
         } => cmd::threads(*threads).and_then(|n| {
@@ -312,6 +342,7 @@ fn main() -> ExitCode {
                 rayproof::judge::Options { t_ulps: *t_ulps },
                 report.as_deref(),
                 *no_fail,
+                *shard,
                 n,
                 conventions,
             )
