@@ -93,6 +93,10 @@ pub enum CaseError {
     /// A mesh could not be read (a closest_hit case's `mesh`).
     #[error("{0}")]
     Mesh(String),
+    /// The file's text could not be read as lines (a line over the limit,
+    /// or not UTF-8).
+    #[error("{0}")]
+    Read(String),
 }
 
 /// A query with its conventions and the extra fields the case carried
@@ -908,47 +912,37 @@ pub fn is_blank_or_comment(line: &str) -> bool {
     l.is_empty() || l.starts_with('#') || l.starts_with("//")
 }
 
-/// Reads a whole case file of either precision: JSONL, or one JSON
-/// object, or a JSON array of objects. Each item is numbered: its line in
-/// a JSONL file, its position (from 1) in an array. Blank lines and lines
-/// starting with `#` or `//` are skipped in JSONL.
-pub fn parse_file_any(text: &str) -> Vec<(usize, Result<AnyCase, CaseError>)> {
-    parse_file_in(text, &ReadContext::default())
+/// The cases of a file named `name` whose bytes are `bytes`, read as
+/// `check` and `judge` read a file (one reader: [`crate::stream::Records`];
+/// JSONL with blank and `#` lines skipped, a text starting with `[` or a
+/// name ending in `.json` read whole, overlong and non-UTF-8 lines error
+/// items), each with its line (or array position).
+pub fn parse_file_any(name: &str, bytes: &[u8]) -> Vec<(usize, Result<AnyCase, CaseError>)> {
+    parse_file_in(name, bytes, &ReadContext::default())
 }
 
 /// [`parse_file_any`] of a file read from `context` (mesh paths relative
 /// to its folder).
 pub fn parse_file_in(
-    text: &str,
+    name: &str,
+    bytes: &[u8],
     context: &ReadContext,
 ) -> Vec<(usize, Result<AnyCase, CaseError>)> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let trimmed = text.trim_start();
-    let whole =
-        trimmed.starts_with('[') || (trimmed.starts_with('{') && text.trim().lines().count() > 1);
-    if whole && let Ok(v) = parse_json(text) {
-        return match v {
-            Value::Array(items) => items
-                .iter()
-                .enumerate()
-                .map(|(i, v)| (i + 1, from_raw_in(&Raw::from_value(v), &[], context)))
-                .collect(),
-            v => {
-                let line = text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1;
-                vec![(line, from_raw_in(&Raw::from_value(&v), &[], context))]
-            }
-        };
-    }
-    text.lines()
-        .enumerate()
-        .filter(|(_, l)| !is_blank_or_comment(l))
-        .map(|(i, l)| (i + 1, parse_any_in(l, context)))
+    let source = crate::stream::Source::Memory(name.to_string(), bytes.to_vec());
+    crate::stream::Records::new(vec![source])
+        .map(|rec| {
+            let item = match &rec.text {
+                Ok(text) => parse_any_in(text, context),
+                Err(e) => Err(CaseError::Read(e.clone())),
+            };
+            (rec.line, item)
+        })
         .collect()
 }
 
 /// [`parse_file_any`], f32 cases only (an f64 case is an error item).
-pub fn parse_file(text: &str) -> Vec<(usize, Result<Case, CaseError>)> {
-    parse_file_any(text)
+pub fn parse_file(name: &str, bytes: &[u8]) -> Vec<(usize, Result<Case, CaseError>)> {
+    parse_file_any(name, bytes)
         .into_iter()
         .map(|(line, item)| {
             (
@@ -1216,8 +1210,8 @@ mod tests {
         let ok = r#"{"query": "slab", "name": "min", "ray": {"origin": [0, 0, 0], "dir": [1, 0, 0]}, "box": {"min": [1, -1, -1], "max": [2, 1, 1]}}"#;
         assert!(parse_line(ok).is_ok());
         let bom = format!("\u{feff}{ok}");
-        assert_eq!(parse_file(&bom).len(), 1);
-        assert!(parse_file(&bom)[0].1.is_ok());
+        assert_eq!(parse_file("-", bom.as_bytes()).len(), 1);
+        assert!(parse_file("-", bom.as_bytes())[0].1.is_ok());
     }
 
     #[test]
@@ -1277,13 +1271,27 @@ mod tests {
     #[test]
     fn a_file_may_be_jsonl_an_object_or_an_array() {
         let one = r#"{"query": "winding", "point": [0, 0], "polygon": [[0, 0], [1, 0], [1, 1]]}"#;
-        assert_eq!(parse_file(&format!("{one}\n\n{one}\n")).len(), 2);
-        assert_eq!(parse_file(&format!("[{one},\n{one},\n{one}]")).len(), 3);
+        let jsonl = format!("{one}\n\n# a comment\n{one}\n");
+        assert_eq!(parse_file("a.jsonl", jsonl.as_bytes()).len(), 2);
+        let array = format!("[{one},\n{one},\n{one}]");
+        assert_eq!(parse_file("a.jsonl", array.as_bytes()).len(), 3);
         let pretty =
             serde_json::to_string_pretty(&serde_json::from_str::<Value>(one).unwrap()).unwrap();
-        let items = parse_file(&pretty);
+        // One object over several lines is a `.json` file's, read whole;
+        // in a JSONL file each of its lines is a (bad) case, as `check`
+        // reads it.
+        let items = parse_file("a.json", pretty.as_bytes());
         assert_eq!(items.len(), 1);
         assert!(items[0].1.is_ok());
+        let lines = parse_file("a.jsonl", pretty.as_bytes());
+        assert_eq!(lines.len(), pretty.lines().count());
+        assert!(lines.iter().all(|(_, item)| item.is_err()));
+        // A line that is not UTF-8 is an error item, and the next line is read.
+        let mut bytes = b"\xff\n".to_vec();
+        bytes.extend_from_slice(one.as_bytes());
+        let items = parse_file("a.jsonl", &bytes);
+        assert!(matches!(&items[0], (1, Err(CaseError::Read(_)))));
+        assert!(matches!(&items[1], (2, Ok(_))));
     }
 
     #[test]

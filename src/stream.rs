@@ -62,6 +62,9 @@ pub enum Source {
     File(PathBuf),
     /// A path that could not be used, and why.
     Broken(String, String),
+    /// Bytes already in memory, with the name records show for them (a
+    /// name ending in `.json` is read whole, as a `.json` file is).
+    Memory(String, Vec<u8>),
 }
 
 impl Source {
@@ -70,7 +73,7 @@ impl Source {
         match self {
             Source::Stdin => "-".to_string(),
             Source::File(p) => p.display().to_string(),
-            Source::Broken(name, _) => name.clone(),
+            Source::Broken(name, _) | Source::Memory(name, _) => name.clone(),
         }
     }
 }
@@ -223,6 +226,7 @@ struct Current {
 enum Reader {
     Stdin(BufReader<io::Stdin>),
     File(BufReader<File>),
+    Memory(io::Cursor<Vec<u8>>),
 }
 
 impl Reader {
@@ -231,6 +235,7 @@ impl Reader {
         match self {
             Reader::Stdin(r) => r.buffer().len(),
             Reader::File(r) => r.buffer().len(),
+            Reader::Memory(r) => r.get_ref().len().saturating_sub(r.position() as usize),
         }
     }
 }
@@ -240,6 +245,7 @@ impl Read for Reader {
         match self {
             Reader::Stdin(r) => r.read(buf),
             Reader::File(r) => r.read(buf),
+            Reader::Memory(r) => r.read(buf),
         }
     }
 }
@@ -249,12 +255,14 @@ impl BufRead for Reader {
         match self {
             Reader::Stdin(r) => r.fill_buf(),
             Reader::File(r) => r.fill_buf(),
+            Reader::Memory(r) => r.fill_buf(),
         }
     }
     fn consume(&mut self, n: usize) {
         match self {
             Reader::Stdin(r) => r.consume(n),
             Reader::File(r) => r.consume(n),
+            Reader::Memory(r) => r.consume(n),
         }
     }
 }
@@ -299,6 +307,7 @@ impl Records {
                 return;
             }
             Source::Stdin => Reader::Stdin(BufReader::with_capacity(1 << 16, io::stdin())),
+            Source::Memory(_, bytes) => Reader::Memory(io::Cursor::new(bytes.clone())),
             Source::File(p) => match File::open(p) {
                 Ok(f) => Reader::File(BufReader::with_capacity(1 << 16, f)),
                 Err(e) => {
@@ -308,8 +317,11 @@ impl Records {
                 }
             },
         };
-        let whole_by_name =
-            matches!(&src, Source::File(p) if p.extension().is_some_and(|e| e == "json"));
+        let whole_by_name = match &src {
+            Source::File(p) => p.extension().is_some_and(|e| e == "json"),
+            Source::Memory(name, _) => name.ends_with(".json"),
+            _ => false,
+        };
         let mut cur = Current {
             name: name.clone(),
             reader,

@@ -24,7 +24,7 @@ fn cases(test: &str) -> Vec<(String, Case)> {
     files.sort();
     let mut out = Vec::new();
     for file in files {
-        let text = std::fs::read_to_string(&file).unwrap();
+        let bytes = std::fs::read(&file).unwrap();
         let rel = file
             .strip_prefix(corpus_dir())
             .unwrap()
@@ -34,7 +34,7 @@ fn cases(test: &str) -> Vec<(String, Case)> {
             base: &dir,
             ..ReadContext::default()
         };
-        for (line, item) in parse_file_in(&text, &context) {
+        for (line, item) in parse_file_in(&rel, &bytes, &context) {
             let case = match item.unwrap_or_else(|e| panic!("corpus/{rel}:{line}: {e}")) {
                 AnyCase::F32(c) => c,
                 // An f64 case has no f32 forms to snapshot: its expect is

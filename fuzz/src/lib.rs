@@ -731,7 +731,19 @@ pub fn run_case_parser(data: &[u8]) {
         let _ = serde_json::to_vec(&j.row).expect("a verdict row serializes");
     }
     json_agrees_with_serde(&text);
-    for (line, item) in rayproof::case::parse_file_any(&text) {
+    // The raw bytes through the reader `check` and `judge` use, as a JSONL
+    // file, and as a `.json` file where that differs (one JSON value, read
+    // whole; any other text a `.json` file reads line by line, as above).
+    round_trip_file("fuzz.jsonl", data);
+    if rayproof::case::parse_json(&text).is_ok() {
+        round_trip_file("fuzz.json", data);
+    }
+}
+
+/// Every case `check` would read from a file named `name` holding `data`
+/// writes back and re-reads to the same case, bit for bit.
+fn round_trip_file(name: &str, data: &[u8]) {
+    for (line, item) in rayproof::case::parse_file_any(name, data) {
         let Ok(case) = item else { continue };
         // Reporting a case runs every test on it: it must not panic.
         let _ = rayproof::check::report_any(line, &case);
