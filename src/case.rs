@@ -65,8 +65,8 @@ pub enum CaseError {
         field: String,
         /// The text given.
         text: String,
-        /// `f32` or `f64`.
-        precision: &'static str,
+        /// The case's precision.
+        precision: Precision,
         /// Why.
         reason: String,
     },
@@ -230,7 +230,7 @@ fn num_at<F: Real>(field: &dyn Fn() -> String, v: &Raw) -> Result<F, CaseError> 
     let bad = |text: &str, reason: &str| CaseError::Number {
         field: field(),
         text: text.to_string(),
-        precision: F::NAME,
+        precision: Precision::of::<F>(),
         reason: reason.to_string(),
     };
     let (x, text): (F, &str) = match v {
@@ -828,11 +828,12 @@ pub fn from_raw_in(v: &Raw, skip: &[&str], context: &ReadContext) -> Result<AnyC
     let kind = kind
         .as_str()
         .ok_or_else(|| shape("query", "a string", kind))?;
-    let f64_case = match lookup(obj, "arith") {
-        None => false,
-        Some(Raw::Str(s)) if s == "f32" => false,
-        Some(Raw::Str(s)) if s == "f64" => true,
-        Some(other) => return Err(shape("arith", "\"f32\" or \"f64\"", other)),
+    let precision = match lookup(obj, "arith") {
+        None => Precision::F32,
+        Some(v) => v
+            .as_str()
+            .and_then(Precision::from_name)
+            .ok_or_else(|| shape("arith", "\"f32\" or \"f64\"", v))?,
     };
     let conventions = conventions(obj, kind, &context.defaults)?;
     let own = test_fields(kind);
@@ -844,7 +845,7 @@ pub fn from_raw_in(v: &Raw, skip: &[&str], context: &ReadContext) -> Result<AnyC
         })
         .map(|(k, v)| (k.to_string(), v.to_value()))
         .collect();
-    Ok(if f64_case {
+    Ok(if precision == Precision::F64 {
         AnyCase::F64(CaseOf {
             query: query_of::<f64>(obj, kind, context)?,
             conventions,

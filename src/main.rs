@@ -147,8 +147,8 @@ enum Command {
         #[arg(long, value_parser = parse_shard, default_value = "0/1", value_name = "K/N|auto")]
         shard: (u64, u64),
         /// The precision of the inputs written: f32 or f64.
-        #[arg(long, default_value = "f32", value_parser = ["f32", "f64"])]
-        arith: String,
+        #[arg(long, default_value = "f32", value_parser = parse_precision)]
+        arith: rayproof::arith::Precision,
         /// Write to this file instead of standard output.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -303,6 +303,11 @@ enum CampaignCommand {
     },
 }
 
+/// `--arith f32|f64`.
+fn parse_precision(s: &str) -> std::result::Result<rayproof::arith::Precision, String> {
+    rayproof::arith::Precision::from_name(s).ok_or_else(|| format!("{s:?} is not f32 or f64"))
+}
+
 /// `--shard K/N`, parsed as the reports record it, or `--shard auto`,
 /// read from the batch engine's variables (noted on standard error).
 pub fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
@@ -368,7 +373,7 @@ fn main() -> ExitCode {
                 count: *count,
                 seed: *seed,
                 shard: *shard,
-                f64: arith == "f64",
+                precision: *arith,
                 mesh: mesh.as_ref().map(|m| m.to_string_lossy().into_owned()),
                 mesh_name: None,
                 max_mesh_bytes: conventions.max_mesh_bytes,

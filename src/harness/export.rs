@@ -24,6 +24,7 @@
 
 use super::{generate, generate64};
 use crate::TEST_NAMES;
+use crate::arith::Precision;
 use crate::case::{CaseOf, ConventionDefaults, write_case};
 use crate::query::Conventions;
 use serde_json::{Map, Value, json};
@@ -42,8 +43,9 @@ pub struct Plan {
     pub seed: u64,
     /// `(k, n)`: this run takes the indices `i` with `i % n == k`.
     pub shard: (u64, u64),
-    /// Write f64 cases (`arith: "f64"`), with the f64-only classes.
-    pub f64: bool,
+    /// The precision of the cases written (f64 cases, `arith: "f64"`, add
+    /// the f64-only classes).
+    pub precision: Precision,
     /// Write closest-hit cases on this OBJ file (read from this path)
     /// instead of the tests' generated cases.
     pub mesh: Option<String>,
@@ -66,7 +68,7 @@ impl Default for Plan {
             count: 100,
             seed: 1,
             shard: (0, 1),
-            f64: false,
+            precision: Precision::F32,
             mesh: None,
             mesh_name: None,
             max_mesh_bytes: crate::scene::mesh::DEFAULT_MAX_BYTES,
@@ -87,13 +89,13 @@ pub enum PlanError {
     /// A class that none of the plan's tests has.
     #[error(
         "class {class:?} belongs to none of the tests written; see `rayproof campaign --list-classes`{}",
-        if *f64 { " (f64 cases add near_boundary_f64, huge_tiny_f64, far_offset_f64)" } else { "" }
+        if *precision == Precision::F64 { " (f64 cases add near_boundary_f64, huge_tiny_f64, far_offset_f64)" } else { "" }
     )]
     UnknownClass {
         /// The name given.
         class: String,
-        /// Whether the plan writes f64 cases.
-        f64: bool,
+        /// The precision of the plan's cases.
+        precision: Precision,
     },
     /// `count` is 0.
     #[error("--count must be at least 1")]
@@ -121,8 +123,8 @@ pub enum PlanError {
 }
 
 /// Every class of `test` in the precision (f64 adds its own classes).
-fn all_classes(f64: bool, test: &str) -> Vec<&'static str> {
-    if f64 {
+fn all_classes(precision: Precision, test: &str) -> Vec<&'static str> {
+    if precision == Precision::F64 {
         generate64::class_names(test)
     } else {
         generate::class_names(test)
@@ -131,7 +133,7 @@ fn all_classes(f64: bool, test: &str) -> Vec<&'static str> {
 
 /// The classes of `test` this plan writes.
 fn classes(plan: &Plan, test: &str) -> Vec<&'static str> {
-    all_classes(plan.f64, test)
+    all_classes(plan.precision, test)
         .into_iter()
         .filter(|c| plan.classes.is_empty() || plan.classes.iter().any(|p| p == c))
         .collect()
@@ -140,7 +142,7 @@ fn classes(plan: &Plan, test: &str) -> Vec<&'static str> {
 /// Checks the plan's names, count and shard before any work.
 pub fn validate(plan: &Plan) -> Result<(), PlanError> {
     if plan.mesh.is_some() {
-        if plan.f64 {
+        if plan.precision == Precision::F64 {
             return Err(PlanError::MeshF64);
         }
         for c in &plan.classes {
@@ -166,11 +168,11 @@ pub fn validate(plan: &Plan) -> Result<(), PlanError> {
         if !plan
             .tests
             .iter()
-            .any(|t| all_classes(plan.f64, t).contains(&c.as_str()))
+            .any(|t| all_classes(plan.precision, t).contains(&c.as_str()))
         {
             return Err(PlanError::UnknownClass {
                 class: c.clone(),
-                f64: plan.f64,
+                precision: plan.precision,
             });
         }
     }
@@ -223,7 +225,7 @@ fn index_lines(plan: &Plan, test: &str, class: &str, index: u64) -> Option<Vec<S
             .collect()
     }
     let defaults = &plan.conventions;
-    if plan.f64 {
+    if plan.precision == Precision::F64 {
         generate64::generate64(test, class, plan.seed, index)
             .map(|qs| lines(qs, test, class, index, defaults))
     } else {

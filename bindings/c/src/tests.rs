@@ -395,7 +395,11 @@ fn generated(test: &str, f64: bool, count: u64) -> Vec<(String, AnyCase)> {
     let plan = Plan {
         tests: vec![test.into()],
         count,
-        f64,
+        precision: if f64 {
+            oracle::arith::Precision::F64
+        } else {
+            oracle::arith::Precision::F32
+        },
         ..Plan::default()
     };
     let lines = case_lines(&plan).unwrap();

@@ -481,7 +481,7 @@ fn cases<'py>(
         count,
         seed,
         shard,
-        f64: precision == Precision::F64,
+        precision,
         mesh,
         mesh_name: None,
         max_mesh_bytes,

@@ -228,11 +228,10 @@ fn plan_of(text: &str) -> Result<Plan, String> {
             "count" => plan.count = whole(k, x)?,
             "seed" => plan.seed = whole(k, x)?,
             "arith" => {
-                plan.f64 = match x.as_str() {
-                    Some("f32") => false,
-                    Some("f64") => true,
-                    _ => return Err(format!("arith is \"f32\" or \"f64\", not {x}")),
-                }
+                plan.precision = x
+                    .as_str()
+                    .and_then(oracle::arith::Precision::from_name)
+                    .ok_or_else(|| format!("arith is \"f32\" or \"f64\", not {x}"))?
             }
             "shard" => {
                 let pair = x

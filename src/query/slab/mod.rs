@@ -108,7 +108,9 @@
 //! assert_eq!(slab::textbook(&input).unwrap().tnear, 1.0);
 //! ```
 
-use super::{Answer, ExactVerdict, Form, Location, RobustOf, Test};
+#[cfg(feature = "rug")]
+use super::Location;
+use super::{Answer, ExactVerdict, Form, RobustOf, Test};
 use crate::arith::Fraction;
 use crate::arith::Precision;
 use crate::arith::Real;
