@@ -187,7 +187,9 @@ impl AnyCase {
 /// precision and the conventions (everything else is extra).
 const COMMON_FIELDS: [&str; 5] = ["query", "arith", "cull", "tie", "tmin_open"];
 
-fn abbreviate(v: &Raw) -> String {
+/// A JSON value as an error message quotes it: compact, cut at 40
+/// characters.
+pub(crate) fn abbreviate(v: &Raw) -> String {
     let s = v.to_string();
     if s.chars().count() > 40 {
         format!("{}…", s.chars().take(40).collect::<String>())
@@ -196,7 +198,7 @@ fn abbreviate(v: &Raw) -> String {
     }
 }
 
-fn shape(field: &str, expected: &str, found: &Raw) -> CaseError {
+pub(crate) fn shape(field: &str, expected: &str, found: &Raw) -> CaseError {
     CaseError::Shape {
         field: field.to_string(),
         expected: expected.to_string(),
@@ -280,7 +282,11 @@ fn parse_decimal<F: Real>(text: &str) -> Option<F> {
     }
 }
 
-fn parse_bits<F: Real>(hex: &str) -> Option<F> {
+/// The float of precision `F` with the bit pattern `hex` (what follows
+/// `bits:` in a case: `0x` and exactly 8 hex digits for f32, 1 to 16 for
+/// f64); `None` otherwise. NaN and infinities come back as such (the case
+/// reader refuses them, naming the field).
+pub fn parse_bits<F: Real>(hex: &str) -> Option<F> {
     let digits = hex.strip_prefix("0x").or_else(|| hex.strip_prefix("0X"))?;
     let ok_len = if F::PRECISION == 24 {
         digits.len() == 8
@@ -748,7 +754,7 @@ fn query_of<F: Real>(
 }
 
 /// The fields test `kind` owns (for telling its fields from the extras).
-fn test_fields(kind: &str) -> &'static [&'static str] {
+pub(crate) fn test_fields(kind: &str) -> &'static [&'static str] {
     crate::with_test_named!(kind, |T| T::FIELDS, &[])
 }
 
@@ -824,12 +830,7 @@ pub fn from_raw_in(v: &Raw, skip: &[&str], context: &ReadContext) -> Result<AnyC
     let kind = kind
         .as_str()
         .ok_or_else(|| shape("query", "a string", kind))?;
-    let f64_case = match lookup(obj, "arith") {
-        None => false,
-        Some(Raw::Str(s)) if s == "f32" => false,
-        Some(Raw::Str(s)) if s == "f64" => true,
-        Some(other) => return Err(shape("arith", "\"f32\" or \"f64\"", other)),
-    };
+    let f64_case = arith_of(v)? == Precision::F64;
     let conventions = conventions(obj, kind, &context.defaults)?;
     let own = test_fields(kind);
     let extra: Map<String, Value> = obj
@@ -853,6 +854,17 @@ pub fn from_raw_in(v: &Raw, skip: &[&str], context: &ReadContext) -> Result<AnyC
             extra,
         })
     })
+}
+
+/// The precision a case object's `arith` names: f32 when it has none,
+/// an error naming the field when it is neither `"f32"` nor `"f64"`.
+pub fn arith_of(v: &Raw) -> Result<Precision, CaseError> {
+    match v.get("arith") {
+        None => Ok(Precision::F32),
+        Some(Raw::Str(s)) if s == "f32" => Ok(Precision::F32),
+        Some(Raw::Str(s)) if s == "f64" => Ok(Precision::F64),
+        Some(other) => Err(shape("arith", "\"f32\" or \"f64\"", other)),
+    }
 }
 
 /// Reads an f32 case from a parsed JSON value (an f64 case is an error).

@@ -456,28 +456,6 @@ pub fn check_row(line: usize, case: &AnyCase) -> Result<CheckRow, String> {
     Ok(row)
 }
 
-/// The precision of the float a check row of `case` prints at `path` (keys
-/// from the row's root, as [`CheckRow`] serializes; a judge row's `exact`
-/// has the same keys): the precision, or `None` where the
-/// number is no float of the case (a count, a winding number, an ulp
-/// distance). The row writes each float as the shortest decimal that reads
-/// back as it *in its own precision*, so a reader in another language must
-/// know which precision that is: `0.1` under `exact.t_f32` is the f32
-/// nearest 0.1, not the f64.
-pub fn row_float_precision(case: &AnyCase, path: &[&str]) -> Option<Precision> {
-    let forms = || match case {
-        AnyCase::F32(c) => c.query.form_precisions(),
-        AnyCase::F64(_) => Vec::new(),
-    };
-    match path {
-        ["exact", "t_f32"] => Some(Precision::F32),
-        ["exact", "t_nearest"] => Some(case.precision()),
-        ["f32", "t"] => forms().first().map(|f| f.1),
-        ["variants", name, "t"] => forms().iter().find(|f| f.0 == *name).map(|f| f.1),
-        _ => None,
-    }
-}
-
 /// The error line for an unreadable item.
 pub fn error_line(line: usize, error: &dyn std::fmt::Display) -> Value {
     json!({"line": line, "error": error.to_string()})

@@ -15,6 +15,9 @@
 //!   `check` command, the campaign, the fuzz targets, the corpus replay)
 //!   reaches the tests through it.
 //! * [`case`]: the shared case-file format; [`check`]: what `check` prints.
+//! * [`rows`]: which numbers of a case line or a row are floats of which
+//!   precision, for the bindings (whose numbers are f64) to read and
+//!   write them exactly.
 //!
 //! ```
 //! use rayproof::case::parse_line;
@@ -36,6 +39,7 @@ pub mod judge;
 #[cfg(feature = "rug")]
 pub mod map;
 pub mod query;
+pub mod rows;
 pub mod scene;
 pub mod stream;
 

@@ -247,7 +247,7 @@ fn exact<'py>(
     let (case, row) = py
         .detach(|| check_row(&line, &reading))
         .map_err(PyValueError::new_err)?;
-    let rule = move |p: &[&str]| oracle::check::row_float_precision(&case, p);
+    let rule = move |p: &[&str]| oracle::rows::check_float(&case, p);
     to_py(py, &row, &mut Vec::new(), &rule)
 }
 

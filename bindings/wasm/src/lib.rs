@@ -157,7 +157,7 @@ fn check(line: &str, js: bool) -> String {
     };
     if js {
         for_js(&mut value, &mut Vec::new(), &|p| {
-            oracle::check::row_float_precision(&case, p).map(|p| p.name())
+            oracle::rows::check_float(&case, p).map(|p| p.name())
         });
     }
     value.to_string()
