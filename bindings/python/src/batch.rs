@@ -65,8 +65,7 @@ impl Judgement {
     /// The report as a dict (a new one each time), mirroring `report.json`.
     #[getter]
     fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let rule = |_: &[&str]| None;
-        crate::numbers::to_py(py, &self.summary, &mut Vec::new(), &rule)
+        crate::numbers::to_py(py, &self.summary, &mut Vec::new())
     }
 
     /// The summary as the CLI prints it on standard error.

@@ -84,7 +84,7 @@ mod batch;
 mod numbers;
 mod scene;
 
-use numbers::{Rule, case_to_py, line_of, precision_of, to_py};
+use numbers::{case_to_py, line_of};
 use oracle::arith::Precision;
 use oracle::case::{ConventionDefaults, ReadContext, parse_any_in};
 use oracle::harness::export::{Plan, case_lines};
@@ -247,8 +247,7 @@ fn exact<'py>(
     let (case, row) = py
         .detach(|| check_row(&line, &reading))
         .map_err(PyValueError::new_err)?;
-    let rule = move |p: &[&str]| oracle::rows::check_float(&case, p);
-    to_py(py, &row, &mut Vec::new(), &rule)
+    numbers::row_to_py(py, row, &|p| oracle::rows::check_float(&case, p))
 }
 
 /// The judged claim line `line` (numbered `n`), and the claim's precision.
@@ -268,33 +267,17 @@ pub(crate) fn judge_row(
     })
     .unwrap_or_else(|e| Judged::error(n, e));
     let precision = oracle::case::parse_raw(line)
-        .ok()
-        .and_then(|raw| {
-            raw.get("arith")
-                .and_then(|a| a.as_str().map(|a| precision_of(Some(a))))
-        })
-        .unwrap_or(Precision::F32);
+        .map_or(Precision::F32, |raw| oracle::rows::line_precision(&raw));
     (judged, precision)
 }
 
-/// How a judge row's numbers come out: `exact.t_nearest` in the claim's
-/// precision, the rest as JSON has them.
-pub(crate) fn judge_rule(precision: Precision) -> impl Fn(&[&str]) -> Option<Precision> {
-    move |p: &[&str]| match p {
-        ["exact", "t_nearest"] => Some(precision),
-        _ => None,
-    }
-}
-
-/// A judge row as a dict.
+/// A judge row as a dict, `exact.t_nearest` in the claim's `precision`.
 pub(crate) fn row_to_py<'py>(
     py: Python<'py>,
     j: &Judged,
     precision: Precision,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let rule = judge_rule(precision);
-    let rule: Rule<'_> = &rule;
-    to_py(py, &j.value(), &mut Vec::new(), rule)
+    numbers::row_to_py(py, j.value(), &|p| oracle::rows::judge_float(precision, p))
 }
 
 /// Judges a renderer's claim: the row `rayproof judge --t-ulps T_ULPS`

@@ -3,78 +3,43 @@
 //!
 //! In: a case dict becomes case text with every number exactly the value
 //! it is ([`line_of`]); a coordinate given to a [`crate::scene::Scene`] is
-//! read by [`coordinate`]. Out: a row's numbers become Python objects by a
-//! rule saying which of them hold a float of which precision ([`to_py`]).
+//! read by [`coordinate`]. Out: a row's floats are widened by
+//! `oracle::rows` (each written as the shortest decimal of its value as an
+//! f64), and then become Python objects ([`to_py`]). Which numbers of a
+//! line are floats of which precision is `oracle::rows`' rule, not this
+//! module's.
 
 use oracle::arith::Precision;
-use oracle::query::Test;
+use oracle::rows::{FloatError, case_float, case_float_value, field_name};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use serde_json::{Map, Number, Value};
 use std::str::FromStr;
 
-/// The precision a case's `arith` names (f32 when absent or unknown: the
-/// reader then says what is wrong).
-pub fn precision_of(arith: Option<&str>) -> Precision {
-    arith.and_then(Precision::from_name).unwrap_or_default()
-}
-
-/// The case fields test `query` reads its input from (its coordinates
-/// among them); none for an unknown test (the reader refuses it).
-pub fn test_fields(query: Option<&str>) -> &'static [&'static str] {
-    match query {
-        Some(q) => oracle::with_test_named!(q, |T| <T as Test>::FIELDS, &[]),
-        None => &[],
-    }
-}
-
-/// A path in a case as a message names it: `ray.origin[0]`.
-pub fn field_name(path: &[String]) -> String {
-    let mut s = String::new();
-    for p in path {
-        if p.starts_with('[') || s.is_empty() {
-            s.push_str(p);
-        } else {
-            s.push('.');
-            s.push_str(p);
-        }
-    }
-    if s.is_empty() { "the case".into() } else { s }
-}
-
-/// Whether the number at `path` of a case of a test reading `fields` is
-/// in the case's precision: a coordinate of the test's input (a mesh's
-/// vertices, not its triangles' indices) or `claim.t`.
-pub fn in_case_precision<S: AsRef<str>>(fields: &[&str], path: &[S]) -> bool {
-    let key = |i: usize| path.get(i).map(AsRef::as_ref);
-    match key(0) {
-        Some("claim") => key(1) == Some("t"),
-        Some("mesh") => fields.contains(&"mesh") && key(1) == Some("vertices"),
-        Some(k) => fields.contains(&k),
-        None => false,
-    }
-}
-
 fn json_number(text: &str) -> Value {
     Value::Number(Number::from_str(text).expect("a number's text is a JSON number"))
 }
 
-/// The error for a float that is not a value of the f32 case it is in.
-fn not_f32(name: &str, x: f64) -> PyErr {
-    PyValueError::new_err(format!(
-        "{name} = {x:?} is not an f32 value, and an f32 case takes each float as the exact value it is: \
-         round it to f32 first (struct.unpack(\"f\", struct.pack(\"f\", x))[0]), pass the case as a \
-         JSON line string (decimals are rounded once, to f32), or use \"arith\": \"f64\""
-    ))
+/// What to do about a float that is not a value of the f32 case it is in.
+const NOT_F32_HINT: &str = "and an f32 case takes each float as the exact value it is: \
+     round it to f32 first (struct.unpack(\"f\", struct.pack(\"f\", x))[0]), pass the case as a \
+     JSON line string (decimals are rounded once, to f32), or use \"arith\": \"f64\"";
+
+/// A float with no form in a line, as Python's error.
+fn float_error(e: FloatError) -> PyErr {
+    match e {
+        FloatError::NotF32 { .. } => PyValueError::new_err(format!("{e}, {NOT_F32_HINT}")),
+        FloatError::NotFinite { .. } => PyValueError::new_err(e.to_string()),
+    }
 }
 
 /// `x` if it is a value of `precision` (infinities and NaN pass: the
 /// reader of the geometry refuses them, naming the field), else the error
 /// naming `name`.
 pub fn exact_in(x: f64, name: &dyn Fn() -> String, precision: Precision) -> PyResult<f64> {
-    if precision == Precision::F32 && x.is_finite() && f64::from(x as f32) != x {
-        return Err(not_f32(&name(), x));
+    if x.is_finite() {
+        oracle::rows::shortest(x, precision, name).map_err(float_error)?;
     }
     Ok(x)
 }
@@ -170,39 +135,24 @@ pub fn vec3(
     Ok(v)
 }
 
-/// A float as case text: exactly the value, in the case's precision at a
-/// coordinate, as `bits:` when not finite (so that the reader names the
-/// field), and refused when an f32 coordinate holds no f32 value.
-fn float_value(x: f64, path: &[String], fields: &[&str], precision: Precision) -> PyResult<Value> {
-    let coordinate = in_case_precision(fields, path);
-    if !x.is_finite() {
-        if !coordinate {
-            return Err(PyValueError::new_err(format!(
-                "{} is {x}: JSON has no form for it",
-                field_name(path)
-            )));
-        }
-        return Ok(Value::String(match precision {
-            Precision::F32 => format!("bits:0x{:08x}", (x as f32).to_bits()),
-            Precision::F64 => format!("bits:0x{:016x}", x.to_bits()),
-        }));
-    }
-    if coordinate && precision == Precision::F32 {
-        let y = exact_in(x, &|| field_name(path), precision)? as f32;
-        // The shortest decimal that reads back as this f32 (`-0` included).
-        return Ok(json_number(&format!("{y}")));
-    }
-    // The shortest decimal that reads back as this f64 (`-0.0` included).
-    Ok(json_number(&format!("{x:?}")))
+/// A float as case text, as `oracle::rows` writes a host's float at its
+/// path: exactly the value, in the case's precision at a coordinate (an
+/// f32 coordinate must be an f32 value), as `bits:` when not finite there
+/// (so that the reader names the field), refused when not finite
+/// elsewhere.
+fn float_value(x: f64, path: &[String], line: &Line) -> PyResult<Value> {
+    let at = case_float(line.query, line.precision, path);
+    case_float_value(x, at, &|| field_name(path)).map_err(float_error)
+}
+
+/// What [`oracle::rows::case_float`] needs of the case a dict is.
+struct Line<'a> {
+    query: &'a str,
+    precision: Precision,
 }
 
 /// A Python value as JSON, each number exact (see the crate doc).
-fn to_json(
-    obj: &Bound<'_, PyAny>,
-    path: &mut Vec<String>,
-    fields: &[&str],
-    precision: Precision,
-) -> PyResult<Value> {
+fn to_json(obj: &Bound<'_, PyAny>, path: &mut Vec<String>, line: &Line) -> PyResult<Value> {
     if obj.is_none() {
         return Ok(Value::Null);
     }
@@ -214,7 +164,7 @@ fn to_json(
         return Ok(json_number(&text));
     }
     if let Ok(f) = obj.cast::<PyFloat>() {
-        return float_value(f.value(), path, fields, precision);
+        return float_value(f.value(), path, line);
     }
     if let Ok(s) = obj.cast::<PyString>() {
         return Ok(Value::String(s.to_str()?.to_string()));
@@ -234,7 +184,7 @@ fn to_json(
                 .to_str()?
                 .to_string();
             path.push(key.clone());
-            let value = to_json(&v, path, fields, precision);
+            let value = to_json(&v, path, line);
             path.pop();
             m.insert(key, value?);
         }
@@ -244,7 +194,7 @@ fn to_json(
         let mut items = Vec::new();
         for (i, v) in obj.try_iter()?.enumerate() {
             path.push(format!("[{i}]"));
-            let value = to_json(&v?, path, fields, precision);
+            let value = to_json(&v?, path, line);
             path.pop();
             items.push(value?);
         }
@@ -257,7 +207,7 @@ fn to_json(
     }
     if obj.extract::<f64>().is_ok() {
         let x = float_of_number_like(obj, &|| field_name(path))?;
-        return float_value(x, path, fields, precision);
+        return float_value(x, path, line);
     }
     Err(PyTypeError::new_err(format!(
         "{} is a {}, which a case has no form for",
@@ -283,21 +233,28 @@ pub fn line_of(case: &Bound<'_, PyAny>) -> PyResult<String> {
             None => None,
         })
     };
-    let precision = precision_of(text_of("arith")?.as_deref());
-    let fields = test_fields(text_of("query")?.as_deref());
-    Ok(to_json(case, &mut Vec::new(), fields, precision)?.to_string())
+    // An unreadable `arith` or `query` is the reader's to name.
+    let arith = text_of("arith")?;
+    let query = text_of("query")?;
+    let line = Line {
+        query: query.as_deref().unwrap_or(""),
+        precision: arith
+            .as_deref()
+            .and_then(Precision::from_name)
+            .unwrap_or_default(),
+    };
+    Ok(to_json(case, &mut Vec::new(), &line)?.to_string())
 }
 
-/// How the numbers of a row come out: `Some(precision)` for a value of a
-/// float precision at this path, `None` for a plain JSON number.
-pub type Rule<'a> = &'a dyn Fn(&[&str]) -> Option<Precision>;
-
-/// A JSON value as Python objects, numbers read by `rule`.
+/// A JSON value as Python objects: `null`, booleans, strings, lists and
+/// dicts as such, a number of digits only as an int, every other number
+/// as the float its text reads as in f64. A row's floats of another
+/// precision must be widened first (`oracle::rows::widen_row`), so that
+/// their text is their value as an f64.
 pub fn to_py<'py>(
     py: Python<'py>,
     v: &Value,
     path: &mut Vec<String>,
-    rule: Rule<'_>,
 ) -> PyResult<Bound<'py, PyAny>> {
     Ok(match v {
         Value::Null => py.None().into_bound(py),
@@ -305,23 +262,17 @@ pub fn to_py<'py>(
         Value::String(s) => PyString::new(py, s).into_any(),
         Value::Number(n) => {
             let text = n.to_string();
-            let keys: Vec<&str> = path.iter().map(String::as_str).collect();
-            match rule(&keys) {
-                Some(Precision::F32) => {
-                    PyFloat::new(py, f64::from(parse_float::<f32>(&text)?)).into_any()
-                }
-                Some(Precision::F64) => PyFloat::new(py, parse_float::<f64>(&text)?).into_any(),
-                None if text.bytes().all(|c| c.is_ascii_digit() || c == b'-') => {
-                    py.import("builtins")?.getattr("int")?.call1((text,))?
-                }
-                None => PyFloat::new(py, parse_float::<f64>(&text)?).into_any(),
+            if text.bytes().all(|c| c.is_ascii_digit() || c == b'-') {
+                py.import("builtins")?.getattr("int")?.call1((text,))?
+            } else {
+                PyFloat::new(py, parse_float(&text)?).into_any()
             }
         }
         Value::Array(items) => {
             let list = PyList::empty(py);
             for (i, x) in items.iter().enumerate() {
                 path.push(format!("[{i}]"));
-                let item = to_py(py, x, path, rule);
+                let item = to_py(py, x, path);
                 path.pop();
                 list.append(item?)?;
             }
@@ -331,7 +282,7 @@ pub fn to_py<'py>(
             let dict = PyDict::new(py);
             for (k, x) in m {
                 path.push(k.clone());
-                let item = to_py(py, x, path, rule);
+                let item = to_py(py, x, path);
                 path.pop();
                 dict.set_item(k, item?)?;
             }
@@ -340,17 +291,26 @@ pub fn to_py<'py>(
     })
 }
 
-fn parse_float<F: FromStr>(text: &str) -> PyResult<F> {
-    text.parse::<F>()
+/// A row as Python objects, its floats those of `rule`'s precisions
+/// (`oracle::rows::check_float`, `oracle::rows::judge_float`).
+pub fn row_to_py<'py>(
+    py: Python<'py>,
+    mut row: Value,
+    rule: &dyn Fn(&[&str]) -> Option<Precision>,
+) -> PyResult<Bound<'py, PyAny>> {
+    oracle::rows::widen_row(&mut row, rule);
+    to_py(py, &row, &mut Vec::new())
+}
+
+fn parse_float(text: &str) -> PyResult<f64> {
+    text.parse::<f64>()
         .map_err(|_| PyValueError::new_err(format!("internal error: {text} is not a number")))
 }
 
 /// A case line (as `cases()` writes it) as a dict, its coordinates the
-/// exact floats of its precision.
+/// exact floats of its precision (`oracle::rows::widen_case_line`).
 pub fn case_to_py<'py>(py: Python<'py>, line: &str) -> PyResult<Bound<'py, PyAny>> {
-    let v: Value = serde_json::from_str(line).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let precision = precision_of(v.get("arith").and_then(Value::as_str));
-    let fields = test_fields(v.get("query").and_then(Value::as_str));
-    let rule = move |p: &[&str]| in_case_precision(fields, p).then_some(precision);
-    to_py(py, &v, &mut Vec::new(), &rule)
+    let v =
+        oracle::rows::widen_case_line(line).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    to_py(py, &v, &mut Vec::new())
 }

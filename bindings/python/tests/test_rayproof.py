@@ -96,6 +96,18 @@ def test_to_line_writes_each_float_exactly_and_keeps_negative_zero():
     assert "ray.origin[0]" in nan["error"] and "NaN" in nan["error"]
 
 
+def test_a_claimed_t_exit_is_in_the_case_precision_too():
+    # claim.t and claim.t_exit are read in the case's precision (rayproof::rows).
+    slab = {"query": "slab", "ray": {"origin": [0, 0, 0], "dir": [1, 0, 0]},
+            "box": {"min": [1, -1, -1], "max": [2, 1, 1]}}
+    with pytest.raises(ValueError, match=r"claim\.t_exit = 0\.1 is not an f32 value"):
+        rayproof.to_line(dict(slab, claim={"hit": True, "t": 1.0, "t_exit": 0.1}))
+    line = rayproof.to_line(dict(slab, claim={"hit": True, "t": 1.0, "t_exit": f32(0.1)}))
+    assert line.endswith('"claim":{"hit":true,"t":1,"t_exit":0.1}}')
+    f64_line = rayproof.to_line(dict(slab, arith="f64", claim={"hit": True, "t": 1.0, "t_exit": 0.1}))
+    assert f64_line.endswith('"claim":{"hit":true,"t":1.0,"t_exit":0.1}}')
+
+
 def test_bad_input_raises_with_the_error_rows_message():
     with pytest.raises(ValueError, match="missing field `triangle`"):
         rayproof.exact({"query": "barycentric", "ray": {"origin": [0, 0, 0], "dir": [0, 0, 1]}})
