@@ -153,9 +153,10 @@ pub enum FloatError {
 }
 
 /// The shortest decimal that reads back as `x` in `precision`, as the
-/// case format writes it ([`Precision::num`]: what `format!("{}")` gives
-/// for an f32, `{:?}` for an f64, so `-0` and `-0.0`). `x` must be finite
-/// and, for f32, an f32 value; `field` names it in the error.
+/// CLI writes it ([`Precision::num`]: the digits of `format!("{}")` for an
+/// f32, `{:?}` for an f64, as a JSON number's text: `-0`, `-0.0`,
+/// `1e+300`). `x` must be finite and, for f32, an f32 value; `field` names
+/// it in the error.
 pub fn shortest(
     x: f64,
     precision: Precision,

@@ -1,6 +1,10 @@
-//! The numbers the JavaScript case reader and writer (`bindings/js`) are
-//! checked against, bit for bit: what this crate's reader makes of each
-//! text, in f32 and in f64, and the shortest text each writer emits.
+//! The numbers the JavaScript case reader and writer (`bindings/js`, a
+//! thin layer over this crate compiled to WebAssembly) are checked against,
+//! bit for bit: what this crate's reader makes of each text, in f32 and in
+//! f64, and the shortest text its writer emits ([`Precision::num`], what
+//! the CLI writes), here in the native build. The JS tests so check that
+//! the WebAssembly build, through its interface and JavaScript's numbers,
+//! gives the very same answers.
 //!
 //! `bindings/js/testdata/numbers.jsonl` is regenerated here and compared
 //! (`RAYPROOF_UPDATE_JS_NUMBERS=1` rewrites it). Among the texts are
@@ -10,6 +14,7 @@
 //! keeps the property the JS tests need.
 
 use num_bigint::BigUint;
+use rayproof::arith::Precision;
 use rayproof::case::parse_num;
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -91,10 +96,10 @@ fn entry(kind: &str, text: &str) -> Value {
     let (f32v, f64v) = (read32(&v), read64(&v));
     let mut e = json!({"kind": kind, "text": text, "f32": f32v, "f64": f64v});
     if let Ok(x) = parse_num::<f32>("x", &v) {
-        e["shortest_f32"] = json!(format!("{x}"));
+        e["shortest_f32"] = json!(Precision::F32.num(f64::from(x)).to_string());
     }
     if let Ok(x) = parse_num::<f64>("x", &v) {
-        e["shortest_f64"] = json!(format!("{x:?}"));
+        e["shortest_f64"] = json!(Precision::F64.num(x).to_string());
     }
     if let Value::Number(n) = &v {
         // What reading the decimal as an f64 first, then rounding it to
