@@ -2,8 +2,9 @@
 // dependencies, for node and browsers).
 //
 //   import { load } from "./rayproof.mjs";
-//   const rp = await load();        // node: rayproof_wasm.wasm from $RAYPROOF_WASM,
-//                                   // next to this file, or the cargo target dir;
+//   const rp = await load();        // node: the module ../js/cases.mjs finds
+//                                   // ($RAYPROOF_WASM, next to this file, or the
+//                                   // cargo target dir), the one its functions use;
 //                                   // browsers: load(fetch("rayproof_wasm.wasm"))
 //                                   // or load(bytes)
 //   rp.exact(case)                  -> the row `rayproof check` prints, as an object
@@ -12,6 +13,8 @@
 //                                   -> the cases `rayproof cases` writes, as objects
 //   rp.checkJson(line), rp.judgeJson(line, tUlps), rp.caseLines(plan)
 //                                   -> the same as JSON text, byte for byte the CLI's
+//   rp.readCase(line), rp.writeCase(case), ...
+//                                   -> ../js/cases.mjs's functions, on this module
 //
 // A case (or claim) is an object or a JSON line string. An object is sent as
 // writeCase (../js/cases.mjs) writes it: each coordinate as the exact value
@@ -26,7 +29,7 @@
 // GMP does not build for wasm32: the module decides by the robust exact forms
 // (the same answers as the CLI), with no rug cross-check.
 
-import { readCase, writeCase, CaseError } from "../js/cases.mjs";
+import { CaseError, Cases, adopt, defaultCases, instantiate } from "../js/cases.mjs";
 
 export { CaseError };
 
@@ -39,64 +42,21 @@ export class OracleError extends Error {
   }
 }
 
-async function defaultBytes() {
-  const { readFile } = await import("node:fs/promises");
-  const { fileURLToPath } = await import("node:url");
-  const { existsSync } = await import("node:fs");
-  const candidates = [
-    process.env.RAYPROOF_WASM,
-    fileURLToPath(new URL("./rayproof_wasm.wasm", import.meta.url)),
-    fileURLToPath(
-      new URL("../../target/wasm32-unknown-unknown/release/rayproof_wasm.wasm", import.meta.url),
-    ),
-  ].filter(Boolean);
-  const path = candidates.find((p) => existsSync(p));
-  if (!path) {
-    throw new Error(
-      `rayproof_wasm.wasm not found (tried ${candidates.join(", ")}): ` +
-        "cargo build --release --target wasm32-unknown-unknown -p rayproof-wasm",
-    );
-  }
-  return readFile(path);
-}
-
 /**
  * Loads the module. `source`: the .wasm bytes (ArrayBuffer, typed array), a
- * Response or a promise of one (browsers, with fetch); omitted, node reads the
- * file (see the head of this module).
+ * Response or a promise of one (browsers, with fetch); it becomes the module
+ * ../js/cases.mjs's functions use if they have none yet. Omitted, node loads
+ * the one those functions use (see the head of ../js/cases.mjs).
  */
 export async function load(source) {
-  source = await (source ?? defaultBytes());
-  const { instance } =
-    typeof Response !== "undefined" && source instanceof Response
-      ? await WebAssembly.instantiateStreaming(source, {})
-      : await WebAssembly.instantiate(source, {});
-  return new Oracle(instance.exports);
+  if (source === undefined) return new Oracle(defaultCases().x);
+  const exports = await instantiate(source);
+  adopt(exports);
+  return new Oracle(exports);
 }
 
-const encoder = new TextEncoder();
-const decoder = new TextDecoder("utf-8", { fatal: true });
-
-/** The oracle of one loaded module. */
-export class Oracle {
-  constructor(exports) {
-    this.x = exports;
-  }
-
-  /** Calls `f(ptr, len)` on the text in module memory; the answer as text. */
-  call(text, f) {
-    const bytes = encoder.encode(text);
-    const ptr = this.x.rayproof_alloc(bytes.length);
-    new Uint8Array(this.x.memory.buffer, ptr, bytes.length).set(bytes);
-    try {
-      const n = f(ptr, bytes.length);
-      const at = this.x.rayproof_result();
-      return decoder.decode(new Uint8Array(this.x.memory.buffer, at, n));
-    } finally {
-      this.x.rayproof_free(ptr, bytes.length);
-    }
-  }
-
+/** The oracle of one loaded module (and its case reader and writer). */
+export class Oracle extends Cases {
   /** The `check` row of a case line, as the CLI prints it. */
   checkJson(line) {
     return this.call(line, (p, n) => this.x.rayproof_check(p, n, 0));
@@ -119,7 +79,7 @@ export class Oracle {
 
   /** Decides a case exactly: the `check` row, floats exact. Throws OracleError on an error row. */
   exact(kase) {
-    const row = JSON.parse(this.call(lineOf(kase), (p, n) => this.x.rayproof_check(p, n, 1)));
+    const row = JSON.parse(this.call(this.lineOf(kase), (p, n) => this.x.rayproof_check(p, n, 1)));
     if ("error" in row) throw new OracleError(row.error, row);
     return row;
   }
@@ -127,7 +87,7 @@ export class Oracle {
   /** Judges a claim (a case plus `claim`): the `judge` row. Throws OracleError on an error row. */
   judge(claim, { tUlps = 0 } = {}) {
     const row = JSON.parse(
-      this.call(lineOf(claim), (p, n) => this.x.rayproof_judge(p, n, ulps(tUlps), 1)),
+      this.call(this.lineOf(claim), (p, n) => this.x.rayproof_judge(p, n, ulps(tUlps), 1)),
     );
     if ("error" in row) throw new OracleError(row.error, row);
     return row;
@@ -139,12 +99,13 @@ export class Oracle {
    * ("f32" | "f64"), shard ([k, n]) }, read by readCase (coordinates exact).
    */
   cases(plan = {}) {
-    return this.caseLines(plan).map(readCase);
+    return this.caseLines(plan).map((l) => this.readCase(l));
   }
-}
 
-function lineOf(kase) {
-  return typeof kase === "string" ? kase : writeCase(kase);
+  /** A case as the line sent: a string as it is, an object by writeCase. */
+  lineOf(kase) {
+    return typeof kase === "string" ? kase : this.writeCase(kase);
+  }
 }
 
 function ulps(t) {

@@ -364,7 +364,9 @@ enum Special {
 
 fn write_case(text: &str) -> Result<String, WriteError> {
     let bad = |what: &str| WriteError(case_error(&format!("internal error: {what}")));
-    let outer = oracle::json::parse(text).map_err(|e| bad(&e.to_string()))?;
+    // Only a JsonNumber's text (written as it is) can make it unreadable.
+    let outer = oracle::json::parse(text)
+        .map_err(|e| WriteError(case_error(&format!("not valid JSON: {e}"))))?;
     let case = outer.get("case").ok_or_else(|| bad("no case"))?;
     let mut special = HashMap::new();
     for item in outer.get("special").and_then(Raw::as_array).unwrap_or(&[]) {
