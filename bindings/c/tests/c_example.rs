@@ -14,7 +14,13 @@ fn crate_dir() -> &'static Path {
 /// `target/<profile>` with `librayproof.so` and `.a` up to date. An
 /// integration test does not link a cdylib, so cargo does not build it for
 /// this test: the test builds it, with the cargo and profile that built the
-/// test (this test runs from `target/<profile>/deps`).
+/// test (this test runs from `target/<profile>/deps`). The build selects
+/// what the README's `cargo test` selects (both crates, their tests, so
+/// the dev-dependencies' features are unified as they were), so it reuses
+/// every artifact `cargo test` made and only links the C library: a build
+/// of `-p rayproof-c` alone resolves serde, num-traits and others with
+/// fewer features, and so rebuilt them and the whole main crate (108 s on
+/// a fresh machine).
 fn lib_dir() -> PathBuf {
     static BUILT: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     BUILT
@@ -37,7 +43,11 @@ fn lib_dir() -> PathBuf {
                     "build",
                     "-q",
                     "-p",
+                    "rayproof",
+                    "-p",
                     "rayproof-c",
+                    "--lib",
+                    "--tests",
                     "--profile",
                     profile,
                     "--target-dir",
@@ -45,7 +55,10 @@ fn lib_dir() -> PathBuf {
                 .arg(target)
                 .status()
                 .unwrap_or_else(|e| panic!("running {cargo}: {e}"));
-            assert!(status.success(), "cargo build -p rayproof-c failed");
+            assert!(
+                status.success(),
+                "cargo build -p rayproof -p rayproof-c --lib --tests failed"
+            );
             for lib in ["librayproof.so", "librayproof.a"] {
                 assert!(
                     dir.join(lib).is_file(),
