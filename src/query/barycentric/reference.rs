@@ -1,0 +1,142 @@
+//! The statement in rationals: Cramer's rule over integers and `rug`
+//! rationals (the rug reference every form and the robust form are checked
+//! against), and its verdict under the conventions.
+
+use super::Solve;
+use crate::arith::{Fraction, Real};
+use crate::exact::{ZVec3, cross3i, dot3i, dyadic_integers, interval_of, sub3i};
+use crate::query::{Cull, ExactVerdict, Location, TriangleInput, TriangleInputOf, in_interval};
+use rug::{Integer, Rational};
+
+/// An exact hit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactHit {
+    /// The ray parameter.
+    pub t: Rational,
+    /// Weight of `b`.
+    pub beta: Rational,
+    /// Weight of `c`.
+    pub gamma: Rational,
+    /// Interior, edge or vertex.
+    pub location: Location,
+}
+
+/// `u · (v × w)`: the determinant of the columns `u, v, w`.
+fn det(u: &ZVec3, v: &ZVec3, w: &ZVec3) -> Integer {
+    dot3i(u, &cross3i(v, w))
+}
+
+/// Solves the system exactly (the rug reference), by Cramer's rule. The
+/// coordinates are dyadic, so divided by a common power of two `2^e` they
+/// are integers: the four determinants are integers (scaled by `2^-3e`,
+/// which cancels in each quotient), and only the quotients are rationals.
+pub fn reference_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
+    let [a, b, c] = input
+        .triangle
+        .vertices()
+        .map(|v| crate::arith::real::v3_f64::<F>(v));
+    let o = crate::arith::real::v3_f64::<F>(input.ray.origin());
+    let d = crate::arith::real::v3_f64::<F>(input.ray.dir());
+    let (x, e) = dyadic_integers([
+        a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2], o[0], o[1], o[2], d[0], d[1], d[2],
+    ]);
+    let [a0, a1, a2, b0, b1, b2, c0, c1, c2, o0, o1, o2, d0, d1, d2] = x;
+    let (a, b, c) = ([a0, a1, a2], [b0, b1, b2], [c0, c1, c2]);
+    let (o, d) = ([o0, o1, o2], [d0, d1, d2]);
+    let ab = sub3i(&a, &b);
+    let ac = sub3i(&a, &c);
+    let ao = sub3i(&a, &o);
+    let ac_x_d = cross3i(&ac, &d);
+    let det_a = dot3i(&ab, &ac_x_d);
+    if det_a.is_zero() {
+        return if cross3i(&ab, &ac).iter().all(|x| x.is_zero()) {
+            Solve::Degenerate
+        } else {
+            Solve::Parallel
+        };
+    }
+    let beta = Rational::from((dot3i(&ao, &ac_x_d), det_a.clone()));
+    let gamma = Rational::from((det(&ab, &ao, &d), det_a.clone()));
+    let t = Rational::from((det(&ab, &ac, &ao), det_a.clone()));
+    let mut det_a = Rational::from(det_a);
+    if e >= 0 {
+        det_a <<= (3 * e) as u32;
+    } else {
+        det_a >>= (-3 * e) as u32;
+    }
+    Solve::Solved {
+        det: det_a,
+        beta,
+        gamma,
+        t,
+    }
+}
+
+/// The location of the plane point with barycentrics `beta, gamma`, when it
+/// is in the closed triangle.
+pub fn location(beta: &Rational, gamma: &Rational) -> Option<Location> {
+    let alpha = Rational::from(1) - beta - gamma;
+    if beta.is_negative() || gamma.is_negative() || alpha.is_negative() {
+        return None;
+    }
+    let zeros = [beta, gamma, &alpha].iter().filter(|x| x.is_zero()).count();
+    Some(match zeros {
+        0 => Location::Interior,
+        1 => Location::Edge,
+        _ => Location::Vertex,
+    })
+}
+
+/// The exact test (the rug reference): the hit, or `None` for a miss.
+pub fn reference<F: Real>(input: &TriangleInputOf<F>) -> Option<ExactHit> {
+    decide(reference_solve(input), input)
+}
+
+fn decide<F: Real>(solve: Solve<Rational>, input: &TriangleInputOf<F>) -> Option<ExactHit> {
+    let Solve::Solved { beta, gamma, t, .. } = solve else {
+        return None;
+    };
+    let location = location(&beta, &gamma)?;
+    let (tmin, tmax) = interval_of(&input.interval);
+    in_interval(&t, &tmin, &tmax).then_some(ExactHit {
+        t,
+        beta,
+        gamma,
+        location,
+    })
+}
+
+/// The rug reference's verdict: the hit, or a miss located `parallel` or
+/// `degenerate` when `|A| = 0`; with `cull: back`, a back face (`|A| > 0`)
+/// is a miss located nowhere.
+pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
+    reference_from(reference_solve(input), input, cull)
+}
+
+/// [`reference_of`] from the solved system (for callers that also need
+/// the solution, as the campaign's margins do).
+pub fn reference_from<F: Real>(
+    solve: Solve<Rational>,
+    input: &TriangleInputOf<F>,
+    cull: Cull,
+) -> ExactVerdict {
+    let (miss_location, front_face) = match &solve {
+        Solve::Parallel => (Some(Location::Parallel), None),
+        Solve::Degenerate => (Some(Location::Degenerate), None),
+        Solve::Solved { det, .. } => (None, Some(det.is_negative())),
+    };
+    let culled = cull == Cull::Back && front_face == Some(false);
+    let hit = if culled { None } else { decide(solve, input) };
+    ExactVerdict {
+        hit: hit.is_some(),
+        location: hit.as_ref().map(|h| h.location).or(miss_location),
+        t: hit.map(|h| Fraction::from_rug(&h.t)),
+        front_face,
+        ..ExactVerdict::default()
+    }
+}
+
+/// The rug reference's verdict, two-sided.
+pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
+    reference_of(input, Cull::None)
+}
