@@ -302,8 +302,8 @@ pub fn expect_check(
             "t" => match (v, &e.t_root) {
                 (Value::Null, _) => e.exact_t().is_none(),
                 // An irrational `t` (a sphere's): a root, or its float.
-                (Value::String(s), _) if crate::query::sphere::Root::parse(s).is_some() => {
-                    e.t_root == crate::query::sphere::Root::parse(s)
+                (Value::String(s), _) if crate::query::Root::parse(s).is_some() => {
+                    e.t_root == crate::query::Root::parse(s)
                 }
                 (Value::Number(n), Some(r)) => {
                     let text = n.to_string();

@@ -35,6 +35,10 @@ pub mod sphere;
 pub mod triangle;
 pub mod winding;
 
+/// An exact `t` that is a root of a quadratic (a sphere's), where it is not
+/// rational: the common verdict's [`ExactVerdict::t_root`].
+pub use sphere::Root;
+
 use crate::arith::{Fraction, Precision, Real};
 #[cfg(feature = "rug")]
 use rug::Rational;
@@ -131,7 +135,7 @@ pub struct ExactVerdict {
     pub prims: Option<Vec<u32>>,
     /// Sphere: the exact `t` of a hit where it is irrational, a root of a
     /// quadratic (`t` is then `None`).
-    pub t_root: Option<sphere::Root>,
+    pub t_root: Option<Root>,
 }
 
 /// The exact `t` of a verdict: a fraction, or a quadratic's root.
@@ -140,7 +144,7 @@ pub enum ExactT<'a> {
     /// A rational `t`.
     Rational(&'a Fraction),
     /// An irrational `t`: a root of a quadratic.
-    Root(&'a sphere::Root),
+    Root(&'a Root),
 }
 
 impl ExactT<'_> {
