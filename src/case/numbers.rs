@@ -257,13 +257,23 @@ fn round_scaled<F: Real>(m: u64, sticky: bool, e: i64) -> F {
 pub fn num(x: f32) -> Value {
     if x.is_finite() {
         Value::Number(Number::from_str(&format!("{x}")).expect("f32 Display is a JSON number"))
-    } else if x.is_nan() {
-        Value::String("nan".into())
-    } else if x > 0.0 {
-        Value::String("inf".into())
     } else {
-        Value::String("-inf".into())
+        non_finite(f64::from(x))
     }
+}
+
+/// `"nan"`, `"inf"` or `"-inf"`.
+fn non_finite(x: f64) -> Value {
+    Value::String(
+        if x.is_nan() {
+            "nan"
+        } else if x > 0.0 {
+            "inf"
+        } else {
+            "-inf"
+        }
+        .into(),
+    )
 }
 
 /// An f64 as a JSON number, the shortest decimal that reads back as the
@@ -276,12 +286,8 @@ pub fn num64(x: f64) -> Value {
             format!("{x:?}")
         };
         Value::Number(Number::from_str(&text).expect("f64 Debug is a JSON number"))
-    } else if x.is_nan() {
-        Value::String("nan".into())
-    } else if x > 0.0 {
-        Value::String("inf".into())
     } else {
-        Value::String("-inf".into())
+        non_finite(x)
     }
 }
 
