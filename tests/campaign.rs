@@ -7,6 +7,7 @@ use rayproof::harness::campaign::{self, Plan, Report};
 use rayproof::harness::generate::{class_names, generate};
 use rayproof::harness::margin::margin;
 use rayproof::harness::report;
+use rayproof::query::Tie;
 use rayproof::{Query, TEST_NAMES};
 
 fn plan(tests: &[&str], cases: u64, shard: (u64, u64)) -> Plan {
@@ -120,6 +121,37 @@ fn the_default_campaign_finds_no_oracle_failure_on_a_sample() {
         })
         .count();
     assert_eq!(cells_of_primary, classes);
+}
+
+#[test]
+fn a_form_judged_under_its_own_tie_rule_has_it_in_the_report() {
+    let r = campaign::run(&plan(&["crossing", "winding"], 8, (0, 1)), &|_, _, _| {});
+    for (key, c) in &r.cells {
+        let pnpoly = key.starts_with("crossing/pnpoly/");
+        assert_eq!(c.tie, pnpoly.then_some(Tie::RightUp), "{key}");
+    }
+    let table = report::disagreement_table(&r);
+    assert!(
+        table.contains("| crossing | pnpoly, tie right_up | on_edge |"),
+        "{table}"
+    );
+    assert!(
+        table.contains("| crossing | textbook | on_edge |"),
+        "{table}"
+    );
+    campaign::validate_report(&r).expect("a fresh report is valid");
+    // A report that hides the rule, or claims one for a form that has
+    // none, is refused.
+    for (key, tie) in [
+        ("crossing/pnpoly/on_edge", None),
+        ("crossing/textbook/on_edge", Some(Tie::RightUp)),
+        ("winding/textbook/on_vertex", Some(Tie::LeftDown)),
+    ] {
+        let mut forged = r.clone();
+        forged.cells.get_mut(key).expect(key).tie = tie;
+        let err = campaign::validate_report(&forged).expect_err(key);
+        assert!(err.contains(key) && err.contains(".tie"), "{err}");
+    }
 }
 
 #[test]

@@ -80,6 +80,10 @@ pub struct Cell {
     pub disagree_margin_max: f64,
     /// The worst cases, most severe first.
     pub samples: Vec<Sample>,
+    /// The tie rule the form declares and is judged under, where it is
+    /// not the campaign's default ([`crate::query::own_tie`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tie: Option<Tie>,
 }
 
 impl Cell {
@@ -114,6 +118,7 @@ impl Cell {
             *a += b;
         }
         self.disagree_margin_max = self.disagree_margin_max.max(o.disagree_margin_max);
+        self.tie = self.tie.or(o.tie);
         for s in &o.samples {
             self.add_sample(s.clone());
         }
@@ -743,6 +748,8 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
             let cell = part.cells.entry((f.form, class)).or_default();
             let v = &f.verdict;
             cell.cases += 1;
+            let tie = f.judged_under.tie;
+            cell.tie = (tie != Conventions::default().tie).then_some(tie);
             // The exact verdict the form is judged against (its own tie
             // rule, where it has one).
             let robust = truth.for_form(f);
@@ -1036,6 +1043,11 @@ pub fn validate_report(r: &Report) -> Result<Vec<(u64, u64)>, String> {
         };
         if form.is_empty() {
             return Err(format!("cells[{key:?}]: names no form"));
+        }
+        if c.tie != crate::query::own_tie(test, form) {
+            return Err(format!(
+                "cells[{key:?}].tie is not the rule the form declares"
+            ));
         }
         let decided = [c.agree, c.false_hit, c.false_miss, c.wrong_winding]
             .iter()

@@ -1,6 +1,7 @@
 //! The campaign report for people: Markdown tables of the counts.
 
 use super::campaign::Report;
+use crate::query::Tie;
 use std::fmt::Write;
 
 fn pct(n: u64, d: u64) -> String {
@@ -30,7 +31,9 @@ fn margin(m: f64, any: bool) -> String {
     }
 }
 
-/// The disagreement table: one row per test × form × class.
+/// The disagreement table: one row per test × form × class. A form judged
+/// under a tie rule of its own has it named after its name (`pnpoly, tie
+/// right_up`).
 pub fn disagreement_table(r: &Report) -> String {
     let mut s = String::new();
     s.push_str("| test | f32 form | class | cases | disagree | false hit | false miss | wrong winding or prim | certified | max t ulps | max margin of a disagreement |\n");
@@ -42,6 +45,11 @@ pub fn disagreement_table(r: &Report) -> String {
             parts.next().unwrap_or(""),
             parts.next().unwrap_or(""),
         );
+        let form = match c.tie {
+            Some(Tie::RightUp) => format!("{form}, tie right_up"),
+            Some(Tie::LeftDown) => format!("{form}, tie left_down"),
+            None => form.to_string(),
+        };
         let _ = writeln!(
             s,
             "| {test} | {form} | {class} | {} | {} | {} | {} | {} | {} | {} | {} |",
@@ -121,7 +129,7 @@ pub fn markdown(r: &Report) -> String {
         s.push_str(&ran.join(", "));
         s.push_str(".\n\n");
     }
-    s.push_str("## f32 against exact\n\n`disagree`: share of queries where the f32 form decides otherwise than the exact test. `certified`: share of answers the form's own error bound guarantees (a certified answer that disagrees is reported below as a bug; a filter would fall back to exact arithmetic only for the rest). `max margin`: the largest exact distance from the decision boundary (in f32 roundings, relative) of any disagreement: small means f32 is wrong only next to the boundary.\n\n");
+    s.push_str("## f32 against exact\n\n`disagree`: share of queries where the f32 form decides otherwise than the exact test. `certified`: share of answers the form's own error bound guarantees (a certified answer that disagrees is reported below as a bug; a filter would fall back to exact arithmetic only for the rest). `max margin`: the largest exact distance from the decision boundary (in f32 roundings, relative) of any disagreement: small means f32 is wrong only next to the boundary. A form that decides ties by a rule of its own (`pnpoly`: a point on an edge or level with a vertex counts as nudged right and up, `tie right_up`) is judged against the exact verdict under that rule, named after the form: deciding a boundary point its way is a convention, not an error.\n\n");
     s.push_str(&disagreement_table(r));
     if !r.watertight.is_empty() {
         s.push_str("\n## Watertightness\n\nOne ray through a shared edge or vertex of a small mesh per group. The exact closed triangles hit every triangle the ray touches, so `2+ hits` is expected of them; a hole (0) is a ray that no triangle claims. A *crack* is a hole where the exact ray passes through the surface (the touched triangles lie on both sides of it, seen along the ray): the renderer lets the ray through. A *graze* is a hole at a silhouette (every touched triangle on one side): a watertight renderer rightly misses it.\n\n");

@@ -586,6 +586,31 @@ impl<I: Clone> Form<I> {
         (a, certified)
     }
 }
+/// The tie rule form `form` of test `test` declares where it is not the
+/// default one ([`Tie::LeftDown`], which a case and the campaign state
+/// unless told otherwise): the convention the form is judged under, for
+/// reports to name beside its figures. `Some(Tie::RightUp)` for crossing's
+/// `pnpoly`; `None` for a form that decides by the default rule or states
+/// none, and for an unknown test or form.
+///
+/// ```
+/// use rayproof::query::{Tie, own_tie};
+/// assert_eq!(own_tie("crossing", "pnpoly"), Some(Tie::RightUp));
+/// assert_eq!(own_tie("crossing", "textbook"), None);
+/// assert_eq!(own_tie("slab", "fast"), None);
+/// ```
+pub fn own_tie(test: &str, form: &str) -> Option<Tie> {
+    crate::with_test_named!(
+        test,
+        |T| T::forms()
+            .iter()
+            .find(|f| f.name == form)
+            .and_then(|f| f.tie)
+            .filter(|t| *t != Tie::default()),
+        None
+    )
+}
+
 /// The certificate of a form with no known bound.
 pub fn no_bound<I>(_: &I) -> bool {
     false
