@@ -73,6 +73,7 @@
 
 pub mod filter;
 pub mod fraction;
+pub mod lanes;
 pub mod precision;
 pub mod real;
 pub mod round;

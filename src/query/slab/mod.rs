@@ -170,6 +170,7 @@ pub struct HitOf<F> {
 /// An f32 hit.
 pub type Hit = HitOf<f32>;
 
+pub mod batch;
 mod forms;
 #[cfg(feature = "rug")]
 mod reference;

@@ -319,7 +319,7 @@ fn decide(q: &Coords, forced: bool) -> Option<Decision> {
     Some(Decision { near, far, planes })
 }
 
-fn location_of(planes: usize) -> Location {
+pub(super) fn location_of(planes: usize) -> Location {
     match planes {
         0 => Location::Interior,
         1 => Location::Face,
@@ -513,6 +513,14 @@ pub fn robust_query<P: Real>(q: &Coords) -> Option<RobustOf<P>> {
         run::<P>(q, false, false).0
     }
     Some(filter::<P>(q).unwrap_or_else(|| exact::<P>(q)))
+}
+
+/// The exact stage behind the filter (what [`robust_query`] runs where
+/// the filter cannot decide), for the batch forms' undecided lanes.
+#[cold]
+#[inline(never)]
+pub(super) fn undecided<P: Real>(q: &Coords) -> RobustOf<P> {
+    run::<P>(q, false, false).0
 }
 
 /// The exact stage alone (every comparison exact, no filter), with the

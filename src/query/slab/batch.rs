@@ -1,0 +1,694 @@
+//! The robust slab test in batches: one ray against `N` boxes (a BVH
+//! node's children, [`boxes`]), `N` rays against one box (a packet,
+//! [`packet`]), or `N` independent queries ([`each`]), each lane's
+//! verdict, `tnear`, `tfar` and location those of the scalar
+//! [`robust_query`](super::robust_query), bit for bit.
+//!
+//! # How
+//!
+//! The filter is the scalar one's slab [`walk`] over lanes
+//! ([`F64s`], structure of arrays): per axis the same `t = (X − R) · (1/D)`,
+//! the same enclosure `t ± 3.01 u |t|` ([`End::plane`](super::robust)'s
+//! bound), the same later-entry and earlier-exit selections and the same
+//! closing tests, computed for all lanes at once with no branch. What the
+//! scalar filter decides per axis by a branch is a lane mask here:
+//!
+//! * a parallel axis (`D_i = 0`) with `R_i` outside the slab makes its
+//!   lane a miss (an exact fact: the scalar filter returns that miss, or
+//!   its exact stage does);
+//! * a parallel axis inside the slab contributes the placeholders
+//!   `−∞`, `+∞`, which the running maximum and minimum leave as they are
+//!   (the scalar walk skips the axis);
+//! * an end without a relative bound (a subnormal `1/D`, a non-finite
+//!   end: f64 inputs only) sends the lane to the exact stage.
+//!
+//! A lane the filter leaves undecided (an entry or exit within its
+//! enclosure of another end, or a `t` it cannot round with certainty) is
+//! decided by the scalar exact stage on that lane alone, the same code
+//! the scalar form runs. The batch filter never decides a lane the scalar
+//! filter does not, nor differently: both decide only what their
+//! enclosures prove, so each answer is the exact verdict with `t`
+//! correctly rounded, which is unique. The tests in this module check
+//! that against the scalar form on the generators' classes and on random
+//! f64 inputs across the binades.
+//!
+//! # SIMD
+//!
+//! See [`crate::arith::lanes`]: the kernel is compiled for the target's
+//! baseline and, on x86-64, a second time with AVX2 (four f64 lanes per
+//! instruction), chosen at run time. `N = 4` is one AVX2 register per
+//! value, `N = 8` two.
+
+use super::robust::{Coords, location_of, undecided};
+use super::walk::{Axis, Slabs, walk};
+use super::{Input, InputOf};
+use crate::arith::Real;
+use crate::arith::lanes::{F64s, Mask, avx2};
+use crate::query::{Location, RobustOf};
+
+/// A ray prepared for batches of boxes: `R`, `D`, `1/D` (computed once,
+/// as the scalar filter computes it per query) and the interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoxRay {
+    origin: [f64; 3],
+    dir: [f64; 3],
+    inv: [f64; 3],
+    tmin: f64,
+    tmax: f64,
+}
+
+impl BoxRay {
+    /// The ray from `origin` along `dir` over `[tmin, tmax]`, as in
+    /// [`Coords`] (`tmin` finite, `tmax` finite or `+∞`).
+    #[inline]
+    pub fn new(origin: [f64; 3], dir: [f64; 3], tmin: f64, tmax: f64) -> BoxRay {
+        BoxRay {
+            origin,
+            dir,
+            inv: dir.map(|d| 1.0 / d),
+            tmin,
+            tmax,
+        }
+    }
+
+    /// The ray and interval of a slab input of any precision.
+    #[inline]
+    pub fn of<F: Real>(input: &InputOf<F>) -> BoxRay {
+        let q = Coords::of(input);
+        BoxRay::new(q.origin, q.dir, q.tmin, q.tmax)
+    }
+
+    /// The same ray over another interval (a traversal's shrinking
+    /// `tmax`).
+    #[inline]
+    pub fn with_interval(self, tmin: f64, tmax: f64) -> BoxRay {
+        BoxRay { tmin, tmax, ..self }
+    }
+
+    fn coords(&self, min: [f64; 3], max: [f64; 3]) -> Coords {
+        Coords {
+            origin: self.origin,
+            dir: self.dir,
+            min,
+            max,
+            tmin: self.tmin,
+            tmax: self.tmax,
+        }
+    }
+}
+
+/// Up to `N` boxes in structure-of-arrays layout: `min[axis][lane]`,
+/// `max[axis][lane]`. Lanes from [`Boxes::len`] on repeat the last box
+/// and are reported as misses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Boxes<const N: usize> {
+    /// The lower corners, by axis then lane.
+    pub min: [[f64; N]; 3],
+    /// The upper corners, by axis then lane.
+    pub max: [[f64; N]; 3],
+    len: usize,
+}
+
+impl<const N: usize> Boxes<N> {
+    /// The boxes `(min, max)`, at least one and at most `N`.
+    ///
+    /// # Panics
+    ///
+    /// If `boxes` is empty or longer than `N`.
+    pub fn new(boxes: &[([f64; 3], [f64; 3])]) -> Boxes<N> {
+        assert!(
+            !boxes.is_empty() && boxes.len() <= N,
+            "1 to {N} boxes, not {}",
+            boxes.len()
+        );
+        let mut b = Boxes {
+            min: [[0.0; N]; 3],
+            max: [[0.0; N]; 3],
+            len: boxes.len(),
+        };
+        for k in 0..N {
+            let (lo, hi) = boxes[k.min(boxes.len() - 1)];
+            for i in 0..3 {
+                b.min[i][k] = lo[i];
+                b.max[i][k] = hi[i];
+            }
+        }
+        b
+    }
+
+    /// The boxes of some f32 slab inputs (their rays are not read).
+    pub fn of_inputs(inputs: &[Input]) -> Boxes<N> {
+        let corners: Vec<([f64; 3], [f64; 3])> = inputs
+            .iter()
+            .map(|i| {
+                let q = Coords::of(i);
+                (q.min, q.max)
+            })
+            .collect();
+        Boxes::new(&corners)
+    }
+
+    /// How many lanes hold boxes.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether no lane holds a box (never: [`Boxes::new`] takes at least one).
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
+/// Up to `N` rays in structure-of-arrays layout, each with its interval
+/// (`1/D` computed once). Lanes from [`Rays::len`] on repeat the last ray
+/// and are reported as misses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rays<const N: usize> {
+    origin: [[f64; N]; 3],
+    dir: [[f64; N]; 3],
+    inv: [[f64; N]; 3],
+    tmin: [f64; N],
+    tmax: [f64; N],
+    len: usize,
+}
+
+impl<const N: usize> Rays<N> {
+    /// The rays `(origin, dir, tmin, tmax)`, at least one and at most `N`.
+    ///
+    /// # Panics
+    ///
+    /// If `rays` is empty or longer than `N`.
+    pub fn new(rays: &[([f64; 3], [f64; 3], f64, f64)]) -> Rays<N> {
+        assert!(
+            !rays.is_empty() && rays.len() <= N,
+            "1 to {N} rays, not {}",
+            rays.len()
+        );
+        let mut r = Rays {
+            origin: [[0.0; N]; 3],
+            dir: [[0.0; N]; 3],
+            inv: [[0.0; N]; 3],
+            tmin: [0.0; N],
+            tmax: [0.0; N],
+            len: rays.len(),
+        };
+        for k in 0..N {
+            let (o, d, tmin, tmax) = rays[k.min(rays.len() - 1)];
+            for i in 0..3 {
+                r.origin[i][k] = o[i];
+                r.dir[i][k] = d[i];
+                r.inv[i][k] = 1.0 / d[i];
+            }
+            r.tmin[k] = tmin;
+            r.tmax[k] = tmax;
+        }
+        r
+    }
+
+    /// The rays and intervals of some slab inputs (their boxes are not
+    /// read).
+    pub fn of_inputs<F: Real>(inputs: &[InputOf<F>]) -> Rays<N> {
+        let rays: Vec<_> = inputs
+            .iter()
+            .map(|i| {
+                let q = Coords::of(i);
+                (q.origin, q.dir, q.tmin, q.tmax)
+            })
+            .collect();
+        Rays::new(&rays)
+    }
+
+    /// How many lanes hold rays.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether no lane holds a ray (never: [`Rays::new`] takes at least one).
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+
+/// `N` slab verdicts, by lane: what [`robust_query`](super::robust_query)
+/// answers for each, in structure-of-arrays layout ([`Hits::get`] gives
+/// one lane's [`RobustOf`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hits<P, const N: usize> {
+    /// Whether the lane's ray hits its box.
+    pub hit: [bool; N],
+    /// `tnear`, correctly rounded (meaningful where `hit`).
+    pub t: [P; N],
+    /// `tfar`, correctly rounded (meaningful where `hit`).
+    pub t_exit: [P; N],
+    /// Where `P(tnear)` lies (`None` where not `hit`).
+    pub location: [Option<Location>; N],
+}
+
+impl<P: Real, const N: usize> Hits<P, N> {
+    /// Lane `k`'s verdict, as the scalar robust form states it.
+    #[inline]
+    pub fn get(&self, k: usize) -> RobustOf<P> {
+        let hit = self.hit[k];
+        RobustOf {
+            hit,
+            t: hit.then_some(self.t[k]),
+            t_exit: hit.then_some(self.t_exit[k]),
+            location: self.location[k],
+            ..RobustOf::default()
+        }
+    }
+
+    /// Sets lane `k` from a scalar verdict.
+    #[inline]
+    fn set(&mut self, k: usize, r: &RobustOf<P>) {
+        self.hit[k] = r.hit;
+        self.t[k] = r.t.unwrap_or(P::ZERO);
+        self.t_exit[k] = r.t_exit.unwrap_or(P::ZERO);
+        self.location[k] = r.location;
+    }
+}
+
+/// Where a kernel reads its lanes: per axis `R`, `D`, `1/D` and the box,
+/// and the interval; and one lane as a scalar query for the exact stage.
+trait Source<const N: usize> {
+    fn origin(&self, i: usize) -> F64s<N>;
+    fn dir(&self, i: usize) -> F64s<N>;
+    fn inv(&self, i: usize) -> F64s<N>;
+    fn min(&self, i: usize) -> F64s<N>;
+    fn max(&self, i: usize) -> F64s<N>;
+    fn tmin(&self) -> F64s<N>;
+    fn tmax(&self) -> F64s<N>;
+    fn len(&self) -> usize;
+    fn coords(&self, k: usize) -> Coords;
+}
+
+/// One ray, `N` boxes.
+struct OneRay<'a, const N: usize>(&'a BoxRay, &'a Boxes<N>);
+
+impl<const N: usize> Source<N> for OneRay<'_, N> {
+    #[inline(always)]
+    fn origin(&self, i: usize) -> F64s<N> {
+        F64s::splat(self.0.origin[i])
+    }
+    #[inline(always)]
+    fn dir(&self, i: usize) -> F64s<N> {
+        F64s::splat(self.0.dir[i])
+    }
+    #[inline(always)]
+    fn inv(&self, i: usize) -> F64s<N> {
+        F64s::splat(self.0.inv[i])
+    }
+    #[inline(always)]
+    fn min(&self, i: usize) -> F64s<N> {
+        F64s(self.1.min[i])
+    }
+    #[inline(always)]
+    fn max(&self, i: usize) -> F64s<N> {
+        F64s(self.1.max[i])
+    }
+    #[inline(always)]
+    fn tmin(&self) -> F64s<N> {
+        F64s::splat(self.0.tmin)
+    }
+    #[inline(always)]
+    fn tmax(&self) -> F64s<N> {
+        F64s::splat(self.0.tmax)
+    }
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.1.len
+    }
+    fn coords(&self, k: usize) -> Coords {
+        let b = self.1;
+        self.0.coords(
+            [b.min[0][k], b.min[1][k], b.min[2][k]],
+            [b.max[0][k], b.max[1][k], b.max[2][k]],
+        )
+    }
+}
+
+/// `N` rays, one box `(min, max)`.
+struct OneBox<'a, const N: usize>(&'a Rays<N>, [f64; 3], [f64; 3]);
+
+impl<const N: usize> Source<N> for OneBox<'_, N> {
+    #[inline(always)]
+    fn origin(&self, i: usize) -> F64s<N> {
+        F64s(self.0.origin[i])
+    }
+    #[inline(always)]
+    fn dir(&self, i: usize) -> F64s<N> {
+        F64s(self.0.dir[i])
+    }
+    #[inline(always)]
+    fn inv(&self, i: usize) -> F64s<N> {
+        F64s(self.0.inv[i])
+    }
+    #[inline(always)]
+    fn min(&self, i: usize) -> F64s<N> {
+        F64s::splat(self.1[i])
+    }
+    #[inline(always)]
+    fn max(&self, i: usize) -> F64s<N> {
+        F64s::splat(self.2[i])
+    }
+    #[inline(always)]
+    fn tmin(&self) -> F64s<N> {
+        F64s(self.0.tmin)
+    }
+    #[inline(always)]
+    fn tmax(&self) -> F64s<N> {
+        F64s(self.0.tmax)
+    }
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.0.len
+    }
+    fn coords(&self, k: usize) -> Coords {
+        let r = self.0;
+        Coords {
+            origin: [r.origin[0][k], r.origin[1][k], r.origin[2][k]],
+            dir: [r.dir[0][k], r.dir[1][k], r.dir[2][k]],
+            min: self.1,
+            max: self.2,
+            tmin: r.tmin[k],
+            tmax: r.tmax[k],
+        }
+    }
+}
+
+/// `N` independent queries: `N` rays against `N` boxes, lane by lane.
+struct Each<'a, const N: usize>(&'a Rays<N>, &'a Boxes<N>);
+
+impl<const N: usize> Source<N> for Each<'_, N> {
+    #[inline(always)]
+    fn origin(&self, i: usize) -> F64s<N> {
+        F64s(self.0.origin[i])
+    }
+    #[inline(always)]
+    fn dir(&self, i: usize) -> F64s<N> {
+        F64s(self.0.dir[i])
+    }
+    #[inline(always)]
+    fn inv(&self, i: usize) -> F64s<N> {
+        F64s(self.0.inv[i])
+    }
+    #[inline(always)]
+    fn min(&self, i: usize) -> F64s<N> {
+        F64s(self.1.min[i])
+    }
+    #[inline(always)]
+    fn max(&self, i: usize) -> F64s<N> {
+        F64s(self.1.max[i])
+    }
+    #[inline(always)]
+    fn tmin(&self) -> F64s<N> {
+        F64s(self.0.tmin)
+    }
+    #[inline(always)]
+    fn tmax(&self) -> F64s<N> {
+        F64s(self.0.tmax)
+    }
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.0.len.min(self.1.len)
+    }
+    fn coords(&self, k: usize) -> Coords {
+        let q = OneBox(
+            self.0,
+            [self.1.min[0][k], self.1.min[1][k], self.1.min[2][k]],
+            [self.1.max[0][k], self.1.max[1][k], self.1.max[2][k]],
+        );
+        q.coords(k)
+    }
+}
+
+/// A slab end in lanes: the f64 value and its enclosure (the scalar
+/// filter's `Est`).
+#[derive(Clone, Copy)]
+struct Est<const N: usize> {
+    lo: F64s<N>,
+    t: F64s<N>,
+    hi: F64s<N>,
+}
+
+impl<const N: usize> Est<N> {
+    #[inline(always)]
+    fn known(t: F64s<N>) -> Est<N> {
+        Est { lo: t, t, hi: t }
+    }
+
+    #[inline(always)]
+    fn select(m: Mask<N>, a: Est<N>, b: Est<N>) -> Est<N> {
+        Est {
+            lo: F64s::select(m, a.lo, b.lo),
+            t: F64s::select(m, a.t, b.t),
+            hi: F64s::select(m, a.hi, b.hi),
+        }
+    }
+}
+
+/// The scalar filter's `filter_err` in lanes (the same expression).
+#[inline(always)]
+fn filter_err_lanes<const N: usize>(t: F64s<N>) -> F64s<N> {
+    use crate::arith::filter::{SLACK, TINY, U64};
+    F64s::splat(3.0 * U64 * SLACK) * t.abs() + F64s::splat(TINY)
+}
+
+/// The filter as an instance of the slab [`walk`] over lanes: the scalar
+/// `Filtering`, its branches turned into masks (see the module doc).
+struct Filtering<'s, S, const N: usize> {
+    s: &'s S,
+    en: [Est<N>; 3],
+    ex: [Est<N>; 3],
+    outside: Mask<N>,
+    defer: Mask<N>,
+    on_parallel: [Mask<N>; 3],
+}
+
+impl<S: Source<N>, const N: usize> Slabs for Filtering<'_, S, N> {
+    type End = Est<N>;
+    type Stop = std::convert::Infallible;
+    #[inline(always)]
+    fn axis(&mut self, i: usize) -> Result<Axis<Est<N>>, Self::Stop> {
+        let s = self.s;
+        let (o, d, inv) = (s.origin(i), s.dir(i), s.inv(i));
+        let (lo, hi) = (s.min(i), s.max(i));
+        let parallel = d.eq(F64s::splat(0.0));
+        self.outside = self.outside | (parallel & (o.lt(lo) | o.gt(hi)));
+        self.on_parallel[i] = parallel & (o.eq(lo) | o.eq(hi));
+        let (t1, t2) = ((lo - o) * inv, (hi - o) * inv);
+        let unbounded = inv.abs().lt(F64s::splat(f64::MIN_POSITIVE)) | !(t1 - t2).finite();
+        self.defer = self.defer | (!parallel & unbounded);
+        let est = |t: F64s<N>| {
+            let e = filter_err_lanes(t);
+            Est {
+                lo: t - e,
+                t,
+                hi: t + e,
+            }
+        };
+        let (a, b) = (est(t1), est(t2));
+        let ordered = t1.lt(t2);
+        let entry = Est::select(
+            parallel,
+            Est::known(F64s::splat(f64::NEG_INFINITY)),
+            Est::select(ordered, a, b),
+        );
+        let exit = Est::select(
+            parallel,
+            Est::known(F64s::splat(f64::INFINITY)),
+            Est::select(ordered, b, a),
+        );
+        self.en[i] = entry;
+        self.ex[i] = exit;
+        Ok(Axis::Ends(entry, exit))
+    }
+    #[inline(always)]
+    fn later(&mut self, a: Est<N>, b: Est<N>) -> Est<N> {
+        Est {
+            lo: a.lo.max(b.lo),
+            t: a.t.max(b.t),
+            hi: a.hi.max(b.hi),
+        }
+    }
+    #[inline(always)]
+    fn earlier(&mut self, a: Est<N>, b: Est<N>) -> Est<N> {
+        Est {
+            lo: a.lo.min(b.lo),
+            t: a.t.min(b.t),
+            hi: a.hi.min(b.hi),
+        }
+    }
+}
+
+/// `1.0` where `m`, else `0.0`.
+#[inline(always)]
+fn count<const N: usize>(m: Mask<N>) -> F64s<N> {
+    F64s::select(m, F64s::splat(1.0), F64s::splat(0.0))
+}
+
+/// [`crate::arith::certain_round`] in lanes: the nearest `P` to each
+/// lane's exact value, and where it is certain.
+#[inline(always)]
+pub(crate) fn certain_round_lanes<P: Real, const N: usize>(
+    estimate: F64s<N>,
+    error: F64s<N>,
+) -> ([P; N], Mask<N>) {
+    let r = error + estimate.abs() * F64s::splat(2.0 * crate::arith::filter::U64);
+    let (lo, hi) = (estimate - r, estimate + r);
+    let mut out = [P::ZERO; N];
+    let mut ok = [false; N];
+    for k in 0..N {
+        let (l, h) = (P::from_f64(lo.0[k]), P::from_f64(hi.0[k]));
+        out[k] = l;
+        ok[k] = (l.to_bits64() == h.to_bits64()) & r.0[k].is_finite() & l.is_finite();
+    }
+    (out, Mask(ok))
+}
+
+/// The batch filter and, for its undecided lanes, the scalar exact stage.
+#[inline(always)]
+fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+    const { assert!(N >= 1 && N <= 32, "1 to 32 lanes") };
+    let placeholder = Est::known(F64s::splat(0.0));
+    let mut f = Filtering {
+        s,
+        en: [placeholder; 3],
+        ex: [placeholder; 3],
+        outside: Mask::splat(false),
+        defer: Mask::splat(false),
+        on_parallel: [Mask::splat(false); 3],
+    };
+    let (tmin, tmax) = (s.tmin(), s.tmax());
+    let (near, far) = match walk(&mut f, Est::known(tmin), Est::known(tmax)) {
+        Ok(Some(ends)) => ends,
+        Ok(None) => unreachable!("a lane's parallel miss is a mask, not a stop"),
+        Err(never) => match never {},
+    };
+    let Filtering {
+        en,
+        ex,
+        outside,
+        defer,
+        on_parallel,
+        ..
+    } = f;
+    let active = Mask::first(s.len());
+    let apart = near.lo.gt(far.hi);
+    let miss = outside | (!defer & apart);
+    // As the scalar filter: a certain hit whose entry and exit are each
+    // reached by exactly one candidate's enclosure.
+    let reach_near = count(tmin.ge(near.lo))
+        + count(en[0].hi.ge(near.lo))
+        + count(en[1].hi.ge(near.lo))
+        + count(en[2].hi.ge(near.lo));
+    let reach_far = count(tmax.le(far.hi))
+        + count(ex[0].lo.le(far.hi))
+        + count(ex[1].lo.le(far.hi))
+        + count(ex[2].lo.le(far.hi));
+    let one = F64s::splat(1.0);
+    let near_param = tmin.ge(near.lo);
+    let far_param = tmax.le(far.hi);
+    let (tn, tn_ok) = certain_round_lanes::<P, N>(near.t, filter_err_lanes(near.t));
+    let (tf, tf_ok) = certain_round_lanes::<P, N>(far.t, filter_err_lanes(far.t));
+    let certain = !defer
+        & !apart
+        & !near.hi.ge(far.lo)
+        & reach_near.eq(one)
+        & reach_far.eq(one)
+        & (near_param | tn_ok)
+        & (far_param | tf_ok);
+    let hit = !outside & certain;
+    let planes =
+        count(!near_param) + count(on_parallel[0]) + count(on_parallel[1]) + count(on_parallel[2]);
+    let mut out = Hits {
+        hit: (hit & active).0,
+        t: [P::ZERO; N],
+        t_exit: [P::ZERO; N],
+        location: [None; N],
+    };
+    for k in 0..N {
+        out.t[k] = if near_param.0[k] {
+            P::from_f64(near.t.0[k])
+        } else {
+            tn[k]
+        };
+        out.t_exit[k] = if far_param.0[k] {
+            P::from_f64(far.t.0[k])
+        } else {
+            tf[k]
+        };
+        if out.hit[k] {
+            out.location[k] = Some(location_of(planes.0[k] as usize));
+        }
+    }
+    let mut rest = (active & !miss & !hit).bits();
+    while rest != 0 {
+        let k = rest.trailing_zeros() as usize;
+        rest &= rest - 1;
+        out.set(k, &undecided::<P>(&s.coords(k)));
+    }
+    out
+}
+
+/// [`kernel`] at the best instruction set this process has.
+#[inline(always)]
+fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        #[target_feature(enable = "avx2")]
+        fn with_avx2<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+            kernel(s)
+        }
+        // SAFETY: `avx2()` has just detected AVX2 on this processor, the
+        // one feature `with_avx2` is compiled for.
+        return unsafe { with_avx2(s) };
+    }
+    kernel(s)
+}
+
+/// One ray against up to `N` boxes: lane `k` is
+/// [`robust_query`](super::robust_query) of the ray and box `k`, bit for
+/// bit (lanes from `boxes.len()` on are misses).
+///
+/// ```
+/// use rayproof::query::slab::batch::{self, BoxRay, Boxes};
+/// use rayproof::query::Location;
+/// let ray = BoxRay::new([0.0, 0.5, 0.5], [1.0, 0.0, 0.0], 0.0, f64::INFINITY);
+/// let boxes = Boxes::<4>::new(&[
+///     ([1.0, 0.0, 0.0], [2.0, 1.0, 1.0]),  // ahead
+///     ([-2.0, 0.0, 0.0], [-1.0, 1.0, 1.0]), // behind
+///     ([3.0, 0.5, 0.0], [4.0, 1.0, 1.0]),  // along its face y = 0.5
+/// ]);
+/// let hits = batch::boxes::<f32, 4>(&ray, &boxes);
+/// assert_eq!(hits.hit, [true, false, true, false]);
+/// assert_eq!((hits.t[0], hits.t_exit[0]), (1.0, 2.0));
+/// assert_eq!(hits.location[2], Some(Location::Edge));
+/// ```
+#[inline]
+pub fn boxes<P: Real, const N: usize>(ray: &BoxRay, boxes: &Boxes<N>) -> Hits<P, N> {
+    dispatch(&OneRay(ray, boxes))
+}
+
+/// Up to `N` rays against one box `(min, max)`: lane `k` is
+/// [`robust_query`](super::robust_query) of ray `k` and the box, bit for
+/// bit (lanes from `rays.len()` on are misses).
+#[inline]
+pub fn packet<P: Real, const N: usize>(rays: &Rays<N>, min: [f64; 3], max: [f64; 3]) -> Hits<P, N> {
+    dispatch(&OneBox(rays, min, max))
+}
+
+/// `N` independent queries, ray `k` against box `k`: lane `k` is
+/// [`robust_query`](super::robust_query) of that pair, bit for bit
+/// (lanes from the shorter's `len()` on are misses).
+#[inline]
+pub fn each<P: Real, const N: usize>(rays: &Rays<N>, boxes: &Boxes<N>) -> Hits<P, N> {
+    dispatch(&Each(rays, boxes))
+}
+
+#[cfg(test)]
+mod tests;
