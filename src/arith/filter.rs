@@ -59,9 +59,7 @@ pub const TINY: f64 = 1.0
 /// `|D|` and `M` near 2^350 underflowed to 0 and certified a wrong sign.
 #[inline(always)]
 pub fn bound_product<const N: usize>(c: f64, xs: [f64; N]) -> f64 {
-    const LO: f64 = 1.0 / (1u128 << 100) as f64 / (1u128 << 100) as f64 / (1u128 << 100) as f64;
-    const HI: f64 = 1.0 / LO;
-    let plain = xs.iter().fold(true, |ok, &x| ok & (LO..=HI).contains(&x));
+    let plain = xs.iter().fold(true, |ok, &x| ok & plain_factor(x));
     if plain {
         xs.iter().fold(c, |p, &x| p * x)
     } else {
@@ -72,6 +70,19 @@ pub fn bound_product<const N: usize>(c: f64, xs: [f64; N]) -> f64 {
             .fold(c, |p, &x| p * x);
         xs.iter().filter(|&&x| x < 1.0).fold(big, |p, &x| p * x)
     }
+}
+
+/// The range `[2^-300, 2^300]` of [`bound_product`]'s plain case.
+pub(crate) const PLAIN_LO: f64 =
+    1.0 / (1u128 << 100) as f64 / (1u128 << 100) as f64 / (1u128 << 100) as f64;
+pub(crate) const PLAIN_HI: f64 = 1.0 / PLAIN_LO;
+
+/// Whether `x` is a factor [`bound_product`] multiplies in plain order
+/// (in `[2^-300, 2^300]`; false for NaN): a product of such factors
+/// neither underflows nor overflows.
+#[inline(always)]
+pub(crate) fn plain_factor(x: f64) -> bool {
+    (PLAIN_LO..=PLAIN_HI).contains(&x)
 }
 
 /// Whether the sign of `x`, known to within `bound`, is certain; the sign

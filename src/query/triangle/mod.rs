@@ -655,6 +655,7 @@ pub fn front_face_f64(input: &super::TriangleInput) -> (bool, bool) {
     front_face_of(&input.to_precision::<f64>())
 }
 
+pub mod batch;
 /// The generator classes.
 pub mod classes;
 pub mod hole;

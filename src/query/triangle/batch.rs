@@ -1,0 +1,546 @@
+//! The robust ray–triangle test in batches: one ray against `N`
+//! triangles (a BVH leaf, [`one_ray`]), `N` rays against one triangle (a
+//! packet, [`packet`]), or `N` independent queries ([`each`]), each
+//! lane's verdict, `t`, location and facing those of the scalar
+//! [`robust`](super::robust), bit for bit.
+//!
+//! # How
+//!
+//! The filter is the scalar one (the module doc of [`super`]) over lanes
+//! ([`F64s`], structure of arrays): the same generic edge functions
+//! instantiated over `F64s<N>`, the same bounds ([`E_BOUND`],
+//! [`V_BOUND`], [`SLACK`], [`TINY`]) evaluated in the same order, and the
+//! scalar filter's sequence of early answers (an uncertain sign of
+//! `D · n`, a certain opposite edge sign or a culled back face, an
+//! unusable `1/(D · n)`, a `t` certainly outside the interval, an edge
+//! function within its bound) turned into lane masks taken in the same
+//! priority, with no branch. One difference, on the safe side: where a
+//! bound's factors leave `[2^-300, 2^300]` (f64 inputs, or a triangle
+//! whose vertices all coincide with the origin) the scalar filter
+//! reorders the product ([`crate::arith::filter::bound_product`]); the
+//! batch filter leaves that lane undecided instead.
+//!
+//! An undecided lane is decided by the scalar exact stage on that lane
+//! alone, with the `t` the filter rounded with certainty when it did, as
+//! the scalar form passes it. Both filters decide only what their bounds
+//! prove, so each answer is the exact verdict with `t` correctly rounded;
+//! the tests in this module check every lane against the scalar form.
+//!
+//! # SIMD
+//!
+//! As [`crate::query::slab::batch`]: see [`crate::arith::lanes`].
+
+use super::{Coords, E_BOUND, V_BOUND, edge_functions, exact_stage};
+use crate::arith::Real;
+use crate::arith::filter::{PLAIN_HI, PLAIN_LO, SLACK, TINY, U64, gamma64};
+use crate::arith::lanes::{F64s, Mask, avx2};
+use crate::arith::vec::dot;
+use crate::query::slab::batch::certain_round_lanes;
+use crate::query::{Cull, Location, RobustOf};
+
+/// A ray for batches of triangles: `R`, `D`, the interval and the face
+/// rule.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleRay {
+    /// `R`.
+    pub origin: [f64; 3],
+    /// `D`.
+    pub dir: [f64; 3],
+    /// `tmin` (finite).
+    pub tmin: f64,
+    /// `tmax` (finite or `+∞`).
+    pub tmax: f64,
+    /// One- or two-sided.
+    pub cull: Cull,
+}
+
+impl TriangleRay {
+    /// The ray of a scalar query (its triangle is not read).
+    pub fn of(q: &Coords) -> TriangleRay {
+        TriangleRay {
+            origin: q.origin,
+            dir: q.dir,
+            tmin: q.tmin,
+            tmax: q.tmax,
+            cull: q.cull,
+        }
+    }
+
+    fn coords(&self, vertices: [[f64; 3]; 3]) -> Coords {
+        Coords {
+            origin: self.origin,
+            dir: self.dir,
+            vertices,
+            tmin: self.tmin,
+            tmax: self.tmax,
+            cull: self.cull,
+        }
+    }
+}
+
+/// Up to `N` triangles in structure-of-arrays layout,
+/// `vertices[vertex][axis][lane]`. Lanes from [`Triangles::len`] on
+/// repeat the last triangle and are reported as misses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Triangles<const N: usize> {
+    /// The vertices `a, b, c`, by vertex, axis, lane.
+    pub vertices: [[[f64; N]; 3]; 3],
+    len: usize,
+}
+
+impl<const N: usize> Triangles<N> {
+    /// `len` triangles, triangle `k` from `vertices(k)` (1 to `N`).
+    ///
+    /// # Panics
+    ///
+    /// If `len` is 0 or above `N`.
+    #[inline]
+    pub fn from_fn(len: usize, mut vertices: impl FnMut(usize) -> [[f64; 3]; 3]) -> Triangles<N> {
+        assert!(len >= 1 && len <= N, "1 to {N} triangles, not {len}");
+        let mut t = Triangles {
+            vertices: [[[0.0; N]; 3]; 3],
+            len,
+        };
+        for k in 0..len {
+            let v = vertices(k);
+            for (j, vj) in v.iter().enumerate() {
+                for i in 0..3 {
+                    t.vertices[j][i][k] = vj[i];
+                }
+            }
+        }
+        for k in len..N {
+            for j in 0..3 {
+                for i in 0..3 {
+                    t.vertices[j][i][k] = t.vertices[j][i][len - 1];
+                }
+            }
+        }
+        t
+    }
+
+    /// The triangles `tris` (1 to `N`).
+    pub fn new(tris: &[[[f64; 3]; 3]]) -> Triangles<N> {
+        Triangles::from_fn(tris.len(), |k| tris[k])
+    }
+
+    /// How many lanes hold triangles.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether no lane holds a triangle (never: at least one is taken).
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    fn get(&self, k: usize) -> [[f64; 3]; 3] {
+        let v = &self.vertices;
+        std::array::from_fn(|j| [v[j][0][k], v[j][1][k], v[j][2][k]])
+    }
+}
+
+/// Up to `N` rays in structure-of-arrays layout, each with its interval
+/// (one face rule for all). Lanes from [`Rays::len`] on repeat the last
+/// ray and are reported as misses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rays<const N: usize> {
+    origin: [[f64; N]; 3],
+    dir: [[f64; N]; 3],
+    tmin: [f64; N],
+    tmax: [f64; N],
+    cull: Cull,
+    len: usize,
+}
+
+impl<const N: usize> Rays<N> {
+    /// The rays `(origin, dir, tmin, tmax)` (1 to `N`) under `cull`.
+    ///
+    /// # Panics
+    ///
+    /// If `rays` is empty or longer than `N`.
+    pub fn new(rays: &[([f64; 3], [f64; 3], f64, f64)], cull: Cull) -> Rays<N> {
+        assert!(
+            !rays.is_empty() && rays.len() <= N,
+            "1 to {N} rays, not {}",
+            rays.len()
+        );
+        let mut r = Rays {
+            origin: [[0.0; N]; 3],
+            dir: [[0.0; N]; 3],
+            tmin: [0.0; N],
+            tmax: [0.0; N],
+            cull,
+            len: rays.len(),
+        };
+        for k in 0..N {
+            let (o, d, tmin, tmax) = rays[k.min(rays.len() - 1)];
+            for i in 0..3 {
+                r.origin[i][k] = o[i];
+                r.dir[i][k] = d[i];
+            }
+            r.tmin[k] = tmin;
+            r.tmax[k] = tmax;
+        }
+        r
+    }
+
+    /// The rays of scalar queries (their triangles are not read; the
+    /// first's face rule for all).
+    pub fn of(qs: &[Coords]) -> Rays<N> {
+        let rays: Vec<_> = qs
+            .iter()
+            .map(|q| (q.origin, q.dir, q.tmin, q.tmax))
+            .collect();
+        Rays::new(&rays, qs.first().map_or(Cull::None, |q| q.cull))
+    }
+
+    /// How many lanes hold rays.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether no lane holds a ray (never: at least one is taken).
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    fn ray(&self, k: usize) -> TriangleRay {
+        TriangleRay {
+            origin: [self.origin[0][k], self.origin[1][k], self.origin[2][k]],
+            dir: [self.dir[0][k], self.dir[1][k], self.dir[2][k]],
+            tmin: self.tmin[k],
+            tmax: self.tmax[k],
+            cull: self.cull,
+        }
+    }
+}
+
+/// `N` triangle verdicts, by lane: what [`robust`](super::robust)
+/// answers for each, in structure-of-arrays layout ([`Hits::get`] gives
+/// one lane's [`RobustOf`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hits<P, const N: usize> {
+    /// Whether the lane's ray hits its closed triangle.
+    pub hit: [bool; N],
+    /// `t`, correctly rounded (meaningful where `hit`).
+    pub t: [P; N],
+    /// Where the hit lies, or why a miss is one (`parallel`,
+    /// `degenerate`), as the scalar form says.
+    pub location: [Option<Location>; N],
+    /// Whether the ray meets the front face (`None` where it does not
+    /// meet the plane), as the scalar form says.
+    pub front_face: [Option<bool>; N],
+}
+
+impl<P: Real, const N: usize> Hits<P, N> {
+    /// Lane `k`'s verdict, as the scalar robust form states it.
+    #[inline]
+    pub fn get(&self, k: usize) -> RobustOf<P> {
+        let hit = self.hit[k];
+        RobustOf {
+            hit,
+            t: hit.then_some(self.t[k]),
+            location: self.location[k],
+            front_face: self.front_face[k],
+            ..RobustOf::default()
+        }
+    }
+
+    #[inline]
+    fn set(&mut self, k: usize, r: &RobustOf<P>) {
+        self.hit[k] = r.hit;
+        self.t[k] = r.t.unwrap_or(P::ZERO);
+        self.location[k] = r.location;
+        self.front_face[k] = r.front_face;
+    }
+}
+
+/// Where a kernel reads its lanes, and one lane as a scalar query.
+trait Source<const N: usize> {
+    fn origin(&self, i: usize) -> F64s<N>;
+    fn dir(&self, i: usize) -> F64s<N>;
+    fn vertex(&self, j: usize, i: usize) -> F64s<N>;
+    fn tmin(&self) -> F64s<N>;
+    fn tmax(&self) -> F64s<N>;
+    fn cull(&self) -> Cull;
+    fn len(&self) -> usize;
+    fn coords(&self, k: usize) -> Coords;
+}
+
+struct OneRay<'a, const N: usize>(&'a TriangleRay, &'a Triangles<N>);
+
+impl<const N: usize> Source<N> for OneRay<'_, N> {
+    #[inline(always)]
+    fn origin(&self, i: usize) -> F64s<N> {
+        F64s::splat(self.0.origin[i])
+    }
+    #[inline(always)]
+    fn dir(&self, i: usize) -> F64s<N> {
+        F64s::splat(self.0.dir[i])
+    }
+    #[inline(always)]
+    fn vertex(&self, j: usize, i: usize) -> F64s<N> {
+        F64s(self.1.vertices[j][i])
+    }
+    #[inline(always)]
+    fn tmin(&self) -> F64s<N> {
+        F64s::splat(self.0.tmin)
+    }
+    #[inline(always)]
+    fn tmax(&self) -> F64s<N> {
+        F64s::splat(self.0.tmax)
+    }
+    #[inline(always)]
+    fn cull(&self) -> Cull {
+        self.0.cull
+    }
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.1.len
+    }
+    fn coords(&self, k: usize) -> Coords {
+        self.0.coords(self.1.get(k))
+    }
+}
+
+struct OneTriangle<'a, const N: usize>(&'a Rays<N>, [[f64; 3]; 3]);
+
+impl<const N: usize> Source<N> for OneTriangle<'_, N> {
+    #[inline(always)]
+    fn origin(&self, i: usize) -> F64s<N> {
+        F64s(self.0.origin[i])
+    }
+    #[inline(always)]
+    fn dir(&self, i: usize) -> F64s<N> {
+        F64s(self.0.dir[i])
+    }
+    #[inline(always)]
+    fn vertex(&self, j: usize, i: usize) -> F64s<N> {
+        F64s::splat(self.1[j][i])
+    }
+    #[inline(always)]
+    fn tmin(&self) -> F64s<N> {
+        F64s(self.0.tmin)
+    }
+    #[inline(always)]
+    fn tmax(&self) -> F64s<N> {
+        F64s(self.0.tmax)
+    }
+    #[inline(always)]
+    fn cull(&self) -> Cull {
+        self.0.cull
+    }
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.0.len
+    }
+    fn coords(&self, k: usize) -> Coords {
+        self.0.ray(k).coords(self.1)
+    }
+}
+
+struct Each<'a, const N: usize>(&'a Rays<N>, &'a Triangles<N>);
+
+impl<const N: usize> Source<N> for Each<'_, N> {
+    #[inline(always)]
+    fn origin(&self, i: usize) -> F64s<N> {
+        F64s(self.0.origin[i])
+    }
+    #[inline(always)]
+    fn dir(&self, i: usize) -> F64s<N> {
+        F64s(self.0.dir[i])
+    }
+    #[inline(always)]
+    fn vertex(&self, j: usize, i: usize) -> F64s<N> {
+        F64s(self.1.vertices[j][i])
+    }
+    #[inline(always)]
+    fn tmin(&self) -> F64s<N> {
+        F64s(self.0.tmin)
+    }
+    #[inline(always)]
+    fn tmax(&self) -> F64s<N> {
+        F64s(self.0.tmax)
+    }
+    #[inline(always)]
+    fn cull(&self) -> Cull {
+        self.0.cull
+    }
+    #[inline(always)]
+    fn len(&self) -> usize {
+        self.0.len.min(self.1.len)
+    }
+    fn coords(&self, k: usize) -> Coords {
+        self.0.ray(k).coords(self.1.get(k))
+    }
+}
+
+/// `bound_product(c, xs)` in lanes where every factor is plain, and
+/// where that is so (elsewhere the lane is left to the exact stage).
+#[inline(always)]
+fn bound_product_lanes<const N: usize, const K: usize>(
+    c: f64,
+    xs: [F64s<N>; K],
+) -> (F64s<N>, Mask<N>) {
+    let (lo, hi) = (F64s::splat(PLAIN_LO), F64s::splat(PLAIN_HI));
+    let mut plain = Mask::splat(true);
+    let mut p = F64s::splat(c);
+    for x in xs {
+        plain = plain & x.ge(lo) & x.le(hi);
+        p = p * x;
+    }
+    (p, plain)
+}
+
+/// The exact stage on one undecided lane.
+#[cold]
+#[inline(never)]
+fn undecided<P: Real>(q: &Coords, known_t: Option<P>) -> RobustOf<P> {
+    exact_stage(q, known_t, false)
+        .expect("3w + 8 ≤ 6302 bits for finite inputs: the exact stage always decides")
+        .robust
+}
+
+/// The batch filter and, for its undecided lanes, the scalar exact stage.
+#[inline(always)]
+fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+    const { assert!(N >= 1 && N <= 32, "1 to 32 lanes") };
+    let splat = F64s::<N>::splat;
+    let o = [s.origin(0), s.origin(1), s.origin(2)];
+    let d = [s.dir(0), s.dir(1), s.dir(2)];
+    let v: [[F64s<N>; 3]; 3] = std::array::from_fn(|j| std::array::from_fn(|i| s.vertex(j, i)));
+    let ([a, b, c], [bc, _, _], e) = edge_functions(o, d, v);
+    let mut m = splat(0.0);
+    for x in [a, b, c] {
+        m = m.max(x[0].abs()).max(x[1].abs()).max(x[2].abs());
+    }
+    let md = d[0].abs().max(d[1].abs()).max(d[2].abs());
+    let (eb, eb_plain) = bound_product_lanes(E_BOUND, [md, m, m]);
+    let eb = eb + splat(TINY) * (splat(1.0) + md);
+    let sum = e[0] + e[1] + e[2];
+    let sb = (splat(3.0) * eb + splat(gamma64(2)) * (e[0].abs() + e[1].abs() + e[2].abs()))
+        * splat(SLACK);
+    let positive = sum.gt(sb);
+    let signed = positive | sum.lt(-sb);
+    let sg = F64s::select(positive, splat(1.0), splat(-1.0));
+    let (e0, e1, e2) = (e[0] * sg, e[1] * sg, e[2] * sg);
+    let culled = Mask::splat(s.cull() == Cull::Back) & positive;
+    let opposite = culled | e0.lt(-eb) | e1.lt(-eb) | e2.lt(-eb);
+    let r = splat(1.0) / sum;
+    let ra = r.abs();
+    let unusable = (sb * ra).gt(splat(0.5)) | ra.lt(splat(f64::MIN_POSITIVE));
+    let vol = dot(a, bc);
+    let (vb, vb_plain) = bound_product_lanes(V_BOUND, [m, m, m]);
+    let vb = vb + splat(TINY) * (splat(1.0) + m);
+    let t = vol * r;
+    let err = ((vb + t.abs() * sb) * ra * (splat(1.0) + splat(2.0) * sb * ra)
+        + splat(3.0 * U64) * t.abs())
+        * splat(SLACK)
+        + splat(TINY);
+    let (tmin, tmax) = (s.tmin(), s.tmax());
+    let outside = (t + err).lt(tmin) | (t - err).gt(tmax);
+    let (known, known_ok) = certain_round_lanes::<P, N>(t, err);
+    let all_certain = e0.gt(eb) & e1.gt(eb) & e2.gt(eb);
+    let on_edge = !all_certain | (t - err).lt(tmin) | (t + err).gt(tmax);
+    // The scalar filter's answers, in its order: each step only for the
+    // lanes no earlier step answered.
+    let step1 = eb_plain & signed;
+    let miss1 = step1 & opposite;
+    let step2 = step1 & !opposite & !unusable & vb_plain;
+    let miss2 = step2 & outside;
+    let step3 = step2 & !outside;
+    let hit = step3 & !on_edge & known_ok;
+    let active = Mask::first(s.len());
+    let miss = miss1 | miss2;
+    let mut out = Hits {
+        hit: (hit & active).0,
+        t: known,
+        location: [None; N],
+        front_face: [None; N],
+    };
+    for k in 0..N {
+        if out.hit[k] {
+            out.location[k] = Some(Location::Interior);
+        }
+        if (miss.0[k] | hit.0[k]) & active.0[k] {
+            out.front_face[k] = Some(!positive.0[k]);
+        }
+    }
+    let mut rest = (active & !miss & !hit).bits();
+    while rest != 0 {
+        let k = rest.trailing_zeros() as usize;
+        rest &= rest - 1;
+        let known_t = (step3.0[k] & known_ok.0[k]).then_some(known[k]);
+        out.set(k, &undecided::<P>(&s.coords(k), known_t));
+    }
+    out
+}
+
+/// [`kernel`] at the best instruction set this process has.
+#[inline(always)]
+fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+    #[cfg(target_arch = "x86_64")]
+    if avx2() {
+        #[target_feature(enable = "avx2")]
+        fn with_avx2<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+            kernel(s)
+        }
+        // SAFETY: `avx2()` has just detected AVX2 on this processor, the
+        // one feature `with_avx2` is compiled for.
+        return unsafe { with_avx2(s) };
+    }
+    kernel(s)
+}
+
+/// One ray against up to `N` triangles: lane `k` is
+/// [`robust`](super::robust) of the ray and triangle `k`, bit for bit
+/// (lanes from `tris.len()` on are misses).
+///
+/// ```
+/// use rayproof::query::triangle::batch::{self, TriangleRay, Triangles};
+/// use rayproof::query::{Cull, Location};
+/// let ray = TriangleRay {
+///     origin: [0.25, 0.25, 1.0],
+///     dir: [0.0, 0.0, -1.0],
+///     tmin: 0.0,
+///     tmax: f64::INFINITY,
+///     cull: Cull::None,
+/// };
+/// let tris = Triangles::<4>::new(&[
+///     [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]], // inside
+///     [[0.0, 0.0, 0.5], [0.5, 0.5, 0.5], [0.0, 1.0, 0.5]], // through its edge
+///     [[2.0, 0.0, 0.0], [3.0, 0.0, 0.0], [2.0, 1.0, 0.0]], // beside
+/// ]);
+/// let hits = batch::one_ray::<f32, 4>(&ray, &tris);
+/// assert_eq!(hits.hit, [true, true, false, false]);
+/// assert_eq!((hits.t[0], hits.t[1]), (1.0, 0.5));
+/// assert_eq!(hits.location[1], Some(Location::Edge));
+/// ```
+#[inline]
+pub fn one_ray<P: Real, const N: usize>(ray: &TriangleRay, tris: &Triangles<N>) -> Hits<P, N> {
+    dispatch(&OneRay(ray, tris))
+}
+
+/// Up to `N` rays against one triangle: lane `k` is
+/// [`robust`](super::robust) of ray `k` and the triangle, bit for bit
+/// (lanes from `rays.len()` on are misses).
+#[inline]
+pub fn packet<P: Real, const N: usize>(rays: &Rays<N>, vertices: [[f64; 3]; 3]) -> Hits<P, N> {
+    dispatch(&OneTriangle(rays, vertices))
+}
+
+/// `N` independent queries, ray `k` against triangle `k`: lane `k` is
+/// [`robust`](super::robust) of that pair, bit for bit (lanes from the
+/// shorter's `len()` on are misses).
+#[inline]
+pub fn each<P: Real, const N: usize>(rays: &Rays<N>, tris: &Triangles<N>) -> Hits<P, N> {
+    dispatch(&Each(rays, tris))
+}
+
+#[cfg(test)]
+mod tests;
