@@ -16,6 +16,13 @@
 //! filter, exact stage when needed), `exact_stage` (the fast exact
 //! arithmetic alone, no filter), `rug` (the GMP reference).
 //!
+//! The batch robust forms (`slab::batch`, `triangle::batch`: 4 or 8
+//! lanes, one ray against several boxes or triangles, a packet of rays
+//! against one, or independent queries) have their own groups,
+//! `batch-slab-{generic,packet,hard}` and `batch-triangle-{…}`, with the
+//! scalar f32 forms and the scalar robust form timed on the same pairs
+//! (`cargo bench --bench peers -- '^batch-'`).
+//!
 //! Peers (with `--features peers`): parry3d 0.31 `Aabb` and `Triangle`
 //! ray casts in f32 and f64 (`parry3d-f64`), geo 0.34's
 //! `coordinate_position`, and exact decisions built on the `robust`
@@ -563,6 +570,340 @@ fn bench_closest_hit(c: &mut Criterion) {
     });
 }
 
+/// Batch groups: queries per batch group, as [`BATCH`], cut into lanes.
+const LANE_GROUP: usize = 8;
+
+/// The batch forms' generic inputs, `BATCH` (ray, box) pairs in
+/// [`BATCH`]` / 8` groups of 8 that share a ray (a BVH node's children):
+/// boxes as `slab_generic`'s around a common centre, the ray aimed near
+/// it; one group's ray in [`SPECIAL_EVERY`] has an axis-parallel
+/// direction.
+fn slab_shared_ray() -> Vec<slab::Input> {
+    let mut rng = Lcg::new(5);
+    let mut out = Vec::new();
+    for g in 0..BATCH / LANE_GROUP {
+        let centre = rng.vec3(-1.0, 1.0);
+        let mut ray = ray_towards(&mut rng, centre, 1.5);
+        if g % SPECIAL_EVERY == 0 {
+            let mut dir = ray.dir();
+            dir[g % 3] = 0.0;
+            ray = Ray::new(ray.origin(), dir).unwrap_or(ray);
+        }
+        for _ in 0..LANE_GROUP {
+            let min = centre + rng.vec3(-1.0, 1.0);
+            let max = min + rng.vec3(0.1, 2.0);
+            out.push(slab::Input {
+                ray,
+                interval: Interval::default(),
+                aabb: Aabb::new(min, max).unwrap(),
+            });
+        }
+    }
+    out
+}
+
+/// `BATCH` pairs in groups of 8 rays against one box (a packet): rays
+/// aimed near the box's centre from random origins.
+fn slab_shared_box() -> Vec<slab::Input> {
+    let mut rng = Lcg::new(6);
+    let mut out = Vec::new();
+    for _ in 0..BATCH / LANE_GROUP {
+        let min = rng.vec3(-1.0, 1.0);
+        let max = min + rng.vec3(0.1, 2.0);
+        let aabb = Aabb::new(min, max).unwrap();
+        for _ in 0..LANE_GROUP {
+            out.push(slab::Input {
+                ray: ray_towards(&mut rng, (min + max) * 0.5, 1.5),
+                interval: Interval::default(),
+                aabb,
+            });
+        }
+    }
+    out
+}
+
+/// `BATCH` triangle inputs in groups of 8 that share a ray (a BVH
+/// leaf's triangles, and a neighbour's): triangles of size about 1 around
+/// a common centre, the ray aimed near it.
+fn triangle_shared_ray() -> Vec<TriangleInput> {
+    let mut rng = Lcg::new(7);
+    let mut out = Vec::new();
+    for _ in 0..BATCH / LANE_GROUP {
+        let centre = rng.vec3(-1.0, 1.0);
+        let ray = ray_towards(&mut rng, centre, 0.5);
+        for _ in 0..LANE_GROUP {
+            let [a, b, c] = [
+                centre + rng.vec3(-0.6, 0.6),
+                centre + rng.vec3(-0.6, 0.6),
+                centre + rng.vec3(-0.6, 0.6),
+            ];
+            out.push(TriangleInput {
+                ray,
+                interval: Interval::default(),
+                triangle: Triangle::new(a, b, c).unwrap(),
+            });
+        }
+    }
+    out
+}
+
+/// `BATCH` triangle inputs in groups of 8 rays against one triangle.
+fn triangle_shared_triangle() -> Vec<TriangleInput> {
+    let mut rng = Lcg::new(8);
+    let mut out = Vec::new();
+    for _ in 0..BATCH / LANE_GROUP {
+        let [a, b, c] = [
+            rng.vec3(-1.0, 1.0),
+            rng.vec3(-1.0, 1.0),
+            rng.vec3(-1.0, 1.0),
+        ];
+        let triangle = Triangle::new(a, b, c).unwrap();
+        for _ in 0..LANE_GROUP {
+            out.push(TriangleInput {
+                ray: ray_towards(&mut rng, (a + b + c) / 3.0, 0.5),
+                interval: Interval::default(),
+                triangle,
+            });
+        }
+    }
+    out
+}
+
+/// How the batch forms read a group of inputs.
+#[derive(Clone, Copy, PartialEq)]
+enum Lanes {
+    /// The first input's ray against every input's primitive.
+    SharedRay,
+    /// Every input's ray against the first input's primitive.
+    SharedPrimitive,
+    /// Input by input.
+    Each,
+}
+
+/// The batch slab forms at `N` lanes on `inputs` (grouped by `N`), every
+/// lane checked against the scalar robust form before timing.
+fn slab_batch_bench<const N: usize>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    inputs: &[slab::Input],
+    lanes: Lanes,
+) {
+    use slab::batch::{self, BoxRay, Boxes, Rays};
+    type Prepared<const N: usize> = (BoxRay, Boxes<N>, Rays<N>, [f64; 3], [f64; 3]);
+    let prepared: Vec<Prepared<N>> = inputs
+        .chunks(N)
+        .map(|c| {
+            let q = slab::Coords::of(&c[0]);
+            (
+                BoxRay::of(&c[0]),
+                Boxes::of_inputs(c),
+                Rays::of_inputs(c),
+                q.min,
+                q.max,
+            )
+        })
+        .collect();
+    let run = |(ray, boxes, rays, min, max): &Prepared<N>| match lanes {
+        Lanes::SharedRay => batch::boxes::<f32, N>(ray, boxes),
+        Lanes::SharedPrimitive => batch::packet::<f32, N>(rays, *min, *max),
+        Lanes::Each => batch::each::<f32, N>(rays, boxes),
+    };
+    for (c, p) in inputs.chunks(N).zip(&prepared) {
+        let hits = run(p);
+        for (k, i) in c.iter().enumerate() {
+            let i = match lanes {
+                Lanes::SharedRay => slab::Input {
+                    ray: c[0].ray,
+                    interval: c[0].interval,
+                    ..*i
+                },
+                Lanes::SharedPrimitive => slab::Input {
+                    aabb: c[0].aabb,
+                    ..*i
+                },
+                Lanes::Each => *i,
+            };
+            assert_eq!(hits.get(k), slab::robust(&i), "lane {k} of {N}: {i:?}");
+        }
+    }
+    let name = match lanes {
+        Lanes::SharedRay => "boxes",
+        Lanes::SharedPrimitive => "packet",
+        Lanes::Each => "each",
+    };
+    bench_batch(g, &format!("robust_{name}_x{N}"), &prepared, run);
+}
+
+/// The batch slab forms against the scalar f32 forms and the scalar
+/// robust form, on the same (ray, box) pairs, per query.
+fn slab_batch_benches(c: &mut Criterion, mix: &str, inputs: &[slab::Input], lanes: Lanes) {
+    let inputs: Vec<slab::Input> = match lanes {
+        // Each lane the pair the batch form decides.
+        Lanes::SharedRay => inputs
+            .chunks(LANE_GROUP)
+            .flat_map(|c| {
+                c.iter().map(|i| slab::Input {
+                    ray: c[0].ray,
+                    interval: c[0].interval,
+                    ..*i
+                })
+            })
+            .collect(),
+        Lanes::SharedPrimitive => inputs
+            .chunks(LANE_GROUP)
+            .flat_map(|c| {
+                c.iter().map(|i| slab::Input {
+                    aabb: c[0].aabb,
+                    ..*i
+                })
+            })
+            .collect(),
+        Lanes::Each => inputs.to_vec(),
+    };
+    let hits = inputs.iter().filter(|i| slab::robust(i).hit).count();
+    let wrong = inputs
+        .iter()
+        .filter(|i| slab::robust(i).hit != slab::textbook(i).is_some())
+        .count();
+    report_mix(&format!("batch-slab-{mix}"), hits, wrong);
+    let fast_inputs: Vec<(FastRay, Aabb)> = inputs
+        .iter()
+        .map(|i| (FastRay::new(&i.ray, &i.interval), i.aabb))
+        .collect();
+    let mut g = group(c, &format!("batch-slab-{mix}"));
+    bench_batch(&mut g, "textbook", &inputs, slab::textbook);
+    bench_batch(&mut g, "fast", &fast_inputs, |(ray, aabb)| {
+        slab::fast(ray, aabb)
+    });
+    bench_batch(&mut g, "robust", &inputs, slab::robust);
+    slab_batch_bench::<4>(&mut g, &inputs, lanes);
+    slab_batch_bench::<8>(&mut g, &inputs, lanes);
+    g.finish();
+}
+
+/// The batch triangle forms at `N` lanes, checked as [`slab_batch_bench`].
+fn triangle_batch_bench<const N: usize>(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    inputs: &[TriangleInput],
+    lanes: Lanes,
+) {
+    use triangle::batch::{self, Rays, TriangleRay, Triangles};
+    type Prepared<const N: usize> = (TriangleRay, Triangles<N>, Rays<N>, [[f64; 3]; 3]);
+    let prepared: Vec<Prepared<N>> = inputs
+        .chunks(N)
+        .map(|c| {
+            let qs: Vec<triangle::Coords> = c
+                .iter()
+                .map(|i| triangle::query_of(i, Default::default()))
+                .collect();
+            (
+                TriangleRay::of(&qs[0]),
+                Triangles::from_fn(qs.len(), |k| qs[k].vertices),
+                Rays::of(&qs),
+                qs[0].vertices,
+            )
+        })
+        .collect();
+    let run = |(ray, tris, rays, tri): &Prepared<N>| match lanes {
+        Lanes::SharedRay => batch::one_ray::<f32, N>(ray, tris),
+        Lanes::SharedPrimitive => batch::packet::<f32, N>(rays, *tri),
+        Lanes::Each => batch::each::<f32, N>(rays, tris),
+    };
+    for (c, p) in inputs.chunks(N).zip(&prepared) {
+        let hits = run(p);
+        for (k, i) in c.iter().enumerate() {
+            let i = match lanes {
+                Lanes::SharedRay => TriangleInput {
+                    ray: c[0].ray,
+                    interval: c[0].interval,
+                    ..*i
+                },
+                Lanes::SharedPrimitive => TriangleInput {
+                    triangle: c[0].triangle,
+                    ..*i
+                },
+                Lanes::Each => *i,
+            };
+            assert_eq!(
+                hits.get(k),
+                barycentric::robust(&i),
+                "lane {k} of {N}: {i:?}"
+            );
+        }
+    }
+    let name = match lanes {
+        Lanes::SharedRay => "one_ray",
+        Lanes::SharedPrimitive => "packet",
+        Lanes::Each => "each",
+    };
+    bench_batch(g, &format!("robust_{name}_x{N}"), &prepared, run);
+}
+
+/// The batch triangle forms against the f32 textbook and Möller–Trumbore
+/// forms and the scalar robust form, on the same pairs, per query.
+fn triangle_batch_benches(c: &mut Criterion, mix: &str, inputs: &[TriangleInput], lanes: Lanes) {
+    let inputs: Vec<TriangleInput> = match lanes {
+        Lanes::SharedRay => inputs
+            .chunks(LANE_GROUP)
+            .flat_map(|c| {
+                c.iter().map(|i| TriangleInput {
+                    ray: c[0].ray,
+                    interval: c[0].interval,
+                    ..*i
+                })
+            })
+            .collect(),
+        Lanes::SharedPrimitive => inputs
+            .chunks(LANE_GROUP)
+            .flat_map(|c| {
+                c.iter().map(|i| TriangleInput {
+                    triangle: c[0].triangle,
+                    ..*i
+                })
+            })
+            .collect(),
+        Lanes::Each => inputs.to_vec(),
+    };
+    let hits = inputs.iter().filter(|i| barycentric::robust(i).hit).count();
+    let wrong = inputs
+        .iter()
+        .filter(|i| barycentric::robust(i).hit != barycentric::moller_trumbore(i).is_some())
+        .count();
+    report_mix(&format!("batch-triangle-{mix}"), hits, wrong);
+    let mut g = group(c, &format!("batch-triangle-{mix}"));
+    bench_batch(&mut g, "barycentric", &inputs, barycentric::textbook);
+    bench_batch(
+        &mut g,
+        "moller_trumbore",
+        &inputs,
+        barycentric::moller_trumbore,
+    );
+    bench_batch(&mut g, "robust", &inputs, barycentric::robust);
+    triangle_batch_bench::<4>(&mut g, &inputs, lanes);
+    triangle_batch_bench::<8>(&mut g, &inputs, lanes);
+    g.finish();
+}
+
+/// The batch forms: `batch-slab-*` and `batch-triangle-*`, each with the
+/// scalar f32 forms and the scalar robust form on the very pairs the
+/// batch lanes decide. `generic`: one ray against 8 nearby boxes or
+/// triangles (`boxes`, `one_ray`); `packet`: 8 rays against one; `hard`:
+/// the hard classes' queries, lane by lane (`each`). The batch inputs are
+/// in structure-of-arrays layout prepared once (as a BVH node or leaf
+/// would store them; a ray's `1/D` once per ray).
+fn bench_batch_forms(c: &mut Criterion) {
+    slab_batch_benches(c, "generic", &slab_shared_ray(), Lanes::SharedRay);
+    slab_batch_benches(c, "packet", &slab_shared_box(), Lanes::SharedPrimitive);
+    slab_batch_benches(c, "hard", &slab_hard(), Lanes::Each);
+    triangle_batch_benches(c, "generic", &triangle_shared_ray(), Lanes::SharedRay);
+    triangle_batch_benches(
+        c,
+        "packet",
+        &triangle_shared_triangle(),
+        Lanes::SharedPrimitive,
+    );
+    triangle_batch_benches(c, "hard", &triangle_hard(), Lanes::Each);
+}
+
 #[cfg(feature = "peers")]
 mod peers {
     //! The peer crates, and exact decisions built on the `robust` crate.
@@ -852,6 +1193,6 @@ criterion_group! {
     name = peers;
     config = config();
     targets = bench_slab, bench_triangle, bench_point, bench_ray_polygon, bench_sphere,
-        bench_plane, bench_closest_hit
+        bench_plane, bench_closest_hit, bench_batch_forms
 }
 criterion_main!(peers);

@@ -44,10 +44,11 @@ use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 #[repr(transparent)]
 pub struct F64s<const N: usize>(pub [f64; N]);
 
-/// `N` lane conditions.
+/// `N` lane conditions, each all ones (true) or all zeros (false), as a
+/// vector comparison leaves them, so that they stay in vector registers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(transparent)]
-pub struct Mask<const N: usize>(pub [bool; N]);
+pub struct Mask<const N: usize>([i64; N]);
 
 impl<const N: usize> F64s<N> {
     /// Every lane `x`.
@@ -79,9 +80,9 @@ impl<const N: usize> F64s<N> {
     /// The condition `f` of each pair of lanes.
     #[inline(always)]
     pub fn test(self, other: Self, f: impl Fn(f64, f64) -> bool) -> Mask<N> {
-        let mut out = [false; N];
+        let mut out = [0; N];
         for k in 0..N {
-            out[k] = f(self.0[k], other.0[k]);
+            out[k] = -i64::from(f(self.0[k], other.0[k]));
         }
         Mask(out)
     }
@@ -145,7 +146,8 @@ impl<const N: usize> F64s<N> {
     pub fn select(m: Mask<N>, a: Self, b: Self) -> Self {
         let mut out = [0.0; N];
         for k in 0..N {
-            out[k] = if m.0[k] { a.0[k] } else { b.0[k] };
+            let m = m.0[k] as u64;
+            out[k] = f64::from_bits((m & a.0[k].to_bits()) | (!m & b.0[k].to_bits()));
         }
         F64s(out)
     }
@@ -155,7 +157,23 @@ impl<const N: usize> Mask<N> {
     /// Every lane `b`.
     #[inline(always)]
     pub fn splat(b: bool) -> Self {
-        Mask([b; N])
+        Mask([-i64::from(b); N])
+    }
+
+    /// Lane `k`'s condition.
+    #[inline(always)]
+    pub fn get(self, k: usize) -> bool {
+        self.0[k] != 0
+    }
+
+    /// The conditions as booleans.
+    #[inline(always)]
+    pub fn to_array(self) -> [bool; N] {
+        let mut out = [false; N];
+        for k in 0..N {
+            out[k] = self.0[k] != 0;
+        }
+        out
     }
 
     /// Lane `k`'s condition as bit `k`.
@@ -163,7 +181,7 @@ impl<const N: usize> Mask<N> {
     pub fn bits(self) -> u32 {
         let mut b = 0;
         for k in 0..N {
-            b |= u32::from(self.0[k]) << k;
+            b |= ((self.0[k] as u64 >> 63) as u32) << k;
         }
         b
     }
@@ -171,11 +189,166 @@ impl<const N: usize> Mask<N> {
     /// The first `len` lanes.
     #[inline(always)]
     pub fn first(len: usize) -> Self {
-        let mut out = [false; N];
+        let mut out = [0; N];
         for (k, o) in out.iter_mut().enumerate() {
-            *o = k < len;
+            *o = -i64::from(k < len);
         }
         Mask(out)
+    }
+
+    /// The lanes of `bools`.
+    #[inline(always)]
+    pub fn from_array(bools: [bool; N]) -> Self {
+        let mut out = [0; N];
+        for k in 0..N {
+            out[k] = -i64::from(bools[k]);
+        }
+        Mask(out)
+    }
+}
+
+/// What the batch kernels compute with: `N` f64 lanes, each operation
+/// the scalar one per lane (see the module doc). Implemented by the
+/// portable [`F64s`] and, on x86-64, by AVX registers ([`Avx`], used only
+/// inside functions compiled for AVX2 and called after detecting it).
+pub trait Lanes<const N: usize>:
+    Copy
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    /// The lanes' conditions.
+    type Mask: LaneMask<N>;
+    /// Every lane `x`.
+    fn splat(x: f64) -> Self;
+    /// The lanes of an array.
+    fn from_array(a: [f64; N]) -> Self;
+    /// The lanes as an array.
+    fn to_array(self) -> [f64; N];
+    /// `|x|`.
+    fn abs(self) -> Self;
+    /// `if a > b { a } else { b }`.
+    fn max(self, b: Self) -> Self;
+    /// `if a < b { a } else { b }`.
+    fn min(self, b: Self) -> Self;
+    /// `a < b`.
+    fn lt(self, b: Self) -> Self::Mask;
+    /// `a > b`.
+    fn gt(self, b: Self) -> Self::Mask;
+    /// `a <= b`.
+    fn le(self, b: Self) -> Self::Mask;
+    /// `a >= b`.
+    fn ge(self, b: Self) -> Self::Mask;
+    /// `a == b`.
+    fn eq(self, b: Self) -> Self::Mask;
+    /// `if m { a } else { b }`, per lane.
+    fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// `x.is_finite()`.
+    #[inline(always)]
+    fn finite(self) -> Self::Mask {
+        self.abs().lt(Self::splat(f64::INFINITY))
+    }
+}
+
+/// `N` lane conditions.
+pub trait LaneMask<const N: usize>:
+    Copy + BitAnd<Output = Self> + BitOr<Output = Self> + Not<Output = Self>
+{
+    /// Every lane `b`.
+    fn splat(b: bool) -> Self;
+    /// The lanes of `bools`.
+    fn from_array(bools: [bool; N]) -> Self;
+    /// The first `len` lanes.
+    fn first(len: usize) -> Self;
+    /// Lane `k`'s condition as bit `k`.
+    fn bits(self) -> u32;
+    /// The conditions as booleans.
+    #[inline(always)]
+    fn to_array(self) -> [bool; N] {
+        let b = self.bits();
+        let mut out = [false; N];
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = b >> k & 1 == 1;
+        }
+        out
+    }
+    /// Lane `k`'s condition.
+    #[inline(always)]
+    fn get(self, k: usize) -> bool {
+        self.bits() >> k & 1 == 1
+    }
+}
+
+impl<const N: usize> Lanes<N> for F64s<N> {
+    type Mask = Mask<N>;
+    #[inline(always)]
+    fn splat(x: f64) -> Self {
+        F64s::splat(x)
+    }
+    #[inline(always)]
+    fn from_array(a: [f64; N]) -> Self {
+        F64s(a)
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f64; N] {
+        self.0
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        F64s::abs(self)
+    }
+    #[inline(always)]
+    fn max(self, b: Self) -> Self {
+        F64s::max(self, b)
+    }
+    #[inline(always)]
+    fn min(self, b: Self) -> Self {
+        F64s::min(self, b)
+    }
+    #[inline(always)]
+    fn lt(self, b: Self) -> Mask<N> {
+        F64s::lt(self, b)
+    }
+    #[inline(always)]
+    fn gt(self, b: Self) -> Mask<N> {
+        F64s::gt(self, b)
+    }
+    #[inline(always)]
+    fn le(self, b: Self) -> Mask<N> {
+        F64s::le(self, b)
+    }
+    #[inline(always)]
+    fn ge(self, b: Self) -> Mask<N> {
+        F64s::ge(self, b)
+    }
+    #[inline(always)]
+    fn eq(self, b: Self) -> Mask<N> {
+        F64s::eq(self, b)
+    }
+    #[inline(always)]
+    fn select(m: Mask<N>, a: Self, b: Self) -> Self {
+        F64s::select(m, a, b)
+    }
+}
+
+impl<const N: usize> LaneMask<N> for Mask<N> {
+    #[inline(always)]
+    fn splat(b: bool) -> Self {
+        Mask::splat(b)
+    }
+    #[inline(always)]
+    fn from_array(bools: [bool; N]) -> Self {
+        Mask::from_array(bools)
+    }
+    #[inline(always)]
+    fn first(len: usize) -> Self {
+        Mask::first(len)
+    }
+    #[inline(always)]
+    fn bits(self) -> u32 {
+        Mask::bits(self)
     }
 }
 
@@ -207,7 +380,7 @@ impl<const N: usize> BitAnd for Mask<N> {
     type Output = Self;
     #[inline(always)]
     fn bitand(self, b: Self) -> Self {
-        let mut out = [false; N];
+        let mut out = [0; N];
         for k in 0..N {
             out[k] = self.0[k] & b.0[k];
         }
@@ -219,7 +392,7 @@ impl<const N: usize> BitOr for Mask<N> {
     type Output = Self;
     #[inline(always)]
     fn bitor(self, b: Self) -> Self {
-        let mut out = [false; N];
+        let mut out = [0; N];
         for k in 0..N {
             out[k] = self.0[k] | b.0[k];
         }
@@ -231,7 +404,7 @@ impl<const N: usize> Not for Mask<N> {
     type Output = Self;
     #[inline(always)]
     fn not(self) -> Self {
-        let mut out = [false; N];
+        let mut out = [0; N];
         for k in 0..N {
             out[k] = !self.0[k];
         }
@@ -251,6 +424,232 @@ pub fn avx2() -> bool {
     #[cfg(not(target_arch = "x86_64"))]
     {
         false
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+pub use avx::{Avx, AvxMask};
+
+/// `N ≤ 8` lanes in one or two AVX registers (`⌈N/4⌉` of them used).
+///
+/// # Safety of use
+///
+/// Every operation is an AVX instruction. The kernels use these types
+/// only inside functions compiled with `#[target_feature(enable =
+/// "avx2")]` that are called after [`avx2`] detected the feature, which
+/// is what makes each `unsafe` block below sound; nothing else in the
+/// crate names them (the type is public only so that the kernels' generic
+/// signatures can).
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    use super::{LaneMask, Lanes};
+    use std::arch::x86_64::*;
+    use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
+
+    /// `N ≤ 8` f64 lanes in AVX registers.
+    #[derive(Clone, Copy)]
+    pub struct Avx<const N: usize>([__m256d; 2]);
+
+    /// `N ≤ 8` lane conditions in AVX registers (all ones or all zeros).
+    #[derive(Clone, Copy)]
+    pub struct AvxMask<const N: usize>([__m256d; 2]);
+
+    /// The registers an `N`-lane value uses.
+    const fn registers(n: usize) -> usize {
+        n.div_ceil(4)
+    }
+
+    macro_rules! each_register {
+        ($n:expr, |$r:ident| $body:expr) => {{
+            const { assert!($n >= 1 && $n <= 8, "1 to 8 AVX lanes") };
+            // SAFETY: the type's doc: AVX is available wherever these
+            // values exist.
+            let zero = unsafe { _mm256_setzero_pd() };
+            let mut out = [zero; 2];
+            for $r in 0..registers($n) {
+                out[$r] = $body;
+            }
+            out
+        }};
+    }
+
+    macro_rules! binary {
+        ($trait:ident, $f:ident, $intrinsic:ident) => {
+            impl<const N: usize> $trait for Avx<N> {
+                type Output = Self;
+                #[inline(always)]
+                fn $f(self, b: Self) -> Self {
+                    // SAFETY: the type's doc.
+                    Avx(each_register!(N, |r| unsafe {
+                        $intrinsic(self.0[r], b.0[r])
+                    }))
+                }
+            }
+        };
+    }
+    binary!(Add, add, _mm256_add_pd);
+    binary!(Sub, sub, _mm256_sub_pd);
+    binary!(Mul, mul, _mm256_mul_pd);
+    binary!(Div, div, _mm256_div_pd);
+
+    impl<const N: usize> Neg for Avx<N> {
+        type Output = Self;
+        #[inline(always)]
+        fn neg(self) -> Self {
+            // SAFETY: the type's doc. Flips the sign bit, as scalar `-x`.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_xor_pd(self.0[r], _mm256_set1_pd(-0.0))
+            }))
+        }
+    }
+
+    macro_rules! compare {
+        ($f:ident, $imm:ident) => {
+            #[inline(always)]
+            fn $f(self, b: Self) -> AvxMask<N> {
+                // SAFETY: the type's doc. Ordered, quiet: false where
+                // either is NaN, as the scalar comparison.
+                AvxMask(each_register!(N, |r| unsafe {
+                    _mm256_cmp_pd::<{ $imm }>(self.0[r], b.0[r])
+                }))
+            }
+        };
+    }
+
+    impl<const N: usize> Lanes<N> for Avx<N> {
+        type Mask = AvxMask<N>;
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            // SAFETY: the type's doc.
+            Avx(each_register!(N, |_r| unsafe { _mm256_set1_pd(x) }))
+        }
+        #[inline(always)]
+        fn from_array(a: [f64; N]) -> Self {
+            let mut buf = [0.0; 8];
+            buf[..N].copy_from_slice(&a);
+            // SAFETY: the type's doc; `buf` holds 8 values, register `r`
+            // reads 4 from `4r < 8`.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_loadu_pd(buf.as_ptr().add(4 * r))
+            }))
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; N] {
+            let mut buf = [0.0; 8];
+            for r in 0..registers(N) {
+                // SAFETY: the type's doc; 4 values at `4r < 8` in `buf`.
+                unsafe { _mm256_storeu_pd(buf.as_mut_ptr().add(4 * r), self.0[r]) };
+            }
+            let mut out = [0.0; N];
+            out.copy_from_slice(&buf[..N]);
+            out
+        }
+        #[inline(always)]
+        fn abs(self) -> Self {
+            // SAFETY: the type's doc. Clears the sign bit, as `f64::abs`.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_andnot_pd(_mm256_set1_pd(-0.0), self.0[r])
+            }))
+        }
+        #[inline(always)]
+        fn max(self, b: Self) -> Self {
+            // SAFETY: the type's doc. `vmaxpd a, b` is `a > b ? a : b`.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_max_pd(self.0[r], b.0[r])
+            }))
+        }
+        #[inline(always)]
+        fn min(self, b: Self) -> Self {
+            // SAFETY: the type's doc. `vminpd a, b` is `a < b ? a : b`.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_min_pd(self.0[r], b.0[r])
+            }))
+        }
+        compare!(lt, _CMP_LT_OQ);
+        compare!(gt, _CMP_GT_OQ);
+        compare!(le, _CMP_LE_OQ);
+        compare!(ge, _CMP_GE_OQ);
+        compare!(eq, _CMP_EQ_OQ);
+        #[inline(always)]
+        fn select(m: AvxMask<N>, a: Self, b: Self) -> Self {
+            // SAFETY: the type's doc. Takes `a` where the mask's sign bit
+            // is set (all ones), else `b`.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_blendv_pd(b.0[r], a.0[r], m.0[r])
+            }))
+        }
+    }
+
+    impl<const N: usize> BitAnd for AvxMask<N> {
+        type Output = Self;
+        #[inline(always)]
+        fn bitand(self, b: Self) -> Self {
+            // SAFETY: the type's doc.
+            AvxMask(each_register!(N, |r| unsafe {
+                _mm256_and_pd(self.0[r], b.0[r])
+            }))
+        }
+    }
+
+    impl<const N: usize> BitOr for AvxMask<N> {
+        type Output = Self;
+        #[inline(always)]
+        fn bitor(self, b: Self) -> Self {
+            // SAFETY: the type's doc.
+            AvxMask(each_register!(N, |r| unsafe {
+                _mm256_or_pd(self.0[r], b.0[r])
+            }))
+        }
+    }
+
+    impl<const N: usize> Not for AvxMask<N> {
+        type Output = Self;
+        #[inline(always)]
+        fn not(self) -> Self {
+            // SAFETY: the type's doc. All ones xor each lane.
+            AvxMask(each_register!(N, |r| unsafe {
+                _mm256_xor_pd(self.0[r], _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))
+            }))
+        }
+    }
+
+    impl<const N: usize> LaneMask<N> for AvxMask<N> {
+        #[inline(always)]
+        fn splat(b: bool) -> Self {
+            let x = -i64::from(b);
+            // SAFETY: the type's doc.
+            AvxMask(each_register!(N, |_r| unsafe {
+                _mm256_castsi256_pd(_mm256_set1_epi64x(x))
+            }))
+        }
+        #[inline(always)]
+        fn from_array(bools: [bool; N]) -> Self {
+            let mut buf = [0i64; 8];
+            for k in 0..N {
+                buf[k] = -i64::from(bools[k]);
+            }
+            // SAFETY: the type's doc; 4 values at `4r < 8` in `buf`.
+            AvxMask(each_register!(N, |r| unsafe {
+                _mm256_castsi256_pd(_mm256_loadu_si256(buf.as_ptr().add(4 * r).cast()))
+            }))
+        }
+        #[inline(always)]
+        fn first(len: usize) -> Self {
+            let mut bools = [false; N];
+            for (k, b) in bools.iter_mut().enumerate() {
+                *b = k < len;
+            }
+            Self::from_array(bools)
+        }
+        #[inline(always)]
+        fn bits(self) -> u32 {
+            let mut b = 0u32;
+            for r in 0..registers(N) {
+                // SAFETY: the type's doc.
+                b |= (unsafe { _mm256_movemask_pd(self.0[r]) } as u32) << (4 * r);
+            }
+            b & (u32::MAX >> (32 - N))
+        }
     }
 }
 
@@ -276,7 +675,7 @@ mod tests {
         assert_eq!(a.finite().bits(), 0b1101);
         assert_eq!(Mask::<4>::first(3).bits(), 0b0111);
         assert_eq!(
-            F64s::select(Mask([true, false, true, false]), a, b).0[1],
+            F64s::select(Mask::from_array([true, false, true, false]), a, b).0[1],
             1.0
         );
     }

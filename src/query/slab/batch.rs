@@ -43,7 +43,9 @@ use super::robust::{Coords, location_of, undecided};
 use super::walk::{Axis, Slabs, walk};
 use super::{Input, InputOf};
 use crate::arith::Real;
-use crate::arith::lanes::{F64s, Mask, avx2};
+#[cfg(target_arch = "x86_64")]
+use crate::arith::lanes::Avx;
+use crate::arith::lanes::{F64s, LaneMask, Lanes, avx2};
 use crate::query::{Location, RobustOf};
 
 /// A ray prepared for batches of boxes: `R`, `D`, `1/D` (computed once,
@@ -275,13 +277,13 @@ impl<P: Real, const N: usize> Hits<P, N> {
 /// Where a kernel reads its lanes: per axis `R`, `D`, `1/D` and the box,
 /// and the interval; and one lane as a scalar query for the exact stage.
 trait Source<const N: usize> {
-    fn origin(&self, i: usize) -> F64s<N>;
-    fn dir(&self, i: usize) -> F64s<N>;
-    fn inv(&self, i: usize) -> F64s<N>;
-    fn min(&self, i: usize) -> F64s<N>;
-    fn max(&self, i: usize) -> F64s<N>;
-    fn tmin(&self) -> F64s<N>;
-    fn tmax(&self) -> F64s<N>;
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L;
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L;
+    fn inv<L: Lanes<N>>(&self, i: usize) -> L;
+    fn min<L: Lanes<N>>(&self, i: usize) -> L;
+    fn max<L: Lanes<N>>(&self, i: usize) -> L;
+    fn tmin<L: Lanes<N>>(&self) -> L;
+    fn tmax<L: Lanes<N>>(&self) -> L;
     fn len(&self) -> usize;
     fn coords(&self, k: usize) -> Coords;
 }
@@ -291,32 +293,32 @@ struct OneRay<'a, const N: usize>(&'a BoxRay, &'a Boxes<N>);
 
 impl<const N: usize> Source<N> for OneRay<'_, N> {
     #[inline(always)]
-    fn origin(&self, i: usize) -> F64s<N> {
-        F64s::splat(self.0.origin[i])
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
+        L::splat(self.0.origin[i])
     }
     #[inline(always)]
-    fn dir(&self, i: usize) -> F64s<N> {
-        F64s::splat(self.0.dir[i])
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
+        L::splat(self.0.dir[i])
     }
     #[inline(always)]
-    fn inv(&self, i: usize) -> F64s<N> {
-        F64s::splat(self.0.inv[i])
+    fn inv<L: Lanes<N>>(&self, i: usize) -> L {
+        L::splat(self.0.inv[i])
     }
     #[inline(always)]
-    fn min(&self, i: usize) -> F64s<N> {
-        F64s(self.1.min[i])
+    fn min<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.1.min[i])
     }
     #[inline(always)]
-    fn max(&self, i: usize) -> F64s<N> {
-        F64s(self.1.max[i])
+    fn max<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.1.max[i])
     }
     #[inline(always)]
-    fn tmin(&self) -> F64s<N> {
-        F64s::splat(self.0.tmin)
+    fn tmin<L: Lanes<N>>(&self) -> L {
+        L::splat(self.0.tmin)
     }
     #[inline(always)]
-    fn tmax(&self) -> F64s<N> {
-        F64s::splat(self.0.tmax)
+    fn tmax<L: Lanes<N>>(&self) -> L {
+        L::splat(self.0.tmax)
     }
     #[inline(always)]
     fn len(&self) -> usize {
@@ -336,32 +338,32 @@ struct OneBox<'a, const N: usize>(&'a Rays<N>, [f64; 3], [f64; 3]);
 
 impl<const N: usize> Source<N> for OneBox<'_, N> {
     #[inline(always)]
-    fn origin(&self, i: usize) -> F64s<N> {
-        F64s(self.0.origin[i])
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.origin[i])
     }
     #[inline(always)]
-    fn dir(&self, i: usize) -> F64s<N> {
-        F64s(self.0.dir[i])
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.dir[i])
     }
     #[inline(always)]
-    fn inv(&self, i: usize) -> F64s<N> {
-        F64s(self.0.inv[i])
+    fn inv<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.inv[i])
     }
     #[inline(always)]
-    fn min(&self, i: usize) -> F64s<N> {
-        F64s::splat(self.1[i])
+    fn min<L: Lanes<N>>(&self, i: usize) -> L {
+        L::splat(self.1[i])
     }
     #[inline(always)]
-    fn max(&self, i: usize) -> F64s<N> {
-        F64s::splat(self.2[i])
+    fn max<L: Lanes<N>>(&self, i: usize) -> L {
+        L::splat(self.2[i])
     }
     #[inline(always)]
-    fn tmin(&self) -> F64s<N> {
-        F64s(self.0.tmin)
+    fn tmin<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmin)
     }
     #[inline(always)]
-    fn tmax(&self) -> F64s<N> {
-        F64s(self.0.tmax)
+    fn tmax<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmax)
     }
     #[inline(always)]
     fn len(&self) -> usize {
@@ -385,32 +387,32 @@ struct Each<'a, const N: usize>(&'a Rays<N>, &'a Boxes<N>);
 
 impl<const N: usize> Source<N> for Each<'_, N> {
     #[inline(always)]
-    fn origin(&self, i: usize) -> F64s<N> {
-        F64s(self.0.origin[i])
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.origin[i])
     }
     #[inline(always)]
-    fn dir(&self, i: usize) -> F64s<N> {
-        F64s(self.0.dir[i])
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.dir[i])
     }
     #[inline(always)]
-    fn inv(&self, i: usize) -> F64s<N> {
-        F64s(self.0.inv[i])
+    fn inv<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.inv[i])
     }
     #[inline(always)]
-    fn min(&self, i: usize) -> F64s<N> {
-        F64s(self.1.min[i])
+    fn min<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.1.min[i])
     }
     #[inline(always)]
-    fn max(&self, i: usize) -> F64s<N> {
-        F64s(self.1.max[i])
+    fn max<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.1.max[i])
     }
     #[inline(always)]
-    fn tmin(&self) -> F64s<N> {
-        F64s(self.0.tmin)
+    fn tmin<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmin)
     }
     #[inline(always)]
-    fn tmax(&self) -> F64s<N> {
-        F64s(self.0.tmax)
+    fn tmax<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmax)
     }
     #[inline(always)]
     fn len(&self) -> usize {
@@ -429,62 +431,65 @@ impl<const N: usize> Source<N> for Each<'_, N> {
 /// A slab end in lanes: the f64 value and its enclosure (the scalar
 /// filter's `Est`).
 #[derive(Clone, Copy)]
-struct Est<const N: usize> {
-    lo: F64s<N>,
-    t: F64s<N>,
-    hi: F64s<N>,
+struct Est<L> {
+    lo: L,
+    t: L,
+    hi: L,
 }
 
-impl<const N: usize> Est<N> {
+impl<L: Copy> Est<L> {
     #[inline(always)]
-    fn known(t: F64s<N>) -> Est<N> {
+    fn known(t: L) -> Est<L> {
         Est { lo: t, t, hi: t }
     }
 
     #[inline(always)]
-    fn select(m: Mask<N>, a: Est<N>, b: Est<N>) -> Est<N> {
+    fn select<const N: usize>(m: L::Mask, a: Est<L>, b: Est<L>) -> Est<L>
+    where
+        L: Lanes<N>,
+    {
         Est {
-            lo: F64s::select(m, a.lo, b.lo),
-            t: F64s::select(m, a.t, b.t),
-            hi: F64s::select(m, a.hi, b.hi),
+            lo: L::select(m, a.lo, b.lo),
+            t: L::select(m, a.t, b.t),
+            hi: L::select(m, a.hi, b.hi),
         }
     }
 }
 
 /// The scalar filter's `filter_err` in lanes (the same expression).
 #[inline(always)]
-fn filter_err_lanes<const N: usize>(t: F64s<N>) -> F64s<N> {
+fn filter_err_lanes<L: Lanes<N>, const N: usize>(t: L) -> L {
     use crate::arith::filter::{SLACK, TINY, U64};
-    F64s::splat(3.0 * U64 * SLACK) * t.abs() + F64s::splat(TINY)
+    L::splat(3.0 * U64 * SLACK) * t.abs() + L::splat(TINY)
 }
 
 /// The filter as an instance of the slab [`walk`] over lanes: the scalar
 /// `Filtering`, its branches turned into masks (see the module doc).
-struct Filtering<'s, S, const N: usize> {
+struct Filtering<'s, S, L: Lanes<N>, const N: usize> {
     s: &'s S,
-    en: [Est<N>; 3],
-    ex: [Est<N>; 3],
-    outside: Mask<N>,
-    defer: Mask<N>,
-    on_parallel: [Mask<N>; 3],
+    en: [Est<L>; 3],
+    ex: [Est<L>; 3],
+    outside: L::Mask,
+    defer: L::Mask,
+    on_parallel: [L::Mask; 3],
 }
 
-impl<S: Source<N>, const N: usize> Slabs for Filtering<'_, S, N> {
-    type End = Est<N>;
+impl<S: Source<N>, L: Lanes<N>, const N: usize> Slabs for Filtering<'_, S, L, N> {
+    type End = Est<L>;
     type Stop = std::convert::Infallible;
     #[inline(always)]
-    fn axis(&mut self, i: usize) -> Result<Axis<Est<N>>, Self::Stop> {
+    fn axis(&mut self, i: usize) -> Result<Axis<Est<L>>, Self::Stop> {
         let s = self.s;
-        let (o, d, inv) = (s.origin(i), s.dir(i), s.inv(i));
-        let (lo, hi) = (s.min(i), s.max(i));
-        let parallel = d.eq(F64s::splat(0.0));
+        let (o, d, inv): (L, L, L) = (s.origin(i), s.dir(i), s.inv(i));
+        let (lo, hi): (L, L) = (s.min(i), s.max(i));
+        let parallel = d.eq(L::splat(0.0));
         self.outside = self.outside | (parallel & (o.lt(lo) | o.gt(hi)));
         self.on_parallel[i] = parallel & (o.eq(lo) | o.eq(hi));
         let (t1, t2) = ((lo - o) * inv, (hi - o) * inv);
-        let unbounded = inv.abs().lt(F64s::splat(f64::MIN_POSITIVE)) | !(t1 - t2).finite();
+        let unbounded = inv.abs().lt(L::splat(f64::MIN_POSITIVE)) | !(t1 - t2).finite();
         self.defer = self.defer | (!parallel & unbounded);
-        let est = |t: F64s<N>| {
-            let e = filter_err_lanes(t);
+        let est = |t: L| {
+            let e = filter_err_lanes::<L, N>(t);
             Est {
                 lo: t - e,
                 t,
@@ -495,12 +500,12 @@ impl<S: Source<N>, const N: usize> Slabs for Filtering<'_, S, N> {
         let ordered = t1.lt(t2);
         let entry = Est::select(
             parallel,
-            Est::known(F64s::splat(f64::NEG_INFINITY)),
+            Est::known(L::splat(f64::NEG_INFINITY)),
             Est::select(ordered, a, b),
         );
         let exit = Est::select(
             parallel,
-            Est::known(F64s::splat(f64::INFINITY)),
+            Est::known(L::splat(f64::INFINITY)),
             Est::select(ordered, b, a),
         );
         self.en[i] = entry;
@@ -508,7 +513,7 @@ impl<S: Source<N>, const N: usize> Slabs for Filtering<'_, S, N> {
         Ok(Axis::Ends(entry, exit))
     }
     #[inline(always)]
-    fn later(&mut self, a: Est<N>, b: Est<N>) -> Est<N> {
+    fn later(&mut self, a: Est<L>, b: Est<L>) -> Est<L> {
         Est {
             lo: a.lo.max(b.lo),
             t: a.t.max(b.t),
@@ -516,7 +521,7 @@ impl<S: Source<N>, const N: usize> Slabs for Filtering<'_, S, N> {
         }
     }
     #[inline(always)]
-    fn earlier(&mut self, a: Est<N>, b: Est<N>) -> Est<N> {
+    fn earlier(&mut self, a: Est<L>, b: Est<L>) -> Est<L> {
         Est {
             lo: a.lo.min(b.lo),
             t: a.t.min(b.t),
@@ -527,43 +532,48 @@ impl<S: Source<N>, const N: usize> Slabs for Filtering<'_, S, N> {
 
 /// `1.0` where `m`, else `0.0`.
 #[inline(always)]
-fn count<const N: usize>(m: Mask<N>) -> F64s<N> {
-    F64s::select(m, F64s::splat(1.0), F64s::splat(0.0))
+fn count<L: Lanes<N>, const N: usize>(m: L::Mask) -> L {
+    L::select(m, L::splat(1.0), L::splat(0.0))
 }
 
 /// [`crate::arith::certain_round`] in lanes: the nearest `P` to each
 /// lane's exact value, and where it is certain.
 #[inline(always)]
-pub(crate) fn certain_round_lanes<P: Real, const N: usize>(
-    estimate: F64s<N>,
-    error: F64s<N>,
-) -> ([P; N], Mask<N>) {
-    let r = error + estimate.abs() * F64s::splat(2.0 * crate::arith::filter::U64);
-    let (lo, hi) = (estimate - r, estimate + r);
+pub(crate) fn certain_round_lanes<P: Real, L: Lanes<N>, const N: usize>(
+    estimate: L,
+    error: L,
+) -> ([P; N], L::Mask) {
+    let r = error + estimate.abs() * L::splat(2.0 * crate::arith::filter::U64);
+    let (lo, hi, r) = (
+        (estimate - r).to_array(),
+        (estimate + r).to_array(),
+        r.to_array(),
+    );
     let mut out = [P::ZERO; N];
     let mut ok = [false; N];
     for k in 0..N {
-        let (l, h) = (P::from_f64(lo.0[k]), P::from_f64(hi.0[k]));
+        let (l, h) = (P::from_f64(lo[k]), P::from_f64(hi[k]));
         out[k] = l;
-        ok[k] = (l.to_bits64() == h.to_bits64()) & r.0[k].is_finite() & l.is_finite();
+        ok[k] = (l.to_bits64() == h.to_bits64()) & r[k].is_finite() & l.is_finite();
     }
-    (out, Mask(ok))
+    (out, L::Mask::from_array(ok))
 }
 
 /// The batch filter and, for its undecided lanes, the scalar exact stage.
 #[inline(always)]
-fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, N> {
     const { assert!(N >= 1 && N <= 32, "1 to 32 lanes") };
-    let placeholder = Est::known(F64s::splat(0.0));
+    let placeholder = Est::known(L::splat(0.0));
+    let none = L::Mask::splat(false);
     let mut f = Filtering {
         s,
         en: [placeholder; 3],
         ex: [placeholder; 3],
-        outside: Mask::splat(false),
-        defer: Mask::splat(false),
-        on_parallel: [Mask::splat(false); 3],
+        outside: none,
+        defer: none,
+        on_parallel: [none; 3],
     };
-    let (tmin, tmax) = (s.tmin(), s.tmax());
+    let (tmin, tmax): (L, L) = (s.tmin(), s.tmax());
     let (near, far) = match walk(&mut f, Est::known(tmin), Est::known(tmax)) {
         Ok(Some(ends)) => ends,
         Ok(None) => unreachable!("a lane's parallel miss is a mask, not a stop"),
@@ -577,24 +587,25 @@ fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
         on_parallel,
         ..
     } = f;
-    let active = Mask::first(s.len());
+    let active = L::Mask::first(s.len());
     let apart = near.lo.gt(far.hi);
     let miss = outside | (!defer & apart);
     // As the scalar filter: a certain hit whose entry and exit are each
     // reached by exactly one candidate's enclosure.
-    let reach_near = count(tmin.ge(near.lo))
-        + count(en[0].hi.ge(near.lo))
-        + count(en[1].hi.ge(near.lo))
-        + count(en[2].hi.ge(near.lo));
-    let reach_far = count(tmax.le(far.hi))
-        + count(ex[0].lo.le(far.hi))
-        + count(ex[1].lo.le(far.hi))
-        + count(ex[2].lo.le(far.hi));
-    let one = F64s::splat(1.0);
+    let c = count::<L, N>;
+    let reach_near = c(tmin.ge(near.lo))
+        + c(en[0].hi.ge(near.lo))
+        + c(en[1].hi.ge(near.lo))
+        + c(en[2].hi.ge(near.lo));
+    let reach_far = c(tmax.le(far.hi))
+        + c(ex[0].lo.le(far.hi))
+        + c(ex[1].lo.le(far.hi))
+        + c(ex[2].lo.le(far.hi));
+    let one = L::splat(1.0);
     let near_param = tmin.ge(near.lo);
     let far_param = tmax.le(far.hi);
-    let (tn, tn_ok) = certain_round_lanes::<P, N>(near.t, filter_err_lanes(near.t));
-    let (tf, tf_ok) = certain_round_lanes::<P, N>(far.t, filter_err_lanes(far.t));
+    let (tn, tn_ok) = certain_round_lanes::<P, L, N>(near.t, filter_err_lanes::<L, N>(near.t));
+    let (tf, tf_ok) = certain_round_lanes::<P, L, N>(far.t, filter_err_lanes::<L, N>(far.t));
     let certain = !defer
         & !apart
         & !near.hi.ge(far.lo)
@@ -604,26 +615,28 @@ fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
         & (far_param | tf_ok);
     let hit = !outside & certain;
     let planes =
-        count(!near_param) + count(on_parallel[0]) + count(on_parallel[1]) + count(on_parallel[2]);
+        (c(!near_param) + c(on_parallel[0]) + c(on_parallel[1]) + c(on_parallel[2])).to_array();
+    let (near_t, far_t) = (near.t.to_array(), far.t.to_array());
+    let (near_param, far_param) = (near_param.to_array(), far_param.to_array());
     let mut out = Hits {
-        hit: (hit & active).0,
+        hit: (hit & active).to_array(),
         t: [P::ZERO; N],
         t_exit: [P::ZERO; N],
         location: [None; N],
     };
     for k in 0..N {
-        out.t[k] = if near_param.0[k] {
-            P::from_f64(near.t.0[k])
+        out.t[k] = if near_param[k] {
+            P::from_f64(near_t[k])
         } else {
             tn[k]
         };
-        out.t_exit[k] = if far_param.0[k] {
-            P::from_f64(far.t.0[k])
+        out.t_exit[k] = if far_param[k] {
+            P::from_f64(far_t[k])
         } else {
             tf[k]
         };
         if out.hit[k] {
-            out.location[k] = Some(location_of(planes.0[k] as usize));
+            out.location[k] = Some(location_of(planes[k] as usize));
         }
     }
     let mut rest = (active & !miss & !hit).bits();
@@ -635,20 +648,22 @@ fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
     out
 }
 
-/// [`kernel`] at the best instruction set this process has.
+/// [`kernel`] at the best instruction set this process has: AVX
+/// registers for 4 or 8 lanes where AVX2 is detected, else the portable
+/// lanes.
 #[inline(always)]
 fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
     #[cfg(target_arch = "x86_64")]
-    if avx2() {
+    if (N == 4 || N == 8) && avx2() {
         #[target_feature(enable = "avx2")]
         fn with_avx2<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
-            kernel(s)
+            kernel::<P, S, Avx<N>, N>(s)
         }
         // SAFETY: `avx2()` has just detected AVX2 on this processor, the
-        // one feature `with_avx2` is compiled for.
+        // one feature `with_avx2` (and the `Avx` lanes in it) needs.
         return unsafe { with_avx2(s) };
     }
-    kernel(s)
+    kernel::<P, S, F64s<N>, N>(s)
 }
 
 /// One ray against up to `N` boxes: lane `k` is

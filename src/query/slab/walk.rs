@@ -52,20 +52,27 @@ pub(crate) type Walked<S> =
 /// parameter interval, narrowed axis by axis. `Ok(None)` when a parallel
 /// axis misses; else the entry and exit, which the caller compares (the
 /// forms differ there: closed, open, with a tolerance).
+///
+/// The three axes are written out, not looped over: an instance's
+/// per-axis state (the batch filter's lanes of `slab::batch`) then has
+/// constant indices and stays in registers.
 #[inline(always)]
 pub(crate) fn walk<S: Slabs>(s: &mut S, near: S::End, far: S::End) -> Walked<S> {
-    let (mut near, mut far) = (near, far);
-    for i in 0..3 {
-        match s.axis(i)? {
-            Axis::Outside => return Ok(None),
-            Axis::Inside => {}
-            Axis::Ends(entry, exit) => {
-                near = s.later(near, entry);
-                far = s.earlier(far, exit);
-            }
-        }
+    #[inline(always)]
+    fn step<S: Slabs>(s: &mut S, i: usize, (near, far): (S::End, S::End)) -> Walked<S> {
+        Ok(match s.axis(i)? {
+            Axis::Outside => None,
+            Axis::Inside => Some((near, far)),
+            Axis::Ends(entry, exit) => Some((s.later(near, entry), s.earlier(far, exit))),
+        })
     }
-    Ok(Some((near, far)))
+    let Some(ends) = step(s, 0, (near, far))? else {
+        return Ok(None);
+    };
+    let Some(ends) = step(s, 1, ends)? else {
+        return Ok(None);
+    };
+    step(s, 2, ends)
 }
 
 /// The instance of the certificates: an end is a [`Range`] enclosing both

@@ -33,7 +33,9 @@
 use super::{Coords, E_BOUND, V_BOUND, edge_functions, exact_stage};
 use crate::arith::Real;
 use crate::arith::filter::{PLAIN_HI, PLAIN_LO, SLACK, TINY, U64, gamma64};
-use crate::arith::lanes::{F64s, Mask, avx2};
+#[cfg(target_arch = "x86_64")]
+use crate::arith::lanes::Avx;
+use crate::arith::lanes::{F64s, LaneMask, Lanes, avx2};
 use crate::arith::vec::dot;
 use crate::query::slab::batch::certain_round_lanes;
 use crate::query::{Cull, Location, RobustOf};
@@ -262,11 +264,11 @@ impl<P: Real, const N: usize> Hits<P, N> {
 
 /// Where a kernel reads its lanes, and one lane as a scalar query.
 trait Source<const N: usize> {
-    fn origin(&self, i: usize) -> F64s<N>;
-    fn dir(&self, i: usize) -> F64s<N>;
-    fn vertex(&self, j: usize, i: usize) -> F64s<N>;
-    fn tmin(&self) -> F64s<N>;
-    fn tmax(&self) -> F64s<N>;
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L;
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L;
+    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L;
+    fn tmin<L: Lanes<N>>(&self) -> L;
+    fn tmax<L: Lanes<N>>(&self) -> L;
     fn cull(&self) -> Cull;
     fn len(&self) -> usize;
     fn coords(&self, k: usize) -> Coords;
@@ -276,24 +278,24 @@ struct OneRay<'a, const N: usize>(&'a TriangleRay, &'a Triangles<N>);
 
 impl<const N: usize> Source<N> for OneRay<'_, N> {
     #[inline(always)]
-    fn origin(&self, i: usize) -> F64s<N> {
-        F64s::splat(self.0.origin[i])
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
+        L::splat(self.0.origin[i])
     }
     #[inline(always)]
-    fn dir(&self, i: usize) -> F64s<N> {
-        F64s::splat(self.0.dir[i])
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
+        L::splat(self.0.dir[i])
     }
     #[inline(always)]
-    fn vertex(&self, j: usize, i: usize) -> F64s<N> {
-        F64s(self.1.vertices[j][i])
+    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L {
+        L::from_array(self.1.vertices[j][i])
     }
     #[inline(always)]
-    fn tmin(&self) -> F64s<N> {
-        F64s::splat(self.0.tmin)
+    fn tmin<L: Lanes<N>>(&self) -> L {
+        L::splat(self.0.tmin)
     }
     #[inline(always)]
-    fn tmax(&self) -> F64s<N> {
-        F64s::splat(self.0.tmax)
+    fn tmax<L: Lanes<N>>(&self) -> L {
+        L::splat(self.0.tmax)
     }
     #[inline(always)]
     fn cull(&self) -> Cull {
@@ -312,24 +314,24 @@ struct OneTriangle<'a, const N: usize>(&'a Rays<N>, [[f64; 3]; 3]);
 
 impl<const N: usize> Source<N> for OneTriangle<'_, N> {
     #[inline(always)]
-    fn origin(&self, i: usize) -> F64s<N> {
-        F64s(self.0.origin[i])
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.origin[i])
     }
     #[inline(always)]
-    fn dir(&self, i: usize) -> F64s<N> {
-        F64s(self.0.dir[i])
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.dir[i])
     }
     #[inline(always)]
-    fn vertex(&self, j: usize, i: usize) -> F64s<N> {
-        F64s::splat(self.1[j][i])
+    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L {
+        L::splat(self.1[j][i])
     }
     #[inline(always)]
-    fn tmin(&self) -> F64s<N> {
-        F64s(self.0.tmin)
+    fn tmin<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmin)
     }
     #[inline(always)]
-    fn tmax(&self) -> F64s<N> {
-        F64s(self.0.tmax)
+    fn tmax<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmax)
     }
     #[inline(always)]
     fn cull(&self) -> Cull {
@@ -348,24 +350,24 @@ struct Each<'a, const N: usize>(&'a Rays<N>, &'a Triangles<N>);
 
 impl<const N: usize> Source<N> for Each<'_, N> {
     #[inline(always)]
-    fn origin(&self, i: usize) -> F64s<N> {
-        F64s(self.0.origin[i])
+    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.origin[i])
     }
     #[inline(always)]
-    fn dir(&self, i: usize) -> F64s<N> {
-        F64s(self.0.dir[i])
+    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
+        L::from_array(self.0.dir[i])
     }
     #[inline(always)]
-    fn vertex(&self, j: usize, i: usize) -> F64s<N> {
-        F64s(self.1.vertices[j][i])
+    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L {
+        L::from_array(self.1.vertices[j][i])
     }
     #[inline(always)]
-    fn tmin(&self) -> F64s<N> {
-        F64s(self.0.tmin)
+    fn tmin<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmin)
     }
     #[inline(always)]
-    fn tmax(&self) -> F64s<N> {
-        F64s(self.0.tmax)
+    fn tmax<L: Lanes<N>>(&self) -> L {
+        L::from_array(self.0.tmax)
     }
     #[inline(always)]
     fn cull(&self) -> Cull {
@@ -383,13 +385,13 @@ impl<const N: usize> Source<N> for Each<'_, N> {
 /// `bound_product(c, xs)` in lanes where every factor is plain, and
 /// where that is so (elsewhere the lane is left to the exact stage).
 #[inline(always)]
-fn bound_product_lanes<const N: usize, const K: usize>(
+fn bound_product_lanes<L: Lanes<N>, const N: usize, const K: usize>(
     c: f64,
-    xs: [F64s<N>; K],
-) -> (F64s<N>, Mask<N>) {
-    let (lo, hi) = (F64s::splat(PLAIN_LO), F64s::splat(PLAIN_HI));
-    let mut plain = Mask::splat(true);
-    let mut p = F64s::splat(c);
+    xs: [L; K],
+) -> (L, L::Mask) {
+    let (lo, hi) = (L::splat(PLAIN_LO), L::splat(PLAIN_HI));
+    let mut plain = L::Mask::splat(true);
+    let mut p = L::splat(c);
     for x in xs {
         plain = plain & x.ge(lo) & x.le(hi);
         p = p * x;
@@ -408,43 +410,43 @@ fn undecided<P: Real>(q: &Coords, known_t: Option<P>) -> RobustOf<P> {
 
 /// The batch filter and, for its undecided lanes, the scalar exact stage.
 #[inline(always)]
-fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
+fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, N> {
     const { assert!(N >= 1 && N <= 32, "1 to 32 lanes") };
-    let splat = F64s::<N>::splat;
-    let o = [s.origin(0), s.origin(1), s.origin(2)];
-    let d = [s.dir(0), s.dir(1), s.dir(2)];
-    let v: [[F64s<N>; 3]; 3] = std::array::from_fn(|j| std::array::from_fn(|i| s.vertex(j, i)));
+    let splat = L::splat;
+    let o: [L; 3] = [s.origin(0), s.origin(1), s.origin(2)];
+    let d: [L; 3] = [s.dir(0), s.dir(1), s.dir(2)];
+    let v: [[L; 3]; 3] = std::array::from_fn(|j| std::array::from_fn(|i| s.vertex(j, i)));
     let ([a, b, c], [bc, _, _], e) = edge_functions(o, d, v);
     let mut m = splat(0.0);
     for x in [a, b, c] {
         m = m.max(x[0].abs()).max(x[1].abs()).max(x[2].abs());
     }
     let md = d[0].abs().max(d[1].abs()).max(d[2].abs());
-    let (eb, eb_plain) = bound_product_lanes(E_BOUND, [md, m, m]);
+    let (eb, eb_plain) = bound_product_lanes::<L, N, 3>(E_BOUND, [md, m, m]);
     let eb = eb + splat(TINY) * (splat(1.0) + md);
     let sum = e[0] + e[1] + e[2];
     let sb = (splat(3.0) * eb + splat(gamma64(2)) * (e[0].abs() + e[1].abs() + e[2].abs()))
         * splat(SLACK);
     let positive = sum.gt(sb);
     let signed = positive | sum.lt(-sb);
-    let sg = F64s::select(positive, splat(1.0), splat(-1.0));
+    let sg = L::select(positive, splat(1.0), splat(-1.0));
     let (e0, e1, e2) = (e[0] * sg, e[1] * sg, e[2] * sg);
-    let culled = Mask::splat(s.cull() == Cull::Back) & positive;
+    let culled = L::Mask::splat(s.cull() == Cull::Back) & positive;
     let opposite = culled | e0.lt(-eb) | e1.lt(-eb) | e2.lt(-eb);
     let r = splat(1.0) / sum;
     let ra = r.abs();
     let unusable = (sb * ra).gt(splat(0.5)) | ra.lt(splat(f64::MIN_POSITIVE));
     let vol = dot(a, bc);
-    let (vb, vb_plain) = bound_product_lanes(V_BOUND, [m, m, m]);
+    let (vb, vb_plain) = bound_product_lanes::<L, N, 3>(V_BOUND, [m, m, m]);
     let vb = vb + splat(TINY) * (splat(1.0) + m);
     let t = vol * r;
     let err = ((vb + t.abs() * sb) * ra * (splat(1.0) + splat(2.0) * sb * ra)
         + splat(3.0 * U64) * t.abs())
         * splat(SLACK)
         + splat(TINY);
-    let (tmin, tmax) = (s.tmin(), s.tmax());
+    let (tmin, tmax): (L, L) = (s.tmin(), s.tmax());
     let outside = (t + err).lt(tmin) | (t - err).gt(tmax);
-    let (known, known_ok) = certain_round_lanes::<P, N>(t, err);
+    let (known, known_ok) = certain_round_lanes::<P, L, N>(t, err);
     let all_certain = e0.gt(eb) & e1.gt(eb) & e2.gt(eb);
     let on_edge = !all_certain | (t - err).lt(tmin) | (t + err).gt(tmax);
     // The scalar filter's answers, in its order: each step only for the
@@ -455,10 +457,11 @@ fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
     let miss2 = step2 & outside;
     let step3 = step2 & !outside;
     let hit = step3 & !on_edge & known_ok;
-    let active = Mask::first(s.len());
+    let active = L::Mask::first(s.len());
     let miss = miss1 | miss2;
+    let (decided, front) = (((miss | hit) & active).to_array(), (!positive).to_array());
     let mut out = Hits {
-        hit: (hit & active).0,
+        hit: (hit & active).to_array(),
         t: known,
         location: [None; N],
         front_face: [None; N],
@@ -467,34 +470,39 @@ fn kernel<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
         if out.hit[k] {
             out.location[k] = Some(Location::Interior);
         }
-        if (miss.0[k] | hit.0[k]) & active.0[k] {
-            out.front_face[k] = Some(!positive.0[k]);
+        if decided[k] {
+            out.front_face[k] = Some(front[k]);
         }
     }
     let mut rest = (active & !miss & !hit).bits();
-    while rest != 0 {
-        let k = rest.trailing_zeros() as usize;
-        rest &= rest - 1;
-        let known_t = (step3.0[k] & known_ok.0[k]).then_some(known[k]);
-        out.set(k, &undecided::<P>(&s.coords(k), known_t));
+    if rest != 0 {
+        let with_t = (step3 & known_ok).to_array();
+        while rest != 0 {
+            let k = rest.trailing_zeros() as usize;
+            rest &= rest - 1;
+            let known_t = with_t[k].then_some(known[k]);
+            out.set(k, &undecided::<P>(&s.coords(k), known_t));
+        }
     }
     out
 }
 
-/// [`kernel`] at the best instruction set this process has.
+/// [`kernel`] at the best instruction set this process has: AVX
+/// registers for 4 or 8 lanes where AVX2 is detected, else the portable
+/// lanes.
 #[inline(always)]
 fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
     #[cfg(target_arch = "x86_64")]
-    if avx2() {
+    if (N == 4 || N == 8) && avx2() {
         #[target_feature(enable = "avx2")]
         fn with_avx2<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
-            kernel(s)
+            kernel::<P, S, Avx<N>, N>(s)
         }
         // SAFETY: `avx2()` has just detected AVX2 on this processor, the
-        // one feature `with_avx2` is compiled for.
+        // one feature `with_avx2` (and the `Avx` lanes in it) needs.
         return unsafe { with_avx2(s) };
     }
-    kernel(s)
+    kernel::<P, S, F64s<N>, N>(s)
 }
 
 /// One ray against up to `N` triangles: lane `k` is

@@ -71,6 +71,20 @@ fn check_forms_in<P: Real, const N: usize>(qs: &[Q]) -> (usize, usize) {
             }),
         ),
     ];
+    // The portable lanes (what a target without AVX2 runs) decide as the
+    // dispatched kernel (AVX registers where the processor has AVX2).
+    let portable: [Hits<P, N>; 3] = [
+        kernel::<P, _, F64s<N>, N>(&Each(&rays, &boxes)),
+        kernel::<P, _, F64s<N>, N>(&OneRay(&ray, &boxes)),
+        kernel::<P, _, F64s<N>, N>(&OneBox(&rays, first.min, first.max)),
+    ];
+    for ((form, got, _), p) in forms.iter().zip(&portable) {
+        assert_eq!(
+            format!("{got:?}"),
+            format!("{p:?}"),
+            "{form}: portable lanes"
+        );
+    }
     let (mut lanes, mut hits) = (0, 0);
     for (form, got, query) in &forms {
         for k in 0..qs.len() {

@@ -56,6 +56,18 @@ fn check_forms_in<P: Real, const N: usize>(qs: &[Q]) -> (usize, usize) {
             }),
         ),
     ];
+    let portable: [Hits<P, N>; 3] = [
+        kernel::<P, _, F64s<N>, N>(&Each(&rays, &tris)),
+        kernel::<P, _, F64s<N>, N>(&OneRay(&ray, &tris)),
+        kernel::<P, _, F64s<N>, N>(&OneTriangle(&rays, first.vertices)),
+    ];
+    for ((form, got, _), p) in forms.iter().zip(&portable) {
+        assert_eq!(
+            format!("{got:?}"),
+            format!("{p:?}"),
+            "{form}: portable lanes"
+        );
+    }
     let (mut lanes, mut hits) = (0, 0);
     for (form, got, query) in &forms {
         for k in 0..qs.len() {
