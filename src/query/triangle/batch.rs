@@ -415,7 +415,8 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     let splat = L::splat;
     let o: [L; 3] = [s.origin(0), s.origin(1), s.origin(2)];
     let d: [L; 3] = [s.dir(0), s.dir(1), s.dir(2)];
-    let v: [[L; 3]; 3] = std::array::from_fn(|j| std::array::from_fn(|i| s.vertex(j, i)));
+    let vertex = |j: usize| -> [L; 3] { [s.vertex(j, 0), s.vertex(j, 1), s.vertex(j, 2)] };
+    let v = [vertex(0), vertex(1), vertex(2)];
     let ([a, b, c], [bc, _, _], e) = edge_functions(o, d, v);
     let mut m = splat(0.0);
     for x in [a, b, c] {

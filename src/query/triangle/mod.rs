@@ -117,7 +117,9 @@ fn edge_functions<T>(o: [T; 3], d: [T; 3], v: [[T; 3]; 3]) -> EdgeFunctions<T>
 where
     T: Copy + Add<Output = T> + Sub<Output = T> + Mul<Output = T>,
 {
-    let [a, b, c] = v.map(|x| sub(x, o));
+    // Written out, not `v.map`: `map` is not always inlined, and the batch
+    // forms' AVX lanes must not leave their AVX-compiled kernel.
+    let [a, b, c] = [sub(v[0], o), sub(v[1], o), sub(v[2], o)];
     let (bc, ca, ab) = (cross(b, c), cross(c, a), cross(a, b));
     (
         [a, b, c],
