@@ -22,7 +22,8 @@
 //! * **Each triangle is decided exactly**, by the robust form of the
 //!   triangle tests ([`crate::query::triangle`]: an f64 filter, an exact
 //!   integer stage where the filter cannot decide), with `t` correctly
-//!   rounded to f64.
+//!   rounded to f64; a leaf's triangles at once, by its batch form
+//!   ([`crate::query::triangle::batch`], lane by lane the same verdicts).
 //! * **The nearest `t` is chosen by exact comparison, ties kept.**
 //!   Correct rounding is monotone, so a rounded `t` strictly below another
 //!   means the exact one is strictly below; where two round alike, their
@@ -59,6 +60,7 @@ pub mod mesh;
 use crate::arith::real::v3_f64;
 use crate::arith::{Fraction, Real};
 use crate::geom::{IntervalOf, RayOf};
+use crate::query::triangle::batch::{TriangleRay, Triangles};
 use crate::query::triangle::{self, Coords as TriangleCoords};
 use crate::query::{Conventions, Cull, Location, RobustOf};
 use bvh::{BvhOf, ConservativeRay};
@@ -69,6 +71,10 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, LazyLock, Mutex, OnceLock, RwLock};
 use std::time::SystemTime;
+
+/// The lanes of the batch triangle test a leaf is decided with (a leaf
+/// holds at most this many).
+const LEAF_LANES: usize = bvh::MAX_LEAF;
 
 /// A mesh and its hierarchy.
 #[derive(Debug, Clone)]
@@ -144,6 +150,16 @@ fn fallback_t(_: &TriangleCoords) -> Fraction {
 /// The exact decision of one triangle under the conventions.
 fn decide(q: &TriangleCoords, c: &Conventions) -> Option<(RobustOf<f64>, Option<Fraction>)> {
     let r = triangle::robust::<f64>(q).unwrap_or_else(|| fallback_robust(q));
+    decided(q, r, c)
+}
+
+/// [`decide`] from the robust verdict `r` of `q` (the scalar form's, or
+/// a batch lane's, which is the same).
+fn decided(
+    q: &TriangleCoords,
+    r: RobustOf<f64>,
+    c: &Conventions,
+) -> Option<(RobustOf<f64>, Option<Fraction>)> {
     if !r.hit {
         return None;
     }
@@ -321,17 +337,41 @@ impl<F: Real> SceneOf<F> {
             },
             |first, count| {
                 triangles.set(triangles.get() + count as u64);
-                for (k, tri) in tris.iter().enumerate().skip(first).take(count) {
-                    let q = Self::query(origin, dir, tri, tmin, end.get(), c.cull);
-                    if let Some((robust, fraction)) = decide(&q, c) {
-                        nearest.offer(Candidate {
-                            prim: self.bvh.prim(k),
-                            robust,
-                            query: q,
-                            fraction,
-                        });
-                        if let Some(t) = nearest.t() {
-                            end.set(end.get().min(t.next_up()));
+                // A leaf's triangles decided at once by the batch robust
+                // form, over the interval as it stands at the leaf: a
+                // triangle that a hit earlier in the leaf would have put
+                // beyond the end is decided over the longer interval,
+                // and its hit, at an exact t beyond `next_up` of the best
+                // rounded t, rounds above it and is not kept
+                // (`Nearest::offer`): the closest hit is the same.
+                for start in (first..first + count).step_by(LEAF_LANES) {
+                    let n = (first + count - start).min(LEAF_LANES);
+                    let lanes =
+                        Triangles::<LEAF_LANES>::from_fn(n, |k| tris[start + k].map(v3_f64::<F>));
+                    let tmax = end.get();
+                    let ray = TriangleRay {
+                        origin,
+                        dir,
+                        tmin,
+                        tmax,
+                        cull: c.cull,
+                    };
+                    let hits = triangle::batch::one_ray::<f64, LEAF_LANES>(&ray, &lanes);
+                    for k in 0..n {
+                        if !hits.hit[k] {
+                            continue;
+                        }
+                        let q = Self::query(origin, dir, &tris[start + k], tmin, tmax, c.cull);
+                        if let Some((robust, fraction)) = decided(&q, hits.get(k), c) {
+                            nearest.offer(Candidate {
+                                prim: self.bvh.prim(start + k),
+                                robust,
+                                query: q,
+                                fraction,
+                            });
+                            if let Some(t) = nearest.t() {
+                                end.set(end.get().min(t.next_up()));
+                            }
                         }
                     }
                 }
