@@ -3,39 +3,49 @@
 //!
 //! # What a lane computes
 //!
-//! Every operation is the scalar IEEE operation applied to each lane, in
-//! the same order, so lane `k` of a formula written over [`F64s`] is
-//! bit for bit the scalar formula on lane `k`'s inputs: `+ − × /` and
-//! `abs` round as the scalar ones do (Rust never contracts `a · b + c`
-//! into a fused multiply-add, in either form), and [`F64s::max`] /
-//! [`F64s::min`] are the scalar filters' `if a > b { a } else { b }` and
-//! `if a < b { a } else { b }` (which is what x86's `maxpd` and `minpd`
-//! compute, NaN and signed zeros included). A comparison yields a
-//! [`Mask`]; [`F64s::select`] picks per lane. So the generic formulas of
-//! the scalar filters (the slab `walk`, the triangle edge functions) are
-//! instantiated over `F64s<N>` unchanged.
+//! Every operation of [`Lanes`] is the scalar IEEE operation applied to
+//! each lane, so lane `k` of a formula written over lanes is bit for bit
+//! the scalar formula on lane `k`'s inputs: `+ − × /` and `abs` round as
+//! the scalar ones do (Rust never contracts `a · b + c` into a fused
+//! multiply-add, and neither do the intrinsics used), and
+//! [`Lanes::max`] / [`Lanes::min`] are the scalar filters'
+//! `if a > b { a } else { b }` and `if a < b { a } else { b }` (which is
+//! what x86's `maxpd` and `minpd` compute, NaN and signed zeros
+//! included). A comparison yields a mask (ordered: false where either is
+//! NaN, as in Rust); [`Lanes::select`] picks per lane. So the generic
+//! formulas of the scalar filters (the slab `walk`, the triangle edge
+//! functions) are instantiated over lanes unchanged.
 //!
-//! # Why plain arrays, compiled twice, and not a SIMD crate
+//! # The instruction sets, and why no SIMD crate
 //!
-//! Each operation is a loop over a fixed-size array, which LLVM turns
-//! into vector instructions (all `#[inline(always)]`, so a whole filter
-//! becomes straight-line vector code). The batch forms compile each
-//! kernel twice: once for the target's baseline (SSE2 on x86-64: two
-//! f64 lanes per instruction; scalar or `simd128` elsewhere, e.g. the
-//! `wasm32` build of the bindings) and once inside a
-//! `#[target_feature(enable = "avx2")]` function (four f64 lanes per
-//! instruction), chosen at run time by `is_x86_feature_detected!`
-//! ([`avx2`]). That is `std::arch`'s runtime detection with no
-//! intrinsics: the one `unsafe` is the call of the AVX2 instance after
-//! the check. The crates considered: `wide` picks its implementation at
-//! *compile* time (`cfg(target_feature)`), so a default x86-64 build gets
-//! its SSE2 path and no AVX2 without `-C target-cpu`, which a library
-//! cannot ask of its users; `pulp` dispatches at run time but brings its
-//! own vector types (the formulas would be written a second time against
-//! them, where here the scalar filters' generic code is reused as is) and
-//! a dependency tree into every binding's build. Both would buy nothing
-//! the arrays do not give here, where the kernels are short, branch-free
-//! and element-wise.
+//! The kernels are written once over the [`Lanes`] trait and compiled
+//! twice. On x86-64 each batch form calls the instance compiled inside a
+//! `#[target_feature(enable = "avx2")]` function, with [`Avx`] lanes (a
+//! value is one AVX register for 4 lanes, two for 8; every operation one
+//! `std::arch` intrinsic), when [`avx2`] finds the feature at run time
+//! (`is_x86_feature_detected!`, cached by the standard library), and the
+//! portable [`F64s`] instance otherwise: plain arrays, which LLVM turns
+//! into whatever vectors the target has (SSE2 on any x86-64, `simd128`
+//! or scalar code on `wasm32`, where the bindings build this crate). The
+//! portable arrays alone were not enough on x86-64: LLVM's SLP
+//! vectoriser kept half of a kernel scalar (masks moved to general
+//! registers, a branch per selection), 15 to 30 ns per query where the
+//! intrinsics take 8 to 12. The `unsafe` is confined to [`Avx`]'s
+//! operations, sound because the kernels name that type only inside the
+//! AVX2-compiled functions, which are called only after detection.
+//!
+//! The crates considered: `wide` chooses its implementation at *compile*
+//! time (`cfg(target_feature)`), so a default x86-64 build, which a
+//! library's users make, gets its SSE2 path and never AVX2; `pulp`
+//! dispatches at run time but brings its own vector types and
+//! abstractions (the scalar filters' generic formulas, instantiated here
+//! unchanged over [`Lanes`], would be restated against them) and a
+//! dependency into every binding's build, for the twenty-odd operations
+//! these kernels use.
+
+// Lane `k` of every operand, written as an indexed loop: the plainest
+// statement of a lane-wise operation.
+#![allow(clippy::needless_range_loop)]
 
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 

@@ -6,10 +6,10 @@
 //!
 //! # How
 //!
-//! The filter is the scalar one's slab [`walk`] over lanes
-//! ([`F64s`], structure of arrays): per axis the same `t = (X − R) · (1/D)`,
-//! the same enclosure `t ± 3.01 u |t|` ([`End::plane`](super::robust)'s
-//! bound), the same later-entry and earlier-exit selections and the same
+//! The filter is the scalar one's slab `walk` over lanes
+//! ([`Lanes`], structure of arrays): per axis the same `t = (X − R) · (1/D)`,
+//! the same enclosure `t ± 3.01 u |t|` (the bound of the scalar
+//! robust form's slab ends), the same later-entry and earlier-exit selections and the same
 //! closing tests, computed for all lanes at once with no branch. What the
 //! scalar filter decides per axis by a branch is a lane mask here:
 //!
@@ -44,8 +44,8 @@ use super::walk::{Axis, Slabs, walk};
 use super::{Input, InputOf};
 use crate::arith::Real;
 #[cfg(target_arch = "x86_64")]
-use crate::arith::lanes::Avx;
-use crate::arith::lanes::{F64s, LaneMask, Lanes, avx2};
+use crate::arith::lanes::{Avx, avx2};
+use crate::arith::lanes::{F64s, LaneMask, Lanes};
 use crate::query::{Location, RobustOf};
 
 /// A ray prepared for batches of boxes: `R`, `D`, `1/D` (computed once,

@@ -7,8 +7,8 @@
 //! # How
 //!
 //! The filter is the scalar one (the module doc of [`super`]) over lanes
-//! ([`F64s`], structure of arrays): the same generic edge functions
-//! instantiated over `F64s<N>`, the same bounds ([`E_BOUND`],
+//! ([`Lanes`], structure of arrays): the same generic edge functions
+//! instantiated over lanes, the same bounds ([`E_BOUND`],
 //! [`V_BOUND`], [`SLACK`], [`TINY`]) evaluated in the same order, and the
 //! scalar filter's sequence of early answers (an uncertain sign of
 //! `D · n`, a certain opposite edge sign or a culled back face, an
@@ -34,8 +34,8 @@ use super::{Coords, E_BOUND, V_BOUND, edge_functions, exact_stage};
 use crate::arith::Real;
 use crate::arith::filter::{PLAIN_HI, PLAIN_LO, SLACK, TINY, U64, gamma64};
 #[cfg(target_arch = "x86_64")]
-use crate::arith::lanes::Avx;
-use crate::arith::lanes::{F64s, LaneMask, Lanes, avx2};
+use crate::arith::lanes::{Avx, avx2};
+use crate::arith::lanes::{F64s, LaneMask, Lanes};
 use crate::arith::vec::dot;
 use crate::query::slab::batch::certain_round_lanes;
 use crate::query::{Cull, Location, RobustOf};
@@ -105,9 +105,9 @@ impl<const N: usize> Triangles<N> {
         };
         for k in 0..len {
             let v = vertices(k);
-            for (j, vj) in v.iter().enumerate() {
-                for i in 0..3 {
-                    t.vertices[j][i][k] = vj[i];
+            for (tj, vj) in t.vertices.iter_mut().zip(v) {
+                for (tji, x) in tj.iter_mut().zip(vj) {
+                    tji[k] = x;
                 }
             }
         }

@@ -46,11 +46,14 @@ fn boxes_of<const N: usize>(qs: &[Q]) -> Boxes<N> {
 /// query's ray with every query's box, `packet` on every query's ray with
 /// the first query's box; each lane against the scalar form, padding
 /// lanes misses. Returns the lanes compared and the hits among them.
+/// A form's name, its lanes, and the scalar query of each lane.
+type Form<'a, P, const N: usize> = (&'static str, Hits<P, N>, Box<dyn Fn(usize) -> Q + 'a>);
+
 fn check_forms_in<P: Real, const N: usize>(qs: &[Q]) -> (usize, usize) {
     let (rays, boxes) = (rays_of::<N>(qs), boxes_of::<N>(qs));
     let first = qs[0];
     let ray = BoxRay::new(first.origin, first.dir, first.tmin, first.tmax);
-    let forms: [(&str, Hits<P, N>, Box<dyn Fn(usize) -> Q>); 3] = [
+    let forms: [Form<'_, P, N>; 3] = [
         ("each", each::<P, N>(&rays, &boxes), Box::new(|k| qs[k])),
         (
             "boxes",

@@ -31,12 +31,15 @@ fn check_lane<P: Real, const N: usize>(hits: &Hits<P, N>, k: usize, q: &Q, form:
 /// The three forms on `qs` (1 to `N`, one face rule): `each` as they
 /// are, `one_ray` with the first query's ray, `packet` with the first
 /// query's triangle. Returns the lanes compared and the hits.
+/// A form's name, its lanes, and the scalar query of each lane.
+type Form<'a, P, const N: usize> = (&'static str, Hits<P, N>, Box<dyn Fn(usize) -> Q + 'a>);
+
 fn check_forms_in<P: Real, const N: usize>(qs: &[Q]) -> (usize, usize) {
     let rays = Rays::<N>::of(qs);
     let tris = Triangles::<N>::from_fn(qs.len(), |k| qs[k].vertices);
     let first = qs[0];
     let ray = TriangleRay::of(&first);
-    let forms: [(&str, Hits<P, N>, Box<dyn Fn(usize) -> Q>); 3] = [
+    let forms: [Form<'_, P, N>; 3] = [
         ("each", each::<P, N>(&rays, &tris), Box::new(|k| qs[k])),
         (
             "one_ray",
