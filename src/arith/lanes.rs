@@ -255,6 +255,11 @@ pub trait Lanes<const N: usize>:
     fn eq(self, b: Self) -> Self::Mask;
     /// `if m { a } else { b }`, per lane.
     fn select(m: Self::Mask, a: Self, b: Self) -> Self;
+    /// `(x as f32) as f64`: each lane rounded to the nearest f32 (ties to
+    /// even, `±∞` beyond its range), held exactly.
+    fn round_f32(self) -> Self;
+    /// `a.to_bits() == b.to_bits()`.
+    fn same_bits(self, b: Self) -> Self::Mask;
     /// `x.is_finite()`.
     #[inline(always)]
     fn finite(self) -> Self::Mask {
@@ -340,6 +345,18 @@ impl<const N: usize> Lanes<N> for F64s<N> {
     #[inline(always)]
     fn select(m: Mask<N>, a: Self, b: Self) -> Self {
         F64s::select(m, a, b)
+    }
+    #[inline(always)]
+    fn round_f32(self) -> Self {
+        self.map(|x| f64::from(x as f32))
+    }
+    #[inline(always)]
+    fn same_bits(self, b: Self) -> Mask<N> {
+        let mut out = [0; N];
+        for k in 0..N {
+            out[k] = -i64::from(self.0[k].to_bits() == b.0[k].to_bits());
+        }
+        Mask(out)
     }
 }
 
@@ -580,6 +597,25 @@ mod avx {
         compare!(le, _CMP_LE_OQ);
         compare!(ge, _CMP_GE_OQ);
         compare!(eq, _CMP_EQ_OQ);
+        #[inline(always)]
+        fn round_f32(self) -> Self {
+            // SAFETY: the type's doc. `vcvtpd2ps` rounds as the MXCSR
+            // says, to nearest even (Rust never changes it), as `as f32`;
+            // `vcvtps2pd` widens exactly.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_cvtps_pd(_mm256_cvtpd_ps(self.0[r]))
+            }))
+        }
+        #[inline(always)]
+        fn same_bits(self, b: Self) -> AvxMask<N> {
+            // SAFETY: the type's doc (AVX2: 64-bit integer equality).
+            AvxMask(each_register!(N, |r| unsafe {
+                _mm256_castsi256_pd(_mm256_cmpeq_epi64(
+                    _mm256_castpd_si256(self.0[r]),
+                    _mm256_castpd_si256(b.0[r]),
+                ))
+            }))
+        }
         #[inline(always)]
         fn select(m: AvxMask<N>, a: Self, b: Self) -> Self {
             // SAFETY: the type's doc. Takes `a` where the mask's sign bit

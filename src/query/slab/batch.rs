@@ -537,26 +537,28 @@ fn count<L: Lanes<N>, const N: usize>(m: L::Mask) -> L {
 }
 
 /// [`crate::arith::certain_round`] in lanes: the nearest `P` to each
-/// lane's exact value, and where it is certain.
+/// lane's exact value, and where it is certain (the same test: the two
+/// ends of the widened enclosure round to the same `P`).
 #[inline(always)]
 pub(crate) fn certain_round_lanes<P: Real, L: Lanes<N>, const N: usize>(
     estimate: L,
     error: L,
 ) -> ([P; N], L::Mask) {
     let r = error + estimate.abs() * L::splat(2.0 * crate::arith::filter::U64);
-    let (lo, hi, r) = (
-        (estimate - r).to_array(),
-        (estimate + r).to_array(),
-        r.to_array(),
-    );
+    let (lo, hi) = (estimate - r, estimate + r);
+    // `P::from_f64`, held in f64 (exactly).
+    let (lo, hi) = if P::PRECISION == 24 {
+        (lo.round_f32(), hi.round_f32())
+    } else {
+        (lo, hi)
+    };
+    let ok = lo.same_bits(hi) & r.finite() & lo.finite();
+    let lo = lo.to_array();
     let mut out = [P::ZERO; N];
-    let mut ok = [false; N];
     for k in 0..N {
-        let (l, h) = (P::from_f64(lo[k]), P::from_f64(hi[k]));
-        out[k] = l;
-        ok[k] = (l.to_bits64() == h.to_bits64()) & r[k].is_finite() & l.is_finite();
+        out[k] = P::from_f64(lo[k]);
     }
-    (out, L::Mask::from_array(ok))
+    (out, ok)
 }
 
 /// The batch filter and, for its undecided lanes, the scalar exact stage.
