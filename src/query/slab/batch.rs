@@ -483,11 +483,8 @@ impl<S: Source<N>, L: Lanes<N>, const N: usize> Slabs for Filtering<'_, S, L, N>
         let (o, d, inv): (L, L, L) = (s.origin(i), s.dir(i), s.inv(i));
         let (lo, hi): (L, L) = (s.min(i), s.max(i));
         let parallel = d.eq(L::splat(0.0));
-        self.outside = self.outside | (parallel & (o.lt(lo) | o.gt(hi)));
-        self.on_parallel[i] = parallel & (o.eq(lo) | o.eq(hi));
         let (t1, t2) = ((lo - o) * inv, (hi - o) * inv);
         let unbounded = inv.abs().lt(L::splat(f64::MIN_POSITIVE)) | !(t1 - t2).finite();
-        self.defer = self.defer | (!parallel & unbounded);
         let est = |t: L| {
             let e = filter_err_lanes::<L, N>(t);
             Est {
@@ -498,16 +495,18 @@ impl<S: Source<N>, L: Lanes<N>, const N: usize> Slabs for Filtering<'_, S, L, N>
         };
         let (a, b) = (est(t1), est(t2));
         let ordered = t1.lt(t2);
-        let entry = Est::select(
-            parallel,
-            Est::known(L::splat(f64::NEG_INFINITY)),
-            Est::select(ordered, a, b),
-        );
-        let exit = Est::select(
-            parallel,
-            Est::known(L::splat(f64::INFINITY)),
-            Est::select(ordered, b, a),
-        );
+        let (mut entry, mut exit) = (Est::select(ordered, a, b), Est::select(ordered, b, a));
+        if parallel.bits() == 0 {
+            // No lane parallel to this slab (the common case, and for one
+            // ray all lanes or none): the masks below are all false.
+            self.defer = self.defer | unbounded;
+        } else {
+            self.outside = self.outside | (parallel & (o.lt(lo) | o.gt(hi)));
+            self.on_parallel[i] = parallel & (o.eq(lo) | o.eq(hi));
+            self.defer = self.defer | (!parallel & unbounded);
+            entry = Est::select(parallel, Est::known(L::splat(f64::NEG_INFINITY)), entry);
+            exit = Est::select(parallel, Est::known(L::splat(f64::INFINITY)), exit);
+        }
         self.en[i] = entry;
         self.ex[i] = exit;
         Ok(Axis::Ends(entry, exit))
