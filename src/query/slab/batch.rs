@@ -591,6 +591,19 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     let active = L::Mask::first(s.len());
     let apart = near.lo.gt(far.hi);
     let miss = outside | (!defer & apart);
+    if (!miss & !defer & active).bits() == 0 {
+        // Every lane a certain miss or left to the exact stage (the
+        // common case of a ray passing a node's children by): nothing
+        // else to decide.
+        let mut out = Hits {
+            hit: [false; N],
+            t: [P::ZERO; N],
+            t_exit: [P::ZERO; N],
+            location: [None; N],
+        };
+        settle(&mut out, s, (active & !miss).bits());
+        return out;
+    }
     // As the scalar filter: a certain hit whose entry and exit are each
     // reached by exactly one candidate's enclosure.
     let c = count::<L, N>;
@@ -640,13 +653,19 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
             out.location[k] = Some(location_of(planes[k] as usize));
         }
     }
-    let mut rest = (active & !miss & !hit).bits();
+    settle(&mut out, s, (active & !miss & !hit).bits());
+    out
+}
+
+/// The lanes of `rest` (bit `k` lane `k`) decided by the scalar exact
+/// stage.
+#[inline(always)]
+fn settle<P: Real, S: Source<N>, const N: usize>(out: &mut Hits<P, N>, s: &S, mut rest: u32) {
     while rest != 0 {
         let k = rest.trailing_zeros() as usize;
         rest &= rest - 1;
         out.set(k, &undecided::<P>(&s.coords(k)));
     }
-    out
 }
 
 /// [`kernel`] at the best instruction set this process has: AVX

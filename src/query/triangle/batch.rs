@@ -434,6 +434,17 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     let (e0, e1, e2) = (e[0] * sg, e[1] * sg, e[2] * sg);
     let culled = L::Mask::splat(s.cull() == Cull::Back) & positive;
     let opposite = culled | e0.lt(-eb) | e1.lt(-eb) | e2.lt(-eb);
+    let active = L::Mask::first(s.len());
+    // The scalar filter's answers, in its order: each step only for the
+    // lanes no earlier step answered.
+    let step1 = eb_plain & signed;
+    let miss1 = step1 & opposite;
+    let none = L::Mask::splat(false);
+    if (step1 & !opposite & active).bits() == 0 {
+        // Every lane a certain miss or left to the exact stage (the
+        // common case of a ray beside a leaf): nothing else to decide.
+        return finish::<P, S, L, N>(s, miss1, none, positive, [P::ZERO; N], none, active);
+    }
     let r = splat(1.0) / sum;
     let ra = r.abs();
     let unusable = (sb * ra).gt(splat(0.5)) | ra.lt(splat(f64::MIN_POSITIVE));
@@ -450,16 +461,34 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     let (known, known_ok) = certain_round_lanes::<P, L, N>(t, err);
     let all_certain = e0.gt(eb) & e1.gt(eb) & e2.gt(eb);
     let on_edge = !all_certain | (t - err).lt(tmin) | (t + err).gt(tmax);
-    // The scalar filter's answers, in its order: each step only for the
-    // lanes no earlier step answered.
-    let step1 = eb_plain & signed;
-    let miss1 = step1 & opposite;
     let step2 = step1 & !opposite & !unusable & vb_plain;
     let miss2 = step2 & outside;
     let step3 = step2 & !outside;
     let hit = step3 & !on_edge & known_ok;
-    let active = L::Mask::first(s.len());
-    let miss = miss1 | miss2;
+    finish::<P, S, L, N>(
+        s,
+        miss1 | miss2,
+        hit,
+        positive,
+        known,
+        step3 & known_ok,
+        active,
+    )
+}
+
+/// The lanes' verdicts: `hit` (at `known`) and `miss` decided by the
+/// filter, facing `!positive`; every other active lane by the exact
+/// stage, with `known` where `with_t`.
+#[inline(always)]
+fn finish<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(
+    s: &S,
+    miss: L::Mask,
+    hit: L::Mask,
+    positive: L::Mask,
+    known: [P; N],
+    with_t: L::Mask,
+    active: L::Mask,
+) -> Hits<P, N> {
     let (decided, front) = (((miss | hit) & active).to_array(), (!positive).to_array());
     let mut out = Hits {
         hit: (hit & active).to_array(),
@@ -477,7 +506,7 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     }
     let mut rest = (active & !miss & !hit).bits();
     if rest != 0 {
-        let with_t = (step3 & known_ok).to_array();
+        let with_t = with_t.to_array();
         while rest != 0 {
             let k = rest.trailing_zeros() as usize;
             rest &= rest - 1;
