@@ -107,13 +107,26 @@ impl<F: Real> BvhOf<F> {
     /// cores; the result does not depend on how many there are).
     pub fn build(mesh: &MeshOf<F>) -> BvhOf<F> {
         use rayon::prelude::*;
-        let mut items: Vec<Item> = (0..mesh.len() as u32)
-            .into_par_iter()
-            .map(|prim| item(mesh, prim))
-            .collect();
+        // A small mesh on this thread: handing a few triangles to the
+        // pool costs more than their boxes (the same result either way).
+        let small = mesh.len() < SMALL_MESH;
+        let mut items: Vec<Item> = if small {
+            (0..mesh.len() as u32)
+                .map(|prim| item(mesh, prim))
+                .collect()
+        } else {
+            (0..mesh.len() as u32)
+                .into_par_iter()
+                .map(|prim| item(mesh, prim))
+                .collect()
+        };
         let nodes = build_par(&mut items, 0, 0);
         let prims: Vec<u32> = items.iter().map(|it| it.prim).collect();
-        let triangles = prims.par_iter().map(|&p| mesh.triangle(p)).collect();
+        let triangles = if small {
+            prims.iter().map(|&p| mesh.triangle(p)).collect()
+        } else {
+            prims.par_iter().map(|&p| mesh.triangle(p)).collect()
+        };
         BvhOf {
             nodes,
             prims,
@@ -229,6 +242,11 @@ fn bounds(items: &[Item]) -> (Bounds, Bounds) {
 
 /// Subtrees at least this large are built on their own thread.
 const PARALLEL_ITEMS: usize = 1 << 15;
+
+/// Meshes smaller than this are built on the calling thread alone (the
+/// fuzz targets' meshes of a few triangles: the pool's round trip cost
+/// them several times their build).
+const SMALL_MESH: usize = 1 << 10;
 
 /// The hierarchy of `items` (at leaf positions from `offset`), its root
 /// first, children's indices relative to it: large subtrees built in
