@@ -14,29 +14,48 @@
 //!   with direction components forced to zero (rays in a face plane) and
 //!   nudged by a few ulps.
 //!
-//! What each target asserts (so it can fail):
+//! What each target asserts (so it can fail). On **every input**:
 //!
-//! * nothing panics, for any input: invalid input yields the typed error;
+//! * nothing panics in what runs: invalid input yields the typed error;
+//! * every f32 answer is explainable: an answer (of an f32 or f64 form)
+//!   that its form's error bound certifies (`rayproof::bound`) equals the
+//!   exact (robust) one, under each checked convention the test states
+//!   (the sphere states no `cull`, the 2D tests no `tmin_open`: see
+//!   [`every_input_checks`]). Where a form has no bound (the angle-sum
+//!   winding number) a disagreement is only recorded;
+//! * `closest_hit`, whose forms have no bound: the exact engine (its
+//!   hierarchy traversed with the conservative box test) equals the exact
+//!   brute force over every triangle, under one of those conventions
+//!   (picked by the input's hash).
+//!
+//! On a **sampled input**, one in [`REFERENCE_SAMPLE`] (picked by a hash
+//! of its bytes, so a failure replays; every input with
+//! `RAYPROOF_FUZZ_FULL=1`), besides, the rug cross-checks, which cost
+//! some 95% of an unsampled execution's time:
+//!
+//! * under every checked convention the fast exact verdict equals the rug
+//!   reference's and the robust verdict the reference rounded, and the
+//!   certificate checks above run under the conventions the test does not
+//!   state too (`rayproof::harness::campaign::reference_checks`);
 //! * the independent exact oracles agree (slab vs naive slab, barycentric
 //!   vs Plücker, crossing parity vs winding, and on polygons built simple
 //!   crossing parity ≡ winding ≠ 0, the +x ray vs the +y ray off the
 //!   boundary, the tie rules vs an explicitly perturbed point everywhere,
 //!   ray_polygon on triangles vs barycentric, the sphere's rug surds vs
 //!   its discriminant by Lagrange's identity, the plane's hit point on the
-//!   plane); for `closest_hit`, the exact engine (its hierarchy traversed
-//!   with the conservative box test) equals the exact brute force over
-//!   every triangle under every checked convention, and the rug reference;
-//! * f64 inputs: every query target also builds f64 queries from its input
-//!   (see [`f64_variants`]: widened, scaled across the whole exponent
-//!   range, positions and directions in different binades, a coordinate
-//!   replaced by an extreme or by raw bits, nudged by an f64 ulp), and on
-//!   each the fast exact stage equals the rug reference under every
-//!   checked convention (and on triangles the Cramer and Plücker
-//!   references agree). f64 queries have no f32 forms, so the certificate
-//!   checks below are f32-only, as are the other cross-checks above;
-//! * every f32 answer is explainable: an answer its form's error bound
-//!   certifies (`rayproof::bound`) equals the exact one. Where a form has
-//!   no bound (the angle-sum winding number) a disagreement is only recorded.
+//!   plane); for `closest_hit`, the exact engine equals the exact brute
+//!   force under every checked convention, and the rug reference;
+//! * f64 inputs: the target builds f64 queries from its input (see
+//!   [`f64_variants`]: widened, scaled across the whole exponent range,
+//!   positions and directions in different binades, a coordinate replaced
+//!   by an extreme or by raw bits, nudged by an f64 ulp), and on each the
+//!   fast exact stage equals the rug reference under every checked
+//!   convention (and on triangles the Cramer and Plücker references
+//!   agree). f64 queries have no f32 forms, so the certificate checks
+//!   are f32-only, as are the other cross-checks above.
+//!
+//! So a sampled input is checked exactly as every input was before
+//! sampling (`check_invariants` and the f64 checks).
 //!
 //! The `case_parser` target reads case lines; the `scene_parser` target
 //! reads the renderer's inputs (see [`run_scene_parser`]).
@@ -44,8 +63,10 @@
 use arbitrary::{Arbitrary, Unstructured};
 use glam::{Vec2, Vec3};
 use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
-use rayproof::harness::campaign::check_invariants;
-use rayproof::query::{PointInput, TriangleInput, ray_polygon, slab};
+use rayproof::harness::campaign::{
+    CHECKED_CONVENTIONS, Truth, certificate_checks, reference_checks,
+};
+use rayproof::query::{Conventions, PointInput, TriangleInput, ray_polygon, slab};
 use rayproof::{Query, Query64};
 
 /// A coordinate: mostly on grids where boundaries are exact, sometimes raw.
@@ -569,14 +590,57 @@ pub fn decode(test: &str, data: &[u8]) -> Option<(Query, bool)> {
     }
 }
 
+/// One input in this many (chosen by [`sample_hash`] of its bytes, so a
+/// failing input fails again when replayed) gets the rug cross-checks:
+/// [`reference_checks`] (the fast exact stage against the rug reference
+/// under every checked convention, the robust verdict against the
+/// reference rounded, the test's independent rug oracles) and the f64
+/// checks ([`f64_checks`]). They cost some 95% of an execution; every
+/// input still gets the checks of [`every_input_checks`].
+pub const REFERENCE_SAMPLE: u64 = 32;
+
+/// Set (to anything but `0`) to give every input the sampled checks too,
+/// as before sampling: what a seed-corpus replay (`-runs=0`) should use.
+pub const FULL_CHECKS_ENV: &str = "RAYPROOF_FUZZ_FULL";
+
+/// A hash of the input's bytes (FNV-1a, then a 64-bit finaliser so that
+/// the low bits mix): which inputs are sampled, the same on every run.
+pub fn sample_hash(data: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in data {
+        h = (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+    h ^= h >> 33;
+    h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+    h ^ (h >> 33)
+}
+
+/// Whether input `data` gets the rug cross-checks (see [`REFERENCE_SAMPLE`]).
+pub fn sampled(data: &[u8]) -> bool {
+    static FULL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    *FULL.get_or_init(|| std::env::var(FULL_CHECKS_ENV).is_ok_and(|v| v != "0"))
+        || sample_hash(data).is_multiple_of(REFERENCE_SAMPLE)
+}
+
 /// Runs target `test` on `data`: panics (a fuzz failure) on any violated
 /// invariant, naming it and printing the case in the shared format.
+///
+/// Every input gets [`every_input_checks`]; a sampled one ([`sampled`])
+/// gets, besides, the rug cross-checks and every checked convention, so
+/// that on it the checks are exactly `check_invariants` and the f64
+/// checks, as they were for every input before sampling.
 pub fn run(test: &str, data: &[u8]) {
     let Some((query, simple)) = decode(test, data) else {
         return;
     };
-    let mut problems = check_invariants(&query, simple);
-    problems.extend(f64_checks(&query, data));
+    let full = sampled(data);
+    let mut problems = every_input_checks(&query, data, full);
+    if full {
+        problems.extend(reference_checks(&query, simple));
+        problems.extend(f64_checks(&query, data));
+    }
     if !problems.is_empty() {
         let case = rayproof::case::write_case(&rayproof::case::Case::new(query));
         panic!(
@@ -584,6 +648,78 @@ pub fn run(test: &str, data: &[u8]) {
             problems.join("\n  ")
         );
     }
+}
+
+/// Whether checked convention `k` is the first of [`CHECKED_CONVENTIONS`]
+/// to differ from the earlier ones in a convention the query's test
+/// states ([`Query::conventions`]): the others decide the query alike by
+/// the test's own statement (the sphere has no `cull`, the 2D tests no
+/// `tmin_open`), so they are checked on the sampled inputs only.
+fn distinct_convention(query: &Query, k: usize) -> bool {
+    use rayproof::query::Convention;
+    let stated = query.conventions();
+    let project = |c: &Conventions| {
+        (
+            stated.contains(&Convention::Cull).then_some(c.cull),
+            stated.contains(&Convention::Tie).then_some(c.tie),
+            stated
+                .contains(&Convention::TminOpen)
+                .then_some(c.tmin_open),
+        )
+    };
+    let key = project(&CHECKED_CONVENTIONS[k]);
+    CHECKED_CONVENTIONS[..k].iter().all(|c| project(c) != key)
+}
+
+/// The checks every input gets, sampled or not: under every checked
+/// convention the test distinguishes (all of them when `all`), each f32
+/// and f64 form's answer that its error bound certifies equals the exact
+/// (robust) verdict; and for `closest_hit` (whose forms have no bound),
+/// the exact engine equals the exact brute force over every triangle,
+/// under one of those conventions (picked by the input's hash).
+/// Nothing here runs rug: the rug cross-checks are the sampled ones.
+pub fn every_input_checks(query: &Query, data: &[u8], all: bool) -> Vec<String> {
+    let mut problems = Vec::new();
+    let distinct: Vec<usize> = (0..CHECKED_CONVENTIONS.len())
+        .filter(|&k| all || distinct_convention(query, k))
+        .collect();
+    // The convention the engine is checked under (closest_hit): one of the
+    // distinct ones, by the hash's high bits (its low bits pick the sample).
+    let engine_under = distinct[(sample_hash(data) >> 32) as usize % distinct.len()];
+    for &k in &distinct {
+        let c = &CHECKED_CONVENTIONS[k];
+        problems.extend(certificates(query, c));
+        if let Query::ClosestHit(i) = query
+            && !all
+            && k == engine_under
+        {
+            // (On a sampled input the rug oracles make this check, under
+            // every convention.)
+            let engine = i.closest_hit(c);
+            let brute = rayproof::scene::brute_force(i.scene.mesh(), &i.ray, &i.interval, c);
+            if engine != brute {
+                problems.push(format!(
+                    "the exact engine ({engine:?}) != the exact brute force ({brute:?}) under {c:?}"
+                ));
+            }
+        }
+    }
+    problems
+}
+
+/// The certificate check under `c`: no form's answer that its error
+/// bound certifies differs from the robust verdict it is judged against
+/// (`certificate_checks` on the certified forms only: an uncertified one
+/// can fail nothing, so the robust verdict is computed only when some
+/// form is certified).
+fn certificates(query: &Query, c: &Conventions) -> Vec<String> {
+    let mut forms = query.run_forms_with(c);
+    forms.retain(|f| f.certified);
+    if forms.is_empty() {
+        return Vec::new();
+    }
+    let mut truth = Truth::new(query, *c, query.robust_with(c));
+    certificate_checks(&mut truth, &forms)
 }
 
 /// The f64 inputs a query target builds from its f32 query (each a valid
@@ -688,12 +824,16 @@ fn f64_checks(query: &Query, data: &[u8]) -> Vec<String> {
     use rayproof::query::Location;
     let mut out = Vec::new();
     for q in f64_variants(query, data) {
-        for c in rayproof::harness::campaign::CHECKED_CONVENTIONS {
+        let mut default_reference = None;
+        for c in CHECKED_CONVENTIONS {
             let (e, r) = (q.exact_with(&c), q.reference_with(&c));
             if e != r {
                 out.push(format!(
                     "f64 fast exact {e:?} != rug reference {r:?} under {c:?}: {q:?}"
                 ));
+            }
+            if c == Conventions::default() {
+                default_reference = Some(r);
             }
         }
         let other = match &q {
@@ -702,8 +842,10 @@ fn f64_checks(query: &Query, data: &[u8]) -> Vec<String> {
             _ => None,
         };
         if let Some(o) = other {
-            let c = rayproof::query::Conventions::default();
-            let (a, b) = (q.reference_with(&c), o.reference_with(&c));
+            let c = Conventions::default();
+            // The reference under the defaults is the one just computed.
+            let a = default_reference.unwrap_or_else(|| q.reference_with(&c));
+            let b = o.reference_with(&c);
             let degenerate = [&a, &b]
                 .iter()
                 .any(|v| v.location == Some(Location::Degenerate));
