@@ -998,3 +998,17 @@ fn check_scene(scene: &rayproof::render::scene::Scene) {
         }
     }
 }
+
+/// AddressSanitizer's defaults for every target (`ASAN_OPTIONS` still
+/// overrides each). Stack-use-after-return detection is off: it gives
+/// every call with a large frame a heap-allocated "fake stack" frame,
+/// some 15% of an execution, for a bug that safe Rust rules out (rayproof
+/// has no `unsafe`, and GMP, the C code, is not instrumented at all); and
+/// an allocation's or a free's stack in a report is kept to 2 frames, not
+/// 30 (5%). Heap overflows, use after free and leaks are found as before.
+/// `ASAN_OPTIONS=detect_stack_use_after_return=1:malloc_context_size=30`
+/// restores ASan's own defaults.
+#[unsafe(no_mangle)]
+pub extern "C" fn __asan_default_options() -> *const std::ffi::c_char {
+    c"detect_stack_use_after_return=0:malloc_context_size=2".as_ptr()
+}
