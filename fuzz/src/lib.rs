@@ -30,7 +30,7 @@
 //!
 //! On a **sampled input**, one in [`REFERENCE_SAMPLE`] (picked by a hash
 //! of its bytes, so a failure replays; every input with
-//! `RAYPROOF_FUZZ_FULL=1`), besides, the rug cross-checks, which cost
+//! `RAYPROOF_FUZZ_SAMPLE=1`), besides, the rug cross-checks, which cost
 //! some 95% of an unsampled execution's time:
 //!
 //! * under every checked convention the fast exact verdict equals the rug
@@ -597,11 +597,34 @@ pub fn decode(test: &str, data: &[u8]) -> Option<(Query, bool)> {
 /// reference rounded, the test's independent rug oracles) and the f64
 /// checks ([`f64_checks`]). They cost some 95% of an execution; every
 /// input still gets the checks of [`every_input_checks`].
+/// [`SAMPLE_ENV`] sets another rate.
 pub const REFERENCE_SAMPLE: u64 = 32;
 
-/// Set (to anything but `0`) to give every input the sampled checks too,
-/// as before sampling: what a seed-corpus replay (`-runs=0`) should use.
-pub const FULL_CHECKS_ENV: &str = "RAYPROOF_FUZZ_FULL";
+/// `RAYPROOF_FUZZ_SAMPLE=N`: the rug cross-checks on one input in `N`
+/// instead of [`REFERENCE_SAMPLE`]; `1` checks every input in full, as
+/// before sampling (what a seed-corpus replay, `-runs=0`, should use).
+pub const SAMPLE_ENV: &str = "RAYPROOF_FUZZ_SAMPLE";
+
+/// The sample rate: [`SAMPLE_ENV`] if set (a positive integer, else a
+/// panic, which [`init`] raises before the first input), else
+/// [`REFERENCE_SAMPLE`].
+pub fn sample_rate() -> u64 {
+    static RATE: std::sync::OnceLock<u64> = std::sync::OnceLock::new();
+    *RATE.get_or_init(|| match std::env::var(SAMPLE_ENV) {
+        Err(_) => REFERENCE_SAMPLE,
+        Ok(v) => match v.trim().parse::<u64>() {
+            Ok(n) if n > 0 => n,
+            _ => panic!("{SAMPLE_ENV}={v:?}: expected a positive integer (1: every input)"),
+        },
+    })
+}
+
+/// The query targets' start (libFuzzer's initialisation, before any
+/// input): reads [`SAMPLE_ENV`], so that a bad value stops the target
+/// there, not as the first input's crash.
+pub fn init() {
+    let _ = sample_rate();
+}
 
 /// A hash of the input's bytes (FNV-1a, then a 64-bit finaliser so that
 /// the low bits mix): which inputs are sampled, the same on every run.
@@ -619,9 +642,8 @@ pub fn sample_hash(data: &[u8]) -> u64 {
 
 /// Whether input `data` gets the rug cross-checks (see [`REFERENCE_SAMPLE`]).
 pub fn sampled(data: &[u8]) -> bool {
-    static FULL: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *FULL.get_or_init(|| std::env::var(FULL_CHECKS_ENV).is_ok_and(|v| v != "0"))
-        || sample_hash(data).is_multiple_of(REFERENCE_SAMPLE)
+    let rate = sample_rate();
+    rate == 1 || sample_hash(data).is_multiple_of(rate)
 }
 
 /// Runs target `test` on `data`: panics (a fuzz failure) on any violated
@@ -872,12 +894,19 @@ pub fn run_case_parser(data: &[u8]) {
         let j = rayproof::judge::judge_line(1, line, &rayproof::judge::Options { t_ulps: 1 });
         let _ = serde_json::to_vec(&j.row).expect("a verdict row serializes");
     }
-    json_agrees_with_serde(&text);
+    let whole_is_json = json_agrees_with_serde(&text);
     // The raw bytes through the reader `check` and `judge` use, as a JSONL
     // file, and as a `.json` file where that differs (one JSON value, read
     // whole; any other text a `.json` file reads line by line, as above).
     round_trip_file("fuzz.jsonl", data);
-    if rayproof::case::parse_json(&text).is_ok() {
+    // `parse_json` reads what `json::parse` reads after a byte-order mark:
+    // without one, the answer is the one just computed.
+    let is_json = if text.starts_with('\u{feff}') {
+        rayproof::case::parse_json(&text).is_ok()
+    } else {
+        whole_is_json
+    };
+    if is_json {
         round_trip_file("fuzz.json", data);
     }
 }
@@ -898,7 +927,9 @@ fn round_trip_file(name: &str, data: &[u8]) {
     }
 }
 
-fn json_agrees_with_serde(text: &str) {
+/// Checks rayproof's JSON reader against serde_json on `text`; returns
+/// whether rayproof's reader accepts it.
+fn json_agrees_with_serde(text: &str) -> bool {
     use rayproof::json::{JsonError, parse};
     let ours = parse(text);
     let theirs = serde_json::from_str::<serde_json::Value>(text);
@@ -917,6 +948,7 @@ fn json_agrees_with_serde(text: &str) {
         }
         (Err(_), Err(_)) => {}
     }
+    ours.is_ok()
 }
 
 /// The `scene_parser` target: any bytes, read as a scene in the course's
