@@ -454,6 +454,108 @@ pub fn avx2() -> bool {
     }
 }
 
+/// A batch kernel: one computation over `N` lanes, written once over
+/// [`Lanes`] and run by [`dispatch`] at the best instruction set.
+pub(crate) trait Kernel<const N: usize> {
+    /// What the kernel answers.
+    type Out;
+    /// The kernel over lanes `L` (to be `#[inline(always)]`, so that it
+    /// is compiled inside [`dispatch`]'s AVX2 function).
+    fn run<L: Lanes<N>>(&self) -> Self::Out;
+}
+
+/// `kernel` at the best instruction set this process has: [`Avx`]
+/// registers for 4 or 8 lanes where [`avx2`] detects AVX2, else the
+/// portable [`F64s`].
+#[inline(always)]
+pub(crate) fn dispatch<K: Kernel<N>, const N: usize>(kernel: &K) -> K::Out {
+    #[cfg(target_arch = "x86_64")]
+    if (N == 4 || N == 8) && avx2() {
+        #[target_feature(enable = "avx2")]
+        fn with_avx2<K: Kernel<N>, const N: usize>(kernel: &K) -> K::Out {
+            kernel.run::<Avx<N>>()
+        }
+        // SAFETY: `avx2()` has just detected AVX2 on this processor, the
+        // one feature `with_avx2` (and the `Avx` lanes in it) needs.
+        return unsafe { with_avx2(kernel) };
+    }
+    kernel.run::<F64s<N>>()
+}
+
+/// A coordinate of a batch: one value for every lane (`f64`: the shared
+/// ray, or the shared box or triangle) or one per lane (`[f64; N]`).
+pub(crate) trait Spread<const N: usize>: Copy {
+    /// The value in every lane.
+    fn lanes<L: Lanes<N>>(self) -> L;
+    /// Lane `k`'s value.
+    fn at(self, k: usize) -> f64;
+}
+
+impl<const N: usize> Spread<N> for f64 {
+    #[inline(always)]
+    fn lanes<L: Lanes<N>>(self) -> L {
+        L::splat(self)
+    }
+    #[inline(always)]
+    fn at(self, _: usize) -> f64 {
+        self
+    }
+}
+
+impl<const N: usize> Spread<N> for [f64; N] {
+    #[inline(always)]
+    fn lanes<L: Lanes<N>>(self) -> L {
+        L::from_array(self)
+    }
+    #[inline(always)]
+    fn at(self, k: usize) -> f64 {
+        self[k]
+    }
+}
+
+/// Lane `k` of each of three coordinates.
+#[inline(always)]
+pub(crate) fn at3<V: Spread<N>, const N: usize>(v: &[V; 3], k: usize) -> [f64; 3] {
+    [v[0].at(k), v[1].at(k), v[2].at(k)]
+}
+
+/// The lanes whose bit is set in `bits` (bit `k` lane `k`), in order.
+#[inline(always)]
+pub(crate) fn set_lanes(mut bits: u32) -> impl Iterator<Item = usize> {
+    std::iter::from_fn(move || {
+        (bits != 0).then(|| {
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            k
+        })
+    })
+}
+
+/// [`certain_round`](super::certain_round) in lanes: the nearest `P` to
+/// each lane's exact value, and where it is certain (the same test: the
+/// two ends of the widened enclosure round to the same `P`).
+#[inline(always)]
+pub(crate) fn certain_round<P: super::Real, L: Lanes<N>, const N: usize>(
+    estimate: L,
+    error: L,
+) -> ([P; N], L::Mask) {
+    let r = error + estimate.abs() * L::splat(2.0 * super::filter::U64);
+    let (lo, hi) = (estimate - r, estimate + r);
+    // `P::from_f64`, held in f64 (exactly).
+    let (lo, hi) = if P::PRECISION == 24 {
+        (lo.round_f32(), hi.round_f32())
+    } else {
+        (lo, hi)
+    };
+    let ok = lo.same_bits(hi) & r.finite() & lo.finite();
+    let lo = lo.to_array();
+    let mut out = [P::ZERO; N];
+    for k in 0..N {
+        out[k] = P::from_f64(lo[k]);
+    }
+    (out, ok)
+}
+
 #[cfg(target_arch = "x86_64")]
 pub use avx::{Avx, AvxMask};
 

@@ -25,6 +25,7 @@
 //!   test.
 
 pub mod barycentric;
+pub mod batch;
 pub mod closest_hit;
 pub mod crossing;
 pub mod plane;

@@ -43,10 +43,10 @@ use super::robust::{Coords, location_of, undecided};
 use super::walk::{Axis, Slabs, walk};
 use super::{Input, InputOf};
 use crate::arith::Real;
-#[cfg(target_arch = "x86_64")]
-use crate::arith::lanes::{Avx, avx2};
-use crate::arith::lanes::{F64s, LaneMask, Lanes};
-use crate::query::{Location, RobustOf};
+use crate::arith::lanes::{
+    Kernel, LaneMask, Lanes, Spread, at3, certain_round, dispatch, set_lanes,
+};
+use std::marker::PhantomData;
 
 /// A ray prepared for batches of boxes: `R`, `D`, `1/D` (computed once,
 /// as the scalar filter computes it per query) and the interval.
@@ -85,17 +85,6 @@ impl BoxRay {
     #[inline]
     pub fn with_interval(self, tmin: f64, tmax: f64) -> BoxRay {
         BoxRay { tmin, tmax, ..self }
-    }
-
-    fn coords(&self, min: [f64; 3], max: [f64; 3]) -> Coords {
-        Coords {
-            origin: self.origin,
-            dir: self.dir,
-            min,
-            max,
-            tmin: self.tmin,
-            tmax: self.tmax,
-        }
     }
 }
 
@@ -235,196 +224,109 @@ impl<const N: usize> Rays<N> {
     }
 }
 
-/// `N` slab verdicts, by lane: what [`robust_query`](super::robust_query)
-/// answers for each, in structure-of-arrays layout ([`Hits::get`] gives
-/// one lane's [`RobustOf`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hits<P, const N: usize> {
-    /// Whether the lane's ray hits its box.
-    pub hit: [bool; N],
-    /// `tnear`, correctly rounded (meaningful where `hit`).
-    pub t: [P; N],
-    /// `tfar`, correctly rounded (meaningful where `hit`).
-    pub t_exit: [P; N],
-    /// Where `P(tnear)` lies (`None` where not `hit`).
-    pub location: [Option<Location>; N],
+pub use crate::query::batch::Hits;
+
+/// What a kernel reads: per axis `R`, `D`, `1/D` and the interval
+/// (`R = f64`: one ray for every lane; `[f64; N]`: one per lane), the box
+/// (`B` alike), and how many lanes hold queries; `P` the precision the
+/// verdicts round to.
+struct Batch<'a, P, R, B, const N: usize> {
+    origin: &'a [R; 3],
+    dir: &'a [R; 3],
+    inv: &'a [R; 3],
+    tmin: R,
+    tmax: R,
+    min: &'a [B; 3],
+    max: &'a [B; 3],
+    len: usize,
+    precision: PhantomData<P>,
 }
 
-impl<P: Real, const N: usize> Hits<P, N> {
-    /// Lane `k`'s verdict, as the scalar robust form states it.
-    #[inline]
-    pub fn get(&self, k: usize) -> RobustOf<P> {
-        let hit = self.hit[k];
-        RobustOf {
-            hit,
-            t: hit.then_some(self.t[k]),
-            t_exit: hit.then_some(self.t_exit[k]),
-            location: self.location[k],
-            ..RobustOf::default()
-        }
-    }
-
-    /// Sets lane `k` from a scalar verdict.
-    #[inline]
-    fn set(&mut self, k: usize, r: &RobustOf<P>) {
-        self.hit[k] = r.hit;
-        self.t[k] = r.t.unwrap_or(P::ZERO);
-        self.t_exit[k] = r.t_exit.unwrap_or(P::ZERO);
-        self.location[k] = r.location;
-    }
-}
-
-/// Where a kernel reads its lanes: per axis `R`, `D`, `1/D` and the box,
-/// and the interval; and one lane as a scalar query for the exact stage.
-trait Source<const N: usize> {
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L;
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L;
-    fn inv<L: Lanes<N>>(&self, i: usize) -> L;
-    fn min<L: Lanes<N>>(&self, i: usize) -> L;
-    fn max<L: Lanes<N>>(&self, i: usize) -> L;
-    fn tmin<L: Lanes<N>>(&self) -> L;
-    fn tmax<L: Lanes<N>>(&self) -> L;
-    fn len(&self) -> usize;
-    fn coords(&self, k: usize) -> Coords;
-}
-
-/// One ray, `N` boxes.
-struct OneRay<'a, const N: usize>(&'a BoxRay, &'a Boxes<N>);
-
-impl<const N: usize> Source<N> for OneRay<'_, N> {
+impl<P, R: Spread<N>, B: Spread<N>, const N: usize> Batch<'_, P, R, B, N> {
     #[inline(always)]
     fn origin<L: Lanes<N>>(&self, i: usize) -> L {
-        L::splat(self.0.origin[i])
+        self.origin[i].lanes()
     }
     #[inline(always)]
     fn dir<L: Lanes<N>>(&self, i: usize) -> L {
-        L::splat(self.0.dir[i])
+        self.dir[i].lanes()
     }
     #[inline(always)]
     fn inv<L: Lanes<N>>(&self, i: usize) -> L {
-        L::splat(self.0.inv[i])
+        self.inv[i].lanes()
     }
     #[inline(always)]
     fn min<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.1.min[i])
+        self.min[i].lanes()
     }
     #[inline(always)]
     fn max<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.1.max[i])
+        self.max[i].lanes()
     }
-    #[inline(always)]
-    fn tmin<L: Lanes<N>>(&self) -> L {
-        L::splat(self.0.tmin)
-    }
-    #[inline(always)]
-    fn tmax<L: Lanes<N>>(&self) -> L {
-        L::splat(self.0.tmax)
-    }
-    #[inline(always)]
-    fn len(&self) -> usize {
-        self.1.len
-    }
+    /// Lane `k` as a scalar query, for the exact stage.
     fn coords(&self, k: usize) -> Coords {
-        let b = self.1;
-        self.0.coords(
-            [b.min[0][k], b.min[1][k], b.min[2][k]],
-            [b.max[0][k], b.max[1][k], b.max[2][k]],
-        )
-    }
-}
-
-/// `N` rays, one box `(min, max)`.
-struct OneBox<'a, const N: usize>(&'a Rays<N>, [f64; 3], [f64; 3]);
-
-impl<const N: usize> Source<N> for OneBox<'_, N> {
-    #[inline(always)]
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.origin[i])
-    }
-    #[inline(always)]
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.dir[i])
-    }
-    #[inline(always)]
-    fn inv<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.inv[i])
-    }
-    #[inline(always)]
-    fn min<L: Lanes<N>>(&self, i: usize) -> L {
-        L::splat(self.1[i])
-    }
-    #[inline(always)]
-    fn max<L: Lanes<N>>(&self, i: usize) -> L {
-        L::splat(self.2[i])
-    }
-    #[inline(always)]
-    fn tmin<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmin)
-    }
-    #[inline(always)]
-    fn tmax<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmax)
-    }
-    #[inline(always)]
-    fn len(&self) -> usize {
-        self.0.len
-    }
-    fn coords(&self, k: usize) -> Coords {
-        let r = self.0;
         Coords {
-            origin: [r.origin[0][k], r.origin[1][k], r.origin[2][k]],
-            dir: [r.dir[0][k], r.dir[1][k], r.dir[2][k]],
-            min: self.1,
-            max: self.2,
-            tmin: r.tmin[k],
-            tmax: r.tmax[k],
+            origin: at3(self.origin, k),
+            dir: at3(self.dir, k),
+            min: at3(self.min, k),
+            max: at3(self.max, k),
+            tmin: self.tmin.at(k),
+            tmax: self.tmax.at(k),
         }
     }
 }
 
-/// `N` independent queries: `N` rays against `N` boxes, lane by lane.
-struct Each<'a, const N: usize>(&'a Rays<N>, &'a Boxes<N>);
+impl<P: Real, R: Spread<N>, B: Spread<N>, const N: usize> Kernel<N> for Batch<'_, P, R, B, N> {
+    type Out = Hits<P, N>;
+    #[inline(always)]
+    fn run<L: Lanes<N>>(&self) -> Hits<P, N> {
+        kernel::<P, R, B, L, N>(self)
+    }
+}
 
-impl<const N: usize> Source<N> for Each<'_, N> {
+impl BoxRay {
+    /// This ray against some boxes.
     #[inline(always)]
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.origin[i])
+    fn against<'a, P, B, const N: usize>(
+        &'a self,
+        min: &'a [B; 3],
+        max: &'a [B; 3],
+        len: usize,
+    ) -> Batch<'a, P, f64, B, N> {
+        Batch {
+            origin: &self.origin,
+            dir: &self.dir,
+            inv: &self.inv,
+            tmin: self.tmin,
+            tmax: self.tmax,
+            min,
+            max,
+            len,
+            precision: PhantomData,
+        }
     }
+}
+
+impl<const N: usize> Rays<N> {
+    /// These rays against some boxes (at most `len` lanes).
     #[inline(always)]
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.dir[i])
-    }
-    #[inline(always)]
-    fn inv<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.inv[i])
-    }
-    #[inline(always)]
-    fn min<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.1.min[i])
-    }
-    #[inline(always)]
-    fn max<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.1.max[i])
-    }
-    #[inline(always)]
-    fn tmin<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmin)
-    }
-    #[inline(always)]
-    fn tmax<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmax)
-    }
-    #[inline(always)]
-    fn len(&self) -> usize {
-        self.0.len.min(self.1.len)
-    }
-    fn coords(&self, k: usize) -> Coords {
-        let q = OneBox(
-            self.0,
-            [self.1.min[0][k], self.1.min[1][k], self.1.min[2][k]],
-            [self.1.max[0][k], self.1.max[1][k], self.1.max[2][k]],
-        );
-        q.coords(k)
+    fn against<'a, P, B>(
+        &'a self,
+        min: &'a [B; 3],
+        max: &'a [B; 3],
+        len: usize,
+    ) -> Batch<'a, P, [f64; N], B, N> {
+        Batch {
+            origin: &self.origin,
+            dir: &self.dir,
+            inv: &self.inv,
+            tmin: self.tmin,
+            tmax: self.tmax,
+            min,
+            max,
+            len: len.min(self.len),
+            precision: PhantomData,
+        }
     }
 }
 
@@ -474,7 +376,9 @@ struct Filtering<'s, S, L: Lanes<N>, const N: usize> {
     on_parallel: [L::Mask; 3],
 }
 
-impl<S: Source<N>, L: Lanes<N>, const N: usize> Slabs for Filtering<'_, S, L, N> {
+impl<P, R: Spread<N>, B: Spread<N>, L: Lanes<N>, const N: usize> Slabs
+    for Filtering<'_, Batch<'_, P, R, B, N>, L, N>
+{
     type End = Est<L>;
     type Stop = std::convert::Infallible;
     #[inline(always)]
@@ -535,34 +439,11 @@ fn count<L: Lanes<N>, const N: usize>(m: L::Mask) -> L {
     L::select(m, L::splat(1.0), L::splat(0.0))
 }
 
-/// [`crate::arith::certain_round`] in lanes: the nearest `P` to each
-/// lane's exact value, and where it is certain (the same test: the two
-/// ends of the widened enclosure round to the same `P`).
-#[inline(always)]
-pub(crate) fn certain_round_lanes<P: Real, L: Lanes<N>, const N: usize>(
-    estimate: L,
-    error: L,
-) -> ([P; N], L::Mask) {
-    let r = error + estimate.abs() * L::splat(2.0 * crate::arith::filter::U64);
-    let (lo, hi) = (estimate - r, estimate + r);
-    // `P::from_f64`, held in f64 (exactly).
-    let (lo, hi) = if P::PRECISION == 24 {
-        (lo.round_f32(), hi.round_f32())
-    } else {
-        (lo, hi)
-    };
-    let ok = lo.same_bits(hi) & r.finite() & lo.finite();
-    let lo = lo.to_array();
-    let mut out = [P::ZERO; N];
-    for k in 0..N {
-        out[k] = P::from_f64(lo[k]);
-    }
-    (out, ok)
-}
-
 /// The batch filter and, for its undecided lanes, the scalar exact stage.
 #[inline(always)]
-fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, N> {
+fn kernel<P: Real, R: Spread<N>, B: Spread<N>, L: Lanes<N>, const N: usize>(
+    s: &Batch<'_, P, R, B, N>,
+) -> Hits<P, N> {
     const { assert!(N >= 1 && N <= 32, "1 to 32 lanes") };
     let placeholder = Est::known(L::splat(0.0));
     let none = L::Mask::splat(false);
@@ -574,7 +455,7 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
         defer: none,
         on_parallel: [none; 3],
     };
-    let (tmin, tmax): (L, L) = (s.tmin(), s.tmax());
+    let (tmin, tmax): (L, L) = (s.tmin.lanes(), s.tmax.lanes());
     let (near, far) = match walk(&mut f, Est::known(tmin), Est::known(tmax)) {
         Ok(Some(ends)) => ends,
         Ok(None) => unreachable!("a lane's parallel miss is a mask, not a stop"),
@@ -588,19 +469,14 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
         on_parallel,
         ..
     } = f;
-    let active = L::Mask::first(s.len());
+    let active = L::Mask::first(s.len);
     let apart = near.lo.gt(far.hi);
     let miss = outside | (!defer & apart);
     if (!miss & !defer & active).bits() == 0 {
         // Every lane a certain miss or left to the exact stage (the
         // common case of a ray passing a node's children by): nothing
         // else to decide.
-        let mut out = Hits {
-            hit: [false; N],
-            t: [P::ZERO; N],
-            t_exit: [P::ZERO; N],
-            location: [None; N],
-        };
+        let mut out = Hits::misses();
         settle(&mut out, s, (active & !miss).bits());
         return out;
     }
@@ -618,8 +494,8 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     let one = L::splat(1.0);
     let near_param = tmin.ge(near.lo);
     let far_param = tmax.le(far.hi);
-    let (tn, tn_ok) = certain_round_lanes::<P, L, N>(near.t, filter_err_lanes::<L, N>(near.t));
-    let (tf, tf_ok) = certain_round_lanes::<P, L, N>(far.t, filter_err_lanes::<L, N>(far.t));
+    let (tn, tn_ok) = certain_round::<P, L, N>(near.t, filter_err_lanes::<L, N>(near.t));
+    let (tf, tf_ok) = certain_round::<P, L, N>(far.t, filter_err_lanes::<L, N>(far.t));
     let certain = !defer
         & !apart
         & !near.hi.ge(far.lo)
@@ -632,23 +508,19 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
         (c(!near_param) + c(on_parallel[0]) + c(on_parallel[1]) + c(on_parallel[2])).to_array();
     let (near_t, far_t) = (near.t.to_array(), far.t.to_array());
     let (near_param, far_param) = (near_param.to_array(), far_param.to_array());
-    let mut out = Hits {
-        hit: (hit & active).to_array(),
-        t: [P::ZERO; N],
-        t_exit: [P::ZERO; N],
-        location: [None; N],
-    };
+    let mut out = Hits::misses();
+    out.hit = (hit & active).to_array();
     for k in 0..N {
         out.t[k] = if near_param[k] {
             P::from_f64(near_t[k])
         } else {
             tn[k]
         };
-        out.t_exit[k] = if far_param[k] {
+        out.t_exit[k] = Some(if far_param[k] {
             P::from_f64(far_t[k])
         } else {
             tf[k]
-        };
+        });
         if out.hit[k] {
             out.location[k] = Some(location_of(planes[k] as usize));
         }
@@ -660,30 +532,14 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
 /// The lanes of `rest` (bit `k` lane `k`) decided by the scalar exact
 /// stage.
 #[inline(always)]
-fn settle<P: Real, S: Source<N>, const N: usize>(out: &mut Hits<P, N>, s: &S, mut rest: u32) {
-    while rest != 0 {
-        let k = rest.trailing_zeros() as usize;
-        rest &= rest - 1;
+fn settle<P: Real, R: Spread<N>, B: Spread<N>, const N: usize>(
+    out: &mut Hits<P, N>,
+    s: &Batch<'_, P, R, B, N>,
+    rest: u32,
+) {
+    for k in set_lanes(rest) {
         out.set(k, &undecided::<P>(&s.coords(k)));
     }
-}
-
-/// [`kernel`] at the best instruction set this process has: AVX
-/// registers for 4 or 8 lanes where AVX2 is detected, else the portable
-/// lanes.
-#[inline(always)]
-fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
-    #[cfg(target_arch = "x86_64")]
-    if (N == 4 || N == 8) && avx2() {
-        #[target_feature(enable = "avx2")]
-        fn with_avx2<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
-            kernel::<P, S, Avx<N>, N>(s)
-        }
-        // SAFETY: `avx2()` has just detected AVX2 on this processor, the
-        // one feature `with_avx2` (and the `Avx` lanes in it) needs.
-        return unsafe { with_avx2(s) };
-    }
-    kernel::<P, S, F64s<N>, N>(s)
 }
 
 /// One ray against up to `N` boxes: lane `k` is
@@ -701,12 +557,12 @@ fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
 /// ]);
 /// let hits = batch::boxes::<f32, 4>(&ray, &boxes);
 /// assert_eq!(hits.hit, [true, false, true, false]);
-/// assert_eq!((hits.t[0], hits.t_exit[0]), (1.0, 2.0));
+/// assert_eq!((hits.t[0], hits.t_exit[0]), (1.0, Some(2.0)));
 /// assert_eq!(hits.location[2], Some(Location::Edge));
 /// ```
 #[inline]
 pub fn boxes<P: Real, const N: usize>(ray: &BoxRay, boxes: &Boxes<N>) -> Hits<P, N> {
-    dispatch(&OneRay(ray, boxes))
+    dispatch(&ray.against(&boxes.min, &boxes.max, boxes.len))
 }
 
 /// Up to `N` rays against one box `(min, max)`: lane `k` is
@@ -714,7 +570,7 @@ pub fn boxes<P: Real, const N: usize>(ray: &BoxRay, boxes: &Boxes<N>) -> Hits<P,
 /// bit (lanes from `rays.len()` on are misses).
 #[inline]
 pub fn packet<P: Real, const N: usize>(rays: &Rays<N>, min: [f64; 3], max: [f64; 3]) -> Hits<P, N> {
-    dispatch(&OneBox(rays, min, max))
+    dispatch(&rays.against(&min, &max, N))
 }
 
 /// `N` independent queries, ray `k` against box `k`: lane `k` is
@@ -722,7 +578,7 @@ pub fn packet<P: Real, const N: usize>(rays: &Rays<N>, min: [f64; 3], max: [f64;
 /// (lanes from the shorter's `len()` on are misses).
 #[inline]
 pub fn each<P: Real, const N: usize>(rays: &Rays<N>, boxes: &Boxes<N>) -> Hits<P, N> {
-    dispatch(&Each(rays, boxes))
+    dispatch(&rays.against(&boxes.min, &boxes.max, boxes.len))
 }
 
 #[cfg(test)]

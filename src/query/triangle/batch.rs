@@ -33,12 +33,12 @@
 use super::{Coords, E_BOUND, V_BOUND, edge_functions, exact_stage};
 use crate::arith::Real;
 use crate::arith::filter::{PLAIN_HI, PLAIN_LO, SLACK, TINY, U64, gamma64};
-#[cfg(target_arch = "x86_64")]
-use crate::arith::lanes::{Avx, avx2};
-use crate::arith::lanes::{F64s, LaneMask, Lanes};
+use crate::arith::lanes::{
+    Kernel, LaneMask, Lanes, Spread, at3, certain_round, dispatch, set_lanes,
+};
 use crate::arith::vec::dot;
-use crate::query::slab::batch::certain_round_lanes;
 use crate::query::{Cull, Location, RobustOf};
+use std::marker::PhantomData;
 
 /// A ray for batches of triangles: `R`, `D`, the interval and the face
 /// rule.
@@ -65,17 +65,6 @@ impl TriangleRay {
             tmin: q.tmin,
             tmax: q.tmax,
             cull: q.cull,
-        }
-    }
-
-    fn coords(&self, vertices: [[f64; 3]; 3]) -> Coords {
-        Coords {
-            origin: self.origin,
-            dir: self.dir,
-            vertices,
-            tmin: self.tmin,
-            tmax: self.tmax,
-            cull: self.cull,
         }
     }
 }
@@ -136,11 +125,6 @@ impl<const N: usize> Triangles<N> {
     #[inline]
     pub fn is_empty(&self) -> bool {
         self.len == 0
-    }
-
-    fn get(&self, k: usize) -> [[f64; 3]; 3] {
-        let v = &self.vertices;
-        std::array::from_fn(|j| [v[j][0][k], v[j][1][k], v[j][2][k]])
     }
 }
 
@@ -210,175 +194,86 @@ impl<const N: usize> Rays<N> {
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
+}
 
-    fn ray(&self, k: usize) -> TriangleRay {
-        TriangleRay {
-            origin: [self.origin[0][k], self.origin[1][k], self.origin[2][k]],
-            dir: [self.dir[0][k], self.dir[1][k], self.dir[2][k]],
-            tmin: self.tmin[k],
-            tmax: self.tmax[k],
+pub use crate::query::batch::Hits;
+
+/// What a kernel reads: `R`, `D` and the interval (`R = f64`: one ray
+/// for every lane; `[f64; N]`: one per lane), the vertices (`V` alike),
+/// the face rule, and how many lanes hold queries; `P` the precision the
+/// verdicts round to.
+struct Batch<'a, P, R, V, const N: usize> {
+    origin: &'a [R; 3],
+    dir: &'a [R; 3],
+    tmin: R,
+    tmax: R,
+    cull: Cull,
+    vertices: &'a [[V; 3]; 3],
+    len: usize,
+    precision: PhantomData<P>,
+}
+
+impl<P, R: Spread<N>, V: Spread<N>, const N: usize> Batch<'_, P, R, V, N> {
+    /// Lane `k` as a scalar query, for the exact stage.
+    fn coords(&self, k: usize) -> Coords {
+        Coords {
+            origin: at3(self.origin, k),
+            dir: at3(self.dir, k),
+            vertices: self.vertices.each_ref().map(|v| at3(v, k)),
+            tmin: self.tmin.at(k),
+            tmax: self.tmax.at(k),
             cull: self.cull,
         }
     }
 }
 
-/// `N` triangle verdicts, by lane: what [`robust`](super::robust)
-/// answers for each, in structure-of-arrays layout ([`Hits::get`] gives
-/// one lane's [`RobustOf`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Hits<P, const N: usize> {
-    /// Whether the lane's ray hits its closed triangle.
-    pub hit: [bool; N],
-    /// `t`, correctly rounded (meaningful where `hit`).
-    pub t: [P; N],
-    /// Where the hit lies, or why a miss is one (`parallel`,
-    /// `degenerate`), as the scalar form says.
-    pub location: [Option<Location>; N],
-    /// Whether the ray meets the front face (`None` where it does not
-    /// meet the plane), as the scalar form says.
-    pub front_face: [Option<bool>; N],
+impl<P: Real, R: Spread<N>, V: Spread<N>, const N: usize> Kernel<N> for Batch<'_, P, R, V, N> {
+    type Out = Hits<P, N>;
+    #[inline(always)]
+    fn run<L: Lanes<N>>(&self) -> Hits<P, N> {
+        kernel::<P, R, V, L, N>(self)
+    }
 }
 
-impl<P: Real, const N: usize> Hits<P, N> {
-    /// Lane `k`'s verdict, as the scalar robust form states it.
-    #[inline]
-    pub fn get(&self, k: usize) -> RobustOf<P> {
-        let hit = self.hit[k];
-        RobustOf {
-            hit,
-            t: hit.then_some(self.t[k]),
-            location: self.location[k],
-            front_face: self.front_face[k],
-            ..RobustOf::default()
+impl TriangleRay {
+    /// This ray against some triangles.
+    #[inline(always)]
+    fn against<'a, P, V, const N: usize>(
+        &'a self,
+        vertices: &'a [[V; 3]; 3],
+        len: usize,
+    ) -> Batch<'a, P, f64, V, N> {
+        Batch {
+            origin: &self.origin,
+            dir: &self.dir,
+            tmin: self.tmin,
+            tmax: self.tmax,
+            cull: self.cull,
+            vertices,
+            len,
+            precision: PhantomData,
         }
     }
-
-    #[inline]
-    fn set(&mut self, k: usize, r: &RobustOf<P>) {
-        self.hit[k] = r.hit;
-        self.t[k] = r.t.unwrap_or(P::ZERO);
-        self.location[k] = r.location;
-        self.front_face[k] = r.front_face;
-    }
 }
 
-/// Where a kernel reads its lanes, and one lane as a scalar query.
-trait Source<const N: usize> {
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L;
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L;
-    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L;
-    fn tmin<L: Lanes<N>>(&self) -> L;
-    fn tmax<L: Lanes<N>>(&self) -> L;
-    fn cull(&self) -> Cull;
-    fn len(&self) -> usize;
-    fn coords(&self, k: usize) -> Coords;
-}
-
-struct OneRay<'a, const N: usize>(&'a TriangleRay, &'a Triangles<N>);
-
-impl<const N: usize> Source<N> for OneRay<'_, N> {
+impl<const N: usize> Rays<N> {
+    /// These rays against some triangles (at most `len` lanes).
     #[inline(always)]
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
-        L::splat(self.0.origin[i])
-    }
-    #[inline(always)]
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
-        L::splat(self.0.dir[i])
-    }
-    #[inline(always)]
-    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L {
-        L::from_array(self.1.vertices[j][i])
-    }
-    #[inline(always)]
-    fn tmin<L: Lanes<N>>(&self) -> L {
-        L::splat(self.0.tmin)
-    }
-    #[inline(always)]
-    fn tmax<L: Lanes<N>>(&self) -> L {
-        L::splat(self.0.tmax)
-    }
-    #[inline(always)]
-    fn cull(&self) -> Cull {
-        self.0.cull
-    }
-    #[inline(always)]
-    fn len(&self) -> usize {
-        self.1.len
-    }
-    fn coords(&self, k: usize) -> Coords {
-        self.0.coords(self.1.get(k))
-    }
-}
-
-struct OneTriangle<'a, const N: usize>(&'a Rays<N>, [[f64; 3]; 3]);
-
-impl<const N: usize> Source<N> for OneTriangle<'_, N> {
-    #[inline(always)]
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.origin[i])
-    }
-    #[inline(always)]
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.dir[i])
-    }
-    #[inline(always)]
-    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L {
-        L::splat(self.1[j][i])
-    }
-    #[inline(always)]
-    fn tmin<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmin)
-    }
-    #[inline(always)]
-    fn tmax<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmax)
-    }
-    #[inline(always)]
-    fn cull(&self) -> Cull {
-        self.0.cull
-    }
-    #[inline(always)]
-    fn len(&self) -> usize {
-        self.0.len
-    }
-    fn coords(&self, k: usize) -> Coords {
-        self.0.ray(k).coords(self.1)
-    }
-}
-
-struct Each<'a, const N: usize>(&'a Rays<N>, &'a Triangles<N>);
-
-impl<const N: usize> Source<N> for Each<'_, N> {
-    #[inline(always)]
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.origin[i])
-    }
-    #[inline(always)]
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
-        L::from_array(self.0.dir[i])
-    }
-    #[inline(always)]
-    fn vertex<L: Lanes<N>>(&self, j: usize, i: usize) -> L {
-        L::from_array(self.1.vertices[j][i])
-    }
-    #[inline(always)]
-    fn tmin<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmin)
-    }
-    #[inline(always)]
-    fn tmax<L: Lanes<N>>(&self) -> L {
-        L::from_array(self.0.tmax)
-    }
-    #[inline(always)]
-    fn cull(&self) -> Cull {
-        self.0.cull
-    }
-    #[inline(always)]
-    fn len(&self) -> usize {
-        self.0.len.min(self.1.len)
-    }
-    fn coords(&self, k: usize) -> Coords {
-        self.0.ray(k).coords(self.1.get(k))
+    fn against<'a, P, V>(
+        &'a self,
+        vertices: &'a [[V; 3]; 3],
+        len: usize,
+    ) -> Batch<'a, P, [f64; N], V, N> {
+        Batch {
+            origin: &self.origin,
+            dir: &self.dir,
+            tmin: self.tmin,
+            tmax: self.tmax,
+            cull: self.cull,
+            vertices,
+            len: len.min(self.len),
+            precision: PhantomData,
+        }
     }
 }
 
@@ -410,13 +305,14 @@ fn undecided<P: Real>(q: &Coords, known_t: Option<P>) -> RobustOf<P> {
 
 /// The batch filter and, for its undecided lanes, the scalar exact stage.
 #[inline(always)]
-fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, N> {
+fn kernel<P: Real, R: Spread<N>, V: Spread<N>, L: Lanes<N>, const N: usize>(
+    s: &Batch<'_, P, R, V, N>,
+) -> Hits<P, N> {
     const { assert!(N >= 1 && N <= 32, "1 to 32 lanes") };
     let splat = L::splat;
-    let o: [L; 3] = [s.origin(0), s.origin(1), s.origin(2)];
-    let d: [L; 3] = [s.dir(0), s.dir(1), s.dir(2)];
-    let vertex = |j: usize| -> [L; 3] { [s.vertex(j, 0), s.vertex(j, 1), s.vertex(j, 2)] };
-    let v = [vertex(0), vertex(1), vertex(2)];
+    let o: [L; 3] = s.origin.map(|x| x.lanes());
+    let d: [L; 3] = s.dir.map(|x| x.lanes());
+    let v: [[L; 3]; 3] = s.vertices.map(|vj| vj.map(|x| x.lanes()));
     let ([a, b, c], [bc, _, _], e) = edge_functions(o, d, v);
     let mut m = splat(0.0);
     for x in [a, b, c] {
@@ -432,9 +328,9 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     let signed = positive | sum.lt(-sb);
     let sg = L::select(positive, splat(1.0), splat(-1.0));
     let (e0, e1, e2) = (e[0] * sg, e[1] * sg, e[2] * sg);
-    let culled = L::Mask::splat(s.cull() == Cull::Back) & positive;
+    let culled = L::Mask::splat(s.cull == Cull::Back) & positive;
     let opposite = culled | e0.lt(-eb) | e1.lt(-eb) | e2.lt(-eb);
-    let active = L::Mask::first(s.len());
+    let active = L::Mask::first(s.len);
     // The scalar filter's answers, in its order: each step only for the
     // lanes no earlier step answered.
     let step1 = eb_plain & signed;
@@ -443,7 +339,7 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
     if (step1 & !opposite & active).bits() == 0 {
         // Every lane a certain miss or left to the exact stage (the
         // common case of a ray beside a leaf): nothing else to decide.
-        return finish::<P, S, L, N>(s, miss1, none, positive, [P::ZERO; N], none, active);
+        return finish::<P, R, V, L, N>(s, miss1, none, positive, [P::ZERO; N], none, active);
     }
     let r = splat(1.0) / sum;
     let ra = r.abs();
@@ -456,16 +352,16 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
         + splat(3.0 * U64) * t.abs())
         * splat(SLACK)
         + splat(TINY);
-    let (tmin, tmax): (L, L) = (s.tmin(), s.tmax());
+    let (tmin, tmax): (L, L) = (s.tmin.lanes(), s.tmax.lanes());
     let outside = (t + err).lt(tmin) | (t - err).gt(tmax);
-    let (known, known_ok) = certain_round_lanes::<P, L, N>(t, err);
+    let (known, known_ok) = certain_round::<P, L, N>(t, err);
     let all_certain = e0.gt(eb) & e1.gt(eb) & e2.gt(eb);
     let on_edge = !all_certain | (t - err).lt(tmin) | (t + err).gt(tmax);
     let step2 = step1 & !opposite & !unusable & vb_plain;
     let miss2 = step2 & outside;
     let step3 = step2 & !outside;
     let hit = step3 & !on_edge & known_ok;
-    finish::<P, S, L, N>(
+    finish::<P, R, V, L, N>(
         s,
         miss1 | miss2,
         hit,
@@ -480,8 +376,8 @@ fn kernel<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(s: &S) -> Hits<P, 
 /// filter, facing `!positive`; every other active lane by the exact
 /// stage, with `known` where `with_t`.
 #[inline(always)]
-fn finish<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(
-    s: &S,
+fn finish<P: Real, R: Spread<N>, V: Spread<N>, L: Lanes<N>, const N: usize>(
+    s: &Batch<'_, P, R, V, N>,
     miss: L::Mask,
     hit: L::Mask,
     positive: L::Mask,
@@ -490,12 +386,9 @@ fn finish<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(
     active: L::Mask,
 ) -> Hits<P, N> {
     let (decided, front) = (((miss | hit) & active).to_array(), (!positive).to_array());
-    let mut out = Hits {
-        hit: (hit & active).to_array(),
-        t: known,
-        location: [None; N],
-        front_face: [None; N],
-    };
+    let mut out = Hits::misses();
+    out.hit = (hit & active).to_array();
+    out.t = known;
     for k in 0..N {
         if out.hit[k] {
             out.location[k] = Some(Location::Interior);
@@ -504,35 +397,15 @@ fn finish<P: Real, S: Source<N>, L: Lanes<N>, const N: usize>(
             out.front_face[k] = Some(front[k]);
         }
     }
-    let mut rest = (active & !miss & !hit).bits();
+    let rest = (active & !miss & !hit).bits();
     if rest != 0 {
         let with_t = with_t.to_array();
-        while rest != 0 {
-            let k = rest.trailing_zeros() as usize;
-            rest &= rest - 1;
+        for k in set_lanes(rest) {
             let known_t = with_t[k].then_some(known[k]);
             out.set(k, &undecided::<P>(&s.coords(k), known_t));
         }
     }
     out
-}
-
-/// [`kernel`] at the best instruction set this process has: AVX
-/// registers for 4 or 8 lanes where AVX2 is detected, else the portable
-/// lanes.
-#[inline(always)]
-fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
-    #[cfg(target_arch = "x86_64")]
-    if (N == 4 || N == 8) && avx2() {
-        #[target_feature(enable = "avx2")]
-        fn with_avx2<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
-            kernel::<P, S, Avx<N>, N>(s)
-        }
-        // SAFETY: `avx2()` has just detected AVX2 on this processor, the
-        // one feature `with_avx2` (and the `Avx` lanes in it) needs.
-        return unsafe { with_avx2(s) };
-    }
-    kernel::<P, S, F64s<N>, N>(s)
 }
 
 /// One ray against up to `N` triangles: lane `k` is
@@ -561,7 +434,7 @@ fn dispatch<P: Real, S: Source<N>, const N: usize>(s: &S) -> Hits<P, N> {
 /// ```
 #[inline]
 pub fn one_ray<P: Real, const N: usize>(ray: &TriangleRay, tris: &Triangles<N>) -> Hits<P, N> {
-    dispatch(&OneRay(ray, tris))
+    dispatch(&ray.against(&tris.vertices, tris.len))
 }
 
 /// Up to `N` rays against one triangle: lane `k` is
@@ -569,7 +442,7 @@ pub fn one_ray<P: Real, const N: usize>(ray: &TriangleRay, tris: &Triangles<N>) 
 /// (lanes from `rays.len()` on are misses).
 #[inline]
 pub fn packet<P: Real, const N: usize>(rays: &Rays<N>, vertices: [[f64; 3]; 3]) -> Hits<P, N> {
-    dispatch(&OneTriangle(rays, vertices))
+    dispatch(&rays.against(&vertices, N))
 }
 
 /// `N` independent queries, ray `k` against triangle `k`: lane `k` is
@@ -577,7 +450,7 @@ pub fn packet<P: Real, const N: usize>(rays: &Rays<N>, vertices: [[f64; 3]; 3]) 
 /// shorter's `len()` on are misses).
 #[inline]
 pub fn each<P: Real, const N: usize>(rays: &Rays<N>, tris: &Triangles<N>) -> Hits<P, N> {
-    dispatch(&Each(rays, tris))
+    dispatch(&rays.against(&tris.vertices, tris.len))
 }
 
 #[cfg(test)]

@@ -7,103 +7,73 @@
 //! across the f64 binades, and hand-made lanes.
 
 use super::*;
+use crate::arith::lanes::F64s;
 use crate::harness::generate;
 use crate::harness::generate64::generate64;
+use crate::query::batch::testing::{
+    Batched, Form, any_f32, any_f64, assert_mixed, check_rotations, config, grid, interval,
+    near_grid, v3,
+};
 use crate::query::triangle::{query_of, robust};
 use crate::{Query, Query64};
 use proptest::prelude::*;
 
 type Q = Coords;
 
-fn scalar<P: Real>(q: &Q) -> String {
-    format!("{:?}", robust::<P>(q).expect("always decided"))
-}
+/// The triangle's batch forms on queries of one face rule: `each` as
+/// they are, `one_ray` with the first query's ray, `packet` with the
+/// first query's triangle.
+struct Triangle;
 
-fn check_lane<P: Real, const N: usize>(hits: &Hits<P, N>, k: usize, q: &Q, form: &str) {
-    assert_eq!(
-        format!("{:?}", hits.get(k)),
-        scalar::<P>(q),
-        "{form} lane {k} of {N} ({}): {q:?}",
-        P::NAME
-    );
-}
-
-/// The three forms on `qs` (1 to `N`, one face rule): `each` as they
-/// are, `one_ray` with the first query's ray, `packet` with the first
-/// query's triangle. Returns the lanes compared and the hits.
-/// A form's name, its lanes, and the scalar query of each lane.
-type Form<'a, P, const N: usize> = (&'static str, Hits<P, N>, Box<dyn Fn(usize) -> Q + 'a>);
-
-fn check_forms_in<P: Real, const N: usize>(qs: &[Q]) -> (usize, usize) {
-    let rays = Rays::<N>::of(qs);
-    let tris = Triangles::<N>::from_fn(qs.len(), |k| qs[k].vertices);
-    let first = qs[0];
-    let ray = TriangleRay::of(&first);
-    let forms: [Form<'_, P, N>; 3] = [
-        ("each", each::<P, N>(&rays, &tris), Box::new(|k| qs[k])),
-        (
-            "one_ray",
-            one_ray::<P, N>(&ray, &tris),
-            Box::new(|k| Q {
-                vertices: qs[k].vertices,
-                ..first
-            }),
-        ),
-        (
-            "packet",
-            packet::<P, N>(&rays, first.vertices),
-            Box::new(|k| Q {
-                vertices: first.vertices,
-                cull: first.cull,
-                ..qs[k]
-            }),
-        ),
-    ];
-    let portable: [Hits<P, N>; 3] = [
-        kernel::<P, _, F64s<N>, N>(&Each(&rays, &tris)),
-        kernel::<P, _, F64s<N>, N>(&OneRay(&ray, &tris)),
-        kernel::<P, _, F64s<N>, N>(&OneTriangle(&rays, first.vertices)),
-    ];
-    for ((form, got, _), p) in forms.iter().zip(&portable) {
-        assert_eq!(
-            format!("{got:?}"),
-            format!("{p:?}"),
-            "{form}: portable lanes"
-        );
+impl Batched for Triangle {
+    type Q = Q;
+    fn scalar<P: Real>(q: &Q) -> RobustOf<P> {
+        robust::<P>(q).expect("always decided")
     }
-    let (mut lanes, mut hits) = (0, 0);
-    for (form, got, query) in &forms {
-        for k in 0..qs.len() {
-            check_lane(got, k, &query(k), form);
-            lanes += 1;
-            hits += usize::from(got.hit[k]);
-        }
-        for k in qs.len()..N {
-            assert!(!got.hit[k], "{form}: padding lane {k} of {N} hit");
-            assert_eq!(got.get(k), RobustOf::default());
-        }
+    fn forms<P: Real, const N: usize>(qs: &[Q]) -> Vec<Form<'_, P, Q, N>> {
+        let rays = Rays::<N>::of(qs);
+        let tris = Triangles::<N>::from_fn(qs.len(), |k| qs[k].vertices);
+        let first = qs[0];
+        let ray = TriangleRay::of(&first);
+        vec![
+            Form {
+                name: "each",
+                hits: each::<P, N>(&rays, &tris),
+                portable: kernel::<P, _, _, F64s<N>, N>(&rays.against(&tris.vertices, tris.len)),
+                query: Box::new(move |k| qs[k]),
+            },
+            Form {
+                name: "one_ray",
+                hits: one_ray::<P, N>(&ray, &tris),
+                portable: kernel::<P, _, _, F64s<N>, N>(&ray.against(&tris.vertices, tris.len)),
+                query: Box::new(move |k| Q {
+                    vertices: qs[k].vertices,
+                    ..first
+                }),
+            },
+            Form {
+                name: "packet",
+                hits: packet::<P, N>(&rays, first.vertices),
+                portable: kernel::<P, _, _, F64s<N>, N>(&rays.against(&first.vertices, N)),
+                query: Box::new(move |k| Q {
+                    vertices: first.vertices,
+                    cull: first.cull,
+                    ..qs[k]
+                }),
+            },
+        ]
     }
-    (lanes, hits)
 }
 
-/// [`check_forms_in`] in both precisions, both face rules, at 4 and 8
-/// lanes.
+/// [`check_forms`](crate::query::batch::testing::check_forms) under both
+/// face rules.
 fn check_forms(qs: &[Q]) -> (usize, usize) {
     let mut totals = (0, 0);
     for cull in [Cull::None, Cull::Back] {
         let qs: Vec<Q> = qs.iter().map(|q| Q { cull, ..*q }).collect();
-        let mut add = |(l, h): (usize, usize)| {
-            totals.0 += l;
-            totals.1 += h;
-        };
-        for chunk in qs.chunks(4) {
-            add(check_forms_in::<f32, 4>(chunk));
-            add(check_forms_in::<f64, 4>(chunk));
-        }
-        for chunk in qs.chunks(8) {
-            add(check_forms_in::<f32, 8>(chunk));
-            add(check_forms_in::<f64, 8>(chunk));
-        }
+        let (l, h) = crate::query::batch::testing::check_forms::<Triangle>(&qs);
+        totals.0 += l;
+        totals.1 += h;
     }
     totals
 }
@@ -137,16 +107,11 @@ fn every_lane_equals_the_scalar_form_on_every_generator_class() {
         }
     }
     let (lanes64, hits64) = check_forms(&f64s);
-    eprintln!(
-        "triangle batch = scalar: {} f32 queries, {lanes} lanes ({hits} hits); {} f64 queries, {lanes64} lanes ({hits64} hits)",
-        f32s.len(),
-        f64s.len()
+    assert_mixed(
+        "triangle",
+        (f32s.len(), lanes, hits),
+        (f64s.len(), lanes64, hits64),
     );
-    assert!(
-        hits > lanes / 10 && hits < lanes - lanes / 10,
-        "{hits} of {lanes}"
-    );
-    assert!(hits64 > lanes64 / 10, "{hits64} of {lanes64}");
 }
 
 #[test]
@@ -194,78 +159,18 @@ fn hard_lanes_equal_the_scalar_form() {
             ],
         ),
     ];
-    for r in 0..qs.len() {
-        let mut v = qs.to_vec();
-        v.rotate_left(r);
-        check_forms(&v);
+    for cull in [Cull::None, Cull::Back] {
+        let qs: Vec<Q> = qs.iter().map(|q| Q { cull, ..*q }).collect();
+        check_rotations::<Triangle>(&qs);
     }
 }
 
-fn grid() -> BoxedStrategy<f64> {
-    prop_oneof![
-        4 => (-3i32..=3).prop_map(f64::from),
-        2 => (-6i32..=6).prop_map(|i| f64::from(i) / 2.0),
-        1 => Just(-0.0),
-    ]
-    .boxed()
-}
-
-fn near_grid() -> BoxedStrategy<f64> {
-    prop_oneof![
-        2 => grid(),
-        1 => (grid(), -3i32..=3).prop_map(|(x, k)| {
-            let x = x as f32;
-            let y = (0..k.unsigned_abs()).fold(x, |y, _| if k > 0 { y.next_up() } else { y.next_down() });
-            f64::from(y)
-        }),
-        1 => (grid(), -3i32..=3).prop_map(|(x, k)| {
-            (0..k.unsigned_abs()).fold(x, |y, _| if k > 0 { y.next_up() } else { y.next_down() })
-        }),
-    ]
-    .boxed()
-}
-
-fn any_f32() -> BoxedStrategy<f64> {
-    prop_oneof![
-        3 => any::<u32>().prop_filter_map("finite", |b| {
-            let x = f32::from_bits(b);
-            x.is_finite().then_some(f64::from(x))
-        }),
-        1 => grid(),
-    ]
-    .boxed()
-}
-
-fn any_f64() -> BoxedStrategy<f64> {
-    prop_oneof![
-        2 => any::<u64>().prop_filter_map("finite", |b| {
-            let x = f64::from_bits(b);
-            x.is_finite().then_some(x)
-        }),
-        2 => (any::<u32>(), -1074i32..=1023, any::<bool>()).prop_map(|(m, e, neg)| {
-            let x = (1.0 + f64::from(m) / 2f64.powi(32)) * 2f64.powi(e);
-            let x = if x.is_finite() { x } else { f64::MAX };
-            if neg { -x } else { x }
-        }),
-        1 => grid(),
-    ]
-    .boxed()
-}
-
-fn v3(c: BoxedStrategy<f64>) -> BoxedStrategy<[f64; 3]> {
-    [c.clone(), c.clone(), c].boxed()
-}
-
 fn query(c: BoxedStrategy<f64>) -> BoxedStrategy<Q> {
-    let interval = prop_oneof![
-        3 => Just((0.0, f64::INFINITY)),
-        1 => (c.clone(), c.clone()).prop_map(|(a, b)| (a.min(b), a.max(b))),
-    ];
     (
         v3(c.clone()),
         v3(c.clone()),
-        [v3(c.clone()), v3(c.clone()), v3(c)],
-        interval,
+        [v3(c.clone()), v3(c.clone()), v3(c.clone())],
+        interval(c),
     )
         .prop_map(|(o, d, vertices, (tmin, tmax))| Q {
             origin: o,
@@ -306,33 +211,26 @@ fn aimed(c: BoxedStrategy<f64>) -> BoxedStrategy<Vec<Q>> {
         .boxed()
 }
 
-fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 1000,
-        ..ProptestConfig::default()
-    }
-}
-
 proptest! {
-    #![proptest_config(config())]
+    #![proptest_config(config(1000))]
 
     #[test]
-    fn grid_lanes_equal_the_scalar_form(qs in batch(grid())) {
+    fn grid_lanes_equal_the_scalar_form(qs in batch(grid(3))) {
         check_forms(&qs);
     }
 
     #[test]
-    fn aimed_grid_lanes_equal_the_scalar_form(qs in aimed(grid())) {
+    fn aimed_grid_lanes_equal_the_scalar_form(qs in aimed(grid(3))) {
         check_forms(&qs);
     }
 
     #[test]
-    fn aimed_near_grid_lanes_equal_the_scalar_form(qs in aimed(near_grid())) {
+    fn aimed_near_grid_lanes_equal_the_scalar_form(qs in aimed(near_grid(3))) {
         check_forms(&qs);
     }
 
     #[test]
-    fn f32_lanes_equal_the_scalar_form(qs in batch(any_f32())) {
+    fn f32_lanes_equal_the_scalar_form(qs in batch(any_f32(3))) {
         check_forms(&qs);
     }
 
@@ -340,10 +238,10 @@ proptest! {
 
 proptest! {
     // Wide exact stages on both sides of every lane: fewer cases.
-    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+    #![proptest_config(config(200))]
 
     #[test]
-    fn f64_lanes_equal_the_scalar_form(qs in batch(any_f64())) {
+    fn f64_lanes_equal_the_scalar_form(qs in batch(any_f64(3))) {
         check_forms(&qs);
     }
 }
