@@ -240,44 +240,52 @@ fn hard(test: &str) -> Vec<Query> {
     out
 }
 
-fn slab_hard() -> Vec<slab::Input> {
-    hard("slab")
+/// [`hard`] as the inputs of one test (`pick` takes its variant).
+fn hard_inputs<T>(test: &str, pick: fn(Query) -> Option<T>) -> Vec<T> {
+    hard(test)
         .into_iter()
-        .map(|q| match q {
-            Query::Slab(i) => i,
-            _ => unreachable!(),
-        })
+        .map(|q| pick(q).expect("a query of the test it was generated for"))
         .collect()
+}
+
+fn slab_hard() -> Vec<slab::Input> {
+    hard_inputs("slab", |q| {
+        if let Query::Slab(i) = q {
+            Some(i)
+        } else {
+            None
+        }
+    })
 }
 
 fn triangle_hard() -> Vec<TriangleInput> {
-    hard("barycentric")
-        .into_iter()
-        .map(|q| match q {
-            Query::Barycentric(i) => i,
-            _ => unreachable!(),
-        })
-        .collect()
+    hard_inputs("barycentric", |q| {
+        if let Query::Barycentric(i) = q {
+            Some(i)
+        } else {
+            None
+        }
+    })
 }
 
 fn point_hard() -> Vec<PointInput> {
-    hard("crossing")
-        .into_iter()
-        .map(|q| match q {
-            Query::Crossing(i) => i,
-            _ => unreachable!(),
-        })
-        .collect()
+    hard_inputs("crossing", |q| {
+        if let Query::Crossing(i) = q {
+            Some(i)
+        } else {
+            None
+        }
+    })
 }
 
 fn ray_polygon_hard() -> Vec<ray_polygon::Input> {
-    hard("ray_polygon")
-        .into_iter()
-        .map(|q| match q {
-            Query::RayPolygon(i) => i,
-            _ => unreachable!(),
-        })
-        .collect()
+    hard_inputs("ray_polygon", |q| {
+        if let Query::RayPolygon(i) = q {
+            Some(i)
+        } else {
+            None
+        }
+    })
 }
 
 /// Times `f` over the whole batch `inputs` as benchmark `name` of `group`.
