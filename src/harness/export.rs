@@ -242,42 +242,34 @@ fn conventions_of<F: crate::arith::Real>(
     defaults.applied_to(q.conventions())
 }
 
+/// The indices of a class this plan's shard writes: `k, k + n, …` below
+/// the count.
+fn shard_indices(plan: &Plan) -> impl Iterator<Item = u64> {
+    let ((k, n), count) = (plan.shard, plan.count);
+    std::iter::successors(Some(k), move |&i| i.checked_add(n)).take_while(move |&i| i < count)
+}
+
 /// The closest-hit cases of a mesh plan, written one by one.
 fn mesh_lines<E: From<PlanError>>(
     plan: &Plan,
     path: &str,
     sink: &mut impl FnMut(String) -> Result<(), E>,
 ) -> Result<Written, E> {
-    use crate::query::closest_hit::{MeshSource, classes};
-    let loaded = crate::scene::load::<f32>(std::path::Path::new(path), plan.max_mesh_bytes)
-        .map_err(|e| PlanError::Mesh(e.to_string()))?;
-    let info = classes::MeshInfo::of(loaded.scene.mesh());
-    let source = MeshSource::Path {
-        path: plan.mesh_name.clone().unwrap_or_else(|| path.to_string()),
-        sha256: Some(loaded.sha256.to_string()),
-    };
-    let stem = std::path::Path::new(path)
-        .file_stem()
-        .map_or("mesh".to_string(), |s| s.to_string_lossy().into_owned());
-    let names: Vec<&str> = classes::NAMES
-        .iter()
-        .copied()
-        .filter(|c| plan.classes.is_empty() || plan.classes.iter().any(|p| p == c))
-        .collect();
-    let (k, n) = plan.shard;
+    use crate::query::closest_hit::classes::{NAMES, OwnMesh};
+    let mesh = OwnMesh::load(path, plan.mesh_name.as_deref(), plan.max_mesh_bytes)
+        .map_err(PlanError::Mesh)?;
     let mut written = Written::default();
-    for class in names {
-        let mut index = k;
-        while index < plan.count {
-            let mut rng = super::generate::Rng::for_case(plan.seed, "closest_hit", class, index);
-            let input = (0..64)
-                .find_map(|_| classes::mesh_case(&loaded.scene, &info, &source, class, &mut rng));
-            match input {
-                Some(i) => {
+    for class in NAMES
+        .iter()
+        .filter(|c| plan.classes.is_empty() || plan.classes.iter().any(|p| p == *c))
+    {
+        for index in shard_indices(plan) {
+            match mesh.case(plan.seed, class, index) {
+                Some((i, name)) => {
                     let q = crate::Query::ClosestHit(i);
                     let mut extra = Map::new();
                     extra.insert("class".into(), json!(class));
-                    extra.insert("name".into(), json!(format!("{stem}/{class}/{index}")));
+                    extra.insert("name".into(), json!(name));
                     sink(write_case(&CaseOf {
                         conventions: conventions_of(&q, &plan.conventions),
                         query: q,
@@ -286,10 +278,6 @@ fn mesh_lines<E: From<PlanError>>(
                     written.lines += 1;
                 }
                 None => written.skipped += 1,
-            }
-            match index.checked_add(n) {
-                Some(i) => index = i,
-                None => break,
             }
         }
     }
@@ -316,12 +304,10 @@ pub fn for_each_line<E: From<PlanError>>(
     if let Some(path) = &plan.mesh {
         return mesh_lines(plan, path, &mut sink);
     }
-    let (k, n) = plan.shard;
     let mut written = Written::default();
     for test in &plan.tests {
         for class in classes(plan, test) {
-            let mut index = k;
-            while index < plan.count {
+            for index in shard_indices(plan) {
                 match index_lines(plan, test, class, index) {
                     Some(lines) => {
                         for l in lines {
@@ -330,10 +316,6 @@ pub fn for_each_line<E: From<PlanError>>(
                         }
                     }
                     None => written.skipped += 1,
-                }
-                match index.checked_add(n) {
-                    Some(i) => index = i,
-                    None => break,
                 }
             }
         }

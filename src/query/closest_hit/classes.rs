@@ -470,6 +470,46 @@ pub fn mesh_case(
     })
 }
 
+/// A renderer author's own mesh as the source of cases (`rayproof cases
+/// --mesh`): the mesh read once, with what the classes aim at.
+pub struct OwnMesh {
+    scene: Arc<Scene>,
+    info: MeshInfo,
+    source: MeshSource,
+    stem: String,
+}
+
+impl OwnMesh {
+    /// Reads the mesh at `path` (at most `max_bytes`), named `name` in the
+    /// cases (its path relative to where they are read; `path` if
+    /// `None`). The error is the reader's message.
+    pub fn load(path: &str, name: Option<&str>, max_bytes: u64) -> Result<OwnMesh, String> {
+        let loaded = crate::scene::load::<f32>(std::path::Path::new(path), max_bytes)
+            .map_err(|e| e.to_string())?;
+        let stem = std::path::Path::new(path)
+            .file_stem()
+            .map_or("mesh".to_string(), |s| s.to_string_lossy().into_owned());
+        Ok(OwnMesh {
+            info: MeshInfo::of(loaded.scene.mesh()),
+            source: MeshSource::Path {
+                path: name.unwrap_or(path).to_string(),
+                sha256: Some(loaded.sha256.to_string()),
+            },
+            scene: loaded.scene,
+            stem,
+        })
+    }
+
+    /// Case `index` of `class` under `seed`, and its name
+    /// (`STEM/CLASS/INDEX`); `None` where 64 draws found no valid case.
+    pub fn case(&self, seed: u64, class: &str, index: u64) -> Option<(InputOf<f32>, String)> {
+        let mut rng = Rng::for_case(seed, "closest_hit", class, index);
+        let input = (0..64)
+            .find_map(|_| mesh_case(&self.scene, &self.info, &self.source, class, &mut rng))?;
+        Some((input, format!("{}/{class}/{index}", self.stem)))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
