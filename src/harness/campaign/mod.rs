@@ -19,7 +19,6 @@ pub use checks::*;
 mod merge;
 pub use merge::*;
 
-
 /// Upper edges of the `t_ulps` histogram buckets (the last is open).
 pub const T_ULPS_BUCKETS: [u64; 7] = [0, 1, 2, 4, 16, 256, 65536];
 /// Upper edges of the margin histogram buckets, in roundings (the last is open).
