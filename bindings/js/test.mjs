@@ -1,7 +1,7 @@
 // node --test bindings/js/test.mjs: the JS case reader and writer (a thin
 // layer over the WebAssembly module, bindings/wasm) bit for bit against
 // rayproof's native Rust reader and writer (testdata/numbers.jsonl, written
-// by tests/js_numbers.rs) and, where the rayproof binary is at hand
+// by tests/it/js_numbers.rs) and, where the rayproof binary is at hand
 // ($RAYPROOF_BIN, else target/{release,debug}/rayproof), against
 // `rayproof cases`, `rayproof check` and `rayproof judge` on whole cases.
 import { test } from "node:test";

@@ -23,7 +23,7 @@
 //! hierarchy, below that hit, and the two compared exactly. With the
 //! certified filter (`--filter`) every triangle is tested on its own
 //! instead, its f32 certificate first: the two give the same picture
-//! (`tests/render.rs` checks it), and shadow rays (any hit) always test
+//! (`tests/it/render.rs` checks it), and shadow rays (any hit) always test
 //! primitive by primitive.
 //!
 //! # Secondary rays
