@@ -339,7 +339,10 @@ pub fn robust(input: &Input) -> crate::query::Robust {
 
 /// The exact verdict of an input of any precision by the fast exact
 /// arithmetic, `t` as a fraction.
-pub fn exact_verdict_of<F: Real>(input: &InputOf<F>, c: &crate::query::Conventions) -> ExactVerdict {
+pub fn exact_verdict_of<F: Real>(
+    input: &InputOf<F>,
+    c: &crate::query::Conventions,
+) -> ExactVerdict {
     let q = query_of(input, *c);
     match robust_query::<F, _>(&q) {
         Some(r) if !r.hit => ExactVerdict::from_robust(&r, None, None),
