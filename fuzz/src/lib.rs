@@ -31,7 +31,7 @@
 //! On a **sampled input**, one in [`REFERENCE_SAMPLE`] (picked by a hash
 //! of its bytes, so a failure replays; every input with
 //! `RAYPROOF_FUZZ_SAMPLE=1`), besides, the rug cross-checks, which cost
-//! some 95% of an unsampled execution's time:
+//! 75–91% of an unsampled execution's time (docs/fuzzing.md):
 //!
 //! * under every checked convention the fast exact verdict equals the rug
 //!   reference's and the robust verdict the reference rounded, and the
@@ -595,7 +595,7 @@ pub fn decode(test: &str, data: &[u8]) -> Option<(Query, bool)> {
 /// [`reference_checks`] (the fast exact stage against the rug reference
 /// under every checked convention, the robust verdict against the
 /// reference rounded, the test's independent rug oracles) and the f64
-/// checks ([`f64_checks`]). They cost some 95% of an execution; every
+/// checks ([`f64_checks`]). They cost 75–91% of an execution; every
 /// input still gets the checks of [`every_input_checks`].
 /// [`SAMPLE_ENV`] sets another rate.
 pub const REFERENCE_SAMPLE: u64 = 32;
