@@ -33,7 +33,7 @@
 //! re-hitting the surface the ray leaves; they are decided in the tracer's
 //! arithmetic too.
 
-use super::world::{Kind, Shape, World};
+use super::world::{Bvh, Kind, Shape, World};
 use crate::geom::{Interval, Ray};
 use crate::query::sphere::Surd;
 use crate::query::{
@@ -504,6 +504,20 @@ impl<'w> Tracer<'w> {
         ray: &Ray,
         tmin: f32,
         bound: &mut f32,
+        f: impl FnMut(&mut Self, u32, &mut f32) -> bool,
+    ) -> bool {
+        let bvh = &self.world.bvh;
+        self.candidates_in(bvh, ray, tmin, bound, f)
+    }
+
+    /// [`Tracer::candidates`] among the unbounded primitives and those of
+    /// `bvh` (the world's, or [`World::rest`] beside the exact engine).
+    fn candidates_in(
+        &mut self,
+        bvh: &Bvh,
+        ray: &Ray,
+        tmin: f32,
+        bound: &mut f32,
         mut f: impl FnMut(&mut Self, u32, &mut f32) -> bool,
     ) -> bool {
         let world = self.world;
@@ -512,7 +526,6 @@ impl<'w> Tracer<'w> {
                 return true;
             }
         }
-        let bvh = &world.bvh;
         if bvh.nodes.is_empty() {
             return false;
         }
@@ -633,8 +646,17 @@ impl<'w> Tracer<'w> {
                 bound = if t.is_finite() { t.next_up() } else { t };
             }
         }
-        self.candidates(ray, tmin, &mut bound, |tr, p, bound| {
+        // Beside the engine, only the primitives it does not decide (the
+        // world's hierarchy holds its triangles too).
+        let world = self.world;
+        let bvh = if engine.is_some() {
+            &world.rest
+        } else {
+            &world.bvh
+        };
+        self.candidates_in(bvh, ray, tmin, &mut bound, |tr, p, bound| {
             if engine.is_some() && tr.world.in_engine(p) {
+                // (The unbounded list may name one: not in a built world.)
                 return false;
             }
             let interval = Interval::new(tmin, *bound).unwrap_or_default();

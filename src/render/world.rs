@@ -454,6 +454,10 @@ pub struct World {
     pub shadows: bool,
     /// The hierarchy over bounded primitives.
     pub bvh: Bvh,
+    /// The hierarchy over the bounded primitives the exact engine does not
+    /// decide (all but [`World::triangles`]'): what an exact closest-hit
+    /// query walks beside the engine (empty without triangles).
+    pub rest: Bvh,
     /// Primitives tested for every ray: planes and instances.
     pub unbounded: Vec<u32>,
     /// Every triangle primitive (all are in world space) as one mesh for
@@ -524,6 +528,7 @@ impl World {
                 camera,
                 shadows: scene.shadows,
                 bvh: Bvh::default(),
+                rest: Bvh::default(),
                 unbounded: Vec::new(),
                 triangles: None,
                 triangle_prims: Vec::new(),
@@ -538,8 +543,16 @@ impl World {
             .map(|(_, a)| a.min().abs().max(a.max().abs()).max_element())
             .fold(0.0f32, f32::max);
         let origin_bound = 2.0 * scene_bound.max(camera.origin_bound()) + 1.0;
-        world.bvh = Bvh::build(b.bounded, origin_bound);
+        let bounded = b.bounded;
+        world.bvh = Bvh::build(bounded.clone(), origin_bound);
         world.triangles = world.triangle_mesh();
+        if world.triangles.is_some() {
+            let rest = bounded
+                .into_iter()
+                .filter(|&(p, _)| !world.in_engine(p))
+                .collect();
+            world.rest = Bvh::build(rest, origin_bound);
+        }
         Ok(world)
     }
 

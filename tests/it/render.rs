@@ -346,6 +346,7 @@ fn the_padded_hierarchy_finds_every_exact_hit_that_testing_every_primitive_finds
         let mut flat = w.clone();
         flat.unbounded = (0..flat.prims.len() as u32).collect();
         flat.bvh = Bvh::default();
+        flat.rest = Bvh::default();
         for arith in [Arith::Exact, Arith::F32] {
             let o = opts(size, arith, TriangleTest::Barycentric);
             assert_eq!(
