@@ -3,7 +3,7 @@
 # from criterion's output of benches/peers.rs, a campaign report, and the
 # peers' accuracy measured on that campaign's cases.
 #
-#   scripts/cost-report.sh           # full run (about 10 minutes on 2 cores):
+#   scripts/cost-report.sh           # full run (22 minutes on 2 cores, build included):
 #                                    # cargo bench --features peers --bench peers,
 #                                    # the default campaign, the peers run on its
 #                                    # cases, then writes docs/bench/estimates.json,
