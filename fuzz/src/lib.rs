@@ -26,7 +26,14 @@
 //! * `closest_hit`, whose forms have no bound: the exact engine (its
 //!   hierarchy traversed with the conservative box test) equals the exact
 //!   brute force over every triangle, under one of those conventions
-//!   (picked by the input's hash).
+//!   (picked by the input's hash);
+//! * under each of those conventions where no form's answer is certified
+//!   (every bound too wide: the input lies near a decision boundary,
+//!   where the robust form's exact stage decides), the fast exact and
+//!   robust verdicts against the rug reference
+//!   (`rayproof::harness::campaign::reference_check_under`), so that
+//!   every input gets an independent check under each: a certified
+//!   form's answer, a brute force, or rug.
 //!
 //! On a **sampled input**, one in [`REFERENCE_SAMPLE`] (picked by a hash
 //! of its bytes, so a failure replays; every input with
@@ -64,7 +71,7 @@ use arbitrary::{Arbitrary, Unstructured};
 use glam::{Vec2, Vec3};
 use rayproof::geom::{Aabb, Interval, Polygon2, Polygon3, Ray, Triangle};
 use rayproof::harness::campaign::{
-    CHECKED_CONVENTIONS, Truth, certificate_checks, reference_checks,
+    CHECKED_CONVENTIONS, Truth, certificate_checks, reference_check_under, reference_checks,
 };
 use rayproof::query::{Conventions, PointInput, TriangleInput, ray_polygon, slab};
 use rayproof::{Query, Query64};
@@ -596,7 +603,8 @@ pub fn decode(test: &str, data: &[u8]) -> Option<(Query, bool)> {
 /// under every checked convention, the robust verdict against the
 /// reference rounded, the test's independent rug oracles) and the f64
 /// checks ([`f64_checks`]). They cost 75–91% of an execution; every
-/// input still gets the checks of [`every_input_checks`].
+/// input still gets the checks of [`every_input_checks`] (and the rug
+/// reference where no answer was certified).
 /// [`SAMPLE_ENV`] sets another rate.
 pub const REFERENCE_SAMPLE: u64 = 32;
 
@@ -649,19 +657,26 @@ pub fn sampled(data: &[u8]) -> bool {
 /// Runs target `test` on `data`: panics (a fuzz failure) on any violated
 /// invariant, naming it and printing the case in the shared format.
 ///
-/// Every input gets [`every_input_checks`]; a sampled one ([`sampled`])
-/// gets, besides, the rug cross-checks and every checked convention, so
-/// that on it the checks are exactly `check_invariants` and the f64
-/// checks, as they were for every input before sampling.
+/// Every input gets [`every_input_checks`], and the rug reference under
+/// each convention where those found no certified answer to compare
+/// with; a sampled one
+/// ([`sampled`]) gets, besides, the rug cross-checks and every checked
+/// convention, so that on it the checks are exactly `check_invariants`
+/// and the f64 checks, as they were for every input before sampling.
 pub fn run(test: &str, data: &[u8]) {
     let Some((query, simple)) = decode(test, data) else {
         return;
     };
     let full = sampled(data);
-    let mut problems = every_input_checks(&query, data, full);
+    let every = every_input_checks(&query, data, full);
+    let mut problems = every.problems;
     if full {
         problems.extend(reference_checks(&query, simple));
         problems.extend(f64_checks(&query, data));
+    } else {
+        for c in &every.uncertified {
+            problems.extend(reference_check_under(&query, c).0);
+        }
     }
     if !problems.is_empty() {
         let case = rayproof::case::write_case(&rayproof::case::Case::new(query));
@@ -693,15 +708,31 @@ fn distinct_convention(query: &Query, k: usize) -> bool {
     CHECKED_CONVENTIONS[..k].iter().all(|c| project(c) != key)
 }
 
+/// What [`every_input_checks`] found.
+pub struct EveryInput {
+    /// The violated invariants.
+    pub problems: Vec<String>,
+    /// The conventions checked under which no independent check was
+    /// made: no form's answer was certified by its error bound (every
+    /// bound too wide: the input is near a decision boundary, where the
+    /// robust form's exact stage decides). [`run`] asks the rug reference
+    /// under each of them, sampled or not. (`closest_hit` always has one:
+    /// the brute force.)
+    pub uncertified: Vec<Conventions>,
+}
+
 /// The checks every input gets, sampled or not: under every checked
 /// convention the test distinguishes (all of them when `all`), each f32
 /// and f64 form's answer that its error bound certifies equals the exact
 /// (robust) verdict; and for `closest_hit` (whose forms have no bound),
 /// the exact engine equals the exact brute force over every triangle,
 /// under one of those conventions (picked by the input's hash).
-/// Nothing here runs rug: the rug cross-checks are the sampled ones.
-pub fn every_input_checks(query: &Query, data: &[u8], all: bool) -> Vec<String> {
-    let mut problems = Vec::new();
+/// Nothing here runs rug: the rug cross-checks are [`run`]'s.
+pub fn every_input_checks(query: &Query, data: &[u8], all: bool) -> EveryInput {
+    let mut out = EveryInput {
+        problems: Vec::new(),
+        uncertified: Vec::new(),
+    };
     let distinct: Vec<usize> = (0..CHECKED_CONVENTIONS.len())
         .filter(|&k| all || distinct_convention(query, k))
         .collect();
@@ -710,38 +741,41 @@ pub fn every_input_checks(query: &Query, data: &[u8], all: bool) -> Vec<String> 
     let engine_under = distinct[(sample_hash(data) >> 32) as usize % distinct.len()];
     for &k in &distinct {
         let c = &CHECKED_CONVENTIONS[k];
-        problems.extend(certificates(query, c));
-        if let Query::ClosestHit(i) = query
-            && !all
-            && k == engine_under
-        {
-            // (On a sampled input the rug oracles make this check, under
-            // every convention.)
-            let engine = i.closest_hit(c);
-            let brute = rayproof::scene::brute_force(i.scene.mesh(), &i.ray, &i.interval, c);
-            if engine != brute {
-                problems.push(format!(
-                    "the exact engine ({engine:?}) != the exact brute force ({brute:?}) under {c:?}"
-                ));
+        let certified = certificates(query, c, &mut out.problems);
+        if let Query::ClosestHit(i) = query {
+            if !all && k == engine_under {
+                // (On a sampled input the rug oracles make this check,
+                // under every convention.)
+                let engine = i.closest_hit(c);
+                let brute = rayproof::scene::brute_force(i.scene.mesh(), &i.ray, &i.interval, c);
+                if engine != brute {
+                    out.problems.push(format!(
+                        "the exact engine ({engine:?}) != the exact brute force ({brute:?}) under {c:?}"
+                    ));
+                }
             }
+        } else if !certified {
+            out.uncertified.push(*c);
         }
     }
-    problems
+    out
 }
 
-/// The certificate check under `c`: no form's answer that its error
-/// bound certifies differs from the robust verdict it is judged against
-/// (`certificate_checks` on the certified forms only: an uncertified one
-/// can fail nothing, so the robust verdict is computed only when some
-/// form is certified).
-fn certificates(query: &Query, c: &Conventions) -> Vec<String> {
+/// The certificate check under `c`, its violations added to `problems`:
+/// no form's answer that its error bound certifies differs from the
+/// robust verdict it is judged against (`certificate_checks` on the
+/// certified forms only: an uncertified one can fail nothing, so the
+/// robust verdict is computed only when some form is certified). Returns
+/// whether some form was.
+fn certificates(query: &Query, c: &Conventions, problems: &mut Vec<String>) -> bool {
     let mut forms = query.run_forms_with(c);
     forms.retain(|f| f.certified);
     if forms.is_empty() {
-        return Vec::new();
+        return false;
     }
     let mut truth = Truth::new(query, *c, query.robust_with(c));
-    certificate_checks(&mut truth, &forms)
+    problems.extend(certificate_checks(&mut truth, &forms));
+    true
 }
 
 /// The f64 inputs a query target builds from its f32 query (each a valid

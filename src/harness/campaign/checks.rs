@@ -38,27 +38,38 @@ pub fn reference_checks(query: &Query, simple: bool) -> Vec<String> {
     let mut problems = Vec::new();
     let mut default_reference = None;
     for c in CHECKED_CONVENTIONS {
-        let reference = query.reference_with(&c);
-        let exact = query.exact_with(&c);
-        if exact != reference {
-            problems.push(format!(
-                "fast exact ({}) != rug reference ({}) under {c:?}: {exact:?} vs {reference:?}",
-                describe_exact(&exact),
-                describe_exact(&reference),
-            ));
-        }
-        let robust = query.robust_with(&c);
-        if robust != reference.rounded::<f32>() {
-            problems.push(format!(
-                "robust {robust:?} != rug reference rounded {:?} under {c:?}",
-                reference.rounded::<f32>()
-            ));
-        }
+        let (p, reference) = reference_check_under(query, &c);
+        problems.extend(p);
         default_reference.get_or_insert(reference);
     }
     let reference = default_reference.expect("at least one convention");
     problems.extend(oracle_checks(query, &reference, simple));
     problems
+}
+
+/// The cross-checks against the rug reference under one convention `c`:
+/// the fast exact verdict (fractions included) and the robust verdict
+/// (rounded) equal the reference's. Returns the problems and the
+/// reference.
+pub fn reference_check_under(query: &Query, c: &Conventions) -> (Vec<String>, ExactVerdict) {
+    let mut problems = Vec::new();
+    let reference = query.reference_with(c);
+    let exact = query.exact_with(c);
+    if exact != reference {
+        problems.push(format!(
+            "fast exact ({}) != rug reference ({}) under {c:?}: {exact:?} vs {reference:?}",
+            describe_exact(&exact),
+            describe_exact(&reference),
+        ));
+    }
+    let robust = query.robust_with(c);
+    if robust != reference.rounded::<f32>() {
+        problems.push(format!(
+            "robust {robust:?} != rug reference rounded {:?} under {c:?}",
+            reference.rounded::<f32>()
+        ));
+    }
+    (problems, reference)
 }
 
 /// The exact (robust) verdicts the forms of one query are judged against:
