@@ -96,7 +96,9 @@ use rug::Rational;
 #[cfg(feature = "rug")]
 use std::cmp::Ordering;
 
+#[cfg(feature = "rug")]
 mod reference;
+#[cfg(feature = "rug")]
 pub use reference::*;
 mod robust;
 pub use robust::*;

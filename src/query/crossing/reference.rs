@@ -1,13 +1,12 @@
 //! The rug reference of the crossing rules and the independent oracles
 //! the fast paths are checked against (the perturbed point, the 2D
-//! cross-checks).
+//! cross-checks); feature `rug`.
 
 use super::*;
 
 /// Counts crossings exactly for `p` against the closed polygon `vertices`
 /// under the tie rule `tie` (the rug reference), over rationals or, for
 /// dyadic inputs over a common denominator, integers.
-#[cfg(feature = "rug")]
 pub fn reference_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> ExactCounts {
     let n = vertices.len();
     let right_up = tie == Tie::RightUp;
@@ -63,7 +62,6 @@ pub fn reference_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) ->
 /// perturbation, so the two must agree everywhere, on the boundary too.
 /// Returns `None` if a tie appears at `p'` anyway (which would mean `δ`,
 /// `ε` were chosen too large).
-#[cfg(feature = "rug")]
 pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Counts> {
     let n = vertices.len();
     let edges = || (0..n).map(|i| (&vertices[i], &vertices[(i + 1) % n]));
@@ -142,21 +140,18 @@ pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Count
     Some(counts)
 }
 
-#[cfg(feature = "rug")]
 pub(super) fn within<T: Ord>(a: &T, b: &T, x: &T) -> bool {
     let (lo, hi) = if a <= b { (a, b) } else { (b, a) };
     lo <= x && x <= hi
 }
 
 /// Exact crossing counts for a point query (the rug reference, default tie rule).
-#[cfg(feature = "rug")]
 pub fn reference(input: &PointInput) -> Counts {
     reference_full(input, Tie::LeftDown).counts
 }
 
 /// Exact crossing counts plus the boundary facts (the rug reference), in
 /// integers over the coordinates' common power-of-two denominator.
-#[cfg(feature = "rug")]
 pub fn reference_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
     let v = input.polygon().vertices();
     let mut values = Vec::with_capacity(2 * v.len() + 2);
@@ -177,7 +172,6 @@ pub fn reference_full<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts
 /// against winding parity (and, on a simple polygon, against `winding ≠
 /// 0`), the tie rules against an explicitly perturbed point, and off the
 /// boundary the `+x` ray against the `+y` ray. Any message is a bug.
-#[cfg(feature = "rug")]
 pub(crate) fn oracle_checks(i: &PointInput, simple: bool) -> Vec<String> {
     let mut problems = Vec::new();
     let e = reference_full(i, Tie::LeftDown);

@@ -138,7 +138,9 @@ use std::cmp::Ordering;
 
 mod robust;
 pub use robust::*;
+#[cfg(feature = "rug")]
 mod reference;
+#[cfg(feature = "rug")]
 pub use reference::*;
 mod forms;
 pub use forms::*;

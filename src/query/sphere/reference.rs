@@ -1,12 +1,11 @@
 //! The rug reference: the roots as surds in rationals, the least in the
-//! interval.
+//! interval; feature `rug`.
 
 use super::*;
 
 // -------------------------------------------------------- rug reference
 
 /// An exact hit by the rug reference.
-#[cfg(feature = "rug")]
 #[derive(Debug, Clone, PartialEq)]
 pub struct ExactHit {
     /// The ray parameter: a root of the quadratic.
@@ -18,7 +17,6 @@ pub struct ExactHit {
 }
 
 /// `√x` when the rational `x >= 0` is the square of a rational.
-#[cfg(feature = "rug")]
 pub(super) fn rational_sqrt(x: &rug::Rational) -> Option<rug::Rational> {
     let (n, d) = (x.numer(), x.denom());
     (n.is_perfect_square() && d.is_perfect_square())
@@ -26,7 +24,6 @@ pub(super) fn rational_sqrt(x: &rug::Rational) -> Option<rug::Rational> {
 }
 
 /// The rug quantities of an input: `a = D·D`, `b = D·(R−c)` (half), `c`.
-#[cfg(feature = "rug")]
 pub(super) fn reference_coefficients<F: Real>(input: &InputOf<F>) -> [rug::Rational; 3] {
     use crate::exact::{dot3, q3_of, q64, sub3};
     let o = q3_of::<F>(input.ray.origin());
@@ -43,7 +40,6 @@ pub(super) fn reference_coefficients<F: Real>(input: &InputOf<F>) -> [rug::Ratio
 
 /// The rug reference: the least root in the interval (open at `tmin` when
 /// `open`), or `None` for a miss.
-#[cfg(feature = "rug")]
 pub fn reference_hit<F: Real>(input: &InputOf<F>, open: bool) -> Option<ExactHit> {
     use rug::Rational;
     let [a, b, cc] = reference_coefficients(input);
@@ -108,14 +104,12 @@ pub fn reference_hit<F: Real>(input: &InputOf<F>, open: bool) -> Option<ExactHit
 
 /// The rug reference's test of an f32 input, closed interval (what the
 /// renderer breaks ties of equal rounded `t` with).
-#[cfg(feature = "rug")]
 pub fn reference(input: &Input) -> Option<ExactHit> {
     reference_hit(input, false)
 }
 
 /// The rug reference's verdict: `t` as a fraction where rational, else
 /// `t_root` with `A = a`, `B = 2b`, `C = c` from rug.
-#[cfg(feature = "rug")]
 pub fn reference_verdict<F: Real>(input: &InputOf<F>, open: bool) -> ExactVerdict {
     let Some(hit) = reference_hit(input, open) else {
         return ExactVerdict::miss();
