@@ -243,26 +243,6 @@ struct Batch<'a, P, R, B, const N: usize> {
 }
 
 impl<P, R: Spread<N>, B: Spread<N>, const N: usize> Batch<'_, P, R, B, N> {
-    #[inline(always)]
-    fn origin<L: Lanes<N>>(&self, i: usize) -> L {
-        self.origin[i].lanes()
-    }
-    #[inline(always)]
-    fn dir<L: Lanes<N>>(&self, i: usize) -> L {
-        self.dir[i].lanes()
-    }
-    #[inline(always)]
-    fn inv<L: Lanes<N>>(&self, i: usize) -> L {
-        self.inv[i].lanes()
-    }
-    #[inline(always)]
-    fn min<L: Lanes<N>>(&self, i: usize) -> L {
-        self.min[i].lanes()
-    }
-    #[inline(always)]
-    fn max<L: Lanes<N>>(&self, i: usize) -> L {
-        self.max[i].lanes()
-    }
     /// Lane `k` as a scalar query, for the exact stage.
     fn coords(&self, k: usize) -> Coords {
         Coords {
@@ -384,8 +364,8 @@ impl<P, R: Spread<N>, B: Spread<N>, L: Lanes<N>, const N: usize> Slabs
     #[inline(always)]
     fn axis(&mut self, i: usize) -> Result<Axis<Est<L>>, Self::Stop> {
         let s = self.s;
-        let (o, d, inv): (L, L, L) = (s.origin(i), s.dir(i), s.inv(i));
-        let (lo, hi): (L, L) = (s.min(i), s.max(i));
+        let (o, d, inv): (L, L, L) = (s.origin[i].lanes(), s.dir[i].lanes(), s.inv[i].lanes());
+        let (lo, hi): (L, L) = (s.min[i].lanes(), s.max[i].lanes());
         let parallel = d.eq(L::splat(0.0));
         let (t1, t2) = ((lo - o) * inv, (hi - o) * inv);
         let unbounded = inv.abs().lt(L::splat(f64::MIN_POSITIVE)) | !(t1 - t2).finite();
