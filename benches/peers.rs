@@ -160,25 +160,38 @@ fn triangle_generic() -> Vec<TriangleInput> {
         .collect()
 }
 
+/// Random rays towards random hexagons. Each polygon is exactly planar
+/// (its vertices `C + αU + βV` with `U`, `V` small integer vectors and
+/// `C`, `α`, `β` multiples of `2⁻¹⁰`, every sum exact in f32), so that
+/// rayproof's plane (the Newell normal through `v₀`) is the plane of every
+/// vertex and the orient3d peer decides the same question; the normal's
+/// largest component is unique.
 fn ray_polygon_generic() -> Vec<ray_polygon::Input> {
     let mut rng = Lcg::new(4);
+    let grid = |x: f32| (x * 1024.0).round() / 1024.0;
+    let int_vec = |rng: &mut Lcg| rng.vec3(-4.0, 4.0).round();
     (0..BATCH)
         .map(|_| {
-            let centre = rng.vec3(-1.0, 1.0);
-            let normal = loop {
-                let n = rng.vec3(-1.0, 1.0);
-                if n.length() > 0.1 {
-                    break n.normalize();
+            let centre = rng.vec3(-1.0, 1.0).map(grid);
+            let (u, v) = loop {
+                let (u, v) = (int_vec(&mut rng), int_vec(&mut rng));
+                // A unique dominant axis of the normal: integer normals tie
+                // often, and a tie is a hard case (the filter leaves the
+                // projection to the exact stage), not a generic one.
+                let n = u.cross(v).abs();
+                let mut sorted = n.to_array();
+                sorted.sort_by(f32::total_cmp);
+                if n.length() > 4.0 && sorted[2] > sorted[1] {
+                    break (u, v);
                 }
             };
-            let u = normal.any_orthonormal_vector();
-            let v = normal.cross(u);
-            let radius = rng.range(0.3, 1.0);
+            // Scaled so that the hexagon spans about 0.3 to 1.0.
+            let radius = rng.range(0.3, 1.0) / u.length().max(v.length());
             let vertices = (0..POLY3_VERTICES)
                 .map(|i| {
                     let (s, c) =
                         (std::f32::consts::TAU * i as f32 / POLY3_VERTICES as f32).sin_cos();
-                    centre + radius * (c * u + s * v)
+                    centre + grid(radius * c) * u + grid(radius * s) * v
                 })
                 .collect();
             ray_polygon::Input {
@@ -453,6 +466,8 @@ fn ray_polygon_benches(c: &mut Criterion, mix: &str, inputs: &[ray_polygon::Inpu
         .filter(|i| ray_polygon::robust(i).hit != ray_polygon::textbook(i).hit)
         .count();
     report_mix(&format!("ray_polygon-{mix}"), hits, wrong);
+    #[cfg(feature = "peers")]
+    peers::check_ray_polygon(inputs, mix == "generic");
     let mut g = group(c, &format!("ray_polygon-{mix}"));
     bench_batch(&mut g, "textbook", inputs, ray_polygon::textbook);
     bench_batch(&mut g, "f32_certified", inputs, |i| {
@@ -463,6 +478,8 @@ fn ray_polygon_benches(c: &mut Criterion, mix: &str, inputs: &[ray_polygon::Inpu
         ray_polygon::robust_exact::<f32, _>(&ray_polygon::query_of(i, Default::default()), false)
     });
     bench_batch(&mut g, "rug", inputs, ray_polygon::exact_verdict);
+    #[cfg(feature = "peers")]
+    peers::ray_polygon(&mut g, inputs);
     g.finish();
 }
 
@@ -920,7 +937,7 @@ mod peers {
     use glam::Vec3;
     use parry3d::query::RayCast;
     use parry3d_f64::query::RayCast as RayCast64;
-    use rayproof::query::{PointInput, TriangleInput, crossing, slab};
+    use rayproof::query::{PointInput, TriangleInput, crossing, ray_polygon, slab, winding};
     use robust::{Coord, Coord3D, orient2d, orient3d};
 
     fn pv(v: Vec3) -> parry3d::math::Vector {
@@ -1020,9 +1037,11 @@ mod peers {
         cmp(n, (xf, kf)) <= 0.0
     }
 
-    /// Exact crossing parity from `orient2d`, with rayproof's tie rules (a
-    /// vertex on the ray counts as above; a point on an edge as left).
-    pub fn crossing_orient2d(i: &PointInput) -> bool {
+    /// Exact crossing parity and winding number from `orient2d`, with
+    /// rayproof's tie rules (a vertex on the ray counts as above; a point
+    /// on an edge as left): one signed count decides both the crossing
+    /// and the winding test, as rayproof's robust count does.
+    pub fn counts_orient2d(i: &PointInput) -> (bool, i64) {
         let p = i.point();
         let v = i.polygon().vertices();
         let pc = Coord {
@@ -1030,6 +1049,7 @@ mod peers {
             y: f64::from(p.y),
         };
         let mut odd = false;
+        let mut winding = 0i64;
         let mut a = v[v.len() - 1];
         for &b in v {
             let (a_above, b_above) = (a.y >= p.y, b.y >= p.y);
@@ -1047,11 +1067,69 @@ mod peers {
                 );
                 if (b_above && o >= 0.0) || (a_above && o <= 0.0) {
                     odd = !odd;
+                    winding += if b_above { 1 } else { -1 };
                 }
             }
             a = b;
         }
-        odd
+        (odd, winding)
+    }
+
+    /// The exact ray–polygon decision (default interval `[0, ∞]`) from
+    /// `orient3d`, for a planar polygon: the polygon as the fan of
+    /// triangles `(v₀, vᵢ, vᵢ₊₁)`; the ray's line passes through a fan
+    /// triangle when the sides `orient3d(R, R + D, p, q)` of its three
+    /// edges share a sign `σ`; the crossing rule counts those triangles
+    /// (odd: inside), the winding rule sums their `σ` (non-zero: inside),
+    /// and `t ≥ 0` is the origin's side of a triangle passed through, as
+    /// in [`triangle_orient3d`]. Away from the boundary (no side zero) the
+    /// count and the sum are the projected 2D test's, whatever the
+    /// projection, so the peer decides rayproof's question when the
+    /// polygon is planar and `R + D` is exact in f64 ([`check_ray_polygon`]
+    /// confirms it on the batch). On the boundary it has a tie rule of its
+    /// own (a zero side counts as positive, edge by edge; not
+    /// rayproof's nudge in the projection, and not a consistent
+    /// perturbation of the line either): on hard inputs it is timed, and its
+    /// agreement counted, not asserted.
+    pub fn ray_polygon_orient3d(i: &ray_polygon::Input) -> bool {
+        let v = i.polygon.vertices();
+        let o = c3(f3(i.ray.origin()));
+        let d = f3(i.ray.dir());
+        let q = c3([
+            f64::from(i.ray.origin().x) + d[0],
+            f64::from(i.ray.origin().y) + d[1],
+            f64::from(i.ray.origin().z) + d[2],
+        ]);
+        let c = |k: usize| c3(f3(v[k]));
+        let sign = |x: f64| if x < 0.0 { -1i8 } else { 1 };
+        let v0 = c(0);
+        let mut count = 0u32;
+        let mut sum = 0i64;
+        let mut first: Option<(usize, i8)> = None;
+        // The side of the diagonal (or first edge) v₀ → vᵢ, raw and signed.
+        let mut diag = orient3d(o, q, v0, c(1));
+        for k in 1..v.len() - 1 {
+            let edge = orient3d(o, q, c(k), c(k + 1));
+            let next = orient3d(o, q, v0, c(k + 1));
+            // The three edges v₀ → vₖ, vₖ → vₖ₊₁, vₖ₊₁ → v₀.
+            let s = [sign(diag), sign(edge), -sign(next)];
+            let coplanar = diag == 0.0 && edge == 0.0 && next == 0.0;
+            if !coplanar && s[0] == s[1] && s[1] == s[2] {
+                count += 1;
+                sum += i64::from(s[0]);
+                first.get_or_insert((k, s[0]));
+            }
+            diag = next;
+        }
+        let inside = match i.rule {
+            ray_polygon::Rule::Crossing => count % 2 == 1,
+            ray_polygon::Rule::Winding => sum != 0,
+        };
+        let Some((k, sigma)) = first.filter(|_| inside) else {
+            return false;
+        };
+        let side = orient3d(v0, c(k), c(k + 1), o);
+        side == 0.0 || (side > 0.0) == (sigma < 0)
     }
 
     fn exact_sum(o: Vec3, d: Vec3) -> bool {
@@ -1100,14 +1178,77 @@ mod peers {
         );
     }
 
-    /// The orient2d crossing decision is rayproof's on every input.
+    /// The orient2d counts are rayproof's exact crossing parity and
+    /// winding number on every input.
     pub fn check_point(inputs: &[PointInput]) {
         for i in inputs {
-            assert_eq!(crossing_orient2d(i), crossing::robust(i).hit, "{i:?}");
+            let exact = crossing::robust_of(i, Default::default()).counts;
+            assert_eq!(
+                counts_orient2d(i),
+                (exact.crossings % 2 == 1, exact.winding),
+                "{i:?}"
+            );
+            assert_eq!(counts_orient2d(i).0, crossing::robust(i).hit, "{i:?}");
+            assert_eq!(counts_orient2d(i).1 != 0, winding::robust(i).hit, "{i:?}");
         }
         eprintln!(
-            "  orient2d decision = rayproof's exact decision on all {} inputs",
+            "  orient2d counts = rayproof's exact crossing parity and winding number on all {} inputs",
             inputs.len()
+        );
+    }
+
+    /// Whether every vertex of the polygon lies exactly in the plane of
+    /// its first three (which are not collinear).
+    fn planar(p: &rayproof::geom::Polygon3) -> bool {
+        let v = p.vertices();
+        let c = |k: usize| c3(f3(v[k]));
+        let n = glam::DVec3::from(f3(v[1])) - glam::DVec3::from(f3(v[0]));
+        let m = glam::DVec3::from(f3(v[2])) - glam::DVec3::from(f3(v[0]));
+        n.cross(m) != glam::DVec3::ZERO
+            && (3..v.len()).all(|k| orient3d(c(0), c(1), c(2), c(k)) == 0.0)
+    }
+
+    /// The orient3d decision is rayproof's exact decision on every input
+    /// of the batch with a planar polygon, the default interval and `R +
+    /// D` exact in f64, whose ray's line meets no edge or fan diagonal (no
+    /// side zero: off the boundary, where the two tie rules differ). With
+    /// `strict`, every input must be such (the generic batch); the share
+    /// is printed, and on the others the agreement is counted.
+    pub fn check_ray_polygon(inputs: &[ray_polygon::Input], strict: bool) {
+        let off_boundary = |i: &ray_polygon::Input| {
+            let v = i.polygon.vertices();
+            let o = f3(i.ray.origin());
+            let d = f3(i.ray.dir());
+            let q = c3([o[0] + d[0], o[1] + d[1], o[2] + d[2]]);
+            let c = |k: usize| c3(f3(v[k]));
+            (1..v.len()).all(|k| orient3d(c3(o), q, c(0), c(k)) != 0.0)
+                && (1..v.len() - 1).all(|k| orient3d(c3(o), q, c(k), c(k + 1)) != 0.0)
+        };
+        let decided = |i: &&ray_polygon::Input| {
+            planar(&i.polygon)
+                && i.interval == rayproof::geom::Interval::default()
+                && exact_sum(i.ray.origin(), i.ray.dir())
+                && off_boundary(i)
+        };
+        let (same, other): (Vec<&ray_polygon::Input>, Vec<&ray_polygon::Input>) =
+            inputs.iter().partition(decided);
+        if strict {
+            assert!(other.is_empty(), "a generic input the peer does not decide");
+        }
+        for i in &same {
+            assert_eq!(ray_polygon_orient3d(i), ray_polygon::robust(i).hit, "{i:?}");
+        }
+        let agree = other
+            .iter()
+            .filter(|i| ray_polygon_orient3d(i) == ray_polygon::robust(i).hit)
+            .count();
+        eprintln!(
+            "  orient3d decision = rayproof's exact decision on the {} of {} inputs off the boundary \
+             (planar, R + D exact); on the other {} it agrees on {}",
+            same.len(),
+            inputs.len(),
+            other.len(),
+            agree
         );
     }
 
@@ -1186,7 +1327,11 @@ mod peers {
             })
             .collect();
         bench_batch(g, "geo", &f32s, |(poly, p)| poly.coordinate_position(p));
-        bench_batch(g, "orient2d_exact", inputs, crossing_orient2d);
+        bench_batch(g, "orient2d_exact", inputs, counts_orient2d);
+    }
+
+    pub fn ray_polygon(g: &mut BenchmarkGroup<'_, WallTime>, inputs: &[ray_polygon::Input]) {
+        bench_batch(g, "orient3d_exact", inputs, ray_polygon_orient3d);
     }
 }
 

@@ -46,7 +46,7 @@ const GROUPS: [(&str, &str, &str, &str); 7] = [
     ("slab", "textbook", "parry3d", "orient2d_exact"),
     ("triangle", "barycentric", "parry3d", "orient3d_exact"),
     ("point", "crossing", "geo", "orient2d_exact"),
-    ("ray_polygon", "textbook", "", ""),
+    ("ray_polygon", "textbook", "", "orient3d_exact"),
     ("sphere", "textbook", "", ""),
     ("plane", "textbook", "", ""),
     ("closest_hit", "moller_trumbore", "", ""),
