@@ -90,22 +90,49 @@ impl FastRay {
 /// `0 × ∞` is dropped by `f32::min`/`max` (see the module doc).
 #[inline]
 pub fn fast(ray: &FastRay, aabb: &Aabb) -> Option<Hit> {
+    if ray.inv_dir.is_finite() && ray.inv_dir.abs().min_element() > 0.0 {
+        // No infinity or zero in 1/D (a zero one is not `1/D` of a ray, but
+        // the fields are public), so no `0 × ∞` and no NaN among the slab
+        // ends: a compare and select is `f32::min`/`max` (a tie returns the
+        // first operand, as their lowering does), without the NaN fix-up
+        // around each.
+        fast_with(
+            ray,
+            aabb,
+            |a, b| if b < a { b } else { a },
+            |a, b| {
+                if b > a { b } else { a }
+            },
+        )
+    } else {
+        fast_with(ray, aabb, f32::min, f32::max)
+    }
+}
+
+/// [`fast`]'s formula, written once over its `min` and `max`.
+#[inline(always)]
+fn fast_with(
+    ray: &FastRay,
+    aabb: &Aabb,
+    min: impl Fn(f32, f32) -> f32,
+    max: impl Fn(f32, f32) -> f32,
+) -> Option<Hit> {
     let (o, inv) = (ray.origin, ray.inv_dir);
     let (lo, hi) = (aabb.min(), aabb.max());
     let tx1 = (lo.x - o.x) * inv.x;
     let tx2 = (hi.x - o.x) * inv.x;
-    let mut tn = tx1.min(tx2);
-    let mut tf = tx1.max(tx2);
+    let mut tn = min(tx1, tx2);
+    let mut tf = max(tx1, tx2);
     let ty1 = (lo.y - o.y) * inv.y;
     let ty2 = (hi.y - o.y) * inv.y;
-    tn = tn.max(ty1.min(ty2));
-    tf = tf.min(ty1.max(ty2));
+    tn = max(tn, min(ty1, ty2));
+    tf = min(tf, max(ty1, ty2));
     let tz1 = (lo.z - o.z) * inv.z;
     let tz2 = (hi.z - o.z) * inv.z;
-    tn = tn.max(tz1.min(tz2));
-    tf = tf.min(tz1.max(tz2));
-    tn = tn.max(ray.tmin);
-    tf = tf.min(ray.tmax);
+    tn = max(tn, min(tz1, tz2));
+    tf = min(tf, max(tz1, tz2));
+    tn = max(tn, ray.tmin);
+    tf = min(tf, ray.tmax);
     (tn <= tf).then_some(Hit {
         tnear: tn,
         tfar: tf,
@@ -464,4 +491,63 @@ pub fn williams_certified(input: &Input) -> bool {
     let before_t1 = entry.gt(t1).map(|above| !above);
     let after_t0 = exit.gt(t0);
     crate::bound::all(&[ordered(entry, exit), before_t1, after_t0]).is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Values where `min`/`max` can differ: signed zeros, ties, the
+    /// extremes, subnormals.
+    const SPECIAL: [f32; 12] = [
+        -2.0,
+        -1.0,
+        -0.0,
+        0.0,
+        0.5,
+        1.0,
+        3.0,
+        f32::MIN_POSITIVE,
+        1e-45,
+        -1e-45,
+        f32::MAX,
+        -f32::MAX,
+    ];
+
+    fn special() -> impl Strategy<Value = f32> {
+        prop::sample::select(&SPECIAL[..])
+    }
+
+    fn v3() -> impl Strategy<Value = Vec3> {
+        (special(), special(), special()).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+    }
+
+    fn bits(h: Option<Hit>) -> Option<(u32, u32)> {
+        h.map(|h| (h.tnear.to_bits(), h.tfar.to_bits()))
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+        /// With `1/D` finite, [`fast`] selects by comparison; its answer is
+        /// `f32::min`/`max`'s bit for bit, signed zeros and ties included.
+        #[test]
+        fn fast_selects_as_min_and_max_do(
+            origin in v3(),
+            inv_dir in v3(),
+            corners in (v3(), v3()),
+            tmin in prop::sample::select(&[0.0f32, -0.0, 1.0, -1.0][..]),
+            tmax in prop::sample::select(&[f32::INFINITY, 0.0, -0.0, 1.0, 3.0][..]),
+        ) {
+            let Ok(aabb) = Aabb::new(corners.0.min(corners.1), corners.0.max(corners.1)) else {
+                return Ok(());
+            };
+            let ray = FastRay { origin, inv_dir, tmin, tmax };
+            prop_assert_eq!(
+                bits(fast(&ray, &aabb)),
+                bits(fast_with(&ray, &aabb, f32::min, f32::max))
+            );
+        }
+    }
 }
