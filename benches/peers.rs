@@ -26,13 +26,18 @@
 //! Peers (with `--features peers`): parry3d 0.31 `Aabb` and `Triangle`
 //! ray casts in f32 and f64 (`parry3d-f64`), geo 0.34's
 //! `coordinate_position`, and exact decisions built on the `robust`
-//! crate's adaptive `orient2d` / `orient3d` (Shewchuk's predicates). Every
-//! exact peer is checked, before timing, to decide the batch exactly as
-//! rayproof's exact forms do, so the comparison is of the same answer.
+//! crate's adaptive `orient2d` / `orient3d` (Shewchuk's predicates): the
+//! slab ends compared by `orient2d`, the triangle's and the polygon's fan
+//! triangles' edge sides by `orient3d`, the crossing count and winding
+//! number by `orient2d`. Every exact peer is checked, before timing, to
+//! decide the batch exactly as rayproof's exact forms do where it decides
+//! the same question (for ray_polygon: off the boundary, where the two
+//! tie rules cannot differ, which the generic batch always is), so the
+//! comparison is of the same answer.
 //!
 //! ```text
 //! cargo bench --features peers --bench peers      # profile bench: codegen-units = 1
-//! python3 scripts/bench-table.py                  # the table and the frontier plot
+//! scripts/cost-report.sh                          # the bench, the table and the frontier plot
 //! ```
 
 use std::hint::black_box;

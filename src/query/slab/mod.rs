@@ -29,7 +29,10 @@
 //!   ([`textbook_f64_certified`]). It decides the along-face rays as the
 //!   f32 textbook form does (the parallel test is exact in both).
 //! * [`fast`]: precomputed `1/D` ([`FastRay`], shared across boxes), the
-//!   loop unrolled, and IEEE infinities for `D = 0` instead of a branch.
+//!   loop unrolled, and IEEE infinities for `D = 0` instead of a branch
+//!   per axis. Where `1/D` has no zero or infinity no slab end can be NaN,
+//!   and `min`/`max` are a compare and select each (their answer bit for
+//!   bit); otherwise `f32::min`/`max`, which drop a NaN.
 //!   For a ray along a face with `D_i = 0` the product `0 × ∞` is NaN, and
 //!   `f32::min`/`max` drop the NaN in favour of the other slab end, so the
 //!   fast form answers **miss** along the `min` face and the `max` face alike.
