@@ -635,14 +635,15 @@ impl<'w> Tracer<'w> {
             true => None,
         };
         if let (Some(scene), Ok(interval)) = (&engine, Interval::new(tmin, tmax)) {
-            let (h, work) = scene.closest_hit_counted(ray, &interval, &Conventions::default());
+            let (h, work) =
+                scene.closest_hit_rounded::<f32>(ray, &interval, &Conventions::default());
             self.stats.engine_queries += 1;
             self.stats.engine_nodes += work.nodes;
             self.stats.tests[kind_index(Kind::Triangle)] += work.triangles;
-            // Equal `t`: the lowest index, the first of `prims`.
-            if let (Some(t), Some(&k), Some(location)) = (&h.t, h.prims.first(), h.location) {
-                let t = t.round::<f32>();
-                best = Some((self.world.triangle_prims[k as usize], t, location));
+            // Equal `t`: the lowest index.
+            if let Some((h, location)) = h.and_then(|h| Some((h, h.location?))) {
+                let t = h.t;
+                best = Some((self.world.triangle_prims[h.prim as usize], t, location));
                 bound = if t.is_finite() { t.next_up() } else { t };
             }
         }

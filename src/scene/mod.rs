@@ -103,6 +103,22 @@ pub struct ClosestHit {
     pub front_face: Option<bool>,
 }
 
+/// The closest hit with its `t` correctly rounded to a precision `P`,
+/// not exact: what a renderer shading the hit needs
+/// ([`SceneOf::closest_hit_rounded`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoundedHit<P> {
+    /// The lowest index among the triangles hit at the closest `t` (the
+    /// first of [`ClosestHit::prims`]).
+    pub prim: u32,
+    /// The exact closest `t`, correctly rounded to `P`.
+    pub t: P,
+    /// Where the hit lies on that triangle.
+    pub location: Option<Location>,
+    /// Whether the ray meets that triangle on its front face.
+    pub front_face: Option<bool>,
+}
+
 /// The work of one closest-hit query.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Work {
@@ -233,6 +249,31 @@ impl Nearest {
         }
     }
 
+    /// The closest hit with `t` rounded to `P`. The kept `t` is the exact
+    /// one correctly rounded to f64, so within half an f64 ulp of it: that
+    /// enclosure rounds to one `P` unless it holds a rounding midpoint of
+    /// `P` (rare: the exact `t` within about an f64 ulp of one), and only
+    /// then is the exact `t` computed (double rounding, f64 then `P`, could
+    /// be wrong there).
+    fn rounded<P: Real>(mut self) -> Option<RoundedHit<P>> {
+        let k = (0..self.best.len()).min_by_key(|&k| self.best[k].prim)?;
+        let c = &mut self.best[k];
+        let t64 = c.robust.t.expect("a hit has a t");
+        let t = if P::PRECISION == 53 {
+            P::from_f64(t64)
+        } else {
+            let half_ulp = (t64.next_up() - t64).max(t64 - t64.next_down()) / 2.0;
+            crate::arith::certain_round::<P>(t64, half_ulp)
+                .unwrap_or_else(|| c.fraction().round::<P>())
+        };
+        Some(RoundedHit {
+            prim: c.prim,
+            t,
+            location: c.robust.location,
+            front_face: c.robust.front_face,
+        })
+    }
+
     fn finish(mut self) -> ClosestHit {
         if self.best.is_empty() {
             return ClosestHit::default();
@@ -320,6 +361,31 @@ impl<F: Real> SceneOf<F> {
         interval: &IntervalOf<F>,
         c: &Conventions,
     ) -> (ClosestHit, Work) {
+        let (nearest, work) = self.nearest(ray, interval, c);
+        (nearest.finish(), work)
+    }
+
+    /// The closest hit as [`SceneOf::closest_hit_counted`] decides it, with
+    /// its `t` correctly rounded to `P` instead of exact (`None`: no hit):
+    /// the exact `t` as a fraction, which a hit otherwise costs, is
+    /// computed only where the rounding needs it.
+    pub fn closest_hit_rounded<P: Real>(
+        &self,
+        ray: &RayOf<F>,
+        interval: &IntervalOf<F>,
+        c: &Conventions,
+    ) -> (Option<RoundedHit<P>>, Work) {
+        let (nearest, work) = self.nearest(ray, interval, c);
+        (nearest.rounded::<P>(), work)
+    }
+
+    /// The traversal: the candidates at the least exact `t`.
+    fn nearest(
+        &self,
+        ray: &RayOf<F>,
+        interval: &IntervalOf<F>,
+        c: &Conventions,
+    ) -> (Nearest, Work) {
         let origin = v3_f64::<F>(ray.origin());
         let dir = v3_f64::<F>(ray.dir());
         let conservative = ConservativeRay::new(origin, dir);
@@ -381,7 +447,7 @@ impl<F: Real> SceneOf<F> {
             nodes: nodes.get(),
             triangles: triangles.get(),
         };
-        (nearest.finish(), work)
+        (nearest, work)
     }
 
     /// The exact decision of the ray against one triangle of the mesh
@@ -616,6 +682,46 @@ mod tests {
         crate::geom::Ray::new(Vec3::from(o), Vec3::from(d)).unwrap()
     }
 
+    /// [`ClosestHit`] as a [`RoundedHit`]: the exact `t` rounded.
+    fn rounded_of<P: Real>(h: &ClosestHit) -> Option<RoundedHit<P>> {
+        Some(RoundedHit {
+            prim: *h.prims.first()?,
+            t: h.t.as_ref()?.round::<P>(),
+            location: h.location,
+            front_face: h.front_face,
+        })
+    }
+
+    #[test]
+    fn a_rounded_t_next_to_an_f32_midpoint_is_the_exact_t_rounded() {
+        // A face in the plane z = 1, the ray from z = o along (0, 0, d).
+        let v = vec![
+            Vec3::new(-1.0, -1.0, 1.0),
+            Vec3::new(1.0, -1.0, 1.0),
+            Vec3::new(0.0, 1.0, 1.0),
+        ];
+        let s = Scene::new(mesh::Mesh::new(v, vec![[0, 1, 2]]).unwrap());
+        let c = Conventions::default();
+        let d = 1.0 - 2.0f32.powi(-24);
+        let midpoint = 1.0 + 2.0f64.powi(-24); // of the f32s 1 and 1 + 2⁻²³
+        // o = 2⁻⁴⁸: t = (1 − 2⁻⁴⁸) / (1 − 2⁻²⁴) = 1 + 2⁻²⁴ exactly, the
+        // midpoint, rounding to even (1). o = 2⁻⁴⁸ − 2⁻⁷²: t = the
+        // midpoint + about 2⁻⁷², which f64 rounds onto the midpoint (and
+        // f32 from there to 1, wrongly), while t itself rounds up.
+        for (o, t32) in [
+            (2.0f32.powi(-48), 1.0),
+            (2.0f32.powi(-48) - 2.0f32.powi(-72), 1.0 + 2.0f32.powi(-23)),
+        ] {
+            let r = ray([0.0, 0.0, o], [0.0, 0.0, d]);
+            let exact = s.closest_hit(&r, &Interval::default(), &c);
+            let rounded = s.closest_hit_rounded::<f32>(&r, &Interval::default(), &c).0;
+            assert_eq!(rounded, rounded_of::<f32>(&exact));
+            assert_eq!(rounded.unwrap().t, t32, "o = {o:e}");
+            let t64 = s.closest_hit_rounded::<f64>(&r, &Interval::default(), &c).0;
+            assert_eq!(t64.unwrap().t, midpoint);
+        }
+    }
+
     #[test]
     fn a_ray_through_a_vertex_hits_every_face_around_it() {
         let s = Scene::new(octahedron());
@@ -691,6 +797,16 @@ mod tests {
                 for r in [r, slanted] {
                     for c in &conventions {
                         let e = s.closest_hit(&r, &Interval::default(), c);
+                        assert_eq!(
+                            s.closest_hit_rounded::<f32>(&r, &Interval::default(), c).0,
+                            rounded_of::<f32>(&e),
+                            "{r:?}"
+                        );
+                        assert_eq!(
+                            s.closest_hit_rounded::<f64>(&r, &Interval::default(), c).0,
+                            rounded_of::<f64>(&e),
+                            "{r:?}"
+                        );
                         assert_eq!(
                             e,
                             brute_force(s.mesh(), &r, &Interval::default(), c),
