@@ -641,7 +641,9 @@ impl<'w> Tracer<'w> {
             self.stats.engine_nodes += work.nodes;
             self.stats.tests[kind_index(Kind::Triangle)] += work.triangles;
             // Equal `t`: the lowest index.
-            if let Some((h, location)) = h.and_then(|h| Some((h, h.location?))) {
+            if let Some(h) = h
+                && let Some(location) = h.location
+            {
                 let t = h.t;
                 best = Some((self.world.triangle_prims[h.prim as usize], t, location));
                 bound = if t.is_finite() { t.next_up() } else { t };

@@ -92,12 +92,7 @@ pub fn validate_report(r: &Report) -> Result<Vec<(u64, u64)>, String> {
     let group_classes: BTreeMap<&str, ()> = r.watertight.keys().map(|k| (k.as_str(), ())).collect();
     let mut queries: BTreeMap<String, u64> = BTreeMap::new();
     for (key, c) in &r.cells {
-        let mut parts = key.splitn(3, '/');
-        let (test, form, class) = (
-            parts.next().unwrap_or(""),
-            parts.next().unwrap_or(""),
-            parts.next().unwrap_or(""),
-        );
+        let (test, form, class) = cell_key(key);
         let tc = format!("{test}/{class}");
         let Some(&ran) = r.cases_run.get(&tc) else {
             return Err(format!("cells[{key:?}]: not in the plan"));
@@ -236,12 +231,7 @@ pub(super) fn check_consistency(
     // Every run test/class has a cell for each form of its test, no other.
     let mut cell_forms: BTreeMap<String, Vec<&str>> = BTreeMap::new();
     for (key, c) in &r.cells {
-        let mut parts = key.splitn(3, '/');
-        let (test, form, class) = (
-            parts.next().unwrap_or(""),
-            parts.next().unwrap_or(""),
-            parts.next().unwrap_or(""),
-        );
+        let (test, form, class) = cell_key(key);
         let tc = format!("{test}/{class}");
         let forms = forms_of.get(test).map_or(&[][..], Vec::as_slice);
         if !forms.contains(&form) {
@@ -560,4 +550,15 @@ pub fn merge_reports(reports: &[(String, Report)], partial: bool) -> Result<Repo
     }
     merged.truncated = reports.iter().any(|(_, r)| r.truncated);
     Ok(merged)
+}
+
+/// The `test`, `form` and `class` of a cell key `test/form/class` (empty
+/// where the key has fewer parts).
+fn cell_key(key: &str) -> (&str, &str, &str) {
+    let mut parts = key.splitn(3, '/');
+    (
+        parts.next().unwrap_or(""),
+        parts.next().unwrap_or(""),
+        parts.next().unwrap_or(""),
+    )
 }
