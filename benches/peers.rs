@@ -452,9 +452,13 @@ fn point_benches(c: &mut Criterion, mix: &str, inputs: &[PointInput]) {
         let v = i.polygon().vertices();
         let p = i.point();
         let f = |v: Vec2| [f64::from(v.x), f64::from(v.y)];
-        let mut n = 0u64;
+        let mut n = 0i64;
         for k in 0..v.len() {
-            n += crossing::orient_sign_exact(f(p), f(v[k]), f(v[(k + 1) % v.len()])) as u64;
+            n += i64::from(crossing::orient_sign_exact(
+                f(p),
+                f(v[k]),
+                f(v[(k + 1) % v.len()]),
+            ));
         }
         n
     });
@@ -965,19 +969,24 @@ mod peers {
         [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
     }
 
+    /// The two points of the ray's line that the `orient3d` peers take,
+    /// `R` and `R + D` in f64 (exact where [`exact_sum`] holds).
+    fn line(ray: &rayproof::geom::Ray) -> (Coord3D<f64>, Coord3D<f64>) {
+        let (o, d) = (f3(ray.origin()), f3(ray.dir()));
+        (c3(o), c3([o[0] + d[0], o[1] + d[1], o[2] + d[2]]))
+    }
+
     /// The exact hit decision of the closed triangle from four `orient3d`
     /// calls: the ray's line against each edge (`R`, `R + D`, edge) and the
     /// origin's side of the plane. Exact when `R + D` is exact in f64,
     /// which [`check_triangle`] confirms for the batch.
     pub fn triangle_orient3d(i: &TriangleInput) -> bool {
-        let [a, b, c] = i.triangle.vertices().map(f3);
-        let o = f3(i.ray.origin());
-        let d = f3(i.ray.dir());
-        let q = [o[0] + d[0], o[1] + d[1], o[2] + d[2]];
+        let [a, b, c] = i.triangle.vertices().map(|v| c3(f3(v)));
+        let (o, q) = line(&i.ray);
         let s = [
-            orient3d(c3(o), c3(q), c3(a), c3(b)),
-            orient3d(c3(o), c3(q), c3(b), c3(c)),
-            orient3d(c3(o), c3(q), c3(c), c3(a)),
+            orient3d(o, q, a, b),
+            orient3d(o, q, b, c),
+            orient3d(o, q, c, a),
         ];
         let pos = s.iter().any(|&x| x > 0.0);
         let neg = s.iter().any(|&x| x < 0.0);
@@ -986,7 +995,7 @@ mod peers {
         }
         // The edge signs share the sign of −n·D; t ≥ 0 iff the origin is
         // on the side of the plane the ray comes from (or on it).
-        let side = orient3d(c3(a), c3(b), c3(c), c3(o));
+        let side = orient3d(a, b, c, o);
         side == 0.0 || (side > 0.0) == neg
     }
 
@@ -1098,13 +1107,7 @@ mod peers {
     /// agreement counted, not asserted.
     pub fn ray_polygon_orient3d(i: &ray_polygon::Input) -> bool {
         let v = i.polygon.vertices();
-        let o = c3(f3(i.ray.origin()));
-        let d = f3(i.ray.dir());
-        let q = c3([
-            f64::from(i.ray.origin().x) + d[0],
-            f64::from(i.ray.origin().y) + d[1],
-            f64::from(i.ray.origin().z) + d[2],
-        ]);
+        let (o, q) = line(&i.ray);
         let c = |k: usize| c3(f3(v[k]));
         let sign = |x: f64| if x < 0.0 { -1i8 } else { 1 };
         let v0 = c(0);
@@ -1188,13 +1191,14 @@ mod peers {
     pub fn check_point(inputs: &[PointInput]) {
         for i in inputs {
             let exact = crossing::robust_of(i, Default::default()).counts;
+            let (odd, winds) = counts_orient2d(i);
             assert_eq!(
-                counts_orient2d(i),
+                (odd, winds),
                 (exact.crossings % 2 == 1, exact.winding),
                 "{i:?}"
             );
-            assert_eq!(counts_orient2d(i).0, crossing::robust(i).hit, "{i:?}");
-            assert_eq!(counts_orient2d(i).1 != 0, winding::robust(i).hit, "{i:?}");
+            assert_eq!(odd, crossing::robust(i).hit, "{i:?}");
+            assert_eq!(winds != 0, winding::robust(i).hit, "{i:?}");
         }
         eprintln!(
             "  orient2d counts = rayproof's exact crossing parity and winding number on all {} inputs",
@@ -1222,12 +1226,10 @@ mod peers {
     pub fn check_ray_polygon(inputs: &[ray_polygon::Input], strict: bool) {
         let off_boundary = |i: &ray_polygon::Input| {
             let v = i.polygon.vertices();
-            let o = f3(i.ray.origin());
-            let d = f3(i.ray.dir());
-            let q = c3([o[0] + d[0], o[1] + d[1], o[2] + d[2]]);
+            let (o, q) = line(&i.ray);
             let c = |k: usize| c3(f3(v[k]));
-            (1..v.len()).all(|k| orient3d(c3(o), q, c(0), c(k)) != 0.0)
-                && (1..v.len() - 1).all(|k| orient3d(c3(o), q, c(k), c(k + 1)) != 0.0)
+            (1..v.len()).all(|k| orient3d(o, q, c(0), c(k)) != 0.0)
+                && (1..v.len() - 1).all(|k| orient3d(o, q, c(k), c(k + 1)) != 0.0)
         };
         let decided = |i: &&ray_polygon::Input| {
             planar(&i.polygon)
