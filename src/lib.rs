@@ -247,7 +247,7 @@ impl<F: arith::Real> QueryOf<F> {
     /// Where the ray meets a claimed triangle (see [`Test::claimed_prim`]).
     pub fn claimed_prim(
         &self,
-        prim: u64,
+        prim: query::ClaimedPrim,
         c: &Conventions,
         exact: &ExactVerdict,
     ) -> Result<query::PrimIs, String> {

@@ -68,20 +68,37 @@ enum Command {
     },
     /// Judge a renderer's claimed answers against the exact oracle.
     ///
-    /// Each line is a case plus `claim`: the renderer's answer (`hit`, and
-    /// optionally `t`, `location`, `winding`, `crossings`, `front_face`),
-    /// in the precision the case's `arith` states (f32 by default). One
-    /// verdict row per line, streamed in input order: `verdict` is the first
-    /// of `false_hit`, `false_miss`, `wrong_location`, `wrong_winding`,
-    /// `wrong_crossings` that applies, else `correct`. A claimed t is
-    /// measured, not judged: `t_ulps` (from the exact t correctly rounded to
-    /// the claim's precision, in its ulps), `t_rel`, and `within` (t_ulps at
-    /// most --t-ulps); a claimed `front_face` gives `front_face_ok`. An
-    /// unknown field, a bad value or an unreadable line is an error row. Then a summary by test × class (the case's
-    /// `class`, else its name's class) and, for cases carrying `group`, the
-    /// holes of each group, split into cracks (the exact ray passes through
-    /// the surface) and grazes (a silhouette, rightly missed), on standard
-    /// error and with --report as DIR/report.md and DIR/report.json.
+    /// Each line is a case plus `claim`: the renderer's answer. `hit` is
+    /// required; where the renderer gives them, `t` (in the case's
+    /// precision, or f64 with --claims-arith f64), `t_exit` (slab),
+    /// `location`, `winding`, `crossings`, `front_face`, and for
+    /// closest_hit the triangle as `prim` (its index in the file) or
+    /// `vertices` ([i, j, k], any order: for a BVH that renumbers its
+    /// triangles) and the hit as `t`, `point` ([x, y, z]) and/or `distance`
+    /// (t·|D|, along the unit direction). One verdict row per line, streamed
+    /// in input order: `verdict` is the first of `false_hit`, `false_miss`,
+    /// `wrong_location`, `wrong_winding`, `wrong_crossings`, `wrong_prim`
+    /// that applies, else `correct`; a false miss of a closest hit says
+    /// `hole` (`crack` or `graze`), a wrong prim `prim_is` (`farther`,
+    /// `neighbour`: it shares a vertex with a closest triangle, or
+    /// `missed`).
+    ///
+    /// A claimed t is measured, not judged: `t_ulps` (from the exact t
+    /// correctly rounded to the claims' precision, in its ulps),
+    /// `t_scale_ulps` (the same error at the query's scale, what counts near
+    /// t = 0), `t_rel`; `point_ulps` and `distance_ulps` likewise for a point
+    /// and a distance; `within` is true when the claim's error (the smaller
+    /// of `t_ulps` and `t_scale_ulps`, and every other reading given) is at
+    /// most --t-ulps. A claimed `front_face` gives `front_face_ok`. An
+    /// unknown claim field, a bad value or an unreadable line is an error
+    /// row (a line that is not JSON at all is quoted: a renderer's banner on
+    /// standard output is the usual cause).
+    ///
+    /// Then a summary by test × class (the case's `class`, else the CLASS of
+    /// a TEST/CLASS/INDEX name, else `-`), the t-error histogram over the
+    /// correct claims, and, for cases carrying `group`, the holes of each
+    /// group, split into cracks and grazes; on standard error, and with
+    /// --report as DIR/report.md and DIR/report.json.
     ///
     /// Exit code 1 when any claim was wrong or any line in error (0 with
     /// --no-fail), 2 on a usage error.
@@ -89,10 +106,26 @@ enum Command {
         /// Claim files or folders; `-` for standard input.
         #[arg(required = true)]
         files: Vec<PathBuf>,
-        /// A claimed t within this many ulps (in the claim's precision) of
-        /// the correctly rounded exact t is `within`.
+        /// A claim whose error (see above) is at most this many ulps (in
+        /// the claims' precision) is `within`.
         #[arg(long, default_value_t = 0)]
         t_ulps: u64,
+        /// The renderer ignores hits closer than T: every claim is judged on
+        /// the interval from the larger of its case's tmin and T (read as a
+        /// case number, in the case's precision). A case whose tmax is below
+        /// T is an error row.
+        #[arg(long, value_name = "T", allow_hyphen_values = true)]
+        tmin: Option<String>,
+        /// The claims' numbers are f64 answers (a caster that computes in
+        /// f64 on an f32 mesh): f32 cases are judged in f64, the case
+        /// widened exactly, `t_nearest` and every ulps figure in f64.
+        #[arg(long, value_name = "f64", value_parser = ["f64"])]
+        claims_arith: Option<String>,
+        /// Resolve closest_hit cases' relative mesh paths against DIR
+        /// instead of the claims file's folder (standard input: the current
+        /// folder).
+        #[arg(long, value_name = "DIR")]
+        mesh_dir: Option<PathBuf>,
         /// Write the summary as DIR/report.md and DIR/report.json.
         #[arg(long, value_name = "DIR")]
         report: Option<PathBuf>,
@@ -336,6 +369,9 @@ fn main() -> ExitCode {
         Command::Judge {
             files,
             t_ulps,
+            tmin,
+            claims_arith,
+            mesh_dir,
             report,
             no_fail,
             shard,
@@ -344,10 +380,17 @@ fn main() -> ExitCode {
         } => cmd::threads(*threads).and_then(|n| {
             cmd::judge::run(
                 files,
-                rayproof::judge::Options { t_ulps: *t_ulps },
-                report.as_deref(),
-                *no_fail,
-                *shard,
+                &cmd::judge::Flags {
+                    opts: rayproof::judge::Options {
+                        t_ulps: *t_ulps,
+                        claims_f64: claims_arith.is_some(),
+                    },
+                    tmin: tmin.as_deref(),
+                    mesh_dir: mesh_dir.as_deref(),
+                    report: report.as_deref(),
+                    no_fail: *no_fail,
+                    shard: *shard,
+                },
                 n,
                 conventions,
             )

@@ -204,6 +204,78 @@ impl Fraction {
     pub fn approx(&self) -> f64 {
         self.with_ratio(|r| r.approx())
     }
+
+    /// `self + t · d`, exactly (a point `R + tD` on a ray, one coordinate).
+    ///
+    /// ```
+    /// use rayproof::arith::Fraction;
+    /// let half = Fraction::parse("1/2").unwrap();
+    /// let p = Fraction::from_int(1).plus_times(&half, &Fraction::from_int(3));
+    /// assert_eq!(p.to_string(), "5/2");
+    /// ```
+    pub fn plus_times(&self, t: &Fraction, d: &Fraction) -> Fraction {
+        // a/b + (p/q)(c/e) = (a·q·e + p·c·b) / (b·q·e)
+        let (b, q, e) = (
+            BigInt::from(self.den.clone()),
+            BigInt::from(t.den.clone()),
+            BigInt::from(d.den.clone()),
+        );
+        let num = &self.num * &q * &e + &t.num * &d.num * &b;
+        Fraction::new(num, b * q * e).expect("denominators are positive")
+    }
+
+    /// The nearest float of precision `F` to `self · √s` (`s ≥ 0`), ties
+    /// to even: a distance `t·|D|` correctly rounded, with `s = D · D`.
+    ///
+    /// `(self · √s)² = num² · s / den²` is a fraction `N / M`; its root is
+    /// taken as the integer `r = ⌊√(N · 4^k / M)⌋` with `k` chosen so that
+    /// `r` has at least three bits more than `F`'s significand. Then the
+    /// root lies in `[r, r + 1) / 2^k`, an interval no rounding boundary of
+    /// `F` (a float or a midpoint between two, all multiples of `2^-k`)
+    /// falls strictly inside: rounding `r / 2^k` where the root is exact,
+    /// and `(r + ½) / 2^k` where it is not, gives the root's rounding.
+    ///
+    /// ```
+    /// use rayproof::arith::Fraction;
+    /// let two = Fraction::from_int(2);
+    /// assert_eq!(Fraction::from_int(1).round_times_sqrt::<f64>(&two), 2f64.sqrt());
+    /// assert_eq!(Fraction::from_int(3).round_times_sqrt::<f32>(&Fraction::from_int(4)), 6.0);
+    /// ```
+    pub fn round_times_sqrt<F: Real>(&self, s: &Fraction) -> F {
+        assert!(s.signum() >= 0, "the square root of a negative number");
+        let negative = self.signum() < 0;
+        let big = |u: &BigUint| BigInt::from(u.clone());
+        // N / M = num² · s.num / (den² · s.den)
+        let n = big(self.num.magnitude()).pow(2) * &s.num;
+        let m = big(&self.den).pow(2) * big(&s.den);
+        if n.sign() == Sign::NoSign {
+            return F::from_f64(0.0);
+        }
+        let (n, m) = (n.magnitude().clone(), m.magnitude().clone());
+        // log2(root) is about (bits(n) - bits(m)) / 2; f64 has 53 bits.
+        let want = 53 + 3 + 2;
+        let k = want - (n.bits() as i64 - m.bits() as i64).div_euclid(2);
+        let (scaled_n, scaled_m) = if k >= 0 {
+            (n << (2 * k) as usize, m)
+        } else {
+            (n, m << (-2 * k) as usize)
+        };
+        let (x, rem) = scaled_n.div_rem(&scaled_m);
+        let r = x.sqrt();
+        let exact = rem == BigUint::ZERO && &r * &r == x;
+        let (num, shift) = if exact {
+            (BigInt::from(r), k)
+        } else {
+            ((BigInt::from(r) << 1usize) + 1, k + 1)
+        };
+        let num = if negative { -num } else { num };
+        let root = if shift >= 0 {
+            Fraction::new(num, BigInt::from(1) << shift as usize)
+        } else {
+            Fraction::new(num << (-shift) as usize, BigInt::from(1))
+        };
+        root.expect("a power of two is not zero").round::<F>()
+    }
 }
 
 impl PartialOrd for Fraction {
@@ -280,6 +352,37 @@ mod rug_conv {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_distance_is_the_correctly_rounded_root_as_ieee_sqrt_gives_it() {
+        // IEEE sqrt is correctly rounded: for a float x, √x rounded must
+        // be x.sqrt(), in both precisions, subnormals and huge values too.
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let one = Fraction::from_int(1);
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let d = f64::from_bits(x & 0x7fff_ffff_ffff_ffff);
+            if d.is_finite() {
+                let s = Fraction::from_float(d);
+                assert_eq!(one.round_times_sqrt::<f64>(&s), d.sqrt(), "√{d:e}");
+            }
+            let f = f32::from_bits((x >> 32) as u32 & 0x7fff_ffff);
+            if f.is_finite() {
+                let s = Fraction::from_float(f64::from(f));
+                assert_eq!(one.round_times_sqrt::<f32>(&s), f.sqrt(), "√{f:e}");
+            }
+        }
+        // A negative factor gives a negative distance; zero is zero.
+        let minus_half = Fraction::parse("-1/2").unwrap();
+        assert_eq!(
+            minus_half.round_times_sqrt::<f64>(&Fraction::from_int(16)),
+            -2.0
+        );
+        assert_eq!(Fraction::from_int(0).round_times_sqrt::<f32>(&one), 0.0);
+        assert_eq!(one.round_times_sqrt::<f32>(&Fraction::from_int(0)), 0.0);
+    }
 
     #[test]
     fn fractions_reduce_and_keep_the_sign_on_the_numerator() {

@@ -100,6 +100,15 @@ pub enum CaseError {
     /// or not UTF-8).
     #[error("{0}")]
     Read(String),
+    /// `judge --tmin T` with `T` above the case's `tmax`: the interval
+    /// would be empty.
+    #[error("--tmin {tmin} is above the case's tmax ({tmax}): the interval would be empty")]
+    TminAboveTmax {
+        /// The floor, in the case's precision.
+        tmin: f64,
+        /// The case's `tmax`.
+        tmax: f64,
+    },
 }
 
 /// A query with its conventions and the extra fields the case carried
@@ -278,6 +287,47 @@ pub struct ConventionDefaults {
     pub tie: Option<Tie>,
     /// `tmin_open` for every ray case.
     pub tmin_open: Option<bool>,
+    /// `judge --tmin T`: every ray case's interval starts at the larger of
+    /// its own `tmin` and `T` (a renderer that ignores hits closer than an
+    /// epsilon).
+    pub tmin_floor: Option<TminFloor>,
+}
+
+/// A least `t` stated for every line (`judge --tmin T`), read from its
+/// decimal text once in each precision (rounded once, as a case's numbers
+/// are).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TminFloor {
+    f32_bits: u32,
+    f64_bits: u64,
+}
+
+impl TminFloor {
+    /// Reads `text` as a case number (a decimal, a hex float or `bits:`)
+    /// in both precisions; `field` names it in an error.
+    pub fn parse(field: &str, text: &str) -> Result<TminFloor, CaseError> {
+        let raw = if text.starts_with("0x")
+            || text.starts_with("-0x")
+            || text.starts_with("+0x")
+            || text.starts_with("bits:")
+        {
+            Raw::Str(text.into())
+        } else {
+            Raw::Num(text.into())
+        };
+        Ok(TminFloor {
+            f32_bits: parse_num_raw::<f32>(field, &raw)?.to_bits(),
+            f64_bits: parse_num_raw::<f64>(field, &raw)?.to_bits(),
+        })
+    }
+
+    /// The floor in precision `F`.
+    pub fn get<F: Real>(&self) -> F {
+        match Precision::of::<F>() {
+            Precision::F32 => F::from_f32(f32::from_bits(self.f32_bits)),
+            Precision::F64 => F::from_f64(f64::from_bits(self.f64_bits)),
+        }
+    }
 }
 
 impl ConventionDefaults {
@@ -447,6 +497,18 @@ impl<'r, 'a> Fields<'r, 'a> {
             .map(|_| self.num::<F>("tmax"))
             .transpose()?
             .unwrap_or(F::INFINITY);
+        let tmin = match self.context.defaults.tmin_floor.map(|f| f.get::<F>()) {
+            Some(floor) if floor > tmin => {
+                if floor > tmax {
+                    return Err(CaseError::TminAboveTmax {
+                        tmin: floor.to_f64(),
+                        tmax: tmax.to_f64(),
+                    });
+                }
+                floor
+            }
+            _ => tmin,
+        };
         Ok(IntervalOf::new(tmin, tmax)?)
     }
 

@@ -36,20 +36,52 @@ fn take(rec: &rayproof::stream::Record, (k, n): (u64, u64)) -> Take {
     }
 }
 
+/// What `judge` is asked besides its files.
+pub struct Flags<'a> {
+    /// How claims are judged.
+    pub opts: Options,
+    /// `--tmin T`, as given.
+    pub tmin: Option<&'a str>,
+    /// `--mesh-dir DIR`.
+    pub mesh_dir: Option<&'a Path>,
+    /// `--report DIR`.
+    pub report: Option<&'a Path>,
+    /// `--no-fail`.
+    pub no_fail: bool,
+    /// `--shard K/N`.
+    pub shard: Option<(u64, u64)>,
+}
+
 /// Judges every claim of `paths` (of `shard` only, when given). Exit
 /// status 1 when a line was in error or a verdict was not `correct` (0
 /// with `no_fail`).
-#[allow(clippy::too_many_arguments)]
 pub fn run(
     paths: &[PathBuf],
-    opts: Options,
-    report: Option<&Path>,
-    no_fail: bool,
-    shard: Option<(u64, u64)>,
+    flags: &Flags,
     threads: usize,
     read: &super::ConventionArgs,
 ) -> Result<ExitCode> {
-    let (max_mesh_bytes, defaults) = (read.max_mesh_bytes, read.defaults());
+    let Flags {
+        opts,
+        tmin,
+        mesh_dir,
+        report,
+        no_fail,
+        shard,
+    } = *flags;
+    let (max_mesh_bytes, mut defaults) = (read.max_mesh_bytes, read.defaults());
+    if let Some(t) = tmin {
+        defaults.tmin_floor = Some(
+            rayproof::case::TminFloor::parse("--tmin", t)
+                .map_err(|e| anyhow::anyhow!("{e}"))
+                .context("judge --tmin")?,
+        );
+    }
+    if let Some(dir) = mesh_dir
+        && !dir.is_dir()
+    {
+        bail!("judge --mesh-dir {}: not a folder", dir.display());
+    }
     if let Some(dir) = report {
         super::ensure_dir(dir)?;
     }
@@ -80,12 +112,11 @@ pub fn run(
                         .into(),
                 ),
                 Ok(text) => catch_panic(|| {
-                    judge_line_in(
-                        rec.line,
-                        text,
-                        &opts,
-                        &ReadContext::of_source(&rec.file, max_mesh_bytes, defaults),
-                    )
+                    let mut context = ReadContext::of_source(&rec.file, max_mesh_bytes, defaults);
+                    if let Some(dir) = mesh_dir {
+                        context.base = dir;
+                    }
+                    judge_line_in(rec.line, text, &opts, &context)
                 })
                 .unwrap_or_else(|msg| Judged::error(rec.line, internal_error(&msg))),
             };

@@ -135,6 +135,7 @@ impl ConventionArgs {
                 }
             }),
             tmin_open: self.tmin_open.then_some(true),
+            tmin_floor: None,
         }
     }
 }

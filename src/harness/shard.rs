@@ -224,17 +224,25 @@ pub fn case_index(line: &str) -> Option<u64> {
         name: Option<std::borrow::Cow<'a, str>>,
     }
     let named: Named = serde_json::from_str(line).ok()?;
-    let name = named.name?;
+    name_parts(&named.name?).map(|(_, _, index)| index)
+}
+
+/// The parts of a name `TEST/CLASS/INDEX[/MEMBER]` (`MESH/CLASS/INDEX` for
+/// closest-hit cases) as `rayproof cases` writes it: the test (or mesh),
+/// the class and the index; `None` for a name of another form.
+pub fn name_parts(name: &str) -> Option<(&str, &str, u64)> {
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
     let mut parts = name.split('/');
-    let index = parts.nth(2)?;
+    let (test, class, index) = (parts.next()?, parts.next()?, parts.next()?);
     let member_ok = match (parts.next(), parts.next()) {
         (None, _) => true,
-        (Some(m), None) => !m.is_empty() && m.bytes().all(|b| b.is_ascii_digit()),
+        (Some(m), None) => digits(m),
         _ => false,
     };
-    (member_ok && !index.is_empty() && index.bytes().all(|b| b.is_ascii_digit()))
+    (member_ok && digits(index))
         .then(|| index.parse().ok())
         .flatten()
+        .map(|i| (test, class, i))
 }
 
 #[cfg(test)]

@@ -35,7 +35,7 @@ use crate::case::{AnyCase, ReadContext, from_raw_in, parse_num_raw, parse_raw};
 use crate::check::ExactRow;
 use crate::json::Raw;
 use crate::query::triangle::{HoleKind, RayCoords, TriangleCoords};
-use crate::query::{ExactVerdict, Location};
+use crate::query::{ClaimedPrim, ExactVerdict, Location};
 use serde::Serialize;
 use serde_json::Value;
 
@@ -47,9 +47,13 @@ pub use report::*;
 /// How claims are judged.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Options {
-    /// The largest `t` error, in ulps of the case's precision, that counts
+    /// The largest `t` error, in ulps of the claims' precision, that counts
     /// as `within` (default 0: exactly the correctly rounded `t`).
     pub t_ulps: u64,
+    /// `--claims-arith f64`: the claims' numbers are f64 answers, judged in
+    /// f64 (an f32 case widened exactly: `t_nearest` and every ulps figure
+    /// in f64). `false`: in the case's own precision.
+    pub claims_f64: bool,
 }
 
 /// A judged claim's verdict.
@@ -69,7 +73,7 @@ pub enum Verdict {
     /// Another crossing count.
     WrongCrossings,
     /// A closest hit claimed on a triangle that is not among the closest
-    /// (`prim_is`: `farther` or `missed`).
+    /// (`prim_is`: `farther`, `neighbour` or `missed`).
     WrongPrim,
 }
 
@@ -100,7 +104,7 @@ impl Verdict {
 }
 
 /// The fields a claim may give.
-pub const CLAIM_FIELDS: [&str; 8] = [
+pub const CLAIM_FIELDS: [&str; 11] = [
     "hit",
     "t",
     "t_exit",
@@ -109,6 +113,9 @@ pub const CLAIM_FIELDS: [&str; 8] = [
     "crossings",
     "front_face",
     "prim",
+    "vertices",
+    "point",
+    "distance",
 ];
 
 /// The location names a claim may give: every [`Location`].
@@ -123,8 +130,12 @@ struct Claim {
     winding: Option<i64>,
     crossings: Option<u64>,
     front_face: Option<bool>,
-    prim: Option<u64>,
+    prim: Option<ClaimedPrim>,
     t_exit: Option<f64>,
+    /// The hit point, in the claims' precision.
+    point: Option<[f64; 3]>,
+    /// The distance along the unit direction, `t·|D|`.
+    distance: Option<f64>,
 }
 
 fn read_claim(claim: Option<&Raw>, precision: Precision) -> Result<Claim, String> {
@@ -141,6 +152,8 @@ fn read_claim(claim: Option<&Raw>, precision: Precision) -> Result<Claim, String
         front_face: None,
         prim: None,
         t_exit: None,
+        point: None,
+        distance: None,
     };
     let mut hit = None;
     let number = |field: &str, v: &Raw| -> Result<f64, String> {
@@ -176,13 +189,44 @@ fn read_claim(claim: Option<&Raw>, precision: Precision) -> Result<Claim, String
                         .join(", ")
                 )));
             }
+            ("prim" | "vertices", _) if c.prim.is_some() => {
+                return Err(
+                    "`claim.prim` and `claim.vertices` both name the triangle: give one".into(),
+                );
+            }
             ("prim", v) => {
-                c.prim = Some(
+                c.prim = Some(ClaimedPrim::Index(
                     int(v)
                         .and_then(|n| u64::try_from(n).ok())
                         .ok_or_else(|| wrong("a triangle index (an integer from 0)"))?,
-                )
+                ))
             }
+            ("vertices", v) => {
+                let index = |v: &Raw| int(v).and_then(|n| u64::try_from(n).ok());
+                let ijk = match v {
+                    Raw::Arr(a) if a.len() == 3 => match (index(&a[0]), index(&a[1]), index(&a[2]))
+                    {
+                        (Some(i), Some(j), Some(k)) => Some([i, j, k]),
+                        _ => None,
+                    },
+                    _ => None,
+                };
+                c.prim = Some(ClaimedPrim::Vertices(ijk.ok_or_else(|| {
+                    wrong("three vertex indices [i, j, k] (integers from 0)")
+                })?));
+            }
+            ("point", v) => {
+                let p = match v {
+                    Raw::Arr(a) if a.len() == 3 => [
+                        number("claim.point[0]", &a[0])?,
+                        number("claim.point[1]", &a[1])?,
+                        number("claim.point[2]", &a[2])?,
+                    ],
+                    _ => return Err(wrong("a point [x, y, z]")),
+                };
+                c.point = Some(p);
+            }
+            ("distance", v) => c.distance = Some(number("claim.distance", v)?),
             ("winding", v) => c.winding = Some(int(v).ok_or_else(|| wrong("an integer"))?),
             ("crossings", v) => {
                 c.crossings = Some(
@@ -310,8 +354,9 @@ pub struct Row {
     /// surface at the closest point) or `graze` (a silhouette).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hole: Option<&'static str>,
-    /// A wrong prim: `farther` (the ray meets it beyond the closest hit)
-    /// or `missed` (it does not meet it).
+    /// A wrong prim: `farther` (the ray meets it beyond the closest hit),
+    /// `neighbour` (it does not meet it, but shares a vertex with a closest
+    /// triangle) or `missed` (neither).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub prim_is: Option<&'static str>,
     /// The exact verdict, with `t_nearest` in the claim's precision.
@@ -328,10 +373,20 @@ pub struct Row {
     /// correctly rounded.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub t_exit_ulps: Option<u64>,
+    /// Ulps from a claimed `point` to the exact point correctly rounded:
+    /// the largest of its three coordinates'.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub point_ulps: Option<u64>,
+    /// Ulps from a claimed `distance` to the exact `t·|D|` correctly
+    /// rounded.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub distance_ulps: Option<u64>,
     /// Relative error of the claimed `t`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub t_rel: Option<f64>,
-    /// `t_ulps` within the tolerance.
+    /// The claim's error within the tolerance: the smaller of `t_ulps` and
+    /// `t_scale_ulps`, and `point_ulps`, `distance_ulps` where given, each
+    /// at most `--t-ulps`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub within: Option<bool>,
     /// Whether a claimed `front_face` is the exact one.
@@ -352,12 +407,14 @@ pub struct Judged {
     pub row: Row,
     /// The test (empty for an error row).
     pub test: &'static str,
-    /// The summary's class: the case's `class`, else its `name`, else `-`.
+    /// The summary's class: the case's `class`, else the `CLASS` of a
+    /// `TEST/CLASS/INDEX[/MEMBER]` name, else `-`.
     pub class: String,
     /// The verdict (`None` for an error row).
     pub verdict: Option<Verdict>,
-    /// The `t` error in ulps, where both hit and a `t` was claimed: the
-    /// smaller of `t_ulps` and `t_scale_ulps` (what `within` is judged on).
+    /// The claim's error in ulps, for a `correct` claim that gives a `t`,
+    /// `point` or `distance`: what `within` is judged on (the largest of
+    /// min(`t_ulps`, `t_scale_ulps`), `point_ulps` and `distance_ulps`).
     pub t_ulps: Option<u64>,
     /// A false miss's hole, where the test tells its kind (closest hit).
     pub hole: Option<HoleKind>,
@@ -404,17 +461,62 @@ pub fn judge_line(line: usize, text: &str, opts: &Options) -> Judged {
 pub fn judge_line_in(line: usize, text: &str, opts: &Options, context: &ReadContext) -> Judged {
     let raw = match parse_raw(text) {
         Ok(r) => r,
-        Err(e) => return Judged::error(line, e.to_string()),
+        Err(e) => return Judged::error(line, not_json(text).unwrap_or_else(|| e.to_string())),
     };
     // The claim is read from the parsed text itself, not kept as an extra.
     let case = match from_raw_in(&raw, &["claim"], context) {
         Ok(c) => c,
         Err(e) => return Judged::error(line, e.to_string()),
     };
-    match read_claim(raw.get("claim"), case.precision()) {
+    match read_claim(raw.get("claim"), claims_precision(&case, opts)) {
         Ok(claim) => judge_claim(line, &case, &claim, opts),
         Err(e) => Judged::error(line, e),
     }
+}
+
+/// The message for a line that is not a JSON object at all, quoting its
+/// first bytes (a renderer's banner or log on standard output is the usual
+/// cause); `None` for a line that starts as an object.
+fn not_json(text: &str) -> Option<String> {
+    const SHOWN: usize = 60;
+    let t = text.trim_start();
+    if t.starts_with('{') {
+        return None;
+    }
+    let head: String = t.chars().take(SHOWN).collect();
+    let more = if t.chars().nth(SHOWN).is_some() {
+        "…"
+    } else {
+        ""
+    };
+    Some(format!(
+        "not a JSON object: the line starts {head:?}{more} (a renderer's banner or log on \
+         standard output? claims must be the only output)"
+    ))
+}
+
+/// The precision a claim's numbers are read and judged in.
+fn claims_precision(case: &AnyCase, opts: &Options) -> Precision {
+    if opts.claims_f64 {
+        Precision::F64
+    } else {
+        case.precision()
+    }
+}
+
+/// The summary's class of a case: its `class`, else the `CLASS` of a
+/// `TEST/CLASS/INDEX[/MEMBER]` name, else `-` (never the whole name: the
+/// summary's cells stay as few as the classes however many names there
+/// are).
+fn class_of(extra: &serde_json::Map<String, Value>) -> String {
+    if let Some(v) = extra.get("class") {
+        return v.as_str().map_or_else(|| v.to_string(), str::to_string);
+    }
+    extra
+        .get("name")
+        .and_then(Value::as_str)
+        .and_then(crate::harness::shard::name_parts)
+        .map_or_else(|| "-".to_string(), |(_, class, _)| class.to_string())
 }
 
 fn ulps_in(precision: Precision, a: f64, exact: &Fraction) -> u64 {
@@ -432,13 +534,14 @@ fn scale_ulps<F: Real>(
     q: &crate::QueryOf<F>,
     claimed: f64,
     exact: crate::query::ExactT<'_>,
+    precision: Precision,
 ) -> Option<u64> {
     let crate::query::Probe::Ray(ray, _) = q.probe() else {
         return None;
     };
     let d = crate::arith::real::v3_f64::<F>(ray.dir());
     let dmax = d.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let ulp = Precision::of::<F>().ulp_of(q.scale());
+    let ulp = precision.ulp_of(q.scale());
     let e = (claimed - exact.approx()).abs() * dmax / ulp;
     Some(if e.is_finite() {
         e.ceil() as u64
@@ -450,7 +553,7 @@ fn scale_ulps<F: Real>(
 /// Judges one parsed claim case.
 pub fn judge_case(line: usize, case: &AnyCase, opts: &Options) -> Judged {
     let claim = case.extra().get("claim").map(Raw::from_value);
-    match read_claim(claim.as_ref(), case.precision()) {
+    match read_claim(claim.as_ref(), claims_precision(case, opts)) {
         Ok(claim) => judge_claim(line, case, &claim, opts),
         Err(e) => Judged::error(line, e),
     }
@@ -462,39 +565,118 @@ struct Decided {
     prim_is: Option<Result<crate::query::PrimIs, String>>,
     hole: Option<HoleKind>,
     scale_ulps: Option<u64>,
+    /// `point_ulps` and `distance_ulps`, where claimed and both hit.
+    readings: Result<(Option<u64>, Option<u64>), String>,
+    /// The ray, in f64 (exact): for the picture's marks.
+    ray: Option<([f64; 3], [f64; 3])>,
 }
 
-fn decide<F: Real>(q: &crate::QueryOf<F>, c: &crate::query::Conventions, claim: &Claim) -> Decided {
+fn decide<F: Real>(
+    q: &crate::QueryOf<F>,
+    c: &crate::query::Conventions,
+    claim: &Claim,
+    (precision, test): (Precision, &'static str),
+) -> Decided {
     let exact = q.exact_with(c);
     let prim_is = claim.prim.map(|p| q.claimed_prim(p, c, &exact));
     let hole = (!claim.hit && exact.hit).then(|| q.hole(&exact)).flatten();
-    let scale_ulps = match (claim.t, exact.exact_t(), claim.hit && exact.hit) {
-        (Some(ct), Some(et), true) => scale_ulps(q, ct, et),
+    let both = claim.hit && exact.hit;
+    let scale_ulps = match (claim.t, exact.exact_t(), both) {
+        (Some(ct), Some(et), true) => scale_ulps(q, ct, et, precision),
         _ => None,
+    };
+    let ray = match q.probe() {
+        crate::query::Probe::Ray(r, _) => Some((
+            crate::arith::real::v3_f64::<F>(r.origin()),
+            crate::arith::real::v3_f64::<F>(r.dir()),
+        )),
+        _ => None,
+    };
+    let readings = if both && (claim.point.is_some() || claim.distance.is_some()) {
+        readings(claim, &exact, ray, precision, test)
+    } else {
+        Ok((None, None))
     };
     Decided {
         exact,
         prim_is,
         hole,
         scale_ulps,
+        readings,
+        ray,
     }
 }
 
+/// A claimed `point` and `distance` against the exact hit point `R + tD`
+/// and distance `t·|D|`, each correctly rounded to `precision`: their
+/// ulps (the point's largest coordinate's).
+fn readings(
+    claim: &Claim,
+    exact: &ExactVerdict,
+    ray: Option<([f64; 3], [f64; 3])>,
+    precision: Precision,
+    test: &str,
+) -> Result<(Option<u64>, Option<u64>), String> {
+    let field = if claim.point.is_some() {
+        "point"
+    } else {
+        "distance"
+    };
+    let Some((o, d)) = ray else {
+        return Err(format!(
+            "`claim.{field}` is for ray tests: a {test} case has no ray"
+        ));
+    };
+    let Some(t) = exact.t.as_ref() else {
+        return Err(format!(
+            "`claim.{field}`: the exact t of a {test} case is irrational, and a {field} is \
+             judged only where t is a fraction; claim `t`"
+        ));
+    };
+    let frac = Fraction::from_float;
+    let point = claim.point.map(|p| {
+        (0..3)
+            .map(|k| {
+                let exact_k = frac(o[k]).plus_times(t, &frac(d[k]));
+                precision.ulps(p[k], precision.round(&exact_k))
+            })
+            .max()
+            .unwrap_or(0)
+    });
+    let distance = claim.distance.map(|dist| {
+        let dd = (0..3).fold(Fraction::from_int(0), |acc, k| {
+            acc.plus_times(&frac(d[k]), &frac(d[k]))
+        });
+        let nearest = match precision {
+            Precision::F32 => f64::from(t.round_times_sqrt::<f32>(&dd)),
+            Precision::F64 => t.round_times_sqrt::<f64>(&dd),
+        };
+        precision.ulps(dist, nearest)
+    });
+    Ok((point, distance))
+}
+
 fn judge_claim(line: usize, case: &AnyCase, claim: &Claim, opts: &Options) -> Judged {
-    let precision = case.precision();
+    let precision = claims_precision(case, opts);
     let conventions = case.conventions();
     let decided = match case {
-        AnyCase::F32(c) => decide(&c.query, &conventions, claim),
-        AnyCase::F64(c) => decide(&c.query, &conventions, claim),
+        AnyCase::F32(c) => decide(&c.query, &conventions, claim, (precision, case.test_name())),
+        AnyCase::F64(c) => decide(&c.query, &conventions, claim, (precision, case.test_name())),
     };
     let Decided {
         exact,
         prim_is,
         hole,
         scale_ulps,
+        readings,
+        ray,
     } = decided;
     let prim_is = match prim_is.transpose() {
         Ok(p) => p,
+        Err(e) => return Judged::error(line, e),
+    };
+    let (point_ulps, distance_ulps) = match readings {
+        Ok(r) => r,
         Err(e) => return Judged::error(line, e),
     };
     if claim.t_exit.is_some() && !case.has_exit() {
@@ -557,7 +739,10 @@ fn judge_claim(line: usize, case: &AnyCase, claim: &Claim, opts: &Options) -> Ju
             .map(crate::query::PrimIs::name),
         ..Row::default()
     };
-    let mut t_err = None;
+    // The claim's error: the largest of its readings' (a `t` counts by
+    // the smaller of its two measures: small relative to t, or small at
+    // the query's scale, near t = 0 only the latter means anything).
+    let mut t_err: Option<u64> = None;
     if let (Some(ct), Some(et), true, true) = (claim.t, exact.exact_t(), claim.hit, exact.hit) {
         let u = precision.ulps(ct, et.round_in(precision));
         let e = et.approx();
@@ -566,42 +751,46 @@ fn judge_claim(line: usize, case: &AnyCase, claim: &Claim, opts: &Options) -> Ju
         } else {
             ((ct - e) / e).abs()
         };
-        // The error that counts: small relative to t, or small at the
-        // query's scale (near t = 0 only the latter means anything).
-        let err = scale_ulps.map_or(u, |s| s.min(u));
         row.t_ulps = Some(u);
         row.t_scale_ulps = scale_ulps;
         row.t_rel = Some(rel);
-        row.within = Some(err <= opts.t_ulps);
-        t_err = Some(err);
+        t_err = Some(scale_ulps.map_or(u, |s| s.min(u)));
     }
+    row.point_ulps = point_ulps;
+    row.distance_ulps = distance_ulps;
+    for r in [point_ulps, distance_ulps].into_iter().flatten() {
+        t_err = Some(t_err.map_or(r, |e| e.max(r)));
+    }
+    row.within = t_err.map(|e| e <= opts.t_ulps);
     if let (Some(ct), Some(et), true, true) = (claim.t_exit, &exact.t_exit, claim.hit, exact.hit) {
         row.t_exit_ulps = Some(ulps_in(precision, ct, et));
     }
     if let Some(f) = claim.front_face {
         row.front_face_ok = Some(Some(f) == exact.front_face);
     }
-    let class = extra
-        .get("class")
-        .or_else(|| extra.get("name"))
-        .map(|v| v.as_str().map_or_else(|| v.to_string(), str::to_string))
-        .unwrap_or_else(|| "-".to_string());
+    let class = class_of(extra);
     let mark = match (case, verdict) {
         (_, Verdict::Correct) => None,
         (AnyCase::F32(c), _) => c.query.scene().and_then(|scene| {
-            let crate::query::Probe::Ray(ray, _) = c.query.probe() else {
-                return None;
+            let (o, d) = ray?;
+            // A false hit is drawn where the renderer put it.
+            let point = match (verdict, claim.point) {
+                (Verdict::FalseHit, Some(p)) => p,
+                _ => {
+                    let t = match (verdict, claim.t, claim.distance) {
+                        (Verdict::FalseHit, Some(t), _) => t,
+                        (Verdict::FalseHit, None, Some(dist)) => {
+                            dist / d.iter().map(|x| x * x).sum::<f64>().sqrt()
+                        }
+                        (Verdict::FalseHit, None, None) => return None,
+                        _ => exact.t.as_ref()?.approx(),
+                    };
+                    [0, 1, 2].map(|k| o[k] + t * d[k])
+                }
             };
-            let t = if verdict == Verdict::FalseHit {
-                claim.t?
-            } else {
-                exact.t.as_ref()?.approx()
-            };
-            let (o, d) = (ray.origin(), ray.dir());
-            let at = |k: usize| f64::from(o[k]) + t * f64::from(d[k]);
             Some(Mark {
                 scene,
-                point: [at(0), at(1), at(2)],
+                point,
                 verdict,
                 hole,
                 prim_is,
@@ -622,7 +811,8 @@ fn judge_claim(line: usize, case: &AnyCase, claim: &Claim, opts: &Options) -> Ju
         test: case.test_name(),
         class,
         verdict: Some(verdict),
-        t_ulps: t_err,
+        // Every t-error figure of the summary is over correct claims.
+        t_ulps: t_err.filter(|_| verdict == Verdict::Correct),
         hole: (verdict == Verdict::FalseMiss).then_some(hole).flatten(),
         mark,
         member,
@@ -647,7 +837,10 @@ mod tests {
         judge_line(
             1,
             &format!(r#"{{{TRI}, "ray": {ray}{more}, "claim": {claim}}}"#),
-            &Options { t_ulps: 1 },
+            &Options {
+                t_ulps: 1,
+                ..Options::default()
+            },
         )
     }
 
@@ -803,6 +996,251 @@ mod tests {
             assert_eq!(j.value()["exact"]["location"], json!("edge"));
             assert_eq!(j.value()["t_ulps"], json!(0));
         }
+    }
+
+    /// The ray of [`THROUGH_EDGE`] with a direction of length 3 at an
+    /// interior point of triangle 0: t = 1/3, distance 1, point (¼, ¼, 0).
+    const INTO_TRIANGLE_0: &str = r#"{"origin": [0.25, 0.25, -1], "dir": [0, 0, 3]}"#;
+
+    #[test]
+    fn a_triangle_named_by_its_vertices_in_any_order_is_judged_as_by_its_index() {
+        for (claim, verdict, prim_is) in [
+            (r#"{"hit": true, "prim": 0}"#, "correct", Value::Null),
+            (
+                r#"{"hit": true, "vertices": [0, 1, 2]}"#,
+                "correct",
+                Value::Null,
+            ),
+            (
+                r#"{"hit": true, "vertices": [2, 0, 1]}"#,
+                "correct",
+                Value::Null,
+            ),
+            (
+                r#"{"hit": true, "prim": 2}"#,
+                "wrong_prim",
+                json!("farther"),
+            ),
+            (
+                r#"{"hit": true, "vertices": [6, 4, 5]}"#,
+                "wrong_prim",
+                json!("farther"),
+            ),
+            (
+                r#"{"hit": true, "vertices": [1, 3, 2]}"#,
+                "wrong_prim",
+                json!("neighbour"),
+            ),
+            (
+                r#"{"hit": true, "vertices": [9, 8, 7]}"#,
+                "wrong_prim",
+                json!("missed"),
+            ),
+        ] {
+            let j = closest(INTO_TRIANGLE_0, claim, "");
+            let (v, p, _) = verdict_from_counts(&j);
+            assert_eq!((v.as_str(), p), (verdict, prim_is), "{claim}: {:?}", j.row);
+        }
+        for (claim, says) in [
+            (
+                r#"{"hit": true, "vertices": [0, 1, 3]}"#,
+                "no triangle of the mesh has these three vertices",
+            ),
+            (
+                r#"{"hit": true, "vertices": [0, 1, 10]}"#,
+                "names vertex 10: the mesh has 10",
+            ),
+            (
+                r#"{"hit": true, "vertices": [0, 1]}"#,
+                "three vertex indices",
+            ),
+            (
+                r#"{"hit": true, "prim": 0, "vertices": [0, 1, 2]}"#,
+                "give one",
+            ),
+        ] {
+            let j = closest(INTO_TRIANGLE_0, claim, "");
+            let e = j.row.error.clone().unwrap_or_default();
+            assert!(e.contains(says), "{claim}: {e:?}");
+        }
+    }
+
+    #[test]
+    fn a_neighbour_across_the_shared_edge_is_told_from_a_triangle_elsewhere() {
+        // Through the interior of triangle 1: triangle 0 shares its edge
+        // (a neighbour), triangle 3 shares nothing (missed).
+        let ray = r#"{"origin": [0.75, 0.75, -1], "dir": [0, 0, 1]}"#;
+        let neighbour = closest(ray, r#"{"hit": true, "prim": 0, "t": 1}"#, "");
+        assert_eq!(
+            verdict_from_counts(&neighbour),
+            ("wrong_prim".into(), json!("neighbour"), Value::Null)
+        );
+        let elsewhere = closest(ray, r#"{"hit": true, "prim": 3, "t": 1}"#, "");
+        assert_eq!(
+            verdict_from_counts(&elsewhere),
+            ("wrong_prim".into(), json!("missed"), Value::Null)
+        );
+    }
+
+    #[test]
+    fn a_point_and_a_distance_are_judged_against_the_exact_ones_correctly_rounded() {
+        // t = 1/3, |D| = 3: the distance is exactly 1, the point (¼, ¼, 0).
+        let exact = closest(
+            INTO_TRIANGLE_0,
+            r#"{"hit": true, "prim": 0, "distance": 1, "point": [0.25, 0.25, 0]}"#,
+            "",
+        );
+        let v = exact.value();
+        assert_eq!(v["verdict"], "correct", "{v}");
+        assert_eq!(
+            (v["point_ulps"].clone(), v["distance_ulps"].clone()),
+            (json!(0), json!(0))
+        );
+        assert_eq!(v["within"], true);
+        assert!(v.get("t_ulps").is_none(), "no t was claimed: {v}");
+        // One f32 ulp off in the distance, two in the point's x.
+        let off = closest(
+            INTO_TRIANGLE_0,
+            r#"{"hit": true, "vertices": [1, 2, 0], "distance": 1.0000001, "point": [0.25000006, 0.25, 0]}"#,
+            "",
+        );
+        let v = off.value();
+        assert_eq!(
+            (v["point_ulps"].clone(), v["distance_ulps"].clone()),
+            (json!(2), json!(1))
+        );
+        assert_eq!(v["within"], false);
+        assert_eq!(
+            off.t_ulps,
+            Some(2),
+            "the claim's error is its largest reading's"
+        );
+        // An irrational distance: |D| = √2 along (1, 0, 1) into z = 0 from
+        // (0.25, 0.25, -1): t = 1, distance √2 rounded once.
+        let diagonal = r#"{"origin": [0.25, 0.25, -1], "dir": [0.25, 0, 1]}"#;
+        let d = 1.0625f32.sqrt();
+        let j = closest(
+            diagonal,
+            &format!(r#"{{"hit": true, "distance": {d}}}"#),
+            "",
+        );
+        assert_eq!(j.value()["distance_ulps"], json!(0), "{:?}", j.row);
+        let up = f32::from_bits(d.to_bits() + 1);
+        let j = closest(
+            diagonal,
+            &format!(r#"{{"hit": true, "distance": {up}}}"#),
+            "",
+        );
+        assert_eq!(j.value()["distance_ulps"], json!(1), "{:?}", j.row);
+    }
+
+    #[test]
+    fn claims_arith_f64_judges_an_f64_answer_to_an_f32_case_in_f64_ulps() {
+        let line = format!(
+            r#"{{"query": "closest_hit", {SQUARE}, "ray": {INTO_TRIANGLE_0}, "claim": {{"hit": true, "prim": 0, "t": 0.3333333333333333}}}}"#
+        );
+        let f32_judged = judge_line(1, &line, &Options::default());
+        let f64_judged = judge_line(
+            1,
+            &line,
+            &Options {
+                claims_f64: true,
+                ..Options::default()
+            },
+        );
+        // In f32 the claim reads as 0.33333334 (the f32 nearest 1/3); in
+        // f64 it is the f64 nearest 1/3 itself.
+        assert_eq!(f32_judged.value()["exact"]["t_nearest"], json!(0.33333334));
+        assert_eq!(
+            f64_judged.value()["exact"]["t_nearest"],
+            json!(0.3333333333333333)
+        );
+        assert_eq!(f64_judged.value()["t_ulps"], json!(0));
+        let off = line.replace("0.3333333333333333", "0.33333333333333337");
+        let j = judge_line(
+            1,
+            &off,
+            &Options {
+                claims_f64: true,
+                ..Options::default()
+            },
+        );
+        assert_eq!(j.value()["t_ulps"], json!(1), "one f64 ulp: {:?}", j.row);
+    }
+
+    #[test]
+    fn a_tmin_floor_ignores_hits_closer_than_it_and_stops_at_tmax() {
+        use crate::case::{ConventionDefaults, ReadContext, TminFloor};
+        let at = |floor: &str, claim: &str, more: &str| {
+            let context = ReadContext {
+                defaults: ConventionDefaults {
+                    tmin_floor: Some(TminFloor::parse("--tmin", floor).unwrap()),
+                    ..ConventionDefaults::default()
+                },
+                ..ReadContext::default()
+            };
+            let line = format!(
+                r#"{{"query": "closest_hit", {SQUARE}, "ray": {THROUGH_EDGE}{more}, "claim": {claim}}}"#
+            );
+            judge_line_in(1, &line, &Options::default(), &context)
+        };
+        // The square at t = 1, triangle 2 at t = 2.
+        let j = at("1.5", r#"{"hit": true, "prim": 2, "t": 2}"#, "");
+        assert_eq!(j.value()["verdict"], "correct", "{:?}", j.row);
+        let j = at("0.5", r#"{"hit": true, "prim": 2, "t": 2}"#, "");
+        assert_eq!(j.value()["verdict"], "wrong_prim");
+        // A case's own larger tmin wins over the floor.
+        let j = at(
+            "0.5",
+            r#"{"hit": true, "prim": 2, "t": 2}"#,
+            r#", "tmin": 1.5"#,
+        );
+        assert_eq!(j.value()["verdict"], "correct");
+        let j = at("3", r#"{"hit": false}"#, r#", "tmax": 2.5"#);
+        let e = j.row.error.clone().unwrap_or_default();
+        assert!(e.contains("--tmin 3 is above the case's tmax"), "{e}");
+    }
+
+    #[test]
+    fn a_line_that_is_not_json_is_quoted_in_its_error_row() {
+        let j = judge_line(3, "Warp 1.4.0 initialized:", &Options::default());
+        let e = j.row.error.unwrap();
+        assert!(
+            e.contains(r#"the line starts "Warp 1.4.0 initialized:""#),
+            "{e}"
+        );
+        let long = "x".repeat(200);
+        let e = judge_line(3, &long, &Options::default()).row.error.unwrap();
+        assert!(e.contains(&format!("{:?}…", "x".repeat(60))), "{e}");
+    }
+
+    #[test]
+    fn the_summary_class_is_the_class_else_the_names_class_else_a_dash() {
+        let with =
+            |more: &str| closest(THROUGH_EDGE, r#"{"hit": true, "prim": 0, "t": 1}"#, more).class;
+        assert_eq!(with(r#", "class": "c", "name": "bunny/mesh_edge/3""#), "c");
+        assert_eq!(with(r#", "name": "bunny/mesh_edge/3""#), "mesh_edge");
+        assert_eq!(with(r#", "name": "bunny/mesh_edge/3/1""#), "mesh_edge");
+        assert_eq!(with(r#", "name": "my own case 17""#), "-");
+        assert_eq!(with(r#", "name": "a/b/c""#), "-");
+        assert_eq!(with(""), "-");
+    }
+
+    #[test]
+    fn the_t_error_figures_are_over_correct_claims_only() {
+        // A wrong prim's t is printed on its row but not summarised.
+        let wrong = closest(THROUGH_EDGE, r#"{"hit": true, "prim": 2, "t": 3}"#, "");
+        assert_eq!(wrong.value()["verdict"], "wrong_prim");
+        assert!(wrong.value()["t_ulps"].as_u64().unwrap() > 0);
+        assert_eq!(wrong.t_ulps, None);
+        let right = closest(THROUGH_EDGE, r#"{"hit": true, "prim": 0, "t": 1}"#, "");
+        assert_eq!(right.t_ulps, Some(0));
+        let mut summary = Summary::new(0);
+        summary.add(&wrong).unwrap();
+        summary.add(&right).unwrap();
+        let r = summary.report();
+        let c = &r.cells["closest_hit/-"];
+        assert_eq!((c.t_ulps_hist.iter().sum::<u64>(), c.t_ulps_max), (1, 0));
     }
 
     #[test]

@@ -1,5 +1,5 @@
 //! The summary of a judge run ([`Summary`]): verdict counts by test ×
-//! class, the `t_ulps` histogram, the group census (holes classed as
+//! class, the t-error histogram of the correct claims, the group census (holes classed as
 //! cracks or grazes), and the report written from it (`report.md`,
 //! `report.json`).
 
@@ -20,11 +20,15 @@ pub struct Counts {
     pub claims: u64,
     /// Per verdict name.
     pub verdicts: BTreeMap<&'static str, u64>,
-    /// Both hit with a claimed `t`: histogram of `t_ulps` ([`T_ULPS_BUCKETS`]).
+    /// The correct claims that give a `t`, `point` or `distance`:
+    /// histogram of their error ([`T_ULPS_BUCKETS`]), the figure `within`
+    /// is judged on (the smaller of `t_ulps` and `t_scale_ulps`, and the
+    /// largest of that, `point_ulps` and `distance_ulps`).
     pub t_ulps_hist: [u64; 8],
-    /// Those with `t_ulps` within the tolerance.
+    /// Those whose error is within the tolerance.
     pub t_within: u64,
-    /// Largest `t_ulps`.
+    /// The largest of those errors (the same figure: not the raw
+    /// `t_ulps`).
     pub t_ulps_max: u64,
     /// False misses of a closest hit through the surface.
     pub cracks: u64,
@@ -499,7 +503,7 @@ impl Report {
                 labels.push(format!(">{}", T_ULPS_BUCKETS[T_ULPS_BUCKETS.len() - 1]));
                 let _ = write!(
                     s,
-                    "\nt error in ulps (within {}: {} of {}): {}",
+                    "\nt error of the correct claims, in ulps (within {}: {} of {}): {}",
                     self.t_ulps_tolerance,
                     self.cells.values().map(|c| c.t_within).sum::<u64>(),
                     hist.iter().sum::<u64>(),

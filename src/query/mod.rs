@@ -456,7 +456,11 @@ pub enum PrimIs {
     Among,
     /// At a greater `t`: a farther triangle than the closest.
     Farther,
-    /// Not at all (within the interval, under the conventions).
+    /// Not at all, but it shares a vertex with a triangle of `prims`: the
+    /// rounding-level swap across a shared edge or vertex.
+    Neighbour,
+    /// Not at all (within the interval, under the conventions), and it
+    /// shares no vertex with the closest triangles.
     Missed,
 }
 
@@ -466,9 +470,21 @@ impl PrimIs {
         match self {
             PrimIs::Among => "among",
             PrimIs::Farther => "farther",
+            PrimIs::Neighbour => "neighbour",
             PrimIs::Missed => "missed",
         }
     }
+}
+
+/// The triangle a closest-hit claim names: by its index in the mesh
+/// (`prim`), or by its three vertex indices in any order (`vertices`, for
+/// a BVH that renumbers its triangles).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClaimedPrim {
+    /// `claim.prim`.
+    Index(u64),
+    /// `claim.vertices`.
+    Vertices([u64; 3]),
 }
 
 /// A form's face test: whether the ray meets the front face, and whether
@@ -711,12 +727,16 @@ pub trait Test: 'static {
     /// for a test whose claims name no triangle, or an index out of range.
     fn claimed_prim<F: Real>(
         _input: &Self::Input<F>,
-        _prim: u64,
+        prim: ClaimedPrim,
         _c: &Conventions,
         _exact: &ExactVerdict,
     ) -> Result<PrimIs, String> {
+        let field = match prim {
+            ClaimedPrim::Index(_) => "prim",
+            ClaimedPrim::Vertices(_) => "vertices",
+        };
         Err(format!(
-            "`claim.prim` is not a claim field of a {} case",
+            "`claim.{field}` is not a claim field of a {} case",
             Self::NAME
         ))
     }

@@ -82,6 +82,9 @@ pub struct SceneOf<F: Real> {
     mesh: MeshOf<F>,
     bvh: BvhOf<F>,
     max_abs: f64,
+    /// The triangles by their vertex indices (sorted), built on the first
+    /// claim that names a triangle by its vertices.
+    by_vertices: std::sync::OnceLock<std::collections::HashMap<[u32; 3], Vec<u32>>>,
 }
 
 /// A scene of an f32 mesh.
@@ -297,7 +300,29 @@ impl<F: Real> SceneOf<F> {
     pub fn new(mesh: MeshOf<F>) -> SceneOf<F> {
         let bvh = BvhOf::build(&mesh);
         let max_abs = mesh.max_abs();
-        SceneOf { mesh, bvh, max_abs }
+        SceneOf {
+            mesh,
+            bvh,
+            max_abs,
+            by_vertices: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// The triangles whose three vertex indices are `vertices`, in any
+    /// order (a claim from a BVH that renumbers its triangles), in index
+    /// order; empty when none is.
+    pub fn prims_with_vertices(&self, mut vertices: [u32; 3]) -> &[u32] {
+        let index = self.by_vertices.get_or_init(|| {
+            let mut m = std::collections::HashMap::<[u32; 3], Vec<u32>>::new();
+            for (p, t) in self.mesh.triangles().iter().enumerate() {
+                let mut key = *t;
+                key.sort_unstable();
+                m.entry(key).or_default().push(p as u32);
+            }
+            m
+        });
+        vertices.sort_unstable();
+        index.get(&vertices).map_or(&[], Vec::as_slice)
     }
 
     /// The mesh.

@@ -805,7 +805,14 @@ pub unsafe extern "C" fn rayproof_judge_json(
             Ok(t) => t,
             Err(e) => return error_row(&e),
         };
-        let judged = oracle::judge::judge_line(1, text, &oracle::judge::Options { t_ulps });
+        let judged = oracle::judge::judge_line(
+            1,
+            text,
+            &oracle::judge::Options {
+                t_ulps,
+                ..Default::default()
+            },
+        );
         serde_json::to_string(&judged.row).unwrap_or_else(|e| error_row(&e.to_string()))
     })
 }

@@ -135,7 +135,10 @@ pub fn judge_all(
         ));
     }
     let reading = Reading::new(cull, tie, tmin_open, base, max_mesh_bytes)?;
-    let opts = Options { t_ulps };
+    let opts = Options {
+        t_ulps,
+        ..Default::default()
+    };
     let mut summary = Summary::new(t_ulps);
     let rows = keep_rows.then(|| PyList::empty(py));
     let mut items = claims.try_iter()?;

@@ -132,6 +132,7 @@ pub(crate) fn defaults(
         cull: cull.map(cull_named).transpose()?,
         tie: tie.map(tie_named).transpose()?,
         tmin_open,
+        tmin_floor: None,
     })
 }
 
@@ -308,7 +309,17 @@ fn judge<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let reading = Reading::new(cull, tie, tmin_open, base, max_mesh_bytes)?;
     let line = line_of(claim)?;
-    let (j, precision) = py.detach(|| judge_row(1, &line, &Options { t_ulps }, &reading));
+    let (j, precision) = py.detach(|| {
+        judge_row(
+            1,
+            &line,
+            &Options {
+                t_ulps,
+                ..Default::default()
+            },
+            &reading,
+        )
+    });
     if let Some(e) = &j.row.error {
         return Err(PyValueError::new_err(e.clone()));
     }
@@ -355,7 +366,17 @@ fn judge_json(
 ) -> PyResult<String> {
     let reading = Reading::new(cull, tie, tmin_open, base, max_mesh_bytes)?;
     let line = line_of(claim)?;
-    let (j, _) = py.detach(|| judge_row(1, &line, &Options { t_ulps }, &reading));
+    let (j, _) = py.detach(|| {
+        judge_row(
+            1,
+            &line,
+            &Options {
+                t_ulps,
+                ..Default::default()
+            },
+            &reading,
+        )
+    });
     Ok(j.value().to_string())
 }
 

@@ -264,7 +264,14 @@ fn check(line: &str, js: bool) -> String {
 }
 
 fn judge(line: &str, t_ulps: u64, js: bool) -> String {
-    let judged = oracle::judge::judge_line(1, line, &oracle::judge::Options { t_ulps });
+    let judged = oracle::judge::judge_line(
+        1,
+        line,
+        &oracle::judge::Options {
+            t_ulps,
+            ..Default::default()
+        },
+    );
     let mut value = judged.value();
     if js {
         let precision = parse_raw(line).map_or(Precision::F32, |raw| rows::line_precision(&raw));

@@ -432,26 +432,66 @@ impl Test for ClosestHitTest {
     }
     fn claimed_prim<F: Real>(
         i: &InputOf<F>,
-        prim: u64,
+        prim: super::ClaimedPrim,
         c: &Conventions,
         exact: &ExactVerdict,
     ) -> Result<super::PrimIs, String> {
         let n = i.scene.mesh().len();
-        let p = u32::try_from(prim)
-            .ok()
-            .filter(|&p| (p as usize) < n)
-            .ok_or_else(|| {
-                format!(
-                    "`claim.prim` {prim} is not a triangle of the mesh: it has {n} (0 to {})",
-                    n - 1
-                )
-            })?;
-        if exact.prims.as_ref().is_some_and(|ps| ps.contains(&p)) {
+        let closest = exact.prims.as_deref().unwrap_or(&[]);
+        let p = match prim {
+            super::ClaimedPrim::Index(prim) => u32::try_from(prim)
+                .ok()
+                .filter(|&p| (p as usize) < n)
+                .ok_or_else(|| {
+                    format!(
+                        "`claim.prim` {prim} is not a triangle of the mesh: it has {n} (0 to {})",
+                        n - 1
+                    )
+                })?,
+            super::ClaimedPrim::Vertices(v) => {
+                let nv = i.scene.mesh().vertices().len();
+                let index =
+                    |k: u64| {
+                        u32::try_from(k).ok().filter(|&k| (k as usize) < nv).ok_or_else(|| {
+                        format!(
+                            "`claim.vertices` names vertex {k}: the mesh has {nv} (0 to {})",
+                            nv.saturating_sub(1)
+                        )
+                    })
+                    };
+                let found = i
+                    .scene
+                    .prims_with_vertices([index(v[0])?, index(v[1])?, index(v[2])?]);
+                // Two triangles on the same three vertices: the claim names
+                // whichever of them is closest, if one is.
+                *found
+                    .iter()
+                    .find(|p| closest.contains(p))
+                    .or(found.first())
+                    .ok_or_else(|| {
+                        format!(
+                            "`claim.vertices` {v:?}: no triangle of the mesh has these three vertices"
+                        )
+                    })?
+            }
+        };
+        if closest.contains(&p) {
             return Ok(super::PrimIs::Among);
         }
         Ok(match i.scene.triangle_hit(p, &i.ray, &i.interval, c) {
             Some((r, _)) if r.hit => super::PrimIs::Farther,
-            _ => super::PrimIs::Missed,
+            _ => {
+                let mesh = i.scene.mesh();
+                let corners = mesh.triangle(p);
+                let shares = closest
+                    .iter()
+                    .any(|&q| mesh.triangle(q).iter().any(|v| corners.contains(v)));
+                if shares {
+                    super::PrimIs::Neighbour
+                } else {
+                    super::PrimIs::Missed
+                }
+            }
         })
     }
     fn hole<F: Real>(i: &InputOf<F>, exact: &ExactVerdict) -> Option<super::triangle::HoleKind> {
