@@ -8,6 +8,7 @@
 //! * `corpus`: every curated case replayed, its verdicts snapshotted;
 //! * `fast_exact`: the fast exact stages against the rug reference;
 //! * `js_numbers`: the JS package's number test data against Rust;
+//! * `judge_terms`: claims in a renderer's own terms judge alike;
 //! * `lecture`: the lecture's examples and the spec's;
 //! * `map`: the robustness maps' counts;
 //! * `oracles`: the independent exact oracles against each other;
@@ -22,6 +23,7 @@ mod closest_hit;
 mod corpus;
 mod fast_exact;
 mod js_numbers;
+mod judge_terms;
 mod lecture;
 mod map;
 mod oracles;
