@@ -201,6 +201,25 @@ test("--judge-flags and --list", () => {
   }
 });
 
+test("without the packages: --list says skipped with the install command, a run exits 3 saying so", (t) => {
+  // A copy of the adapter where no node_modules is reachable.
+  const dir = mkdtempSync(join(tmpdir(), "rayproof-bare-"));
+  t.after(() => rmSync(dir, { recursive: true, force: true }));
+  for (const f of ["renderers.mjs", "package.json"]) writeFileSync(join(dir, f), readFileSync(join(here, f)));
+  const node = (args, input) => spawnSync(process.execPath, [join(dir, "renderers.mjs"), ...args], { cwd: dir, input, encoding: "utf8" });
+  const rows = node(["--list"]).stdout.trimEnd().split("\n").map((l) => JSON.parse(l));
+  for (const row of rows) {
+    assert.equal(row.status, "skipped");
+    assert.match(row.why, /^not installed: three/);
+    assert.equal(row.install, "npm install --prefix . --no-audit --no-fund");
+  }
+  const r = node(["three-mesh-bvh", "-"], casesText);
+  assert.equal(r.status, 3);
+  assert.equal(r.stdout, "");
+  assert.equal(r.stderr, "renderers.mjs: three is not installed: npm install --prefix . --no-audit --no-fund\n");
+  assert.equal(node(["threejs-front", "--judge-flags"]).stdout, "--claims-arith f64 --cull back\n");
+});
+
 test("bad input: one line of what is wrong, no stack trace", { skip: missing("threejs") }, () => {
   const bad = [
     [["nope", "-"], "", 2, /^renderers\.mjs: unknown renderer `nope`: one of threejs, /],
