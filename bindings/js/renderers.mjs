@@ -199,7 +199,7 @@ export async function openRenderer(name) {
     };
     return { object, cast };
   };
-  return { name, versions, scene };
+  return { name, versions, cull: a.side === "FrontSide" ? "back" : "none", scene };
 }
 
 /** The claim of three's intersection (or null), in three's own terms. */
@@ -330,6 +330,7 @@ export async function answer(renderer, input, write, { meshDir, source }) {
   let n = 0;
   let answered = 0;
   let others = 0;
+  let ownConventions = 0;
   for await (const raw of createInterface({ input, crlfDelay: Infinity })) {
     n++;
     const where = `${source} line ${n}`;
@@ -347,6 +348,8 @@ export async function answer(renderer, input, write, { meshDir, source }) {
       continue;
     }
     if ("claim" in c) throw new InputError(`${where}: the case already has a claim`);
+    // The judge applies a case's own convention over the adapter's flags.
+    if ((c.cull !== undefined && c.cull !== (renderer.cull ?? "none")) || c.tmin_open === true) ownConventions++;
     const ray = caseRay(c, where);
     const arith = c.arith ?? "f32";
     let key;
@@ -379,7 +382,7 @@ export async function answer(renderer, input, write, { meshDir, source }) {
     write(`${line.slice(0, line.lastIndexOf("}"))},"claim":${claim}}\n`);
     answered++;
   }
-  return { answered, others, scenes: scenes.size };
+  return { answered, others, ownConventions, scenes: scenes.size };
 }
 
 const USAGE = `usage: node bindings/js/renderers.mjs NAME CASES.jsonl [--mesh-dir DIR] > CLAIMS.jsonl
@@ -433,10 +436,11 @@ async function main(argv) {
   }
   const dir = resolve(meshDir ?? (file === "-" ? "." : dirname(file)));
   const write = (s) => process.stdout.write(s);
-  const { answered, others, scenes } = await answer(renderer, input, write, { meshDir: dir, source: file === "-" ? "stdin" : file });
+  const { answered, others, ownConventions, scenes } = await answer(renderer, input, write, { meshDir: dir, source: file === "-" ? "stdin" : file });
   const versions = Object.entries(renderer.versions).map(([p, v]) => `${p} ${v}`).join(", ");
   let note = `${name} (${versions}): ${answered} closest_hit cases answered on ${scenes} scene${scenes === 1 ? "" : "s"}`;
   if (others) note += `; ${others} lines of other queries left out`;
+  if (ownConventions) note += `; ${ownConventions} cases state a cull or tmin_open of their own, which the judge applies instead of this renderer's`;
   process.stderr.write(`${note}\n`);
   return 0;
 }

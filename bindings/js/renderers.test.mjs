@@ -111,7 +111,14 @@ for (const name of Object.keys(ADAPTERS)) {
   });
 
   test(`${name}: rayproof judge with its --judge-flags finds every claim correct`, { skip: missing(name) || noBinary }, () => {
-    judgeAllCorrect(name, run([name, "-"], { input: casesText }).stdout);
+    const rows = judgeAllCorrect(name, run([name, "-"], { input: casesText }).stdout);
+    // Where f64 gives the distance and point exactly, the judge reads them so.
+    rows.forEach((row, i) => {
+      if (row.exact.hit && RAYS[i].distance !== undefined) {
+        assert.equal(row.distance_ulps, 0, RAYS[i].name);
+        assert.equal(row.point_ulps, 0, RAYS[i].name);
+      }
+    });
   });
 }
 
@@ -239,12 +246,14 @@ test("bad input: one line of what is wrong, no stack trace", { skip: missing("th
   }
 });
 
-test("other queries are left out, and said so", { skip: missing("threejs") }, () => {
+test("other queries are left out, and cases with conventions of their own counted: said so", { skip: missing("threejs") }, () => {
   const input = `{"query":"barycentric","ray":{"origin":[0,0,-1],"dir":[0,0,1]},"triangle":[[0,0,0],[1,0,0],[0,1,0]]}\n${caseLine(RAYS[0])}\n`;
   const r = run(["threejs", "-"], { input });
   assert.equal(r.status, 0, r.stderr);
   assert.equal(r.stdout.trimEnd().split("\n").length, 1);
   assert.match(r.stderr, /1 closest_hit cases answered on 1 scene; 1 lines of other queries left out/);
+  const own = run(["threejs-front", "-"], { input: `${caseLine(RAYS[0]).slice(0, -1)},"cull":"none"}\n${caseLine(RAYS[1]).slice(0, -1)},"cull":"back"}\n` });
+  assert.match(own.stderr, /2 closest_hit cases answered on 1 scene; 1 cases state a cull or tmin_open of their own/);
 });
 
 test("the bunny: every adapter answers every case of `rayproof cases --mesh`, and the judge reads every claim", { skip: missing("threejs") || noBinary }, () => {
