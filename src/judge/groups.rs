@@ -10,17 +10,17 @@
 //! sizes.
 //!
 //! The members the exact test hits while none of their group is claimed
-//! are what a hole's crack-or-graze decision needs (their ray, triangle
-//! and the first one's `t`): they are appended to an unlinked temporary
-//! file (in the system's temporary folder; in memory only where no file
-//! can be made), and read back at the end, a group's chain at a time, by
-//! [`hole_kind_streaming`], which needs no more memory for a million
-//! triangles than for one. A group that gets a claim forgets its chain.
+//! are what a hole's crack-or-graze decision needs (their ray and
+//! triangle: the closest point is the least `t` among them): they are
+//! appended to an unlinked temporary file (in the system's temporary
+//! folder; in memory only where no file can be made), and read back at
+//! the end, a group's chain at a time, by [`hole_kind_streaming`], which
+//! keeps in memory only the sectors of the triangles that meet the
+//! closest point, however many others the chain holds. A group that gets
+//! a claim forgets its chain.
 
-use crate::arith::Fraction;
 use crate::query::triangle::hole::hole_kind_streaming;
 use crate::query::triangle::{HoleKind, RayCoords, TriangleCoords};
-use num_bigint::{BigInt, BigUint};
 use std::cell::{Cell, RefCell};
 use std::hash::BuildHasher;
 use std::io::{self, Read, Seek, SeekFrom, Write};
@@ -123,9 +123,7 @@ impl Groups {
             && m.exact_hit
             && let Some((ray, tri)) = m.triangle
         {
-            // Only the first spilled member's `t` is read back.
-            let t = (g.touched == 0).then_some(m.t.as_ref()).flatten();
-            g.touched = 1 + self.spill.push(g.touched, ray, tri, t);
+            g.touched = 1 + self.spill.push(g.touched, ray, tri);
         }
         Ok(())
     }
@@ -165,23 +163,15 @@ impl Groups {
 
     /// The hole kind of the chain from `newest`.
     fn classify(&self, newest: u64) -> io::Result<Option<HoleKind>> {
-        // The oldest record holds the first member's t; all share the ray.
-        let mut at = newest;
-        let (ray, t) = loop {
-            let r = self.spill.read(at)?;
-            match r.prev {
-                0 => break (r.ray, r.t),
-                p => at = p - 1,
-            }
-        };
-        let Some(t) = t else { return Ok(None) };
+        // All the members share the ray.
+        let ray = self.spill.read(newest)?.ray;
         let failed = RefCell::new(None);
         let chain = || Chain {
             spill: &self.spill,
             next: 1 + newest,
             failed: &failed,
         };
-        let kind = hole_kind_streaming(ray, &t, chain);
+        let kind = hole_kind_streaming(ray, chain);
         match failed.into_inner() {
             Some(e) => Err(e),
             None => Ok(Some(kind)),
@@ -221,11 +211,10 @@ struct Record {
     prev: u64,
     ray: RayCoords,
     triangle: TriangleCoords,
-    t: Option<Fraction>,
 }
 
-/// The bytes of a record before its `t`: `prev`, 15 f64, the two lengths.
-const HEAD: usize = 8 + 15 * 8 + 4 + 4;
+/// The bytes of a record: `prev`, then 15 f64 (the ray, the triangle).
+const RECORD: usize = 8 + 15 * 8;
 
 /// Where spilled members go: an unlinked temporary file, or memory.
 #[derive(Debug, Default)]
@@ -246,30 +235,17 @@ const FLUSH_AT: usize = 1 << 16;
 
 impl Spill {
     /// Appends a record; returns its offset.
-    fn push(
-        &mut self,
-        prev: u64,
-        (o, d): RayCoords,
-        tri: TriangleCoords,
-        t: Option<&Fraction>,
-    ) -> u64 {
+    fn push(&mut self, prev: u64, (o, d): RayCoords, tri: TriangleCoords) -> u64 {
         if !self.tried {
             self.tried = true;
             *self.file.get_mut() = temp_file().ok();
         }
         let at = self.written.get() + self.buf.get_mut().len() as u64;
-        let (num, den) = t.map_or((Vec::new(), Vec::new()), |t| {
-            (t.numer().to_signed_bytes_le(), t.denom().to_bytes_le())
-        });
         let buf = self.buf.get_mut();
         buf.extend_from_slice(&prev.to_le_bytes());
         for x in o.iter().chain(&d).chain(tri.iter().flatten()) {
             buf.extend_from_slice(&x.to_le_bytes());
         }
-        buf.extend_from_slice(&(num.len() as u32).to_le_bytes());
-        buf.extend_from_slice(&(den.len() as u32).to_le_bytes());
-        buf.extend_from_slice(&num);
-        buf.extend_from_slice(&den);
         if buf.len() >= FLUSH_AT && self.flush().is_err() {
             // The file failed: what it holds stays readable, the rest
             // stays in memory.
@@ -294,8 +270,7 @@ impl Spill {
 
     /// The record at `at`.
     fn read(&self, at: u64) -> io::Result<Record> {
-        let mut head = [0u8; HEAD];
-        let mut rest = Vec::new();
+        let mut head = [0u8; RECORD];
         if at < self.written.get() {
             let mut file = self.file.borrow_mut();
             let f = file
@@ -303,8 +278,6 @@ impl Spill {
                 .ok_or_else(|| io::Error::other("the temporary file is gone"))?;
             f.seek(SeekFrom::Start(at))?;
             f.read_exact(&mut head)?;
-            rest.resize(lengths(&head).0 + lengths(&head).1, 0);
-            f.read_exact(&mut rest)?;
         } else {
             let flushable = self.file.borrow().is_some() && !self.stuck.get();
             if flushable && !self.buf.borrow().is_empty() {
@@ -315,37 +288,17 @@ impl Spill {
             let buf = self.buf.borrow();
             let start = usize::try_from(at - self.written.get()).map_err(io::Error::other)?;
             let bad = || io::Error::other("a spilled record is cut short");
-            head.copy_from_slice(buf.get(start..start + HEAD).ok_or_else(bad)?);
-            let (n, d) = lengths(&head);
-            rest.extend_from_slice(
-                buf.get(start + HEAD..start + HEAD + n + d)
-                    .ok_or_else(bad)?,
-            );
+            head.copy_from_slice(buf.get(start..start + RECORD).ok_or_else(bad)?);
         }
         let f =
             |k: usize| f64::from_le_bytes(head[8 + 8 * k..16 + 8 * k].try_into().expect("8 bytes"));
         let v = |k: usize| [f(k), f(k + 1), f(k + 2)];
-        let (n, _) = lengths(&head);
-        let t = (!rest.is_empty()).then(|| {
-            Fraction::new(
-                BigInt::from_signed_bytes_le(&rest[..n]),
-                BigInt::from(BigUint::from_bytes_le(&rest[n..])),
-            )
-        });
         Ok(Record {
             prev: u64::from_le_bytes(head[..8].try_into().expect("8 bytes")),
             ray: (v(0), v(3)),
             triangle: [v(6), v(9), v(12)],
-            t: t.flatten(),
         })
     }
-}
-
-/// The lengths of a record's numerator and denominator bytes.
-fn lengths(head: &[u8; HEAD]) -> (usize, usize) {
-    let n = u32::from_le_bytes(head[HEAD - 8..HEAD - 4].try_into().expect("4 bytes"));
-    let d = u32::from_le_bytes(head[HEAD - 4..].try_into().expect("4 bytes"));
-    (n as usize, d as usize)
 }
 
 /// A new temporary file, unlinked at once where the system allows (it
@@ -396,13 +349,12 @@ mod tests {
             if in_memory {
                 s.tried = true;
             }
-            let t = Fraction::new(BigInt::from(-7) << 300, BigInt::from(3)).unwrap();
             let mut offsets = Vec::new();
             // Enough records to pass the flush threshold several times.
             for k in 0..2000 {
                 let (ray, tri) = record(f64::from(k));
                 let prev = offsets.last().map_or(0, |&o| o + 1);
-                offsets.push(s.push(prev, ray, tri, (k == 0).then_some(&t)));
+                offsets.push(s.push(prev, ray, tri));
             }
             assert_eq!(s.file.borrow().is_some(), !in_memory);
             for (k, &at) in offsets.iter().enumerate().rev() {
@@ -410,7 +362,6 @@ mod tests {
                 let (ray, tri) = record(k as f64);
                 assert_eq!((r.ray, r.triangle), (ray, tri));
                 assert_eq!(r.prev, if k == 0 { 0 } else { offsets[k - 1] + 1 });
-                assert_eq!(r.t, (k == 0).then(|| t.clone()));
             }
         }
     }

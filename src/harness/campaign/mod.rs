@@ -546,7 +546,7 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
     let group = queries.len() > 1;
     let mut group_hits: BTreeMap<&'static str, usize> = BTreeMap::new();
     let mut exact_hits = 0;
-    // The exactly hit triangles of a group and one exact t, to tell a
+    // The exactly hit triangles of a group and their ray, to tell a
     // crack from a graze when a form misses them all.
     let mut touched: Vec<[[f64; 3]; 3]> = Vec::new();
     let mut touched_ray = None;
@@ -557,9 +557,7 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
             && let Some((ray, triangle)) = query.triangle_coords()
         {
             touched.push(triangle);
-            if touched_ray.is_none() {
-                touched_ray = query.exact().t.map(|t| (ray, t));
-            }
+            touched_ray.get_or_insert(ray);
         }
         let forms: Vec<FormVerdict> = query.run_forms();
         part.queries += 1;
@@ -676,9 +674,7 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
     if group {
         // A hole is classified once per group, only if some form has one.
         let hole = if group_hits.values().any(|&h| h == 0) {
-            touched_ray
-                .as_ref()
-                .map(|(ray, t)| crate::query::triangle::hole_kind(*ray, &touched, t))
+            touched_ray.map(|ray| crate::query::triangle::hole_kind(ray, &touched))
         } else {
             None
         };

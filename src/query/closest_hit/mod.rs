@@ -455,16 +455,12 @@ impl Test for ClosestHitTest {
         })
     }
     fn hole<F: Real>(i: &InputOf<F>, exact: &ExactVerdict) -> Option<super::triangle::HoleKind> {
-        let (prims, t) = (exact.prims.as_ref()?, exact.t.as_ref()?);
+        let prims = exact.prims.as_ref().filter(|_| exact.hit)?;
         let ray = (
             crate::arith::real::v3_f64::<F>(i.ray.origin()),
             crate::arith::real::v3_f64::<F>(i.ray.dir()),
         );
-        Some(super::triangle::hole_kind(
-            ray,
-            &i.scene.vertices_of(prims),
-            t,
-        ))
+        Some(super::triangle::hole_kind(ray, &i.scene.vertices_of(prims)))
     }
     fn scene(i: &Input) -> Option<(Arc<SceneOf<f32>>, String)> {
         match &i.source {

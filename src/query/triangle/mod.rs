@@ -390,17 +390,21 @@ fn reference_fallback<F: Real>(
     unreachable!("3w + 8 ≤ 6302 bits for finite inputs: the exact stage always decides")
 }
 
-/// Whether a hole in a group of triangles is a crack or a silhouette graze.
+/// Whether a hole (an exact hit that no triangle was claimed for) is a
+/// crack or a graze: whether the closed triangles the exact rule hits at
+/// the closest point cover a neighbourhood of it as seen along the ray
+/// ([`hole_kind`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum HoleKind {
-    /// The exact ray passes through the union of the triangles, which lie
-    /// on both sides of it: a renderer that misses every one lets the ray
-    /// through the surface.
+    /// The triangles cover a neighbourhood of the point, seen along the
+    /// ray: every ray near it meets them there, so a watertight renderer
+    /// that misses every one lets the ray through the surface (a shared
+    /// edge, a vertex inside the surface, a corner entered).
     Crack,
-    /// The exact ray touches the union only where all the triangles lie on
-    /// one side of it (a silhouette edge or vertex): missing it is right
-    /// for a watertight renderer that counts such a ray as outside.
+    /// Some rays arbitrarily close pass beside them (a silhouette edge or
+    /// vertex, a boundary, a concave silhouette corner, a reflex vertex
+    /// only touched, a pinch): a watertight renderer may rightly miss.
     Graze,
 }
 
@@ -431,67 +435,27 @@ pub(crate) fn dyadic_int(x: f64, lo: i32) -> num_bigint::BigInt {
     }
 }
 
-/// How a ray that some triangles of a group touch exactly, and none is
-/// claimed to hit, passes the group: [`HoleKind::Crack`] or
-/// [`HoleKind::Graze`]. `ray` is `(R, D)`; `touched` holds the vertices of
-/// the triangles the exact test hits; `t` is the exact parameter of one of
-/// those hits (they share the hit point `H`).
+/// How a ray that the exact rule hits on the triangles `touched`, and
+/// that none is claimed to hit, passes them: [`HoleKind::Crack`] when the
+/// triangles hit at the closest point (the least `t` among them) cover a
+/// neighbourhood of it seen along the ray, else [`HoleKind::Graze`].
+/// `ray` is `(R, D)`; `touched` holds the vertices of the triangles the
+/// exact test hits (under the case's conventions: a culled triangle is
+/// not among them). Decided exactly, by the sectors each triangle covers
+/// around the point (the module doc of [`hole`]).
 ///
-/// Seen along the ray, every touched triangle has `H` in it (on its
-/// boundary, or inside); the ray *grazes* iff the directions from `H` to
-/// all their vertices lie in one closed half-plane through `H` — then the
-/// union covers no neighbourhood of `H` and all of it lies on one side.
-/// Directions are compared by the sign of `D · (u × w)` (the orientation
-/// seen along `D`), exactly: every coordinate is dyadic, so over a common
-/// power of two they are integers, and `H = R + (p/q) D` scales by `q`.
-pub fn hole_kind(ray: RayCoords, touched: &[TriangleCoords], t: &Fraction) -> HoleKind {
-    use num_bigint::BigInt;
-    let (o, d) = ray;
-    let mut values: Vec<f64> = o.iter().chain(d.iter()).copied().collect();
-    for tri in touched {
-        for v in tri {
-            values.extend_from_slice(v);
-        }
-    }
-    // Integers over the common exponent (dyadic values).
-    let lo = values
-        .iter()
-        .filter_map(|&x| crate::arith::split(x))
-        .map(|p| p.1)
-        .min()
-        .unwrap_or(0);
-    let big3 = |v: [f64; 3]| v.map(|x| dyadic_int(x, lo));
-    let (ob, db) = (big3(o), big3(d));
-    let (p, q) = (t.numer().clone(), BigInt::from(t.denom().clone()));
-    // H·q = R·q + p·D, and each direction (V − H)·q.
-    let hq: [BigInt; 3] = std::array::from_fn(|k| &ob[k] * &q + &p * &db[k]);
-    let mut dirs: Vec<[BigInt; 3]> = Vec::new();
-    for tri in touched {
-        for v in tri {
-            let vb = big3(*v);
-            let u: [BigInt; 3] = std::array::from_fn(|k| &vb[k] * &q - &hq[k]);
-            if u.iter().any(|x| x.sign() != num_bigint::Sign::NoSign) {
-                dirs.push(u);
-            }
-        }
-    }
-    let orient = |u: &[BigInt; 3], w: &[BigInt; 3]| -> num_bigint::Sign {
-        let c = [
-            &u[1] * &w[2] - &u[2] * &w[1],
-            &u[2] * &w[0] - &u[0] * &w[2],
-            &u[0] * &w[1] - &u[1] * &w[0],
-        ];
-        (&db[0] * &c[0] + &db[1] * &c[1] + &db[2] * &c[2]).sign()
-    };
-    let graze = dirs.iter().any(|uk| {
-        dirs.iter()
-            .all(|uj| orient(uk, uj) != num_bigint::Sign::Minus)
-    });
-    if graze {
-        HoleKind::Graze
-    } else {
-        HoleKind::Crack
-    }
+/// ```
+/// use rayproof::query::triangle::{HoleKind, hole_kind};
+/// let ray = ([0.5, 0.5, -1.0], [0.0, 0.0, 1.0]);
+/// // Two triangles sharing the edge x = 0.5 of the unit square...
+/// let left = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [0.5, 1.0, 0.0]];
+/// let right = [[0.5, 0.0, 0.0], [1.0, 0.0, 0.0], [0.5, 1.0, 0.0]];
+/// assert_eq!(hole_kind(ray, &[left, right]), HoleKind::Crack);
+/// // ...and one of them alone: the ray passes its rim.
+/// assert_eq!(hole_kind(ray, &[left]), HoleKind::Graze);
+/// ```
+pub fn hole_kind(ray: RayCoords, touched: &[TriangleCoords]) -> HoleKind {
+    hole::hole_kind_streaming(ray, || touched.iter().copied())
 }
 
 /// The exact verdict of a triangle input under the conventions (`cull`,
