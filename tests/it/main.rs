@@ -7,6 +7,7 @@
 //! * `closest_hit`: the exact engine against brute force, on meshes;
 //! * `corpus`: every curated case replayed, its verdicts snapshotted;
 //! * `fast_exact`: the fast exact stages against the rug reference;
+//! * `holes`: crack or graze through `judge`, by the cover rule;
 //! * `js_numbers`: the JS package's number test data against Rust;
 //! * `lecture`: the lecture's examples and the spec's;
 //! * `map`: the robustness maps' counts;
@@ -21,6 +22,7 @@ mod campaign;
 mod closest_hit;
 mod corpus;
 mod fast_exact;
+mod holes;
 mod js_numbers;
 mod lecture;
 mod map;
