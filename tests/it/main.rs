@@ -7,6 +7,7 @@
 //! * `closest_hit`: the exact engine against brute force, on meshes;
 //! * `corpus`: every curated case replayed, its verdicts snapshotted;
 //! * `fast_exact`: the fast exact stages against the rug reference;
+//! * `holes`: crack or graze through `judge`, by the cover rule;
 //! * `js_numbers`: the JS package's number test data against Rust;
 //! * `judge_terms`: claims in a renderer's own terms judge alike;
 //! * `lecture`: the lecture's examples and the spec's;
@@ -22,6 +23,7 @@ mod campaign;
 mod closest_hit;
 mod corpus;
 mod fast_exact;
+mod holes;
 mod js_numbers;
 mod judge_terms;
 mod lecture;
