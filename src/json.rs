@@ -13,7 +13,12 @@
 
 use serde_json::{Map, Number, Value};
 use std::borrow::Cow;
+use std::collections::HashSet;
 use std::fmt;
+
+/// Objects of up to this many keys are checked for a repeated key by a
+/// scan (a case's objects have a handful); larger ones by a hash set.
+const SCAN_KEYS: usize = 16;
 
 /// The deepest nesting of arrays and objects read (a case needs 3).
 pub const MAX_DEPTH: usize = 64;
@@ -253,6 +258,10 @@ impl<'a> Parser<'a> {
         }
         self.i += 1;
         let mut fields: Vec<(Cow<'a, str>, Raw<'a>)> = Vec::with_capacity(8);
+        // Keys seen, hashed once the object outgrows a linear scan: the
+        // check stays linear in the object's size (10^6 keys took minutes
+        // when every key was compared with every earlier one).
+        let mut seen: Option<HashSet<Cow<'a, str>>> = None;
         self.ws();
         if self.eat(b'}') {
             return Ok(Raw::Obj(fields));
@@ -263,7 +272,18 @@ impl<'a> Parser<'a> {
                 return Err(self.err("expected a string key"));
             }
             let key = self.string()?;
-            if fields.iter().any(|(k, _)| *k == key) {
+            let twice = match &mut seen {
+                Some(set) => !set.insert(key.clone()),
+                None if fields.len() < SCAN_KEYS => fields.iter().any(|(k, _)| *k == key),
+                None => {
+                    let mut set: HashSet<Cow<'a, str>> =
+                        fields.iter().map(|(k, _)| k.clone()).collect();
+                    let twice = !set.insert(key.clone());
+                    seen = Some(set);
+                    twice
+                }
+            };
+            if twice {
                 return Err(JsonError::DuplicateKey(key.into_owned()));
             }
             self.ws();
@@ -476,6 +496,22 @@ mod tests {
             Err(JsonError::DuplicateKey("a".into()))
         );
         assert!(parse(r#"{"a": {"a": 1}}"#).is_ok());
+        let many = |n: usize, last: &str| {
+            let mut s = String::from("{");
+            for k in 0..n {
+                s.push_str(&format!("\"k{k}\":0,"));
+            }
+            s + &format!("\"{last}\":1}}")
+        };
+        assert_eq!(
+            parse(&many(1000, "k999")),
+            Err(JsonError::DuplicateKey("k999".into()))
+        );
+        assert_eq!(
+            parse(&many(1000, "k3")),
+            Err(JsonError::DuplicateKey("k3".into()))
+        );
+        assert!(parse(&many(1000, "k1000")).is_ok());
         let deep = "[".repeat(100_000) + &"]".repeat(100_000);
         assert_eq!(parse(&deep), Err(JsonError::TooDeep));
     }
