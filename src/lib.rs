@@ -33,6 +33,7 @@ pub mod case;
 pub mod check;
 #[cfg(feature = "rug")]
 pub mod exact;
+pub mod files;
 pub mod geom;
 pub mod json;
 pub mod judge;

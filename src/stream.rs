@@ -11,13 +11,15 @@
 //! cannot be read or listed becomes an error record naming it, and the
 //! rest goes on.
 //!
-//! [`Records`] reads the sources one after another. A JSONL source is read
-//! a line at a time, so memory stays flat whatever the input's size; a line
-//! longer than [`MAX_LINE`] bytes is an error record (the rest of it is
-//! skipped without being stored), and so is a line that is not UTF-8. A
-//! source whose first non-blank byte is `[`, or a `.json` file, is one
-//! JSON value (an array of cases, or one case) and is read whole, up to
-//! [`MAX_WHOLE`] bytes; its items are numbered by position.
+//! [`Records`] reads the sources one after another, every one in memory
+//! bounded by [`MAX_LINE`] whatever its size or kind (a file, a pipe, a
+//! device). A JSONL source is read a line at a time; a line longer than
+//! [`MAX_LINE`] bytes is an error record (the rest of it is skipped without
+//! being stored), and so is a line that is not UTF-8. A source whose first
+//! non-blank byte is `[` is one JSON array of cases, streamed the same way:
+//! an item at a time, numbered by position, an item over [`MAX_LINE`] an
+//! error record. Any other `.json` file is one JSON value (one case) if it
+//! is at most [`MAX_LINE`] bytes, and is read as JSONL otherwise.
 //!
 //! # Answering in order
 //!
@@ -50,8 +52,6 @@ use std::sync::{Arc, Mutex, PoisonError};
 
 /// The longest line read (1 MiB); a longer one is an error record.
 pub const MAX_LINE: usize = 1 << 20;
-/// The largest file read whole as one JSON value (256 MiB).
-pub const MAX_WHOLE: u64 = 1 << 28;
 
 /// Where records come from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -154,57 +154,6 @@ pub struct Record {
     pub text: Result<String, String>,
 }
 
-/// Reads one line into `buf` (without its `\n`). `Ok(Ok(true))`: a line;
-/// `Ok(Ok(false))`: end of input; `Ok(Err(n))`: the line is longer than
-/// `max` — reported as soon as `n > max` bytes of it are seen, and the
-/// rest of it is skipped (without being stored) by the next call, which
-/// `skipping` tells. An endless line (`/dev/zero`) thus gives one error
-/// record at once, then is skipped in flat memory.
-fn read_line(
-    r: &mut dyn BufRead,
-    buf: &mut Vec<u8>,
-    max: usize,
-    skipping: &mut bool,
-) -> io::Result<Result<bool, usize>> {
-    buf.clear();
-    loop {
-        let available = match r.fill_buf() {
-            Ok(b) => b,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
-        if available.is_empty() {
-            *skipping = false;
-            return Ok(Ok(!buf.is_empty()));
-        }
-        let (chunk, done) = match memchr::memchr(b'\n', available) {
-            Some(i) => (&available[..i], Some(i + 1)),
-            None => (available, None),
-        };
-        let used = done.unwrap_or(chunk.len());
-        if *skipping {
-            r.consume(used);
-            if done.is_some() {
-                *skipping = false;
-            }
-            continue;
-        }
-        if buf.len() + chunk.len() > max {
-            let seen = buf.len() + chunk.len();
-            buf.clear();
-            buf.shrink_to(max.min(1 << 16));
-            r.consume(used);
-            *skipping = done.is_none();
-            return Ok(Err(seen));
-        }
-        buf.extend_from_slice(chunk);
-        r.consume(used);
-        if done.is_some() {
-            return Ok(Ok(true));
-        }
-    }
-}
-
 /// The records of a list of sources, read lazily (see the module doc).
 pub struct Records {
     sources: std::vec::IntoIter<Source>,
@@ -220,6 +169,17 @@ struct Current {
     buf: Vec<u8>,
     /// The rest of an overlong line is being skipped.
     skipping: bool,
+    /// Reading the items of one JSON array, not lines.
+    array: Option<ArrayState>,
+}
+
+/// Where the reading of a JSON array's items is.
+#[derive(Debug, Default)]
+struct ArrayState {
+    /// Items read so far.
+    items: usize,
+    /// The closing `]` was read (or the array is given up).
+    done: bool,
 }
 
 /// A buffered source whose buffer can be inspected.
@@ -227,6 +187,8 @@ enum Reader {
     Stdin(BufReader<io::Stdin>),
     File(BufReader<File>),
     Memory(io::Cursor<Vec<u8>>),
+    /// Bytes already read, then the rest of the source.
+    Chained(Box<io::Chain<io::Cursor<Vec<u8>>, Reader>>),
 }
 
 impl Reader {
@@ -236,6 +198,13 @@ impl Reader {
             Reader::Stdin(r) => r.buffer().len(),
             Reader::File(r) => r.buffer().len(),
             Reader::Memory(r) => r.get_ref().len().saturating_sub(r.position() as usize),
+            Reader::Chained(r) => {
+                let (head, rest) = r.get_ref();
+                head.get_ref()
+                    .len()
+                    .saturating_sub(head.position() as usize)
+                    + rest.buffered()
+            }
         }
     }
 }
@@ -246,6 +215,7 @@ impl Read for Reader {
             Reader::Stdin(r) => r.read(buf),
             Reader::File(r) => r.read(buf),
             Reader::Memory(r) => r.read(buf),
+            Reader::Chained(r) => r.read(buf),
         }
     }
 }
@@ -256,6 +226,7 @@ impl BufRead for Reader {
             Reader::Stdin(r) => r.fill_buf(),
             Reader::File(r) => r.fill_buf(),
             Reader::Memory(r) => r.fill_buf(),
+            Reader::Chained(r) => r.fill_buf(),
         }
     }
     fn consume(&mut self, n: usize) {
@@ -263,6 +234,7 @@ impl BufRead for Reader {
             Reader::Stdin(r) => r.consume(n),
             Reader::File(r) => r.consume(n),
             Reader::Memory(r) => r.consume(n),
+            Reader::Chained(r) => r.consume(n),
         }
     }
 }
@@ -328,6 +300,7 @@ impl Records {
             line: 0,
             buf: Vec::new(),
             skipping: false,
+            array: None,
         };
         // Peek at the first non-blank byte: `[` means one JSON array.
         let starts_array = loop {
@@ -355,42 +328,59 @@ impl Records {
                 }
             }
         };
-        if starts_array || whole_by_name {
-            let mut text = Vec::new();
-            match (&mut cur.reader).take(MAX_WHOLE + 1).read_to_end(&mut text) {
-                Err(e) => self
-                    .pending
-                    .push_back(err(format!("cannot read {name}: {e}"))),
-                Ok(_) if text.len() as u64 > MAX_WHOLE => self.pending.push_back(err(format!(
-                    "{name} is one JSON value of more than {MAX_WHOLE} bytes: give it as JSONL, one case a line"
-                ))),
-                Ok(_) => match String::from_utf8(text) {
-                    Err(e) => self.pending.push_back(err(format!(
-                        "{name} is not valid UTF-8 (byte {})",
-                        e.utf8_error().valid_up_to()
-                    ))),
-                    Ok(text) => self.split_whole(&name, cur.line, &text),
-                },
+        if starts_array {
+            if cur
+                .reader
+                .fill_buf()
+                .is_ok_and(|b| b.starts_with(b"\xef\xbb\xbf"))
+            {
+                cur.reader.consume(3);
             }
-            return;
+            cur.array = Some(ArrayState::default());
+        } else if whole_by_name {
+            // One value, read whole if it is no longer than a line may be;
+            // a longer file is read as JSONL (from its first byte), whose
+            // lines are bounded.
+            let mut text = Vec::new();
+            match (&mut cur.reader)
+                .take(self.max_line as u64 + 1)
+                .read_to_end(&mut text)
+            {
+                Err(e) => {
+                    self.pending
+                        .push_back(err(format!("cannot read {name}: {e}")));
+                    return;
+                }
+                Ok(n) if n <= self.max_line => {
+                    match String::from_utf8(text) {
+                        Err(e) => self.pending.push_back(err(format!(
+                            "{name} is not valid UTF-8 (byte {})",
+                            e.utf8_error().valid_up_to()
+                        ))),
+                        Ok(text) => self.split_whole(&name, cur.line, &text),
+                    }
+                    return;
+                }
+                Ok(_) => {
+                    let rest =
+                        std::mem::replace(&mut cur.reader, Reader::Memory(Default::default()));
+                    cur.reader = Reader::Chained(Box::new(io::Cursor::new(text).chain(rest)));
+                }
+            }
         }
         self.current = Some(cur);
     }
 
-    /// One record per item of a whole-file JSON array (or one for an
-    /// object; a text that is not one JSON value is read as JSONL).
+    /// One record for a small `.json` file holding one value (a text that
+    /// is not one JSON value is read as JSONL).
     fn split_whole(&mut self, name: &Arc<str>, blank_lines: usize, text: &str) {
         let rec = |line: usize, text: Result<String, String>| Record {
             file: name.clone(),
             line,
             text,
         };
+        // (An array, whose first byte is `[`, was streamed instead.)
         match crate::case::parse_json(text) {
-            Ok(serde_json::Value::Array(items)) => {
-                for (i, v) in items.iter().enumerate() {
-                    self.pending.push_back(rec(i + 1, Ok(v.to_string())));
-                }
-            }
             Ok(v) => {
                 let line =
                     blank_lines + text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1;
@@ -406,6 +396,200 @@ impl Records {
     }
 }
 
+/// The next byte of `r` that is not JSON whitespace, not consumed
+/// (`None` at the end of input).
+fn peek_non_blank(r: &mut dyn BufRead) -> io::Result<Option<u8>> {
+    loop {
+        let b = match r.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if b.is_empty() {
+            return Ok(None);
+        }
+        match b
+            .iter()
+            .position(|c| !matches!(c, b' ' | b'\t' | b'\n' | b'\r'))
+        {
+            Some(i) => {
+                let c = b[i];
+                r.consume(i);
+                return Ok(Some(c));
+            }
+            None => {
+                let n = b.len();
+                r.consume(n);
+            }
+        }
+    }
+}
+
+/// Reads one JSON value's bytes from `r` into `buf` (at most `max` of them
+/// kept; the count of all is returned): the value ends where its brackets
+/// close, or for a number or literal at the first `,`, `]`, `}` or
+/// whitespace outside a string. Only its extent is found here; the case
+/// reader checks its syntax. `Ok(None)`: the input ended inside it.
+fn scan_value(r: &mut dyn BufRead, buf: &mut Vec<u8>, max: usize) -> io::Result<Option<usize>> {
+    buf.clear();
+    let (mut depth, mut in_string, mut escape, mut seen) = (0usize, false, false, 0usize);
+    loop {
+        let b = match r.fill_buf() {
+            Ok(b) => b,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+        };
+        if b.is_empty() {
+            return Ok((depth == 0 && !in_string && seen > 0).then_some(seen));
+        }
+        let mut end = None;
+        for (i, &c) in b.iter().enumerate() {
+            if in_string {
+                if escape {
+                    escape = false;
+                } else if c == b'\\' {
+                    escape = true;
+                } else if c == b'"' {
+                    in_string = false;
+                    if depth == 0 {
+                        end = Some(i + 1);
+                        break;
+                    }
+                }
+                continue;
+            }
+            match c {
+                b'"' => in_string = true,
+                b'[' | b'{' => depth += 1,
+                b']' | b'}' if depth > 0 => {
+                    depth -= 1;
+                    if depth == 0 {
+                        end = Some(i + 1);
+                        break;
+                    }
+                }
+                b']' | b'}' | b',' | b' ' | b'\t' | b'\n' | b'\r' if depth == 0 => {
+                    end = Some(i);
+                    break;
+                }
+                _ => {}
+            }
+        }
+        let used = end.unwrap_or(b.len());
+        if seen + used <= max {
+            buf.extend_from_slice(&b[..used]);
+        } else if seen <= max {
+            // Over the limit: keep nothing more (flat memory).
+            buf.clear();
+            buf.shrink_to(max.min(1 << 16));
+        }
+        seen += used;
+        r.consume(used);
+        if end.is_some() {
+            return Ok(Some(seen));
+        }
+    }
+}
+
+/// The next record of a source read as one JSON array (`None` once its
+/// `]` and only whitespace after it were read): each item is one record,
+/// numbered by its position, read in memory bounded by the line limit, so
+/// a big `.json` array streams as JSON lines do.
+fn next_item(cur: &mut Current, max: usize) -> Option<Record> {
+    let state = cur.array.as_mut()?;
+    if state.done {
+        return None;
+    }
+    let at = state.items + 1;
+    let rec = |text: Result<String, String>| {
+        Some(Record {
+            file: cur.name.clone(),
+            line: at,
+            text,
+        })
+    };
+    let fail = |state: &mut ArrayState, e: String| {
+        state.done = true;
+        Err(e)
+    };
+    let r: &mut dyn BufRead = &mut cur.reader;
+    let read = |e: io::Error| format!("cannot read {}: {e}", cur.name);
+    // Before the first item the `[`, before each other a `,`.
+    let step = (|| -> io::Result<Result<bool, String>> {
+        if state.items == 0 && !state.done {
+            if peek_non_blank(r)? != Some(b'[') {
+                return Ok(Err("expected [ to open the array".into()));
+            }
+            r.consume(1);
+            if peek_non_blank(r)? == Some(b']') {
+                r.consume(1);
+                return Ok(Ok(false));
+            }
+            return Ok(Ok(true));
+        }
+        match peek_non_blank(r)? {
+            Some(b',') => {
+                r.consume(1);
+                Ok(Ok(true))
+            }
+            Some(b']') => {
+                r.consume(1);
+                Ok(Ok(false))
+            }
+            Some(c) => Ok(Err(format!(
+                "expected , or ] after item {}, found {:?}",
+                state.items,
+                char::from(c)
+            ))),
+            None => Ok(Err(format!(
+                "the array ends after item {} without its ]",
+                state.items
+            ))),
+        }
+    })();
+    match step {
+        Err(e) => return rec(fail(state, read(e))),
+        Ok(Err(e)) => return rec(fail(state, e)),
+        Ok(Ok(false)) => {
+            state.done = true;
+            return match peek_non_blank(r) {
+                Err(e) => rec(Err(read(e))),
+                Ok(None) => None,
+                Ok(Some(_)) => rec(Err("characters after the array's closing ]".into())),
+            };
+        }
+        Ok(Ok(true)) => {}
+    }
+    state.items += 1;
+    match peek_non_blank(r) {
+        Err(e) => return rec(fail(state, read(e))),
+        Ok(None) => return rec(fail(state, "the array ends without its ]".into())),
+        Ok(Some(b']' | b',')) => return rec(fail(state, "expected an item of the array".into())),
+        Ok(Some(_)) => {}
+    }
+    match scan_value(r, &mut cur.buf, max) {
+        Err(e) => rec(fail(state, read(e))),
+        Ok(None) => rec(fail(
+            state,
+            "the array ends inside an item, without its ]".into(),
+        )),
+        Ok(Some(n)) if n > max => rec(Err(format!(
+            "item longer than the limit of {max} bytes (over {n} seen); skipped"
+        ))),
+        Ok(Some(_)) => match String::from_utf8(std::mem::take(&mut cur.buf)) {
+            Ok(text) => rec(Ok(text)),
+            Err(e) => {
+                let at = e.utf8_error().valid_up_to();
+                cur.buf = e.into_bytes();
+                rec(Err(format!(
+                    "not valid UTF-8 (byte {} of the item)",
+                    at + 1
+                )))
+            }
+        },
+    }
+}
+
 impl Iterator for Records {
     type Item = Record;
     fn next(&mut self) -> Option<Record> {
@@ -416,7 +600,16 @@ impl Iterator for Records {
             if let Some(cur) = &mut self.current {
                 cur.line += 1;
                 let line = cur.line;
-                match read_line(
+                if cur.array.is_some() {
+                    match next_item(cur, self.max_line) {
+                        Some(rec) => return Some(rec),
+                        None => {
+                            self.current = None;
+                            continue;
+                        }
+                    }
+                }
+                match crate::files::read_line_bounded(
                     &mut cur.reader,
                     &mut cur.buf,
                     self.max_line,
@@ -632,32 +825,6 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::io::Cursor;
-
-    #[test]
-    fn overlong_lines_are_skipped_and_reported_without_being_stored() {
-        let text = format!("short\n{}\nafter\n", "x".repeat(5000));
-        let mut r = Cursor::new(text.into_bytes());
-        let mut buf = Vec::new();
-        let mut skip = false;
-        assert_eq!(
-            read_line(&mut r, &mut buf, 100, &mut skip).unwrap(),
-            Ok(true)
-        );
-        assert_eq!(buf, b"short");
-        let long = read_line(&mut r, &mut buf, 100, &mut skip).unwrap();
-        assert!(matches!(long, Err(n) if n > 100), "{long:?}");
-        assert!(buf.capacity() < 5000);
-        assert_eq!(
-            read_line(&mut r, &mut buf, 100, &mut skip).unwrap(),
-            Ok(true)
-        );
-        assert_eq!(buf, b"after");
-        assert_eq!(
-            read_line(&mut r, &mut buf, 100, &mut skip).unwrap(),
-            Ok(false)
-        );
-    }
 
     /// Runs `ordered_map` over `0..n` on `threads` workers with work that
     /// panics on the multiples of 1000 (the reader, the workers and the
