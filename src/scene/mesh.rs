@@ -23,7 +23,10 @@
 //! [`read_obj_file`] reads only regular files (not a device, a pipe or a
 //! folder: `/dev/zero` would never end), of at most a stated size
 //! ([`DEFAULT_MAX_BYTES`], raised by the caller's flag), checked before
-//! reading; every error names the file.
+//! reading and again while reading (a `/proc` file states 0 bytes), a line
+//! at a time, each line at most [`MAX_LINE`] bytes; every error names the
+//! file. A UTF-8 byte-order mark at the start is skipped, as in a case
+//! file.
 //!
 //! ```
 //! use rayproof::scene::mesh::{parse_obj, parse_obj_bytes};
@@ -211,15 +214,62 @@ pub fn parse_obj_bytes<F: Real>(bytes: &[u8]) -> Result<MeshOf<F>, ObjError> {
     parse_obj(&String::from_utf8_lossy(bytes))
 }
 
-/// Parses OBJ text into a mesh of precision `F`.
+/// The longest OBJ line read (1 MiB, as for a line of a case file): a
+/// longer one is an error naming it. It bounds what one `f` line can
+/// make: a fan of its vertices gives a triangle for every 2 bytes of it,
+/// and a 40 MB fan line once took 2.7 GB and 38 s to build.
+pub const MAX_LINE: usize = 1 << 20;
+
+/// Parses OBJ text into a mesh of precision `F`. A UTF-8 byte-order mark
+/// at its start is skipped, as in a case file.
 pub fn parse_obj<F: Real>(text: &str) -> Result<MeshOf<F>, ObjError> {
-    let precision = Precision::of::<F>();
-    let mut vertices: Vec<F::V3> = Vec::new();
-    let mut triangles: Vec<[u32; 3]> = Vec::new();
-    let mut face: Vec<u32> = Vec::new();
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let mut obj = ObjReader::<F>::default();
     for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
+        obj.line(i + 1, raw)?;
+    }
+    obj.finish()
+}
+
+/// An OBJ text read a line at a time (what [`parse_obj`] and
+/// [`read_obj_file`] share).
+struct ObjReader<F: Real> {
+    vertices: Vec<F::V3>,
+    triangles: Vec<[u32; 3]>,
+    face: Vec<u32>,
+    /// The last line read.
+    last: usize,
+}
+
+impl<F: Real> Default for ObjReader<F> {
+    fn default() -> Self {
+        ObjReader {
+            vertices: Vec::new(),
+            triangles: Vec::new(),
+            face: Vec::new(),
+            last: 0,
+        }
+    }
+}
+
+/// The error of a line over [`MAX_LINE`] bytes.
+fn overlong(line: usize, len: usize) -> ObjError {
+    ObjError {
+        line,
+        message: format!("the line is longer than the limit of {MAX_LINE} bytes (over {len} seen)"),
+    }
+}
+
+impl<F: Real> ObjReader<F> {
+    /// Reads line number `line` (from 1), `raw` without its line end.
+    fn line(&mut self, line: usize, raw: &str) -> Result<(), ObjError> {
+        self.last = line;
         let err = |message: String| ObjError { line, message };
+        if raw.len() > MAX_LINE {
+            return Err(overlong(line, raw.len()));
+        }
+        let precision = Precision::of::<F>();
+        let (vertices, triangles, face) = (&mut self.vertices, &mut self.triangles, &mut self.face);
         let mut words = raw.split('#').next().unwrap_or("").split_whitespace();
         match words.next() {
             Some("v") => {
@@ -270,17 +320,23 @@ pub fn parse_obj<F: Real>(text: &str) -> Result<MeshOf<F>, ObjError> {
             }
             _ => {}
         }
+        Ok(())
     }
-    if triangles.is_empty() {
-        return Err(ObjError {
-            line: text.lines().count().max(1),
-            message: "the file ends without a face (`f` line): a mesh needs at least one".into(),
-        });
+
+    /// The mesh read, or the error of a text without a face.
+    fn finish(self) -> Result<MeshOf<F>, ObjError> {
+        if self.triangles.is_empty() {
+            return Err(ObjError {
+                line: self.last.max(1),
+                message: "the file ends without a face (`f` line): a mesh needs at least one"
+                    .into(),
+            });
+        }
+        Ok(MeshOf {
+            vertices: self.vertices,
+            triangles: self.triangles,
+        })
     }
-    Ok(MeshOf {
-        vertices,
-        triangles,
-    })
 }
 
 /// The largest OBJ file read unless the caller raises the limit: 256 MiB
@@ -316,6 +372,17 @@ pub enum FileError {
         /// The limit.
         limit: u64,
     },
+    /// More bytes than the limit came while reading (the size it states
+    /// did not show it: a `/proc` file, a file that grows).
+    #[error(
+        "{path}: more than the limit of {limit} bytes given while reading (raise it with --max-mesh-bytes)"
+    )]
+    TooLargeRead {
+        /// The file.
+        path: PathBuf,
+        /// The limit.
+        limit: u64,
+    },
     /// The file is not a valid OBJ mesh.
     #[error("{path}: {source}")]
     Obj {
@@ -326,9 +393,45 @@ pub enum FileError {
     },
 }
 
-/// Reads a file's bytes if it is a regular file of at most `limit` bytes
-/// (checked before reading, and again while reading, in case it grows).
-pub fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, FileError> {
+impl FileError {
+    /// The same error, naming the file as `path`.
+    pub fn at(mut self, path: &Path) -> FileError {
+        match &mut self {
+            FileError::Io { path: p, .. }
+            | FileError::NotAFile { path: p }
+            | FileError::TooLarge { path: p, .. }
+            | FileError::TooLargeRead { path: p, .. }
+            | FileError::Obj { path: p, .. } => *p = path.to_path_buf(),
+        }
+        self
+    }
+}
+
+/// What reads a file's bytes passes through: counted and hashed.
+struct Hashing<R> {
+    inner: R,
+    hasher: sha2::Sha256,
+    count: u64,
+}
+
+impl<R: std::io::Read> std::io::Read for Hashing<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        use sha2::Digest;
+        let n = self.inner.read(buf)?;
+        self.hasher.update(&buf[..n]);
+        self.count += n as u64;
+        Ok(n)
+    }
+}
+
+/// Reads an OBJ file (see the module doc) a line at a time, in memory
+/// bounded by the mesh it makes: `(mesh, the SHA-256 of the file's
+/// bytes)`. A regular file whose size is over `limit` is refused before
+/// reading; one that gives more bytes than `limit` while read (a `/proc`
+/// file states 0) is refused when the limit is passed. Nothing is sized
+/// from the size the file states.
+pub fn read_obj_file<F: Real>(path: &Path, limit: u64) -> Result<(MeshOf<F>, String), FileError> {
+    use sha2::Digest;
     use std::io::Read;
     let io = |e: std::io::Error| FileError::Io {
         path: path.to_path_buf(),
@@ -340,41 +443,70 @@ pub fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, FileError> {
             path: path.to_path_buf(),
         });
     }
-    let too_large = |size| FileError::TooLarge {
-        path: path.to_path_buf(),
-        size,
-        limit,
-    };
     if meta.len() > limit {
-        return Err(too_large(meta.len()));
+        return Err(FileError::TooLarge {
+            path: path.to_path_buf(),
+            size: meta.len(),
+            limit,
+        });
     }
     let file = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::with_capacity(meta.len() as usize);
-    file.take(limit.saturating_add(1))
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > limit {
-        return Err(too_large(bytes.len() as u64));
-    }
-    Ok(bytes)
-}
-
-/// Reads an OBJ file (see the module doc): `(mesh, the file's bytes)`.
-pub fn read_obj_file<F: Real>(path: &Path, limit: u64) -> Result<(MeshOf<F>, Vec<u8>), FileError> {
-    let bytes = read_limited(path, limit)?;
-    let mesh = parse_obj_bytes::<F>(&bytes).map_err(|source| FileError::Obj {
+    let mut r = std::io::BufReader::with_capacity(
+        1 << 16,
+        Hashing {
+            inner: file.take(limit.saturating_add(1)),
+            hasher: sha2::Sha256::new(),
+            count: 0,
+        },
+    );
+    let obj_err = |source| FileError::Obj {
         path: path.to_path_buf(),
         source,
-    })?;
-    Ok((mesh, bytes))
+    };
+    let past_limit = |r: &std::io::BufReader<Hashing<_>>| {
+        (r.get_ref().count > limit).then(|| FileError::TooLargeRead {
+            path: path.to_path_buf(),
+            limit,
+        })
+    };
+    let mut obj = ObjReader::<F>::default();
+    let (mut buf, mut skipping, mut line) = (Vec::new(), false, 0);
+    loop {
+        line += 1;
+        let got = crate::files::read_line_bounded(&mut r, &mut buf, MAX_LINE, &mut skipping)
+            .map_err(io)?;
+        if let Some(e) = past_limit(&r) {
+            return Err(e);
+        }
+        match got {
+            Err(len) => return Err(obj_err(overlong(line, len))),
+            Ok(false) => break,
+            Ok(true) => {
+                let mut bytes = buf.as_slice();
+                if line == 1 {
+                    bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+                }
+                let bytes = bytes.strip_suffix(b"\r").unwrap_or(bytes);
+                obj.line(line, &String::from_utf8_lossy(bytes))
+                    .map_err(obj_err)?;
+            }
+        }
+    }
+    let mesh = obj.finish().map_err(obj_err)?;
+    let digest = r.into_inner().hasher.finalize();
+    Ok((mesh, hex(&digest)))
 }
 
 /// The SHA-256 of `bytes`, as 64 lowercase hex digits (a case's
 /// `mesh_sha256`).
 pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
-    let digest = sha2::Sha256::digest(bytes);
-    digest.iter().map(|b| format!("{b:02x}")).collect()
+    hex(&sha2::Sha256::digest(bytes))
+}
+
+/// Bytes as lowercase hex digits.
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
 #[cfg(test)]
@@ -436,6 +568,34 @@ mod tests {
         );
         let missing = read_obj_file::<f32>(&dir.join("none.obj"), 1 << 20).unwrap_err();
         assert!(missing.to_string().contains("none.obj"), "{missing}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_byte_order_mark_is_skipped_and_an_overlong_line_refused_by_both_readers() {
+        let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let plain = parse_obj::<f32>(obj).unwrap();
+        let marked = format!("\u{feff}{obj}");
+        assert_eq!(parse_obj::<f32>(&marked).unwrap(), plain);
+        assert_eq!(parse_obj_bytes::<f32>(marked.as_bytes()).unwrap(), plain);
+        let dir = std::env::temp_dir().join(format!("rayproof-mesh-bom-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("bom.obj");
+        std::fs::write(&file, &marked).unwrap();
+        let (mesh, sha) = read_obj_file::<f32>(&file, 1 << 20).unwrap();
+        assert_eq!(mesh, plain);
+        assert_eq!(sha, sha256_hex(marked.as_bytes()));
+        let fan = format!("{obj}f{}\n", " 1 2 3".repeat(MAX_LINE / 6 + 1));
+        let e = parse_obj::<f32>(&fan).unwrap_err();
+        assert_eq!(e.line, 5, "{e}");
+        std::fs::write(&file, &fan).unwrap();
+        let e = read_obj_file::<f32>(&file, 1 << 30)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 5: the line is longer than the limit"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

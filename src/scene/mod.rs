@@ -518,15 +518,18 @@ static LOADED: LazyLock<Mutex<HashMap<FileKey, Slot>>> =
 /// and the precision it is read in.
 type FileKey = (PathBuf, u64, Option<SystemTime>, u32);
 
-/// The slots by path as named (no system call on the common path: a
-/// file named again is not looked at again in this process).
-static NAMED: LazyLock<RwLock<HashMap<(PathBuf, u32), Slot>>> =
+/// The slots by path as named, byte for byte (no system call on the
+/// common path: a file named again is not looked at again in this
+/// process). Not a `PathBuf`, which compares by components: `quad.obj/`
+/// would be found as `quad.obj` once that was named, and read as it,
+/// where alone it is an error (not a folder).
+static NAMED: LazyLock<RwLock<HashMap<(std::ffi::OsString, u32), Slot>>> =
     LazyLock::new(|| RwLock::new(HashMap::new()));
 
 /// The scene of the OBJ file at `path` (regular, at most `limit` bytes),
 /// loaded once per process and shared (see [`mesh::read_obj_file`]).
 pub fn load<F: Real>(path: &Path, limit: u64) -> Result<Loaded<F>, mesh::FileError> {
-    let named = (path.to_path_buf(), F::PRECISION);
+    let named = (path.as_os_str().to_os_string(), F::PRECISION);
     let known = NAMED
         .read()
         .unwrap_or_else(|e| e.into_inner())
@@ -556,10 +559,10 @@ pub fn load<F: Real>(path: &Path, limit: u64) -> Result<Loaded<F>, mesh::FileErr
         }
     };
     let loaded = slot.get_or_init(|| {
-        let (mesh, bytes) = mesh::read_obj_file::<F>(path, limit)?;
+        let (mesh, sha256) = mesh::read_obj_file::<F>(path, limit)?;
         let any: Arc<dyn Any + Send + Sync> = Arc::new(Loaded {
             scene: Arc::new(SceneOf::new(mesh)),
-            sha256: Arc::from(mesh::sha256_hex(&bytes)),
+            sha256: Arc::from(sha256),
         });
         Ok(any)
     });
@@ -568,7 +571,9 @@ pub fn load<F: Real>(path: &Path, limit: u64) -> Result<Loaded<F>, mesh::FileErr
             .downcast_ref::<Loaded<F>>()
             .expect("a slot holds the precision of its key")
             .clone()),
-        Err(e) => Err(e.clone()),
+        // The error names the file as this case names it, not as the
+        // case that first loaded it did.
+        Err(e) => Err(e.clone().at(path)),
     }
 }
 
