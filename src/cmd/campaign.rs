@@ -5,6 +5,7 @@
 use super::{ensure_dir, output_failure, stdout};
 use anyhow::{Context, Result, bail};
 use rayproof::TEST_NAMES;
+use rayproof::files::write_atomic;
 use rayproof::harness::{campaign, generate, report};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -64,18 +65,21 @@ fn write_report(r: &campaign::Report, out: &Path) -> Result<()> {
     std::fs::create_dir_all(out.join("cases"))
         .with_context(|| format!("creating {}/cases", out.display()))?;
     let json = serde_json::to_string_pretty(r)?;
-    std::fs::write(out.join("report.json"), json)
-        .with_context(|| format!("writing {}/report.json", out.display()))?;
-    std::fs::write(out.join("report.md"), report::markdown(r))
-        .with_context(|| format!("writing {}/report.md", out.display()))?;
+    // Each file replaced whole (written beside, flushed, renamed): a
+    // writer stopped half way leaves the old report, not half of a new one.
+    let replace = |path: &Path, bytes: &[u8]| {
+        write_atomic(path, |w| w.write_all(bytes))
+            .with_context(|| format!("writing {}", path.display()))
+    };
+    replace(&out.join("report.json"), json.as_bytes())?;
+    replace(&out.join("report.md"), report::markdown(r).as_bytes())?;
     for test in TEST_NAMES {
         let lines = campaign::sample_cases(r, test);
         let path = out.join("cases").join(format!("{test}.jsonl"));
         if lines.is_empty() {
             let _ = std::fs::remove_file(&path);
         } else {
-            std::fs::write(&path, lines.join("\n") + "\n")
-                .with_context(|| format!("writing {}", path.display()))?;
+            replace(&path, (lines.join("\n") + "\n").as_bytes())?;
         }
     }
     Ok(())
@@ -211,9 +215,8 @@ pub fn merge(paths: &[PathBuf], out: &Path, partial: bool) -> Result<ExitCode> {
     ensure_dir(out)?;
     let mut reports = Vec::new();
     for path in paths {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-        let r: campaign::Report = serde_json::from_str(&text)
+        let bytes = rayproof::files::read_bounded(path, campaign::MAX_REPORT_BYTES)?;
+        let r: campaign::Report = serde_json::from_slice(&bytes)
             .with_context(|| format!("{} is not a campaign report", path.display()))?;
         reports.push((path.display().to_string(), r));
     }

@@ -1,14 +1,14 @@
-//! `rayproof corpus add`: the whole batch checked, then written, each
-//! file replaced atomically, under a lock on the corpus: concurrent adds
-//! are serialised, so none loses another's cases and a name is admitted
-//! once across every topic.
+//! `rayproof corpus add`: the whole batch checked, then written whole or
+//! not at all (every file staged beside its target, then a journal, then
+//! the renames: see [`write_batch`]), under a lock on the corpus:
+//! concurrent adds are serialised, so none loses another's cases and a
+//! name is admitted once across every topic.
 
 use anyhow::{Context, Result, bail};
 use rayproof::case::{self, Case};
 use rayproof::stream::{Records, sources};
 use serde_json::Value;
 use std::collections::{BTreeMap, BTreeSet};
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -91,47 +91,117 @@ fn lock_corpus(dir: &Path) -> Result<std::fs::File> {
     Ok(f)
 }
 
-/// Appends `lines` to `path` by writing the new whole file to a temporary
-/// file of a name no other process uses, beside it, and renaming that over
-/// the old one. The caller holds the corpus lock.
-fn append_atomically(path: &Path, lines: &[String]) -> Result<()> {
-    let mut text = match std::fs::read_to_string(path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
-        Err(e) => return Err(e).with_context(|| format!("reading {}", path.display())),
+/// The journal of a batch written across several files, inside the
+/// corpus folder: one `TMP\tTARGET` line (paths relative to the folder)
+/// per file staged. Written (atomically) once every file of the batch is
+/// staged and before any is renamed, it is the batch's commit point: a
+/// batch whose journal exists lands whole ([`complete_journal`]), one
+/// without lands not at all.
+const JOURNAL: &str = ".rayproof-corpus.journal";
+
+/// The largest corpus file (or journal) read to be rewritten: 256 MiB.
+const MAX_CORPUS_FILE: u64 = 256 << 20;
+
+/// Completes the renames of a batch whose journal was written but which
+/// was stopped before its last rename (a crash, SIGKILL): every file it
+/// staged that is still there replaces its target, then the journal goes.
+/// The caller holds the corpus lock.
+fn complete_journal(dir: &Path) -> Result<()> {
+    let path = dir.join(JOURNAL);
+    let bytes = match rayproof::files::read_bounded(&path, MAX_CORPUS_FILE) {
+        Ok(b) => b,
+        Err(rayproof::files::ReadError::Io { source, .. })
+            if source.kind() == std::io::ErrorKind::NotFound =>
+        {
+            return Ok(());
+        }
+        Err(e) => return Err(e.into()),
     };
-    if !text.is_empty() && !text.ends_with('\n') {
-        text.push('\n');
+    let text = String::from_utf8_lossy(&bytes);
+    for line in text.lines() {
+        let Some((tmp, target)) = line.split_once('\t') else {
+            bail!(
+                "{}: a line that is not TMP<tab>TARGET: {line:?}",
+                path.display()
+            );
+        };
+        let (tmp, target) = (dir.join(tmp), dir.join(target));
+        if tmp.exists() {
+            std::fs::rename(&tmp, &target)
+                .with_context(|| format!("replacing {} (completing a batch)", target.display()))?;
+            rayproof::files::sync_folder(&target)?;
+        }
     }
-    for l in lines {
-        text.push_str(l);
-        text.push('\n');
+    std::fs::remove_file(&path).with_context(|| format!("removing {}", path.display()))?;
+    rayproof::files::sync_folder(&path)?;
+    Ok(())
+}
+
+/// The new whole content of `path` (its old lines, then `lines`), staged
+/// beside it ([`rayproof::files::stage`]), not yet replacing it.
+fn stage_append(path: &Path, lines: &[String]) -> Result<rayproof::files::Staged> {
+    let old = match rayproof::files::read_bounded(path, MAX_CORPUS_FILE) {
+        Ok(b) => b,
+        Err(rayproof::files::ReadError::Io { source, .. })
+            if source.kind() == std::io::ErrorKind::NotFound =>
+        {
+            Vec::new()
+        }
+        Err(e) => return Err(e.into()),
+    };
+    rayproof::files::stage(path, |w| {
+        w.write_all(&old)?;
+        if !old.is_empty() && !old.ends_with(b"\n") {
+            w.write_all(b"\n")?;
+        }
+        for l in lines {
+            w.write_all(l.as_bytes())?;
+            w.write_all(b"\n")?;
+        }
+        Ok(())
+    })
+    .with_context(|| format!("writing {} (nothing was added)", path.display()))
+}
+
+/// Writes a batch into its files whole or not at all: every file staged
+/// first (a full disk stops here, with nothing added), then the journal
+/// written, then every file renamed over its target. The caller holds the
+/// corpus lock.
+fn write_batch(dir: &Path, by_file: &BTreeMap<PathBuf, Vec<String>>) -> Result<()> {
+    let mut staged = Vec::new();
+    for (path, lines) in by_file {
+        if let Some(folder) = path.parent() {
+            std::fs::create_dir_all(folder)
+                .with_context(|| format!("creating {}", folder.display()))?;
+        }
+        staged.push(stage_append(path, lines)?);
     }
-    let nanos = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(0, |d| d.as_nanos());
-    let file_name = path
-        .file_name()
-        .map_or_else(|| "corpus".into(), |n| n.to_string_lossy().into_owned());
-    // Hidden and not *.jsonl: never read as part of the corpus.
-    let tmp = path.with_file_name(format!(".{file_name}.{}.{nanos}.tmp", std::process::id()));
-    let written = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(&tmp)
-        .with_context(|| format!("creating {}", tmp.display()))
-        .and_then(|mut f| {
-            f.write_all(text.as_bytes())
-                .and_then(|()| f.sync_all())
-                .with_context(|| format!("writing {}", tmp.display()))
-        })
-        .and_then(|()| {
-            std::fs::rename(&tmp, path).with_context(|| format!("replacing {}", path.display()))
-        });
-    if written.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    if staged.len() == 1 {
+        let one = staged.pop().expect("one file staged");
+        let target = one.target().to_path_buf();
+        return one
+            .commit()
+            .with_context(|| format!("replacing {}", target.display()));
     }
-    written
+    let relative = |p: &Path| p.strip_prefix(dir).unwrap_or(p).display().to_string();
+    let journal = dir.join(JOURNAL);
+    rayproof::files::write_atomic(&journal, |w| {
+        for s in &staged {
+            writeln!(w, "{}\t{}", relative(s.tmp()), relative(s.target()))?;
+        }
+        Ok(())
+    })
+    .with_context(|| format!("writing {} (nothing was added)", journal.display()))?;
+    // From here the batch is committed: should a rename fail (or the
+    // process die), the next `corpus add` completes it from the journal.
+    let _moves: Vec<(PathBuf, PathBuf)> = staged
+        .into_iter()
+        .map(rayproof::files::Staged::keep)
+        .collect();
+    complete_journal(dir).context(
+        "the batch is committed but not every file was replaced; the next `corpus add` \
+         completes it",
+    )
 }
 
 /// Runs `rayproof corpus add`.
@@ -161,6 +231,7 @@ pub fn add(
         .map(|c| rayproof::harness::minimise::corpus_entry(c, name, note, minimise))
         .collect();
     let _lock = lock_corpus(dir)?;
+    complete_journal(dir)?;
     let mut names = corpus_names(dir)?;
     let mut by_file: BTreeMap<PathBuf, Vec<String>> = BTreeMap::new();
     let mut added = Vec::new();
@@ -179,13 +250,7 @@ pub fn add(
             .push(case::write_case(entry));
         added.push((entry_name, path));
     }
-    for (path, lines) in &by_file {
-        if let Some(folder) = path.parent() {
-            std::fs::create_dir_all(folder)
-                .with_context(|| format!("creating {}", folder.display()))?;
-        }
-        append_atomically(path, lines)?;
-    }
+    write_batch(dir, &by_file)?;
     for (n, path) in added {
         note!("added {n} to {}", path.display());
     }

@@ -4,6 +4,7 @@
 use super::{output_failure, row_bytes, stdout, write_bytes};
 use anyhow::{Context, Result, bail};
 use rayproof::case::ReadContext;
+use rayproof::files::write_atomic;
 use rayproof::harness::shard::case_index;
 use rayproof::judge::{Judged, Options, Summary, judge_line_in};
 use rayproof::stream::{Records, catch_panic, internal_error, ordered_map, sources};
@@ -136,16 +137,13 @@ pub fn run(
     }
     note!("{}", r.text());
     if let Some(dir) = report {
+        // Each replaced whole (written beside, flushed, renamed).
         let path = dir.join("report.json");
-        let write = || -> std::io::Result<()> {
-            let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);
-            summary.write_report_json(&r, &mut w)?;
-            std::io::Write::flush(&mut w)
-        };
-        write().with_context(|| format!("writing {}", path.display()))?;
+        write_atomic(&path, |mut w| summary.write_report_json(&r, &mut w))
+            .with_context(|| format!("writing {}", path.display()))?;
         let mut md = r.markdown();
         md.push_str(&pictures(&summary, dir)?);
-        std::fs::write(dir.join("report.md"), md)
+        write_atomic(&dir.join("report.md"), |w| w.write_all(md.as_bytes()))
             .with_context(|| format!("writing {}/report.md", dir.display()))?;
         note!("wrote {0}/report.json and {0}/report.md", dir.display());
     }

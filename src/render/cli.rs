@@ -585,10 +585,12 @@ pub fn run(args: &[String]) -> Result<ExitCode, CliError> {
     check_outputs(&args)?;
     let scene = load_scene(&args.input)?;
     if let Some(path) = &args.to_json {
-        std::fs::write(path, scene.to_json()).map_err(|source| CliError::WriteJson {
-            path: path.clone(),
-            source,
-        })?;
+        crate::files::write_atomic(path, |w| w.write_all(scene.to_json().as_bytes())).map_err(
+            |source| CliError::WriteJson {
+                path: path.clone(),
+                source,
+            },
+        )?;
     }
     let dir = args.input.parent().unwrap_or(Path::new("."));
     let world = World::build_limited(&scene, dir, args.max_mesh_bytes).map_err(|source| {

@@ -1,7 +1,6 @@
 //! Images: RGB in `[0, 1]`, written as PNG or uncompressed 24-bit TGA by
 //! the file's extension; and the diff of two renders.
 
-use std::io::Write;
 use std::path::Path;
 use thiserror::Error;
 
@@ -131,12 +130,10 @@ impl Image {
             }
             None => return Err(ImageError::Format { path: name }),
         };
-        std::fs::File::create(path)
-            .and_then(|mut f| f.write_all(&bytes))
-            .map_err(|e| ImageError::Write {
-                path: name,
-                message: e.to_string(),
-            })
+        crate::files::write_atomic(path, |w| w.write_all(&bytes)).map_err(|e| ImageError::Write {
+            path: name,
+            message: e.to_string(),
+        })
     }
 
     /// An FNV-1a hash of the 8-bit pixels, for snapshots.

@@ -288,6 +288,18 @@ pub enum LoadError {
         /// The error.
         source: std::io::Error,
     },
+    /// More than [`MAX_SCENE_BYTES`] (stated by its size, or given when
+    /// read: a device, a pipe).
+    #[error(
+        "{path}: more than the limit of {MAX_SCENE_BYTES} bytes for a scene file{}",
+        size.map_or_else(|| " (read until the limit was passed)".to_string(), |s| format!(" (its size is {s} bytes)"))
+    )]
+    TooLarge {
+        /// The file.
+        path: String,
+        /// The size it states, when that already passes the limit.
+        size: Option<u64>,
+    },
     /// A JSON file is not UTF-8.
     #[error("{path}: byte {offset} is not UTF-8, which the JSON form must be")]
     NotUtf8 {
@@ -323,6 +335,12 @@ pub enum LoadError {
     },
 }
 
+/// The largest scene file read (64 MiB): a scene's bulk is in its OBJ
+/// meshes, which have their own limit (`--max-mesh-bytes`). A file of any
+/// kind (a device, a pipe) is read until this limit is passed, then
+/// refused.
+pub const MAX_SCENE_BYTES: u64 = 64 << 20;
+
 /// Reads a scene file: JSON when it ends in `.json`, else the course's
 /// text format. The text format is decoded leniently (an invalid UTF-8
 /// byte becomes U+FFFD), so that a comment in another encoding does not
@@ -330,9 +348,15 @@ pub enum LoadError {
 /// line; JSON must be UTF-8.
 pub fn load_scene(path: &Path) -> Result<scene::Scene, LoadError> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| LoadError::Io {
-        path: name.clone(),
-        source,
+    let bytes = crate::files::read_bounded(path, MAX_SCENE_BYTES).map_err(|e| match e {
+        crate::files::ReadError::Io { source, .. } => LoadError::Io {
+            path: name.clone(),
+            source,
+        },
+        crate::files::ReadError::TooLarge { size, .. } => LoadError::TooLarge {
+            path: name.clone(),
+            size,
+        },
     })?;
     if path
         .extension()

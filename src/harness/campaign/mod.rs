@@ -27,6 +27,10 @@ pub const MARGIN_BUCKETS: [f64; 6] = [0.0, 1.0, 16.0, 256.0, 65536.0, 16_777_216
 pub const SAMPLES_PER_CELL: usize = 5;
 /// How many oracle failures a report keeps in full.
 pub const FAILURES_KEPT: usize = 50;
+/// The largest report `campaign merge` reads (64 MiB; a report of every
+/// test and class is well under 1 MiB): a file of any kind (a device, a
+/// pipe) is read until this limit is passed, then refused.
+pub const MAX_REPORT_BYTES: u64 = 64 << 20;
 
 fn bucket<T: PartialOrd>(edges: &[T], x: T) -> usize {
     edges.iter().position(|e| x <= *e).unwrap_or(edges.len())
