@@ -162,6 +162,65 @@ impl fmt::Display for Raw<'_> {
     }
 }
 
+/// Whether `a` and `b` are the same JSON value, numbers compared by the
+/// value their text denotes, exactly, not by the text (`1`, `1.0`, `10e-1`
+/// and `1E+0` are one number, as another JSON writer may write it; `-0` is
+/// not `0`, as a case's `-0.0` is not its `0`), objects by their keys in
+/// any order.
+///
+/// ```
+/// use rayproof::json::same_value;
+/// let v = |t: &str| serde_json::from_str::<serde_json::Value>(t).unwrap();
+/// assert!(same_value(&v(r#"{"a": [1, 0.5], "b": 3e38}"#), &v(r#"{"b": 3.0E+38, "a": [1.0, 5e-1]}"#)));
+/// assert!(!same_value(&v("[-0.0]"), &v("[0]")));
+/// assert!(!same_value(&v("[0.1]"), &v("[0.10000000000000001]")));
+/// ```
+pub fn same_value(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.to_string(), y.to_string());
+            match (decimal(&x), decimal(&y)) {
+                (Some(x), Some(y)) => x == y,
+                _ => x == y,
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(x, y)| same_value(x, y))
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            x.len() == y.len()
+                && x.iter()
+                    .all(|(k, v)| y.get(k).is_some_and(|w| same_value(v, w)))
+        }
+        _ => a == b,
+    }
+}
+
+/// A JSON number's value as (negative, its significant digits without
+/// leading or trailing zeros, the power of ten of the last one): equal
+/// exactly for equal values (zero has no digits and keeps its sign).
+/// `None` for an exponent out of `i64`.
+fn decimal(text: &str) -> Option<(bool, String, i64)> {
+    let (neg, text) = match text.strip_prefix('-') {
+        Some(t) => (true, t),
+        None => (false, text),
+    };
+    let (mantissa, exp) = match text.find(['e', 'E']) {
+        Some(i) => (&text[..i], text[i + 1..].parse::<i64>().ok()?),
+        None => (text, 0),
+    };
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let digits = format!("{int}{frac}");
+    let mut exp = exp.checked_sub(i64::try_from(frac.len()).ok()?)?;
+    let digits = digits.trim_start_matches('0');
+    let kept = digits.trim_end_matches('0');
+    exp = exp.checked_add(i64::try_from(digits.len() - kept.len()).ok()?)?;
+    if kept.is_empty() {
+        return Some((neg, String::new(), 0));
+    }
+    Some((neg, kept.to_string(), exp))
+}
+
 /// Reads one JSON text (surrounding whitespace allowed, nothing else).
 pub fn parse(text: &str) -> Result<Raw<'_>, JsonError> {
     let mut p = Parser {

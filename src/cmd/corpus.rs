@@ -137,6 +137,35 @@ fn complete_journal(dir: &Path) -> Result<()> {
     Ok(())
 }
 
+/// Removes the temporary files a stopped `corpus add` left (staged but
+/// never journalled: a batch that did not land). Every file is staged
+/// under the corpus lock, which the caller holds, so no temporary file in
+/// the corpus belongs to a running add.
+fn remove_orphans(dir: &Path) {
+    let orphan = |p: &Path| {
+        p.file_name()
+            .and_then(|n| n.to_str())
+            .is_some_and(|n| n.starts_with('.') && n.ends_with(".tmp"))
+    };
+    let Ok(tests) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in tests.flatten() {
+        let path = entry.path();
+        if orphan(&path) {
+            let _ = std::fs::remove_file(&path);
+        } else if entry.file_type().is_ok_and(|t| t.is_dir())
+            && let Ok(files) = std::fs::read_dir(&path)
+        {
+            for f in files.flatten() {
+                if orphan(&f.path()) {
+                    let _ = std::fs::remove_file(f.path());
+                }
+            }
+        }
+    }
+}
+
 /// The new whole content of `path` (its old lines, then `lines`), staged
 /// beside it ([`rayproof::files::stage`]), not yet replacing it.
 fn stage_append(path: &Path, lines: &[String]) -> Result<rayproof::files::Staged> {
@@ -232,6 +261,7 @@ pub fn add(
         .collect();
     let _lock = lock_corpus(dir)?;
     complete_journal(dir)?;
+    remove_orphans(dir);
     let mut names = corpus_names(dir)?;
     let mut by_file: BTreeMap<PathBuf, Vec<String>> = BTreeMap::new();
     let mut added = Vec::new();

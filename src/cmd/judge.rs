@@ -8,6 +8,7 @@ use rayproof::files::write_atomic;
 use rayproof::harness::shard::case_index;
 use rayproof::judge::{Judged, Options, Summary, judge_line_in};
 use rayproof::stream::{Records, catch_panic, internal_error, ordered_map, sources};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -135,7 +136,11 @@ pub fn run(
     if let Some(e) = &r.error {
         bail!("{e}");
     }
-    note!("{}", r.text());
+    // The summary is the verdict of the run: an error writing it (a full
+    // standard error) fails the run rather than lose it with exit 0.
+    if let Err(e) = writeln!(std::io::stderr(), "{}", r.text()) {
+        return output_failure(e, "standard error (the summary)");
+    }
     if let Some(dir) = report {
         // Each replaced whole (written beside, flushed, renamed).
         let path = dir.join("report.json");

@@ -278,9 +278,34 @@ fn group_key(case: &AnyCase) -> u64 {
         AnyCase::F32(c) => format!("{:?} {:?}", c.query.probe(), c.conventions),
         AnyCase::F64(c) => format!("f64 {:?} {:?}", c.query.probe(), c.conventions),
     };
+    let probe = unsigned_zeros(&probe);
     let mut h = std::collections::hash_map::DefaultHasher::new();
     (case.test_name(), probe).hash(&mut h);
     h.finish()
+}
+
+/// `text` with each negative zero as Debug prints it (`-0.0`, not part of
+/// a longer number) made `0.0`: a ray with a `-0` coordinate is the same
+/// ray as with `0`, so a group's members may write either.
+fn unsigned_zeros(text: &str) -> std::borrow::Cow<'_, str> {
+    let b = text.as_bytes();
+    let number_byte = |c: u8| c.is_ascii_digit() || matches!(c, b'.' | b'e' | b'E');
+    let mut out = String::new();
+    let mut from = 0;
+    for (i, _) in text.match_indices("-0.0") {
+        let alone = !b.get(i + 4).copied().is_some_and(number_byte)
+            && (i == 0 || !(number_byte(b[i - 1]) || b[i - 1].is_ascii_alphabetic()));
+        if alone {
+            out.push_str(&text[from..i]);
+            out.push_str("0.0");
+            from = i + 4;
+        }
+    }
+    if from == 0 {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    out.push_str(&text[from..]);
+    std::borrow::Cow::Owned(out)
 }
 
 /// The row `judge` prints for a line (keys in this order; absent ones
@@ -941,6 +966,18 @@ mod tests {
                 .unwrap()
                 .contains("claim.location")
         );
+    }
+
+    #[test]
+    fn a_negative_zero_is_unsigned_in_the_group_key_and_nothing_else() {
+        assert_eq!(
+            unsigned_zeros("[-0.0, 0.0, -0.05, 1e-0.0, -0.0]"),
+            "[0.0, 0.0, -0.05, 1e-0.0, 0.0]"
+        );
+        assert!(matches!(
+            unsigned_zeros("[1.0, -2.0]"),
+            std::borrow::Cow::Borrowed(_)
+        ));
     }
 
     #[test]

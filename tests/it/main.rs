@@ -3,6 +3,7 @@
 //! file: each would link the whole crate and GMP again, which on 2 cores
 //! was a third of `cargo test`'s build.
 //!
+//! * `bounds`: every input read with a bound, every file written whole;
 //! * `campaign`: the campaign's report, merge and cross-check counts;
 //! * `closest_hit`: the exact engine against brute force, on meshes;
 //! * `corpus`: every curated case replayed, its verdicts snapshotted;
@@ -17,6 +18,7 @@
 //! * `shard`: sharded runs add up to the unsharded one;
 //! * `sphere_plane`: the sphere and plane tests end to end.
 
+mod bounds;
 mod campaign;
 mod closest_hit;
 mod corpus;

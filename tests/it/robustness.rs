@@ -9,24 +9,24 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
 /// A fresh folder under the temp dir, unique to this test and this run.
-fn temp_dir(test: &str) -> PathBuf {
+pub(crate) fn temp_dir(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("rayproof-robust-{}-{test}", std::process::id()));
     std::fs::remove_dir_all(&dir).ok();
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
 
-fn rayproof() -> Command {
+pub(crate) fn rayproof() -> Command {
     Command::new(env!("CARGO_BIN_EXE_rayproof"))
 }
 
-fn text(bytes: &[u8]) -> String {
+pub(crate) fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
 /// The process ended by itself with `code` (not by a signal, not by a
 /// panic), and printed no panic message.
-fn assert_exit(out: &Output, code: i32) {
+pub(crate) fn assert_exit(out: &Output, code: i32) {
     let stderr = text(&out.stderr);
     assert_eq!(
         out.status.code(),
@@ -41,7 +41,7 @@ fn assert_exit(out: &Output, code: i32) {
 
 /// The command was refused with exit code 2, an error naming every one of
 /// `needles`, and did no work (printed nothing on stdout).
-fn assert_refused(out: &Output, needles: &[&str]) {
+pub(crate) fn assert_refused(out: &Output, needles: &[&str]) {
     assert_exit(out, 2);
     let stderr = text(&out.stderr);
     assert!(stderr.starts_with("rayproof: "), "{stderr}");
@@ -501,7 +501,7 @@ fn render_accepts_image_extensions_in_any_case() {
 }
 
 /// A scene of one mesh, `mesh.obj`, written to `dir` with `obj` as its text.
-fn mesh_scene(dir: &Path, obj: &[u8]) {
+pub(crate) fn mesh_scene(dir: &Path, obj: &[u8]) {
     std::fs::write(dir.join("mesh.obj"), obj).unwrap();
     std::fs::write(
         dir.join("mesh.txt"),
@@ -599,15 +599,15 @@ fn render_reads_a_scene_with_a_non_utf8_comment_and_names_the_line_of_a_non_utf8
 // --- shared by the sections below
 
 /// One ray–triangle case that hits the interior at t = 1.
-const CASE: &str = r#"{"query":"barycentric","ray":{"origin":[0.25,0.5,-1],"dir":[0,0,1]},"triangle":[[0,0,0],[1,0,0],[0,1,0]]}"#;
+pub(crate) const CASE: &str = r#"{"query":"barycentric","ray":{"origin":[0.25,0.5,-1],"dir":[0,0,1]},"triangle":[[0,0,0],[1,0,0],[0,1,0]]}"#;
 
 /// [`CASE`] with a claim.
-fn claim(hit: bool) -> String {
+pub(crate) fn claim(hit: bool) -> String {
     format!("{},\"claim\":{{\"hit\":{hit}}}}}", &CASE[..CASE.len() - 1])
 }
 
 /// The JSON rows of an output.
-fn rows(out: &Output) -> Vec<serde_json::Value> {
+pub(crate) fn rows(out: &Output) -> Vec<serde_json::Value> {
     text(&out.stdout)
         .lines()
         .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{e}: {l}")))
@@ -615,7 +615,7 @@ fn rows(out: &Output) -> Vec<serde_json::Value> {
 }
 
 /// Runs `rayproof ARGS` with `input` on standard input.
-fn run_with_input(args: &[&str], input: &[u8]) -> Output {
+pub(crate) fn run_with_input(args: &[&str], input: &[u8]) -> Output {
     use std::io::Write;
     let mut child = rayproof()
         .args(args)
@@ -636,7 +636,7 @@ fn run_with_input(args: &[&str], input: &[u8]) -> Output {
 
 /// Kills `pid` if it still runs after `secs`: a hang fails the test
 /// instead of stalling the suite.
-fn watchdog(pid: u32, secs: u64) {
+pub(crate) fn watchdog(pid: u32, secs: u64) {
     std::thread::spawn(move || {
         std::thread::sleep(std::time::Duration::from_secs(secs));
         let _ = Command::new("kill").arg("-9").arg(pid.to_string()).status();
@@ -1014,7 +1014,7 @@ fn cases_refuses_bad_plans_and_paths_before_writing() {
 // --- campaign
 
 /// A small campaign shard into `dir/name`; its report.
-fn shard(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
+pub(crate) fn shard(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
     let out = dir.join(name);
     let o = rayproof()
         .args([
@@ -1035,7 +1035,7 @@ fn shard(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
     out.join("report.json")
 }
 
-fn merge(dir: &Path, reports: &[&Path], extra: &[&str]) -> Output {
+pub(crate) fn merge(dir: &Path, reports: &[&Path], extra: &[&str]) -> Output {
     rayproof()
         .args(["campaign", "merge", "--out"])
         .arg(dir.join("merged"))
@@ -1046,7 +1046,11 @@ fn merge(dir: &Path, reports: &[&Path], extra: &[&str]) -> Output {
 }
 
 /// `report` with `edit` applied to its JSON, written beside it.
-fn tampered(report: &Path, name: &str, edit: impl FnOnce(&mut serde_json::Value)) -> PathBuf {
+pub(crate) fn tampered(
+    report: &Path,
+    name: &str,
+    edit: impl FnOnce(&mut serde_json::Value),
+) -> PathBuf {
     let mut v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(report).unwrap()).unwrap();
     edit(&mut v);
@@ -1506,7 +1510,7 @@ fn corpus_add_checks_the_whole_batch_before_writing_anything() {
 }
 
 /// A batch of `n` copies of [`CASE`] named `{prefix}-0` .. `{prefix}-{n-1}`.
-fn named_batch(prefix: &str, n: usize) -> String {
+pub(crate) fn named_batch(prefix: &str, n: usize) -> String {
     (0..n)
         .map(|i| format!("{},\"name\":\"{prefix}-{i}\"}}\n", &CASE[..CASE.len() - 1]))
         .collect()
@@ -1526,7 +1530,7 @@ fn spawn_add(corpus: &Path, file: &Path, extra: &[&str]) -> std::process::Child 
 }
 
 /// The names of every case under `corpus`, with repeats.
-fn corpus_case_names(corpus: &Path) -> Vec<String> {
+pub(crate) fn corpus_case_names(corpus: &Path) -> Vec<String> {
     let mut names = Vec::new();
     for test in std::fs::read_dir(corpus).unwrap() {
         let test = test.unwrap().path();
@@ -1837,7 +1841,7 @@ fn num_pow2(k: u32) -> String {
 // --- the renderer's mesh files (issue 16, row 4)
 
 /// `scenes/mesh.txt` with its `TriangleMesh` reading `obj` instead.
-fn scene_with_mesh(dir: &Path, obj: &str) -> PathBuf {
+pub(crate) fn scene_with_mesh(dir: &Path, obj: &str) -> PathBuf {
     let text = std::fs::read_to_string("scenes/mesh.txt")
         .unwrap()
         .replace("obj_file torus.obj", &format!("obj_file {obj}"));
@@ -1901,16 +1905,22 @@ fn render_refuses_a_mesh_that_is_not_a_regular_file_or_over_its_limit_before_rea
 /// Runs `cmd` to its end; its exit code and its own peak resident memory
 /// in KiB (`wait4`'s `ru_maxrss`: this child only, whatever other tests
 /// run at the time).
+fn exit_and_peak_kib(cmd: &mut Command) -> (i32, i64) {
+    let (status, kib, _) = spawn_measured(cmd.stdout(Stdio::null()).stderr(Stdio::null()));
+    assert!(libc::WIFEXITED(status), "judge did not exit: {status}");
+    (libc::WEXITSTATUS(status), kib)
+}
+
+/// Spawns `cmd` (its standard streams as the caller set them) and waits
+/// for it: its `wait4` status, its own peak resident memory in KiB and
+/// how long it ran.
 #[expect(
     clippy::zombie_processes,
     reason = "the child is waited for by wait4, which clippy does not see"
 )]
-fn exit_and_peak_kib(cmd: &mut Command) -> (i32, i64) {
-    let child = cmd
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
+pub(crate) fn spawn_measured(cmd: &mut Command) -> (i32, i64, std::time::Duration) {
+    let start = std::time::Instant::now();
+    let child = cmd.spawn().unwrap();
     let pid = child.id() as libc::pid_t;
     let mut status = 0;
     // SAFETY: a zeroed rusage is a valid value for wait4 to fill in.
@@ -1919,8 +1929,7 @@ fn exit_and_peak_kib(cmd: &mut Command) -> (i32, i64) {
     // live locals.
     let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
     assert_eq!(r, pid, "wait4: {}", std::io::Error::last_os_error());
-    assert!(libc::WIFEXITED(status), "judge did not exit: {status}");
-    (libc::WEXITSTATUS(status), usage.ru_maxrss)
+    (status, usage.ru_maxrss, start.elapsed())
 }
 
 #[test]

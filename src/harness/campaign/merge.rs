@@ -121,6 +121,15 @@ pub fn validate_report(r: &Report) -> Result<Vec<(u64, u64)>, String> {
                 c.certified, c.cases
             ));
         }
+        // A certified answer is the exact one: any other is an oracle
+        // failure, which the report counts.
+        if c.certified > c.agree.saturating_add(r.failures_total) {
+            return Err(format!(
+                "cells[{key:?}].certified is {}, more than its {} answers that agree with exact \
+                 and the report's {} failures (a certified answer that disagrees is a failure)",
+                c.certified, c.agree, r.failures_total
+            ));
+        }
         // A t error is measured where both the form and the exact test hit:
         // there the form agrees, or gives another winding number.
         let both_hit = c.agree + c.wrong_winding;
@@ -458,7 +467,9 @@ pub(super) fn check_samples(
                 x.severity, x.t_ulps
             ));
         }
-        if x.case != sample_case(test, form, class, r.seed, x) {
+        // By value, not text: a report re-saved by another JSON writer
+        // (`1.0` for `1`, `3e+38` for `3e38`) is the same report.
+        if !crate::json::same_value(&x.case, &sample_case(test, form, class, r.seed, x)) {
             return Err(format!(
                 "{at}: the case written is not the case the generator makes (with its note and \
                  expect)"
