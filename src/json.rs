@@ -13,7 +13,12 @@
 
 use serde_json::{Map, Number, Value};
 use std::borrow::Cow;
+use std::collections::HashSet;
 use std::fmt;
+
+/// Objects of up to this many keys are checked for a repeated key by a
+/// scan (a case's objects have a handful); larger ones by a hash set.
+const SCAN_KEYS: usize = 16;
 
 /// The deepest nesting of arrays and objects read (a case needs 3).
 pub const MAX_DEPTH: usize = 64;
@@ -157,6 +162,65 @@ impl fmt::Display for Raw<'_> {
     }
 }
 
+/// Whether `a` and `b` are the same JSON value, numbers compared by the
+/// value their text denotes, exactly, not by the text (`1`, `1.0`, `10e-1`
+/// and `1E+0` are one number, as another JSON writer may write it; `-0` is
+/// not `0`, as a case's `-0.0` is not its `0`), objects by their keys in
+/// any order.
+///
+/// ```
+/// use rayproof::json::same_value;
+/// let v = |t: &str| serde_json::from_str::<serde_json::Value>(t).unwrap();
+/// assert!(same_value(&v(r#"{"a": [1, 0.5], "b": 3e38}"#), &v(r#"{"b": 3.0E+38, "a": [1.0, 5e-1]}"#)));
+/// assert!(!same_value(&v("[-0.0]"), &v("[0]")));
+/// assert!(!same_value(&v("[0.1]"), &v("[0.10000000000000001]")));
+/// ```
+pub fn same_value(a: &Value, b: &Value) -> bool {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.to_string(), y.to_string());
+            match (decimal(&x), decimal(&y)) {
+                (Some(x), Some(y)) => x == y,
+                _ => x == y,
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            x.len() == y.len() && x.iter().zip(y).all(|(x, y)| same_value(x, y))
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            x.len() == y.len()
+                && x.iter()
+                    .all(|(k, v)| y.get(k).is_some_and(|w| same_value(v, w)))
+        }
+        _ => a == b,
+    }
+}
+
+/// A JSON number's value as (negative, its significant digits without
+/// leading or trailing zeros, the power of ten of the last one): equal
+/// exactly for equal values (zero has no digits and keeps its sign).
+/// `None` for an exponent out of `i64`.
+fn decimal(text: &str) -> Option<(bool, String, i64)> {
+    let (neg, text) = match text.strip_prefix('-') {
+        Some(t) => (true, t),
+        None => (false, text),
+    };
+    let (mantissa, exp) = match text.find(['e', 'E']) {
+        Some(i) => (&text[..i], text[i + 1..].parse::<i64>().ok()?),
+        None => (text, 0),
+    };
+    let (int, frac) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    let digits = format!("{int}{frac}");
+    let mut exp = exp.checked_sub(i64::try_from(frac.len()).ok()?)?;
+    let digits = digits.trim_start_matches('0');
+    let kept = digits.trim_end_matches('0');
+    exp = exp.checked_add(i64::try_from(digits.len() - kept.len()).ok()?)?;
+    if kept.is_empty() {
+        return Some((neg, String::new(), 0));
+    }
+    Some((neg, kept.to_string(), exp))
+}
+
 /// Reads one JSON text (surrounding whitespace allowed, nothing else).
 pub fn parse(text: &str) -> Result<Raw<'_>, JsonError> {
     let mut p = Parser {
@@ -253,6 +317,10 @@ impl<'a> Parser<'a> {
         }
         self.i += 1;
         let mut fields: Vec<(Cow<'a, str>, Raw<'a>)> = Vec::with_capacity(8);
+        // Keys seen, hashed once the object outgrows a linear scan: the
+        // check stays linear in the object's size (10^6 keys took minutes
+        // when every key was compared with every earlier one).
+        let mut seen: Option<HashSet<Cow<'a, str>>> = None;
         self.ws();
         if self.eat(b'}') {
             return Ok(Raw::Obj(fields));
@@ -263,7 +331,18 @@ impl<'a> Parser<'a> {
                 return Err(self.err("expected a string key"));
             }
             let key = self.string()?;
-            if fields.iter().any(|(k, _)| *k == key) {
+            let twice = match &mut seen {
+                Some(set) => !set.insert(key.clone()),
+                None if fields.len() < SCAN_KEYS => fields.iter().any(|(k, _)| *k == key),
+                None => {
+                    let mut set: HashSet<Cow<'a, str>> =
+                        fields.iter().map(|(k, _)| k.clone()).collect();
+                    let twice = !set.insert(key.clone());
+                    seen = Some(set);
+                    twice
+                }
+            };
+            if twice {
                 return Err(JsonError::DuplicateKey(key.into_owned()));
             }
             self.ws();
@@ -476,6 +555,22 @@ mod tests {
             Err(JsonError::DuplicateKey("a".into()))
         );
         assert!(parse(r#"{"a": {"a": 1}}"#).is_ok());
+        let many = |n: usize, last: &str| {
+            let mut s = String::from("{");
+            for k in 0..n {
+                s.push_str(&format!("\"k{k}\":0,"));
+            }
+            s + &format!("\"{last}\":1}}")
+        };
+        assert_eq!(
+            parse(&many(1000, "k999")),
+            Err(JsonError::DuplicateKey("k999".into()))
+        );
+        assert_eq!(
+            parse(&many(1000, "k3")),
+            Err(JsonError::DuplicateKey("k3".into()))
+        );
+        assert!(parse(&many(1000, "k1000")).is_ok());
         let deep = "[".repeat(100_000) + &"]".repeat(100_000);
         assert_eq!(parse(&deep), Err(JsonError::TooDeep));
     }

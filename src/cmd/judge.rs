@@ -4,9 +4,11 @@
 use super::{output_failure, row_bytes, stdout, write_bytes};
 use anyhow::{Context, Result, bail};
 use rayproof::case::ReadContext;
+use rayproof::files::write_atomic;
 use rayproof::harness::shard::case_index;
 use rayproof::judge::{Judged, Options, Summary, judge_line_in};
 use rayproof::stream::{Records, catch_panic, internal_error, ordered_map, sources};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -165,18 +167,19 @@ pub fn run(
     if let Some(e) = &r.error {
         bail!("{e}");
     }
-    note!("{}", r.text());
+    // The summary is the verdict of the run: an error writing it (a full
+    // standard error) fails the run rather than lose it with exit 0.
+    if let Err(e) = writeln!(std::io::stderr(), "{}", r.text()) {
+        return output_failure(e, "standard error (the summary)");
+    }
     if let Some(dir) = report {
+        // Each replaced whole (written beside, flushed, renamed).
         let path = dir.join("report.json");
-        let write = || -> std::io::Result<()> {
-            let mut w = std::io::BufWriter::new(std::fs::File::create(&path)?);
-            summary.write_report_json(&r, &mut w)?;
-            std::io::Write::flush(&mut w)
-        };
-        write().with_context(|| format!("writing {}", path.display()))?;
+        write_atomic(&path, |mut w| summary.write_report_json(&r, &mut w))
+            .with_context(|| format!("writing {}", path.display()))?;
         let mut md = r.markdown();
         md.push_str(&pictures(&summary, dir)?);
-        std::fs::write(dir.join("report.md"), md)
+        write_atomic(&dir.join("report.md"), |w| w.write_all(md.as_bytes()))
             .with_context(|| format!("writing {}/report.md", dir.display()))?;
         note!("wrote {0}/report.json and {0}/report.md", dir.display());
     }
