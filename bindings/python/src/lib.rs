@@ -367,6 +367,25 @@ fn to_line(case: &Bound<'_, PyAny>) -> PyResult<String> {
 }
 
 /// Names given as a comma-separated str or a sequence of str.
+/// A case line read as the CLI reads it, as a dict: each coordinate of the
+/// case (a ray, a triangle, a mesh's vertices, `tmin`, `tmax`, …) is the
+/// exact float of the case's precision its text names (a decimal rounded
+/// once, a hex float or `"bits:0x…"` exactly), widened to a Python float
+/// without rounding; other numbers as `json.loads` reads them. Raises
+/// ValueError naming the field for a line that is not a readable case
+/// (its geometry is not checked: `exact` does that).
+///
+/// This is the number reader a renderer adapter needs to trace the very
+/// ray the oracle decides (`rayproof.renderers` uses it).
+///
+/// >>> rayproof.read_case('{"query": "closest_hit", "mesh": "m.obj", '
+/// ...     '"ray": {"origin": [0.1, 0, -1], "dir": ["0x1p-2", 0, 1]}}')["ray"]
+/// {'origin': [0.10000000149011612, 0.0, -1.0], 'dir': [0.25, 0.0, 1.0]}
+#[pyfunction]
+fn read_case<'py>(py: Python<'py>, line: &str) -> PyResult<Bound<'py, PyAny>> {
+    numbers::case_to_py(py, line)
+}
+
 fn names(v: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<String>> {
     let Some(v) = v.filter(|v| !v.is_none()) else {
         return Ok(Vec::new());
@@ -491,7 +510,7 @@ fn cases<'py>(
 /// Numbers: a float in a dict is the exact value it is; in an f32 case
 /// (the default precision) it must be an f32 value. Pass a JSON line str
 /// to have decimals rounded once to f32, as the case format says.
-#[pymodule(name = "rayproof")]
+#[pymodule(name = "_native")]
 fn rayproof_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DEFAULT_MAX_MESH_BYTES", DEFAULT_MAX_BYTES)?;
@@ -504,6 +523,7 @@ fn rayproof_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_json, m)?)?;
     m.add_function(wrap_pyfunction!(judge_json, m)?)?;
     m.add_function(wrap_pyfunction!(to_line, m)?)?;
+    m.add_function(wrap_pyfunction!(read_case, m)?)?;
     m.add_class::<batch::Judgement>()?;
     m.add_class::<scene::Scene>()?;
     Ok(())
