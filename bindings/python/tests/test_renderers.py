@@ -128,7 +128,12 @@ def test_each_adapter_against_the_exact_judge(name, tetra_dir):
     assert not [row for row in rows if "error" in row], rows
     for kind, row, case in zip(kinds, rows, cases):
         where = f"{name}: {case['name']} {case['ray']}: {row}"
-        if kind in ("interior", "miss"):
+        claim = json.loads(claims[rows.index(row)])["claim"]
+        if kind == "miss" and name == "libigl-first" and row["verdict"] == "false_hit":
+            # libigl 2.6.3's first=True on a miss: face 0 at a denormal t
+            # (the finding the scoreboard reports), written as libigl gave it.
+            assert claim["prim"] == 0 and 0 <= claim["t"] < 1e-300, where
+        elif kind in ("interior", "miss"):
             # Away from edges and vertices every renderer is right, t to the ulp
             # for the f32 ones (whose t is exact here).
             assert row["verdict"] == "correct", where

@@ -213,15 +213,20 @@ def markdown(board):
              "claims judged exactly by `rayproof judge` under the renderer's own conventions "
              "(its judge flags). Wrong answers are findings; `wrong_prim` names a triangle the exact "
              "closest hit is not on.", "",
-             "| renderer | versions | judge flags | correct | false_hit | false_miss | wrong_prim | "
-             "errors | wall s |", "|---|---|---|---:|---:|---:|---:|---:|---:|"]
+             "| renderer | versions | judge flags | correct | false_hit | false_miss (crack/graze) | "
+             "wrong_prim (neighbour/farther/missed) | errors | wall s |",
+             "|---|---|---|---:|---:|---:|---:|---:|---:|"]
     for r in board["renderers"]:
         ver = ", ".join(f"{k} {v}" for k, v in r["versions"].items()) or "-"
         flags = "`" + " ".join(r["judge_flags"]) + "`" if r["judge_flags"] else "-"
         if r["status"] == "judged":
             c = r["counts"]["all"]
+            h, p = c.get("hole", {}), c.get("prim_is", {})
+            fm = f"{c['false_miss']}" + (f" ({h.get('crack', 0)}/{h.get('graze', 0)})" if c["false_miss"] else "")
+            wp = f"{c['wrong_prim']}" + (f" ({p.get('neighbour', 0)}/{p.get('farther', 0)}/{p.get('missed', 0)})"
+                                         if c["wrong_prim"] and p else "")
             lines.append(f"| {r['name']} | {ver} | {flags} | {c['correct']} | {c['false_hit']} | "
-                         f"{c['false_miss']} | {c['wrong_prim']} | {c['errors']} | {r['seconds']} |")
+                         f"{fm} | {wp} | {c['errors']} | {r['seconds']} |")
         elif r["status"] == "skipped":
             lines.append(f"| {r['name']} | skipped: `{r['install']}` | {flags} | | | | | | |")
         else:

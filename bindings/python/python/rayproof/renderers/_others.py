@@ -173,8 +173,9 @@ class _Vtk:
         pts.SetDataTypeToDouble()
         pts.SetData(ns.numpy_to_vtk(np.ascontiguousarray(V, dtype=np.float64), deep=True))
         cells = vtk.vtkCellArray()
-        conn = np.hstack([np.full((len(F), 1), 3, dtype=np.int64), F.astype(np.int64)]).ravel()
-        cells.SetCells(len(F), ns.numpy_to_vtkIdTypeArray(conn, deep=True))
+        offsets = np.arange(0, 3 * len(F) + 1, 3, dtype=np.int64)
+        cells.SetData(ns.numpy_to_vtkIdTypeArray(offsets, deep=True),
+                      ns.numpy_to_vtkIdTypeArray(F.astype(np.int64).ravel(), deep=True))
         poly = vtk.vtkPolyData()
         poly.SetPoints(pts)
         poly.SetPolys(cells)
