@@ -195,18 +195,31 @@ def main():
     L.append("")
     L.append("## Findings")
     L.append("")
-    # Renderers that name the same triangle on every ray.
+    # Renderers that name the same triangle (or miss) on every ray, as groups.
     for d, b, cases, per in loaded:
-        same = []
-        keys = list(per)
-        for i, a in enumerate(keys):
-            for c in keys[i + 1:]:
-                ca, cc = per[a][0], per[c][0]
-                if all(x.get("hit") == y.get("hit") and x.get("prim") == y.get("prim") for x, y in zip(ca, cc)):
-                    same.append((a, c))
+        groups = {}
+        for name, (claims, _) in per.items():
+            key = tuple((c.get("hit"), c.get("prim", tuple(sorted(c.get("vertices", []))))) for c in claims)
+            groups.setdefault(key, []).append(name)
+        same = [g for g in groups.values() if len(g) > 1]
         if same:
-            L.append(f"- On `{b['mesh']['path']}`, these pairs hit the same triangle (or miss) on every one "
-                     f"of the {b['cases']} rays: " + ", ".join(f"{a} = {c}" for a, c in same) + ".")
+            L.append(f"- On `{b['mesh']['path']}`, each group below names the same triangle (or misses) on "
+                     f"every one of the {b['cases']} rays: " + "; ".join(" = ".join(g) for g in same) + ".")
+    # The classes each renderer's wrong answers come from.
+    d, b, cases, per = loaded[0]
+    for r in b["renderers"]:
+        if r["status"] != "judged":
+            continue
+        c = r["counts"]["all"]
+        wrong = c["false_hit"] + c["false_miss"] + c["wrong_prim"]
+        if not wrong:
+            continue
+        worst = sorted(((sum(k.values()) - k.get("correct", 0), cls) for cls, k in r["counts"]["by_class"].items()),
+                       reverse=True)
+        top = ", ".join(f"{cls} {n}" for n, cls in worst if n)[:200]
+        nb = c.get("prim_is", {}).get("neighbour", 0)
+        L.append(f"- **{r['name']}** on `{b['mesh']['path']}`: {wrong} wrong of {c['claims']} ({top}); "
+                 f"{nb} of its {c['wrong_prim']} wrong_prim are the neighbour across a shared edge or vertex.")
     L.append("")
     # libigl first=True.
     for d, b, cases, per in loaded:
@@ -275,6 +288,7 @@ def main():
     L.append("The judge's picture of each board (`judge --report`): the mesh, and a mark where a "
              "renderer's answer was wrong.")
     L.append("")
+    pics = {}
     for d, b, cases, per in loaded:
         stem = os.path.splitext(os.path.basename(b["mesh"]["path"]))[0]
         for r in b["renderers"]:
@@ -282,7 +296,17 @@ def main():
                 continue
             dst = f"{stem}-{r['name']}.png"
             shutil.copyfile(os.path.join(d, r["picture"]), os.path.join(pic_dir, dst))
-            L.append(f"- {r['name']} on `{b['mesh']['path']}`: ![{r['name']} on {stem}](renderers/{dst})")
+            pics[(r["name"], b["mesh"]["path"])] = dst
+    L.append("<table>")
+    L.append("<tr><th>renderer</th>" + "".join(f"<th><code>{m}</code></th>" for m in meshes) + "</tr>")
+    for name in names:
+        cells = []
+        for m in meshes:
+            dst = pics.get((name, m))
+            cells.append(f'<td><img src="renderers/{dst}" width="300" alt="{name} on {m}"></td>'
+                         if dst else "<td>no picture (every answer correct, or not run)</td>")
+        L.append(f"<tr><td>{name}</td>" + "".join(cells) + "</tr>")
+    L.append("</table>")
     L.append("")
     with open(args.doc, "w") as f:
         f.write("\n".join(L).rstrip() + "\n")

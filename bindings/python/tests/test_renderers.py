@@ -154,7 +154,7 @@ def test_claims_are_in_the_renderers_terms():
 
 
 def test_numbers_are_written_in_the_renderers_precision():
-    import numpy as np
+    np = pytest.importorskip("numpy")
     third = float(np.float32(1 / 3))
     assert R.claim_text({"hit": True, "prim": 2, "t": third}, "f32") == '{"hit": true, "prim": 2, "t": 0.33333334}'
     assert R.claim_text({"hit": True, "t": 1 / 3}, "f64") == '{"hit": true, "t": 0.3333333333333333}'
@@ -194,10 +194,8 @@ def test_list_and_judge_flags():
 ])
 def test_bad_input_is_a_message_not_a_traceback(args, stdin, code, message):
     name = args[0]
-    if name in R.RENDERERS and R.RENDERERS[name].missing() and code != 2:
+    if name in R.RENDERERS and R.RENDERERS[name].missing() and (stdin is not None or code == 1):
         pytest.skip(f"{name} is not installed")
-    if name == "embree" and R.RENDERERS["embree"].missing():
-        pytest.skip("embreex is not installed")
     p = run_cli(*args, stdin=stdin, cwd=str(HERE))
     assert p.returncode == code, p.stderr
     assert message in p.stderr, p.stderr

@@ -397,10 +397,13 @@ def answer_lines(renderer: Renderer, lines, base: str = ".", mesh_dir: Optional[
     """The claim lines for case `lines` (an iterable of str), in order.
 
     Raises InputError / Unsupported / RendererError with `line N: ...`."""
-    import numpy as np
     reason = renderer.missing()
     if reason:
         raise RendererError(f"{renderer.name}: {reason}")
+    try:
+        import numpy as np
+    except ImportError:
+        raise RendererError(f"{renderer.name}: numpy is not installed: pip install numpy") from None
     try:
         impl = renderer.load()()
     except ImportError as e:
