@@ -1903,8 +1903,7 @@ fn render_refuses_a_mesh_that_is_not_a_regular_file_or_over_its_limit_before_rea
 // --- judge's memory (issue 16, row 7)
 
 /// Runs `cmd` to its end; its exit code and its own peak resident memory
-/// in KiB (`wait4`'s `ru_maxrss`: this child only, whatever other tests
-/// run at the time).
+/// in KiB (see [`spawn_measured`]).
 fn exit_and_peak_kib(cmd: &mut Command) -> (i32, i64) {
     let (status, kib, _) = spawn_measured(cmd.stdout(Stdio::null()).stderr(Stdio::null()));
     assert!(libc::WIFEXITED(status), "judge did not exit: {status}");
@@ -1912,24 +1911,42 @@ fn exit_and_peak_kib(cmd: &mut Command) -> (i32, i64) {
 }
 
 /// Spawns `cmd` (its standard streams as the caller set them) and waits
-/// for it: its `wait4` status, its own peak resident memory in KiB and
-/// how long it ran.
-#[expect(
-    clippy::zombie_processes,
-    reason = "the child is waited for by wait4, which clippy does not see"
-)]
+/// for it: its wait status, its own peak resident memory in KiB and how
+/// long it ran.
+///
+/// The peak is the child's `VmHWM` (`/proc/PID/status`), read every
+/// millisecond while it runs: the high-water mark of its own memory since
+/// its `exec`, whatever other tests run at the time. Not `wait4`'s
+/// `ru_maxrss`: Linux carries into it, across `exec`, the resident pages
+/// of the process that spawned it, here this test process (hundreds of MB
+/// while other tests hold their inputs). Only a peak reached in the last
+/// millisecond before the child exits could go unseen.
 pub(crate) fn spawn_measured(cmd: &mut Command) -> (i32, i64, std::time::Duration) {
+    use std::os::unix::process::ExitStatusExt;
     let start = std::time::Instant::now();
-    let child = cmd.spawn().unwrap();
-    let pid = child.id() as libc::pid_t;
-    let mut status = 0;
-    // SAFETY: a zeroed rusage is a valid value for wait4 to fill in.
-    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-    // SAFETY: `pid` is our child, not yet waited for; the pointers are to
-    // live locals.
-    let r = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
-    assert_eq!(r, pid, "wait4: {}", std::io::Error::last_os_error());
-    (status, usage.ru_maxrss, start.elapsed())
+    // `spawn` returns once the child has called `exec`: from here on its
+    // `/proc` status describes the command, not a copy of this process.
+    let mut child = cmd.spawn().unwrap();
+    let status_file = format!("/proc/{}/status", child.id());
+    let vm_hwm = |text: &str| -> Option<i64> {
+        let line = text.lines().find(|l| l.starts_with("VmHWM:"))?;
+        line.split_whitespace().nth(1)?.parse().ok()
+    };
+    let mut kib = 0;
+    let status = loop {
+        if let Some(k) = std::fs::read_to_string(&status_file)
+            .ok()
+            .as_deref()
+            .and_then(vm_hwm)
+        {
+            kib = kib.max(k);
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(1));
+    };
+    (status.into_raw(), kib, start.elapsed())
 }
 
 #[test]
