@@ -16,7 +16,11 @@ fn cases() -> Vec<Value> {
         .args(["cases", "--mesh", MESH, "--count", "25"])
         .output()
         .expect("rayproof runs");
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout)
         .unwrap()
         .lines()
@@ -93,7 +97,9 @@ fn verdicts(claims: &[Value], opts: &Options) -> BTreeMap<String, u64> {
     for (i, c) in claims.iter().enumerate() {
         let j = judge_line_in(i + 1, &c.to_string(), opts, &ReadContext::default());
         assert!(j.row.error.is_none(), "{c}: {:?}", j.row.error);
-        *counts.entry(j.row.verdict.unwrap().to_string()).or_insert(0) += 1;
+        *counts
+            .entry(j.row.verdict.unwrap().to_string())
+            .or_insert(0) += 1;
     }
     counts
 }
@@ -134,7 +140,10 @@ fn vertices_distance_and_point_claims_give_the_verdicts_of_prim_and_t() {
     }
     let opts = Options::default();
     let by_prim = verdicts(&forms[0], &opts);
-    assert!(by_prim.len() > 1, "the hard rays catch the f32 form out: {by_prim:?}");
+    assert!(
+        by_prim.len() > 1,
+        "the hard rays catch the f32 form out: {by_prim:?}"
+    );
     for (k, f) in forms.iter().enumerate().skip(1) {
         assert_eq!(verdicts(f, &opts), by_prim, "form {k}");
     }
@@ -159,7 +168,10 @@ fn an_f64_casters_unrounded_answers_are_judged_in_f64_ulps() {
         ..Options::default()
     };
     // The verdicts do not depend on the claims' precision.
-    assert_eq!(verdicts(&claims, &f64_opts), verdicts(&claims, &Options::default()));
+    assert_eq!(
+        verdicts(&claims, &f64_opts),
+        verdicts(&claims, &Options::default())
+    );
     let mut judged = 0;
     for (i, c) in claims.iter().enumerate() {
         let line = c.to_string();
@@ -172,10 +184,14 @@ fn an_f64_casters_unrounded_answers_are_judged_in_f64_ulps() {
         judged += 1;
         // t_nearest is the f64 nearest the exact t, not the f32 one.
         let exact = rayproof::arith::Fraction::parse(wide["exact"]["t"].as_str().unwrap()).unwrap();
-        assert_eq!(wide["exact"]["t_nearest"].as_f64().unwrap(), exact.round::<f64>());
         assert_eq!(
-            narrow["exact"]["t_nearest"].as_f64().unwrap(),
-            f64::from(exact.round::<f32>())
+            wide["exact"]["t_nearest"].as_f64().unwrap(),
+            exact.round::<f64>()
+        );
+        // (An f32 row writes the f32's shortest text, so read it as f32.)
+        assert_eq!(
+            narrow["exact"]["t_nearest"].as_f64().unwrap() as f32,
+            exact.round::<f32>()
         );
         // Away from t = 0, an f64 Möller–Trumbore is within a few f64 ulps.
         if c["class"] != "spawn" {
