@@ -375,8 +375,10 @@ pub struct Row {
     /// The verdict's name.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub verdict: Option<&'static str>,
-    /// A closest hit's false miss: `crack` (the ray passes through the
-    /// surface at the closest point) or `graze` (a silhouette).
+    /// A closest hit's false miss: `crack` (the triangles hit at the
+    /// closest point cover a neighbourhood of it seen along the ray: every
+    /// nearby ray meets them) or `graze` (they do not: a silhouette, a
+    /// reflex vertex touched, a gap).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hole: Option<&'static str>,
     /// A wrong prim: `farther` (the ray meets it beyond the closest hit),
