@@ -6,7 +6,7 @@ use crate::{cull_named, guarded};
 use oracle::arith::{Precision, Real, Vec3Like};
 use oracle::geom::{IntervalOf, RayOf};
 use oracle::query::Conventions;
-use oracle::scene::mesh::{DEFAULT_MAX_BYTES, FileError, MeshOf, read_obj_file, sha256_hex};
+use oracle::scene::mesh::{DEFAULT_MAX_BYTES, FileError, MeshOf, read_obj_file};
 use oracle::scene::{ClosestHit, SceneOf};
 use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
@@ -182,8 +182,8 @@ impl Scene {
         max_mesh_bytes: u64,
     ) -> PyResult<Scene> {
         fn read<F: Real>(path: &Path, limit: u64) -> Result<(Arc<SceneOf<F>>, String), FileError> {
-            let (mesh, bytes) = read_obj_file::<F>(path, limit)?;
-            Ok((Arc::new(SceneOf::new(mesh)), sha256_hex(&bytes)))
+            let (mesh, sha256) = read_obj_file::<F>(path, limit)?;
+            Ok((Arc::new(SceneOf::new(mesh)), sha256))
         }
         let precision = precision_named(arith)?;
         let (inner, sha256) = py
