@@ -925,10 +925,14 @@ pub fn run_case_parser(data: &[u8]) {
     let text = String::from_utf8_lossy(data);
     for line in text.lines() {
         json_agrees_with_serde(line);
-        let j = rayproof::judge::judge_line(1, line, &rayproof::judge::Options {
-            t_ulps: 1,
-            ..Default::default()
-        });
+        let j = rayproof::judge::judge_line(
+            1,
+            line,
+            &rayproof::judge::Options {
+                t_ulps: 1,
+                ..Default::default()
+            },
+        );
         let _ = serde_json::to_vec(&j.row).expect("a verdict row serializes");
     }
     let whole_is_json = json_agrees_with_serde(&text);

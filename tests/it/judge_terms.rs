@@ -1,5 +1,5 @@
 //! A renderer judged in its own terms: the same answers written as `prim`
-//! + `t`, as `vertices`, as `distance` and as `point` give the same
+//! and `t`, as `vertices`, as `distance` and as `point` give the same
 //! verdicts, and `--claims-arith f64` judges an f64 caster's unrounded
 //! answers in f64 ulps.
 
