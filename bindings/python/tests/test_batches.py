@@ -233,11 +233,22 @@ def test_mesh_cases_round_trip_into_judge(tmp_path, monkeypatch):
         assert cell["cracks"] + cell["grazes"] == cell["verdicts"].get("false_miss", 0)
     assert sum(c["cracks"] for c in blind.summary["cells"].values()) > 0
     assert sum(c["grazes"] for c in blind.summary["cells"].values()) > 0
-    # A claimed prim that is not at the closest t is a wrong prim.
+    # A claimed prim that is not at the closest t is a wrong prim: a
+    # `neighbour` when the ray does not meet it and it shares a vertex with
+    # a closest triangle, else `farther` (met beyond) or `missed`.
     hit = next(c for c in cases if claim_of(scene, c)["hit"])
-    wrong = [p for p in range(8) if p not in scene.closest_hit(hit["ray"]["origin"], hit["ray"]["dir"])["prims"]][0]
-    row = rayproof.judge(dict(hit, claim=dict(claim_of(scene, hit), prim=wrong)))
-    assert row["verdict"] == "wrong_prim" and row["prim_is"] in ("farther", "missed")
+    closest = scene.closest_hit(hit["ray"]["origin"], hit["ray"]["dir"])["prims"]
+    near = set().union(*(set(scene.triangles[q]) for q in closest))
+    seen = set()
+    for p in (p for p in range(8) if p not in closest):
+        row = rayproof.judge(dict(hit, claim=dict(claim_of(scene, hit), prim=p)))
+        assert row["verdict"] == "wrong_prim"
+        if set(scene.triangles[p]) & near:
+            assert row["prim_is"] in ("farther", "neighbour"), (p, row)
+        else:
+            assert row["prim_is"] in ("farther", "missed"), (p, row)
+        seen.add(row["prim_is"])
+    assert "neighbour" in seen, seen
     # The CLI writes the same lines.
     cli = subprocess.run([rayproof_binary(), "cases", "--mesh", "octa.obj", "--count", "4"],
                          capture_output=True, text=True, check=True)

@@ -234,8 +234,9 @@ def test_an_f32_moller_trumbore_closest_hit_over_the_bunny_is_judged_as_the_read
         "mesh_edge", "mesh_vertex", "silhouette", "near_parallel", "spawn", "random"}
     # The f32 renderer is wrong somewhere on these rays, and right on most.
     assert summary["verdicts"]["correct"] >= 12 and judged.failed
-    for row in judged.rows:
-        if row["verdict"] == "wrong_prim":
-            assert row["prim_is"] in ("farther", "missed")
+    # As the README says: the neighbour across a shared edge or vertex (4),
+    # or once a triangle behind the surface.
+    wrong = [row["prim_is"] for row in judged.rows if row["verdict"] == "wrong_prim"]
+    assert sorted(wrong) == ["farther"] + ["neighbour"] * 4
     readme = " ".join((HERE.parent / "README.md").read_text().split())
     assert judged.text.splitlines()[0] in readme
