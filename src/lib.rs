@@ -19,6 +19,34 @@
 //!   precision, for the bindings (whose numbers are f64) to read and
 //!   write them exactly.
 //!
+//! * [`trial`]: judge **your** function — a ray–triangle, ray–box,
+//!   point-in-polygon, winding, ray–sphere or closest-hit function of
+//!   your renderer, tried on the hard cases and judged exactly, into a
+//!   [`trial::Scorecard`] small enough for a snapshot test, with
+//!   [`trial::Trial::from_bytes`] for a fuzz target of your own.
+//!
+//! ```
+//! use rayproof::trial::{self, Trial};
+//! // Your renderer's point-in-polygon test: here the crossing count of the
+//! // slides (a vertex on the ray counts as above it).
+//! let inside = |p: glam::Vec2, poly: &[glam::Vec2]| {
+//!     let mut inside = false;
+//!     for (i, a) in poly.iter().enumerate() {
+//!         let b = poly[(i + 1) % poly.len()];
+//!         if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+//!             inside = !inside;
+//!         }
+//!     }
+//!     inside
+//! };
+//! let card = trial::point_in_polygon(&Trial::default().count(20), inside).unwrap();
+//! assert_eq!(card.test, "crossing");
+//! assert_eq!(card.verdicts.values().sum::<u64>(), card.claims);
+//! // What an `insta::assert_json_snapshot!(card)` would keep:
+//! let json = serde_json::to_value(&card).unwrap();
+//! assert!(json["classes"].as_object().unwrap().len() > 1);
+//! ```
+//!
 //! ```
 //! use rayproof::case::parse_line;
 //! let case = parse_line(r#"{"query": "winding", "point": [0.5, 0.5], "polygon": [[0, 0], [1, 0], [1, 1], [0, 1]]}"#).unwrap();
@@ -43,6 +71,7 @@ pub mod query;
 pub mod rows;
 pub mod scene;
 pub mod stream;
+pub mod trial;
 
 use query::{Answer, Conventions, ExactVerdict, Robust, Test};
 
