@@ -22,6 +22,8 @@ import subprocess
 import sys
 import time
 
+from rayproof.scoreboard import class_table
+
 VERDICTS = ("correct", "false_hit", "false_miss", "wrong_prim")
 
 
@@ -155,18 +157,7 @@ def main():
     L.append("Where the wrong answers fall (wrong / cases, each class; the first mesh):")
     L.append("")
     d0, b0, cases0, per0 = loaded[0]
-    classes = sorted({c for r in b0["renderers"] if r["status"] == "judged" for c in r["counts"]["by_class"]})
-    L.append("| renderer | " + " | ".join(classes) + " |")
-    L.append("|---|" + "---:|" * len(classes))
-    for r in b0["renderers"]:
-        if r["status"] != "judged":
-            continue
-        cells = []
-        for c in classes:
-            k = r["counts"]["by_class"].get(c, {})
-            n = sum(k.values())
-            cells.append(f"{n - k.get('correct', 0)}/{n}")
-        L.append(f"| {r['name']} | " + " | ".join(cells) + " |")
+    L += class_table(b0)
     L.append("")
     L.append("Wrong answers split (first mesh): false_miss as crack / graze, wrong_prim as neighbour / farther / missed.")
     L.append("")

@@ -116,6 +116,22 @@ pub fn read_bounded(path: &Path, limit: u64) -> Result<Vec<u8>, ReadError> {
     Ok(bytes)
 }
 
+/// `r.fill_buf()`, tried again when a signal interrupted it: the bytes
+/// buffered (empty at the end of input), or the error that stopped it.
+pub(crate) fn fill_buf(r: &mut dyn BufRead) -> io::Result<&[u8]> {
+    loop {
+        match r.fill_buf() {
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(e),
+            // The end: not read again (a terminal would wait for more).
+            Ok([]) => return Ok(&[]),
+            Ok(_) => break,
+        }
+    }
+    // Bytes are buffered: this returns them without reading again.
+    r.fill_buf()
+}
+
 /// Reads one line into `buf` (without its `\n`). `Ok(Ok(true))`: a line;
 /// `Ok(Ok(false))`: end of input; `Ok(Err(n))`: the line is longer than
 /// `max` — reported as soon as `n > max` bytes of it are seen, and the
@@ -130,11 +146,7 @@ pub fn read_line_bounded(
 ) -> io::Result<Result<bool, usize>> {
     buf.clear();
     loop {
-        let available = match r.fill_buf() {
-            Ok(b) => b,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
+        let available = fill_buf(r)?;
         if available.is_empty() {
             *skipping = false;
             return Ok(Ok(!buf.is_empty()));

@@ -400,11 +400,7 @@ impl Records {
 /// (`None` at the end of input).
 fn peek_non_blank(r: &mut dyn BufRead) -> io::Result<Option<u8>> {
     loop {
-        let b = match r.fill_buf() {
-            Ok(b) => b,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
+        let b = crate::files::fill_buf(r)?;
         if b.is_empty() {
             return Ok(None);
         }
@@ -434,11 +430,7 @@ fn scan_value(r: &mut dyn BufRead, buf: &mut Vec<u8>, max: usize) -> io::Result<
     buf.clear();
     let (mut depth, mut in_string, mut escape, mut seen) = (0usize, false, false, 0usize);
     loop {
-        let b = match r.fill_buf() {
-            Ok(b) => b,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e),
-        };
+        let b = crate::files::fill_buf(r)?;
         if b.is_empty() {
             return Ok((depth == 0 && !in_string && seen > 0).then_some(seen));
         }

@@ -6,7 +6,7 @@
 
 use crate::robustness::{
     CASE, assert_exit, claim, corpus_case_names, named_batch, rayproof, rows, scene_with_mesh,
-    shard, spawn_measured, tampered, temp_dir, text,
+    shard, small_campaign, spawn_measured, tampered, temp_dir, text,
 };
 use std::os::unix::process::CommandExt;
 use std::path::Path;
@@ -339,18 +339,7 @@ fn a_report_writer_stopped_mid_write_leaves_the_old_report_whole() {
     // code): the old report stays whole.
     let report = shard(&dir, "c", &[]);
     let good = std::fs::read(&report).unwrap();
-    let mut cmd = rayproof();
-    cmd.args([
-        "campaign",
-        "--tests",
-        "slab,barycentric",
-        "--classes",
-        "random,mesh_edge",
-        "--cases",
-        "20",
-        "--out",
-    ])
-    .arg(dir.join("c"));
+    let mut cmd = small_campaign(&dir.join("c"));
     let out = limit_file_size(&mut cmd, 1024).output().unwrap();
     assert_exit(&out, 2);
     assert_eq!(std::fs::read(&report).unwrap(), good);

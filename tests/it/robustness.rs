@@ -1013,24 +1013,27 @@ fn cases_refuses_bad_plans_and_paths_before_writing() {
 
 // --- campaign
 
+/// The command of a small campaign into `out`.
+pub(crate) fn small_campaign(out: &Path) -> Command {
+    let mut cmd = rayproof();
+    cmd.args([
+        "campaign",
+        "--tests",
+        "slab,barycentric",
+        "--classes",
+        "random,mesh_edge",
+        "--cases",
+        "20",
+        "--out",
+    ])
+    .arg(out);
+    cmd
+}
+
 /// A small campaign shard into `dir/name`; its report.
 pub(crate) fn shard(dir: &Path, name: &str, args: &[&str]) -> PathBuf {
     let out = dir.join(name);
-    let o = rayproof()
-        .args([
-            "campaign",
-            "--tests",
-            "slab,barycentric",
-            "--classes",
-            "random,mesh_edge",
-            "--cases",
-            "20",
-            "--out",
-        ])
-        .arg(&out)
-        .args(args)
-        .output()
-        .unwrap();
+    let o = small_campaign(&out).args(args).output().unwrap();
     assert_exit(&o, 0);
     out.join("report.json")
 }

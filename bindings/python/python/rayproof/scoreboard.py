@@ -205,6 +205,24 @@ def counts_of(rows_path, report):
     return {"all": total, "by_class": by_class}
 
 
+def class_table(board):
+    """The Markdown rows of a board's wrong answers by class (`wrong/cases`
+    per renderer judged and class), header first; [] when none was judged."""
+    judged = [r for r in board["renderers"] if r["status"] == "judged"]
+    classes = sorted({c for r in judged for c in r["counts"]["by_class"]})
+    if not classes:
+        return []
+    rows = ["| renderer | " + " | ".join(classes) + " |", "|---|" + "---:|" * len(classes)]
+    for r in judged:
+        cells = []
+        for c in classes:
+            k = r["counts"]["by_class"].get(c, {})
+            n = sum(k.values())
+            cells.append(f"{n - k.get('correct', 0)}/{n}")
+        rows.append(f"| {r['name']} | " + " | ".join(cells) + " |")
+    return rows
+
+
 def markdown(board):
     m = board["mesh"]
     lines = [f"# Scoreboard: {m['path']}", "",
@@ -232,22 +250,11 @@ def markdown(board):
         else:
             lines.append(f"| {r['name']} | {ver} | {flags} | failed | | | | | |")
     lines += ["", "## By class", ""]
-    classes = sorted({c for r in board["renderers"] if r["status"] == "judged" for c in r["counts"]["by_class"]})
-    if classes:
+    table = class_table(board)
+    if table:
         lines.append("Wrong answers (false_hit + false_miss + wrong_prim) of each class, of the class's cases.")
         lines.append("")
-        lines.append("| renderer | " + " | ".join(classes) + " |")
-        lines.append("|---|" + "---:|" * len(classes))
-        for r in board["renderers"]:
-            if r["status"] != "judged":
-                continue
-            cells = []
-            for c in classes:
-                k = r["counts"]["by_class"].get(c, {})
-                n = sum(k.values())
-                wrong = n - k.get("correct", 0)
-                cells.append(f"{wrong}/{n}")
-            lines.append(f"| {r['name']} | " + " | ".join(cells) + " |")
+        lines += table
     lines += ["", "## Conventions", ""]
     for r in board["renderers"]:
         lines.append(f"- **{r['name']}**: {r['conventions']}")
