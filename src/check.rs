@@ -19,7 +19,7 @@
 
 use crate::arith::{Fraction, Precision};
 use crate::case::{AnyCase, Case};
-use crate::query::{Answer, ExactT, ExactVerdict};
+use crate::query::{Answer, Conventions, ExactT, ExactVerdict};
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 
@@ -234,6 +234,11 @@ pub struct CheckRow {
     /// Whether the exact verdict matches the case's `expect`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub expect_ok: Option<bool>,
+    /// Where the project's other exact forms disagree with the exact
+    /// verdict, one message each naming the form (see [`exact_forms`]):
+    /// a bug in one of them. Printed only when not empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub forms_disagree: Vec<String>,
     /// The source, when several are read.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
@@ -384,8 +389,104 @@ pub fn report_any(line: usize, case: &AnyCase) -> Value {
     }
 }
 
+/// Which of the other exact forms [`check_row`] decides a case with,
+/// besides the fast exact form that gives the row's `exact`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CrossCheck {
+    /// None.
+    Off,
+    /// The robust forms (`t` as the nearest f32 and f64): cheap.
+    Robust,
+    /// The robust forms, and with the `rug` feature the rug reference and
+    /// the test's independent oracles (`exact_naive`, the other reference
+    /// formulations).
+    All,
+}
+
+impl CrossCheck {
+    /// The names `check --cross-check` takes, in the order of the variants.
+    pub const NAMES: [&'static str; 3] = ["off", "robust", "all"];
+
+    /// The cross-check of a name in [`CrossCheck::NAMES`].
+    pub fn from_name(name: &str) -> Option<CrossCheck> {
+        match name {
+            "off" => Some(CrossCheck::Off),
+            "robust" => Some(CrossCheck::Robust),
+            "all" => Some(CrossCheck::All),
+            _ => None,
+        }
+    }
+}
+
+/// The other exact forms of a case against its fast exact verdict `exact`
+/// (under the case's conventions `c`): the robust form with `t` rounded to
+/// f32 and to f64 (f32 cases), and under [`CrossCheck::All`] the rug
+/// reference and the independent oracles. One message per disagreement,
+/// naming the form; every message is a bug in a form.
+pub fn exact_forms(
+    case: &AnyCase,
+    c: &Conventions,
+    exact: &ExactVerdict,
+    which: CrossCheck,
+) -> Vec<String> {
+    let mut problems = Vec::new();
+    if which == CrossCheck::Off {
+        return problems;
+    }
+    if let AnyCase::F32(case) = case {
+        let robust = case.query.robust_with(c);
+        if robust != exact.rounded::<f32>() {
+            problems.push(format!(
+                "robust (f32) {robust:?} != the exact verdict rounded {:?}",
+                exact.rounded::<f32>()
+            ));
+        }
+        let robust64 = case.query.robust64_with(c);
+        if robust64 != exact.rounded::<f64>() {
+            problems.push(format!(
+                "robust (f64) {robust64:?} != the exact verdict rounded {:?}",
+                exact.rounded::<f64>()
+            ));
+        }
+    }
+    #[cfg(feature = "rug")]
+    if which == CrossCheck::All {
+        let reference = match case {
+            AnyCase::F32(case) => case.query.reference_with(c),
+            AnyCase::F64(case) => case.query.reference_with(c),
+        };
+        if reference != *exact {
+            problems.push(format!(
+                "rug reference ({}) != fast exact ({}): {reference:?} vs {exact:?}",
+                crate::harness::campaign::describe_exact(&reference),
+                crate::harness::campaign::describe_exact(exact),
+            ));
+        }
+        if let AnyCase::F32(case) = case {
+            // The independent oracles decide under the default conventions.
+            let defaults = Conventions::default();
+            let reference = if *c == defaults {
+                reference
+            } else {
+                case.query.reference_with(&defaults)
+            };
+            problems.extend(crate::harness::campaign::oracle_checks(
+                &case.query,
+                &reference,
+                false,
+            ));
+        }
+    }
+    problems
+}
+
 /// The typed row of [`report_any`]; `Err` for a malformed `expect`.
 pub fn check_row(line: usize, case: &AnyCase) -> Result<CheckRow, String> {
+    check_row_with(line, case, CrossCheck::All)
+}
+
+/// [`check_row`], cross-checking the exact verdict by the forms `which`.
+pub fn check_row_with(line: usize, case: &AnyCase, which: CrossCheck) -> Result<CheckRow, String> {
     let planar = case.planar();
     let conventions = case.conventions();
     let exact = match case {
@@ -409,6 +510,7 @@ pub fn check_row(line: usize, case: &AnyCase) -> Result<CheckRow, String> {
         t_ulps: None,
         variants: Variants::default(),
         expect_ok,
+        forms_disagree: exact_forms(case, &conventions, &exact, which),
         file: None,
     };
     if let AnyCase::F32(c) = case {

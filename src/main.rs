@@ -56,10 +56,20 @@ enum Command {
     /// {"file": F, "error": "..."}; checking goes on and the exit code is
     /// then 1. With `expect` in a case, `expect_ok` says whether the exact
     /// verdict matches it, and a mismatch also makes the exit code 1.
+    ///
+    /// Every case is also decided by the project's other exact forms (see
+    /// --cross-check); a form that disagrees with the exact verdict is
+    /// named in the row's `forms_disagree` list, and the exit code is 1.
     Check {
         /// Case files or folders; `-` for standard input.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// Which other exact forms decide each case besides the fast exact
+        /// one: `all` (the robust forms with t rounded to f32 and to f64,
+        /// the rug reference and each test's independent oracles), `robust`
+        /// (the robust forms only: a fraction of the cost), or `off`.
+        #[arg(long, value_name = "FORMS", default_value = "all", value_parser = parse_cross_check)]
+        cross_check: rayproof::check::CrossCheck,
         /// Worker threads (default: all cores; at most 8 × max(cores, 8)).
         #[arg(long)]
         threads: Option<usize>,
@@ -337,6 +347,15 @@ enum CampaignCommand {
 }
 
 /// `--arith f32|f64`.
+fn parse_cross_check(s: &str) -> std::result::Result<rayproof::check::CrossCheck, String> {
+    rayproof::check::CrossCheck::from_name(s).ok_or_else(|| {
+        format!(
+            "{s:?} is not one of {}",
+            rayproof::check::CrossCheck::NAMES.join(", ")
+        )
+    })
+}
+
 fn parse_precision(s: &str) -> std::result::Result<rayproof::arith::Precision, String> {
     rayproof::arith::Precision::from_name(s).ok_or_else(|| format!("{s:?} is not f32 or f64"))
 }
@@ -365,7 +384,9 @@ fn main() -> ExitCode {
             files,
             threads,
             conventions,
-        } => cmd::threads(*threads).and_then(|n| cmd::check::run(files, n, conventions)),
+            cross_check,
+        } => cmd::threads(*threads)
+            .and_then(|n| cmd::check::run(files, n, conventions, *cross_check)),
         Command::Judge {
             files,
             t_ulps,

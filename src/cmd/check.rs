@@ -9,8 +9,14 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 /// Checks every case of `paths`; exit status 1 when a line or a file was
-/// in error or an `expect` did not hold.
-pub fn run(paths: &[PathBuf], threads: usize, read: &super::ConventionArgs) -> Result<ExitCode> {
+/// in error, an `expect` did not hold, or an exact form disagreed with
+/// the others (`cross_check`).
+pub fn run(
+    paths: &[PathBuf],
+    threads: usize,
+    read: &super::ConventionArgs,
+    cross_check: check::CrossCheck,
+) -> Result<ExitCode> {
     let (max_mesh_bytes, defaults) = (read.max_mesh_bytes, read.defaults());
     let srcs = sources(paths);
     let many = srcs.len() > 1;
@@ -41,11 +47,12 @@ pub fn run(paths: &[PathBuf], threads: usize, read: &super::ConventionArgs) -> R
                     &case::ReadContext::of_source(&rec.file, max_mesh_bytes, defaults),
                 ) {
                     Err(e) => error(rec.line, e.to_string()),
-                    Ok(c) => match check::check_row(rec.line, &c) {
+                    Ok(c) => match check::check_row_with(rec.line, &c, cross_check) {
                         Err(e) => error(rec.line, e),
                         Ok(mut row) => {
                             row.file = file.clone();
-                            let bad = row.expect_ok == Some(false);
+                            let bad =
+                                row.expect_ok == Some(false) || !row.forms_disagree.is_empty();
                             (row_bytes(&row), bad)
                         }
                     },

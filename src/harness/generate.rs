@@ -144,6 +144,46 @@ impl<I> Built<I> {
     }
 }
 
+/// Which end of the interval [`at_interval_end`] moves to the hit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum End {
+    /// `tmin = t`: the hit at exactly the interval's lower end.
+    Min,
+    /// `tmax = t`: the hit at exactly the interval's upper end.
+    Max,
+}
+
+/// A built hit with one end of its interval moved onto its exact `t`, for
+/// a hit whose `t` is an f32 (each input of a group separately): the
+/// closed interval keeps the hit, a form open at that end loses it. `None`
+/// (another draw) for a miss or a `t` that no f32 is.
+pub fn at_interval_end<T: crate::query::Test>(
+    built: Built<T::Input<f32>>,
+    end: End,
+) -> Option<Built<T::Input<f32>>> {
+    use crate::query::{Conventions, Probe};
+    use std::cmp::Ordering;
+    let inputs = built
+        .inputs
+        .iter()
+        .map(|i| {
+            let exact = T::exact(i, &Conventions::default());
+            let t = exact.t.as_ref().filter(|_| exact.hit)?;
+            let t32 = t.round::<f32>();
+            (t.cmp_float(f64::from(t32)) == Ordering::Equal).then_some(())?;
+            let Probe::Ray(ray, interval) = T::probe(i) else {
+                return None;
+            };
+            let moved = match end {
+                End::Min => crate::geom::Interval::new(t32, interval.tmax()),
+                End::Max => crate::geom::Interval::new(interval.tmin(), t32),
+            };
+            T::with_probe(i, Probe::Ray(ray, moved.ok()?))
+        })
+        .collect::<Option<Vec<_>>>()?;
+    Some(Built { inputs, ..built })
+}
+
 /// A named class of generated inputs.
 pub struct Class<I: 'static> {
     /// The name used in reports and on the command line.

@@ -3,7 +3,7 @@
 //! snapshotted, so a change in any f32 verdict is reviewed, not silent.
 
 use rayproof::case::{AnyCase, Case, ReadContext, parse_file_in};
-use rayproof::check::expect_ok;
+use rayproof::check::{CrossCheck, exact_forms, expect_ok};
 use rayproof::harness::campaign::check_invariants;
 use rayproof::{Query, TEST_NAMES};
 use std::collections::BTreeSet;
@@ -50,6 +50,9 @@ fn cases(test: &str) -> Vec<(String, Case)> {
                         Some(Ok(true)),
                         "corpus/{rel}:{line}: the f64 case's exact verdict {e:?}"
                     );
+                    let any = AnyCase::F64(c.clone());
+                    let problems = exact_forms(&any, &c.conventions, &e, CrossCheck::All);
+                    assert!(problems.is_empty(), "corpus/{rel}:{line}: {problems:?}");
                     continue;
                 }
             };
@@ -127,6 +130,11 @@ fn every_corpus_case_has_the_exact_verdict_it_expects() {
                     case.extra["expect"]
                 )),
                 Some(true) => {}
+            }
+            // Every other exact form, as `check` replays it.
+            let any = AnyCase::F32(case.clone());
+            for problem in exact_forms(&any, &case.conventions, &exact, CrossCheck::All) {
+                failures.push(format!("{at} ({name}): {problem}"));
             }
             for problem in check_invariants(&case.query, false) {
                 failures.push(format!("{at} ({name}): {problem}"));

@@ -26,7 +26,7 @@
 
 use super::{Input, InputOf, MeshSource};
 use crate::geom::{Interval, IntervalOf, Ray, RayOf};
-use crate::harness::generate::{Built, Class, Rng};
+use crate::harness::generate::{Built, Class, End, Rng, at_interval_end};
 use crate::scene::{Scene, mesh::Mesh};
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
@@ -393,7 +393,107 @@ fn on_builtin(class: &str, rng: &mut Rng) -> Option<Built<Input>> {
     })
 }
 
-/// The campaign's classes (on the built-in mesh).
+/// How the sixteen triangles of a [`tie`] case meet at its point `V`.
+#[derive(Debug, Clone, Copy)]
+enum TieShape {
+    /// A fan around `V`, each triangle `(V, Pₖ, Pₖ₊₁)`.
+    Fan,
+    /// A book: pages `(V − e, V + e, V + wₖ)` on the edge through `V`.
+    Book,
+    /// A stack: one triangle around `V` sixteen times, each copy with its
+    /// own vertices (as a mesh of overlapping faces has).
+    Stack,
+}
+
+/// Sixteen lattice directions in the plane, in angular order.
+const RING: [(f32, f32); 16] = [
+    (3.0, 0.0),
+    (3.0, 1.0),
+    (2.0, 2.0),
+    (1.0, 3.0),
+    (0.0, 3.0),
+    (-1.0, 3.0),
+    (-2.0, 2.0),
+    (-3.0, 1.0),
+    (-3.0, 0.0),
+    (-3.0, -1.0),
+    (-2.0, -2.0),
+    (-1.0, -3.0),
+    (0.0, -3.0),
+    (1.0, -3.0),
+    (2.0, -2.0),
+    (3.0, -1.0),
+];
+
+/// Sixteen triangles on a small integer grid that all hold one point `V`
+/// (a fan, a book or a stack), met by a ray through `V` at `t = a / b`:
+/// `R = V − a u`, `D = b u` for small integers, so `R + (a/b) D = V`
+/// exactly. With `dyadic` false, `t` is no float and f64 rounds it down:
+/// a closest-hit search whose interval is cut at the rounded `t`, not
+/// above it, loses the tied triangles of every leaf but the first. With
+/// `dyadic` true, `b` is a power of two and `t` a float.
+fn tie(rng: &mut Rng, shape: TieShape, dyadic: bool) -> Option<Built<Input>> {
+    let v = rng.grid3(-4, 4);
+    let mut vertices = Vec::new();
+    let mut triangles = Vec::new();
+    let mut add = |corners: [Vec3; 3]| {
+        let k = vertices.len() as u32;
+        vertices.extend(corners);
+        triangles.push([k, k + 1, k + 2]);
+    };
+    let lift = |rng: &mut Rng| rng.int(-2, 2) as f32;
+    match shape {
+        TieShape::Fan => {
+            let ring: Vec<Vec3> = RING
+                .iter()
+                .map(|&(x, y)| v + Vec3::new(x, y, lift(rng)))
+                .collect();
+            for k in 0..16 {
+                add([v, ring[k], ring[(k + 1) % 16]]);
+            }
+        }
+        TieShape::Book => {
+            let e = Vec3::new(0.0, 0.0, rng.int(1, 3) as f32);
+            for &(x, y) in &RING {
+                add([v - e, v + e, v + Vec3::new(x, y, lift(rng))]);
+            }
+        }
+        TieShape::Stack => {
+            // In the plane z − V.z = αx + βy (relative to V), which holds V.
+            let (alpha, beta) = (lift(rng), lift(rng));
+            let at = |x: f32, y: f32| v + Vec3::new(x, y, alpha * x + beta * y);
+            let corners = [at(-2.0, -1.0), at(2.0, -1.0), at(0.0, 2.0)];
+            for _ in 0..16 {
+                add(corners);
+            }
+        }
+    }
+    let u = rng.grid3(-3, 3);
+    (u != Vec3::ZERO).then_some(())?;
+    let a = rng.int(1, 40);
+    let b = if dyadic {
+        1i64 << rng.int(0, 4)
+    } else {
+        let b = rng.int(3, 41);
+        // f64 rounds a / b down: a − fl(a/b) · b > 0, exactly by fma.
+        let r = a as f64 / b as f64;
+        ((-r).mul_add(b as f64, a as f64) > 0.0).then_some(b)?
+    };
+    let ray = Ray::new(v - u * a as f32, u * b as f32).ok()?;
+    let scene = Scene::new(Mesh::new(vertices, triangles).ok()?);
+    Some(Built {
+        inputs: vec![InputOf {
+            scene: Arc::new(scene),
+            source: MeshSource::Inline,
+            ray,
+            interval: Interval::default(),
+        }],
+        simple: true,
+        claim: None,
+    })
+}
+
+/// The campaign's classes (on the built-in mesh, and the ties on small inline meshes).
 pub const CLASSES: &[Class<Input>] = &[
     Class {
         name: "mesh_edge",
@@ -424,6 +524,37 @@ pub const CLASSES: &[Class<Input>] = &[
         name: "random",
         about: "a ray from outside towards a random point of the bounding box",
         build: |r| on_builtin("random", r),
+    },
+    Class {
+        name: "tie_fan",
+        about: "16 triangles around a vertex, the ray through it at a t no float is",
+        build: |r| tie(r, TieShape::Fan, false),
+    },
+    Class {
+        name: "tie_book",
+        about: "16 triangles on one edge, the ray through it at a t no float is",
+        build: |r| tie(r, TieShape::Book, false),
+    },
+    Class {
+        name: "tie_stack",
+        about: "16 copies of one triangle, the ray through it at a t no float is",
+        build: |r| tie(r, TieShape::Stack, false),
+    },
+    Class {
+        name: "hit_at_tmin",
+        about: "a fan, book or stack tie at a dyadic t with tmin moved onto it",
+        build: |r| {
+            let shape = r.pick(&[TieShape::Fan, TieShape::Book, TieShape::Stack]);
+            at_interval_end::<super::ClosestHitTest>(tie(r, shape, true)?, End::Min)
+        },
+    },
+    Class {
+        name: "hit_at_tmax",
+        about: "a fan, book or stack tie at a dyadic t with tmax moved onto it",
+        build: |r| {
+            let shape = r.pick(&[TieShape::Fan, TieShape::Book, TieShape::Stack]);
+            at_interval_end::<super::ClosestHitTest>(tie(r, shape, true)?, End::Max)
+        },
     },
 ];
 

@@ -5,7 +5,7 @@
 
 use super::Input;
 use crate::geom::{Interval, Plane, Ray};
-use crate::harness::generate::{Built, Class, Rng, nudge3};
+use crate::harness::generate::{Built, Class, End, Rng, at_interval_end, nudge3};
 use crate::query::Location;
 use glam::Vec3;
 
@@ -93,6 +93,16 @@ fn huge_tiny(rng: &mut Rng) -> Option<Built<Input>> {
     one(input(o * s, (aim - o) * s, n, offset * s)?, None)
 }
 
+/// A grid crossing at a dyadic `t`: `R + t D` is the grid point `aim`
+/// exactly, `D = (aim − R) / t` for `t` a power of two.
+fn grid_crossing(rng: &mut Rng) -> Option<Built<Input>> {
+    let n = normal(rng)?;
+    let o = rng.grid3(-8, 8);
+    let aim = rng.grid3(-8, 8);
+    let t = rng.pick(&[0.25f32, 0.5, 1.0, 2.0, 8.0]);
+    one(input(o, (aim - o) / t, n, n.dot(aim))?, None)
+}
+
 /// The plane test's classes.
 pub const CLASSES: &[Class<Input>] = &[
     Class {
@@ -124,5 +134,15 @@ pub const CLASSES: &[Class<Input>] = &[
         name: "huge_tiny",
         about: "grid plane crossings scaled to 1e30 or 1e-30",
         build: huge_tiny,
+    },
+    Class {
+        name: "hit_at_tmin",
+        about: "a grid crossing with tmin moved onto its t (an f32): a hit at exactly tmin",
+        build: |r| at_interval_end::<super::PlaneTest>(grid_crossing(r)?, End::Min),
+    },
+    Class {
+        name: "hit_at_tmax",
+        about: "a grid crossing with tmax moved onto its t (an f32): a hit at exactly tmax",
+        build: |r| at_interval_end::<super::PlaneTest>(grid_crossing(r)?, End::Max),
     },
 ];

@@ -158,4 +158,18 @@ pub const RAY_POLYGON: &[Class<ray_polygon::Input>] = &[
             rp_scaled(r, 0.25, o)
         },
     },
+    Class {
+        name: "hit_at_tmin",
+        about: "an edge aim with tmin moved onto its t (an f32): a hit at exactly tmin",
+        build: |r| {
+            at_interval_end::<ray_polygon::RayPolygon>(rp_claimed(r, Location::Edge)?, End::Min)
+        },
+    },
+    Class {
+        name: "hit_at_tmax",
+        about: "an edge aim with tmax moved onto its t (an f32): a hit at exactly tmax",
+        build: |r| {
+            at_interval_end::<ray_polygon::RayPolygon>(rp_claimed(r, Location::Edge)?, End::Max)
+        },
+    },
 ];

@@ -192,4 +192,14 @@ pub const SLAB: &[Class<slab::Input>] = &[
         about: "small box 1e6 from the origin, boundary aims",
         build: slab_far_offset,
     },
+    Class {
+        name: "hit_at_tmin",
+        about: "a face aim with tmin moved onto its t (an f32): a hit at exactly tmin",
+        build: |r| at_interval_end::<slab::Slab>(slab_claimed(r, 1, Location::Face)?, End::Min),
+    },
+    Class {
+        name: "hit_at_tmax",
+        about: "a face aim with tmax moved onto its t (an f32): a hit at exactly tmax",
+        build: |r| at_interval_end::<slab::Slab>(slab_claimed(r, 1, Location::Face)?, End::Max),
+    },
 ];

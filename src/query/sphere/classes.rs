@@ -8,7 +8,7 @@
 
 use super::Input;
 use crate::geom::{Interval, Ray, Sphere};
-use crate::harness::generate::{Built, Class, Rng, nudge3};
+use crate::harness::generate::{Built, Class, End, Rng, at_interval_end, nudge3};
 use crate::query::Location;
 use glam::Vec3;
 
@@ -192,5 +192,15 @@ pub const CLASSES: &[Class<Input>] = &[
         name: "huge_radius",
         about: "radius 1e6-1e30 with the origin 0.01-10 from the surface",
         build: huge_radius,
+    },
+    Class {
+        name: "hit_at_tmin",
+        about: "a tangent ray with tmin moved onto its t (an f32): a hit at exactly tmin",
+        build: |r| at_interval_end::<super::SphereTest>(tangent(r)?, End::Min),
+    },
+    Class {
+        name: "hit_at_tmax",
+        about: "a tangent ray with tmax moved onto its t (an f32): a hit at exactly tmax",
+        build: |r| at_interval_end::<super::SphereTest>(tangent(r)?, End::Max),
     },
 ];

@@ -284,4 +284,24 @@ pub const TRIANGLE: &[Class<TriangleInput>] = &[
         about: "3-7 triangles around a vertex, ray exactly through the vertex (watertightness)",
         build: mesh_fan,
     },
+    Class {
+        name: "hit_at_tmin",
+        about: "an edge aim with tmin moved onto its t (an f32): a hit at exactly tmin",
+        build: |r| {
+            at_interval_end::<crate::query::barycentric::Barycentric>(
+                tri_claimed(r, Location::Edge)?,
+                End::Min,
+            )
+        },
+    },
+    Class {
+        name: "hit_at_tmax",
+        about: "an edge aim with tmax moved onto its t (an f32): a hit at exactly tmax",
+        build: |r| {
+            at_interval_end::<crate::query::barycentric::Barycentric>(
+                tri_claimed(r, Location::Edge)?,
+                End::Max,
+            )
+        },
+    },
 ];

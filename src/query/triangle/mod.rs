@@ -633,6 +633,148 @@ pub mod margin;
 mod tests {
     use super::*;
 
+    /// Whether the filter decides `q` itself (and does not hand it to the
+    /// exact stage).
+    fn filter_decides(q: &Coords) -> bool {
+        matches!(filter::<f32>(q), Filtered::Done(_))
+    }
+
+    /// The unit right triangle in `z = 0`, met along `dir` from `origin`.
+    fn unit_triangle(origin: [f32; 3], dir: [f32; 3], [tmin, tmax]: [f64; 2]) -> Coords {
+        Coords {
+            origin: origin.map(f64::from),
+            dir: dir.map(f64::from),
+            vertices: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            tmin,
+            tmax,
+            cull: Cull::None,
+        }
+    }
+
+    /// The bounds as the module doc states them, to first order in the
+    /// unit roundoff `u` (`γₙ = n u + O(u²)`), written here apart from the
+    /// constants the filter uses: seven roundings of six terms for an edge
+    /// function, eight for the volume, two for the sum of three.
+    const U: f64 = f64::EPSILON / 2.0;
+    const STATED_E: f64 = 6.0 * 7.0 * U;
+    const STATED_V: f64 = 6.0 * 8.0 * U;
+
+    /// The computed edge functions, `M` and `|D|∞` of a query.
+    fn computed(q: &Coords) -> ([f64; 3], f64, f64) {
+        let ([a, b, c], _, e) = edge_functions(q.origin, q.dir, q.vertices);
+        let m = crate::arith::filter::max_abs(&[a, b, c]);
+        let md = q.dir.iter().fold(0.0f64, |x, d| x.max(d.abs()));
+        (e, m, md)
+    }
+
+    #[test]
+    fn the_filter_constants_are_the_stated_bounds() {
+        for (constant, stated) in [(E_BOUND, STATED_E), (V_BOUND, STATED_V)] {
+            assert!(
+                constant >= stated && constant < stated * (1.0 + 1e-12),
+                "{constant} against the stated {stated}"
+            );
+        }
+    }
+
+    /// The filter's bounds tested at the bound, as Shewchuk's predicates
+    /// are: a value its stated bound cannot certify goes to the exact
+    /// stage, one just past the bound is decided by the filter. A bound
+    /// halved certifies the first and fails here.
+    #[test]
+    fn an_edge_function_just_inside_its_bound_goes_to_the_exact_stage() {
+        // From (0.25, y, -1) along +z: A = (-0.25, -y, 1), B = (0.75, -y, 1),
+        // C = (-0.25, 1 - y, 1); the edge function of ab is
+        // D · (A × B) = 0.25 y + 0.75 y = y, computed exactly, and
+        // M = |D| = 1: its stated bound is 42 u.
+        for (scale, decided) in [(0.6, false), (0.95, false), (1.05, true), (1.5, true)] {
+            let y = (scale * STATED_E) as f32;
+            let q = unit_triangle([0.25, y, -1.0], [0.0, 0.0, 1.0], [0.0, f64::INFINITY]);
+            let (e, m, md) = computed(&q);
+            assert_eq!((e[2], m, md), (f64::from(y), 1.0, 1.0), "as constructed");
+            assert_eq!(filter_decides(&q), decided, "y = {scale} · 42 u: {q:?}");
+            // Either way the verdict is the exact stage's: a hit inside.
+            let (exact, _) = robust_exact::<f32>(&q, false).unwrap();
+            assert_eq!(robust::<f32>(&q).unwrap(), exact);
+            assert!(exact.hit && exact.location == Some(Location::Interior));
+        }
+    }
+
+    #[test]
+    fn a_sum_within_twice_its_bound_goes_to_the_exact_stage() {
+        // Along (1, 0, δ), δ tiny, from (-0.25, 0.25, -δ/2): the ray meets
+        // the triangle at t = 1/2 at (0.25, 0.25), and the edge functions
+        // sum to δ. Past its bound `sb = 3 · 42 u |D| M² + 2 u Σ|e|` the
+        // sum's sign is certain, but `1/sum` still carries a relative error
+        // up to `sb / |sum|`, which the filter's `t` bound takes as at most
+        // 1/2: a sum below `2 sb` goes to the exact stage, one above is
+        // decided by the filter. The interval [-10, -5] lies behind the
+        // ray: past `2 sb` the filter's `t` bound makes the miss certain;
+        // below it that bound no longer holds (the true `t` could be any
+        // multiple of `t̂` up to `s̃ / (s̃ - sb)`), and a filter that took
+        // the miss from it would decide what it cannot know.
+        for (scale, decided) in [(1.5, false), (1.9, false), (2.1, true), (3.0, true)] {
+            let mut delta = 0.0f32;
+            let mut sb = 0.0;
+            // δ = scale · sb, where sb itself depends (slightly) on δ.
+            for _ in 0..4 {
+                let q = unit_triangle(
+                    [-0.25, 0.25, -delta / 2.0],
+                    [1.0, 0.0, delta],
+                    [-10.0, -5.0],
+                );
+                let (e, m, md) = computed(&q);
+                sb = 3.0 * STATED_E * md * m * m + 2.0 * U * e.iter().map(|x| x.abs()).sum::<f64>();
+                delta = (scale * sb) as f32;
+            }
+            let q = unit_triangle(
+                [-0.25, 0.25, -delta / 2.0],
+                [1.0, 0.0, delta],
+                [-10.0, -5.0],
+            );
+            let (e, _, _) = computed(&q);
+            let sum = e[0] + e[1] + e[2];
+            assert!(
+                sum > sb,
+                "the sum's sign is certain at {scale}: {sum} vs {sb}"
+            );
+            assert_eq!(
+                sum > 2.0 * sb,
+                decided,
+                "sum {sum} against 2 sb = {}",
+                2.0 * sb
+            );
+            assert_eq!(filter_decides(&q), decided, "sum = {scale} sb: {q:?}");
+            let (exact, _) = robust_exact::<f32>(&q, false).unwrap();
+            assert_eq!(robust::<f32>(&q).unwrap(), exact);
+            assert!(!exact.hit, "t = 1/2 is outside [-10, -5]: {exact:?}");
+        }
+    }
+
+    #[test]
+    fn a_t_within_its_bound_of_tmax_goes_to_the_exact_stage() {
+        // Straight down onto the interior at t = 1 (sum = 1, V = 1, M = 1):
+        // the filter's t carries `err = (vb + sb)(1 + 2 sb) + 3u`, `vb` the
+        // volume's bound 48 u, `sb` the sum's 3 · 42 u + 2 u. A tmax within
+        // err below 1 cannot be decided by the filter; one farther is a
+        // certain miss.
+        let q = unit_triangle([0.25, 0.25, -1.0], [0.0, 0.0, 1.0], [0.0, f64::INFINITY]);
+        let (e, m, _) = computed(&q);
+        assert_eq!((e[0] + e[1] + e[2], m), (1.0, 1.0));
+        let sb = 3.0 * STATED_E + 2.0 * U;
+        let err = (STATED_V + sb) * (1.0 + 2.0 * sb) + 3.0 * U;
+        for (scale, decided) in [(0.9, false), (0.97, false), (1.03, true), (1.5, true)] {
+            let q = Coords {
+                tmax: 1.0 - scale * err,
+                ..q
+            };
+            assert_eq!(filter_decides(&q), decided, "tmax = 1 - {scale} err");
+            let (exact, _) = robust_exact::<f32>(&q, false).unwrap();
+            assert!(!exact.hit, "beyond tmax: {exact:?}");
+            assert_eq!(robust::<f32>(&q).unwrap(), exact);
+        }
+    }
+
     /// A triangle of size 2^-60 in the plane `z = z`, met by a ray from the
     /// origin along (0, 0, 2^1020) at the exact `t = z · 2^-1020`: for
     /// `|z| ≤ 2^-54`, at or below the least f64. The filter's bound for `t`
