@@ -493,7 +493,67 @@ fn tie(rng: &mut Rng, shape: TieShape, dyadic: bool) -> Option<Built<Input>> {
     })
 }
 
-/// The campaign's classes (on the built-in mesh, and the ties on small inline meshes).
+/// One face of 4 to 16 vertices, read from OBJ text as a modeller writes
+/// it (`f 1 2 3 4 …`): a convex lattice polygon (vertices of [`RING`] in
+/// angular order) in a tilted plane `z = αx + βy + c`, which the OBJ
+/// reader splits into a fan. The ray aims at a dyadic point strictly inside
+/// one triangle of the fan, so the closed face is hit in its interior (the
+/// claim): a wrong split leaves a hole there.
+fn obj_polygon(rng: &mut Rng) -> Option<Built<Input>> {
+    let n = rng.pick(&[4usize, 5, 6, 8, 16]);
+    // n of the 16 ring points, in angular order.
+    let mut keep: Vec<usize> = (0..16).collect();
+    while keep.len() > n {
+        let drop = rng.int(0, keep.len() as i64 - 1) as usize;
+        keep.remove(drop);
+    }
+    let (alpha, beta, c) = (
+        rng.int(-2, 2) as f32,
+        rng.int(-2, 2) as f32,
+        rng.int(-4, 4) as f32,
+    );
+    let at = |x: f32, y: f32| Vec3::new(x, y, alpha * x + beta * y + c);
+    let corners: Vec<Vec3> = keep.iter().map(|&k| at(RING[k].0, RING[k].1)).collect();
+    let mut obj = String::new();
+    for p in &corners {
+        obj += &format!("v {} {} {}\n", p.x, p.y, p.z);
+    }
+    obj += "f";
+    for k in 1..=n {
+        obj += &format!(" {k}");
+    }
+    obj += "\n";
+    let mesh = crate::scene::mesh::parse_obj::<f32>(&obj).ok()?;
+    // A point strictly inside the fan triangle (p0, pk, pk+1).
+    let k = rng.int(1, n as i64 - 2) as usize;
+    let w = rng.pick(&[
+        (0.25f32, 0.25f32),
+        (0.5, 0.25),
+        (0.25, 0.5),
+        (0.125, 0.75),
+        (0.375, 0.5),
+    ]);
+    let (p0, pk, pl) = (corners[0], corners[k], corners[k + 1]);
+    // Ring points can be collinear: such a fan triangle has no inside.
+    ((pk - p0).cross(pl - p0) != Vec3::ZERO).then_some(())?;
+    let aim = p0 + (pk - p0) * w.0 + (pl - p0) * w.1;
+    // Not parallel to the plane, whose normal is (−α, −β, 1).
+    let u = rng.grid3(-3, 3);
+    (u.dot(Vec3::new(-alpha, -beta, 1.0)) != 0.0).then_some(())?;
+    let ray = Ray::new(aim + u, -u).ok()?;
+    Some(Built {
+        inputs: vec![InputOf {
+            scene: Arc::new(Scene::new(mesh)),
+            source: MeshSource::Inline,
+            ray,
+            interval: Interval::default(),
+        }],
+        simple: true,
+        claim: Some(crate::query::Location::Interior),
+    })
+}
+
+/// The campaign's classes (on the built-in mesh, the ties and the OBJ polygons on small inline meshes).
 pub const CLASSES: &[Class<Input>] = &[
     Class {
         name: "mesh_edge",
@@ -555,6 +615,11 @@ pub const CLASSES: &[Class<Input>] = &[
             let shape = r.pick(&[TieShape::Fan, TieShape::Book, TieShape::Stack]);
             at_interval_end::<super::ClosestHitTest>(tie(r, shape, true)?, End::Max)
         },
+    },
+    Class {
+        name: "obj_polygon",
+        about: "one OBJ face of 4 to 16 vertices (split into a fan), aimed strictly inside",
+        build: obj_polygon,
     },
 ];
 
