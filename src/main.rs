@@ -48,10 +48,13 @@ enum Command {
     /// decided in parallel; memory stays flat in the input size.
     ///
     /// Each output row holds the exact verdict (t as a reduced fraction p/q,
-    /// t_f32 or t_f64 in the case's precision, location, front_face, t_exit),
-    /// the verdict of the slides' f32 form, the other forms under
-    /// "variants", `agree` and `t_ulps`. A line that cannot be read (bad
-    /// JSON, bad UTF-8, longer than 1 MiB, an unknown field) prints
+    /// the nearest float as t_f32 for f32 cases or t_nearest for f64 cases,
+    /// location, front_face, t_exit), the verdict of the slides' f32 form,
+    /// the other forms under "variants", `agree` and `t_ulps`. Fields the
+    /// format does not know (`name`, `class`, `note`, any other, at any
+    /// level of a case) are ignored. A line that cannot be read (bad
+    /// JSON, bad UTF-8, longer than 1 MiB, a key given twice, a field of
+    /// `expect` the format does not know) prints
     /// {"line": N, "error": "..."}; a file that cannot be read prints
     /// {"file": F, "error": "..."}; checking goes on and the exit code is
     /// then 1. With `expect` in a case, `expect_ok` says whether the exact
