@@ -58,3 +58,51 @@ fn the_maps_page_figures_are_the_gallery_counts() {
         "only {checked} figures found: the table's layout changed"
     );
 }
+
+/// The help texts and docs/format.md name every field and verdict the code
+/// knows: a verdict or claim field added to the code and not to both
+/// fails here, as does an `expect` field missing from the format page.
+#[test]
+fn the_help_texts_and_the_format_page_list_what_the_code_knows() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let format = std::fs::read_to_string(root.join("docs/format.md")).unwrap();
+    let help = |command: &str| {
+        let out = std::process::Command::new(trycmd::cargo::cargo_bin!("rayproof"))
+            .args([command, "--help"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{command} --help");
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let section = |heading: &str| {
+        let start = format.find(heading).unwrap_or_else(|| panic!("{heading}"));
+        let rest = &format[start + heading.len()..];
+        rest[..rest.find("\n## ").unwrap_or(rest.len())].to_string()
+    };
+    let judge = help("judge");
+    let claims = section("## Claims and judge rows");
+    let expect = section("## `expect`");
+    let mut missing = Vec::new();
+    for v in rayproof::judge::Verdict::ALL {
+        let name = format!("`{}`", v.name());
+        for (what, text) in [("judge --help", &judge), ("format.md's claims", &claims)] {
+            if !text.contains(&name) {
+                missing.push(format!("{what} does not name the verdict {name}"));
+            }
+        }
+    }
+    for field in rayproof::judge::CLAIM_FIELDS {
+        let name = format!("`{field}`");
+        for (what, text) in [("judge --help", &judge), ("format.md's claims", &claims)] {
+            if !text.contains(&name) {
+                missing.push(format!("{what} does not name the claim field {name}"));
+            }
+        }
+    }
+    for field in rayproof::check::EXPECT_FIELDS {
+        if !expect.contains(&format!("`{field}`")) {
+            missing.push(format!("format.md's expect does not name `{field}`"));
+        }
+    }
+    assert!(missing.is_empty(), "{}", missing.join("\n"));
+}
