@@ -34,8 +34,8 @@ import time
 # (id, file, old text, new text, occurrence of old (1-based), what it breaks)
 MUTANTS = [
     ("plane-open-at-tmax", "src/query/plane/mod.rs",
-     "|| t.cmp_float(tmax) != Ordering::Greater);", "|| t.cmp_float(tmax) == Ordering::Less);", 2,
-     "the plane's robust form open at tmax (its own copy of the interval test)"),
+     "|| t.cmp_float(tmax) != Ordering::Greater)", "|| t.cmp_float(tmax) == Ordering::Less)", 1,
+     "the plane's exact interval test open at tmax (the robust form and the exact verdict share it)"),
     ("next-up-to-t", "src/scene/mod.rs",
      "end.set(end.get().min(t.next_up()));", "end.set(end.get().min(t));", 1,
      "the closest-hit search cut at the rounded t, not above it"),

@@ -458,8 +458,8 @@ pub fn exact_forms(
         if reference != *exact {
             problems.push(format!(
                 "rug reference ({}) != fast exact ({}): {reference:?} vs {exact:?}",
-                crate::harness::campaign::describe_exact(&reference),
-                crate::harness::campaign::describe_exact(exact),
+                reference.describe(),
+                exact.describe(),
             ));
         }
         if let AnyCase::F32(case) = case {
@@ -470,11 +470,7 @@ pub fn exact_forms(
             } else {
                 case.query.reference_with(&defaults)
             };
-            problems.extend(crate::harness::campaign::oracle_checks(
-                &case.query,
-                &reference,
-                false,
-            ));
+            problems.extend(case.query.oracle_checks(&reference, false));
         }
     }
     problems

@@ -387,6 +387,15 @@ impl Query {
         self.reference_with(&Conventions::default())
     }
 
+    /// The test's independent exact oracles against `reference` (the rug
+    /// reference's verdict under the default conventions): any message is
+    /// a bug ([`query::Test::oracle_checks`]). `simple`: the polygon is
+    /// simple (2D tests).
+    #[cfg(feature = "rug")]
+    pub fn oracle_checks(&self, reference: &ExactVerdict, simple: bool) -> Vec<String> {
+        with_test!(self, |T, i| T::oracle_checks(i, reference, simple))
+    }
+
     /// The name and the precision of each form [`Query::run_forms`] runs,
     /// in its order, without running them.
     pub fn form_precisions(&self) -> Vec<(&'static str, arith::Precision)> {

@@ -9,7 +9,7 @@
 //! mantissa cut to fewer bits), and for polygons the removal of a vertex,
 //! keeping each change that leaves the case valid and as interesting.
 
-use super::campaign::{check_invariants, describe, describe_exact};
+use super::campaign::{check_invariants, describe};
 use crate::Query;
 use crate::case::{Case, from_value, query_value};
 use crate::check::exact_value;
@@ -247,13 +247,9 @@ fn derived_note(query: &Query, sig: &Signature, c: &Conventions) -> String {
         .map(|f| format!("{} {} says {}", f.precision, f.form, describe(f)))
         .collect();
     if wrong.is_empty() {
-        format!("f32 and exact agree: {}", describe_exact(&exact))
+        format!("f32 and exact agree: {}", exact.describe())
     } else {
-        format!(
-            "{}; exact says {}",
-            wrong.join(", "),
-            describe_exact(&exact)
-        )
+        format!("{}; exact says {}", wrong.join(", "), exact.describe())
     }
 }
 

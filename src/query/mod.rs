@@ -213,6 +213,20 @@ impl ExactVerdict {
         ExactVerdict::default()
     }
 
+    /// The verdict in words, for notes and failure messages.
+    pub fn describe(&self) -> String {
+        let what = if self.hit { "hit" } else { "miss" };
+        let loc = self
+            .location
+            .map(|l| format!(" ({})", l.name()))
+            .unwrap_or_default();
+        match (self.exact_t(), self.winding) {
+            (_, Some(w)) => format!("{what}{loc} (winding {w})"),
+            (Some(t), _) => format!("{what}{loc} at t = {t}"),
+            _ => format!("{what}{loc}"),
+        }
+    }
+
     /// The exact `t`: [`ExactVerdict::t`], else [`ExactVerdict::t_root`].
     pub fn exact_t(&self) -> Option<ExactT<'_>> {
         self.t

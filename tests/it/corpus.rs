@@ -69,7 +69,7 @@ fn verdict_line(where_: &str, case: &Case) -> String {
     let mut s = format!(
         "{} ({where_}): exact {}",
         case.name().unwrap_or("?"),
-        rayproof::harness::campaign::describe_exact(&exact)
+        exact.describe()
     );
     for f in q.run_forms_with(c) {
         s += &format!(
@@ -126,7 +126,7 @@ fn every_corpus_case_has_the_exact_verdict_it_expects() {
                 None => failures.push(format!("{at} ({name}): no expect")),
                 Some(false) => failures.push(format!(
                     "{at} ({name}): exact says {} but expect is {}",
-                    rayproof::harness::campaign::describe_exact(&exact),
+                    exact.describe(),
                     case.extra["expect"]
                 )),
                 Some(true) => {}

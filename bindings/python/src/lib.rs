@@ -251,6 +251,15 @@ fn exact<'py>(
     numbers::row_to_py(py, row, &|p| oracle::rows::check_float(&case, p))
 }
 
+/// One claim line judged as `judge --t-ulps T_ULPS` judges it (line 1).
+fn judge_one(line: &str, t_ulps: u64, reading: &Reading) -> (Judged, Precision) {
+    let opts = Options {
+        t_ulps,
+        ..Default::default()
+    };
+    judge_row(1, line, &opts, reading)
+}
+
 /// The judged claim line `line` (numbered `n`), and the claim's precision.
 pub(crate) fn judge_row(
     n: usize,
@@ -309,17 +318,7 @@ fn judge<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let reading = Reading::new(cull, tie, tmin_open, base, max_mesh_bytes)?;
     let line = line_of(claim)?;
-    let (j, precision) = py.detach(|| {
-        judge_row(
-            1,
-            &line,
-            &Options {
-                t_ulps,
-                ..Default::default()
-            },
-            &reading,
-        )
-    });
+    let (j, precision) = py.detach(|| judge_one(&line, t_ulps, &reading));
     if let Some(e) = &j.row.error {
         return Err(PyValueError::new_err(e.clone()));
     }
@@ -366,17 +365,7 @@ fn judge_json(
 ) -> PyResult<String> {
     let reading = Reading::new(cull, tie, tmin_open, base, max_mesh_bytes)?;
     let line = line_of(claim)?;
-    let (j, _) = py.detach(|| {
-        judge_row(
-            1,
-            &line,
-            &Options {
-                t_ulps,
-                ..Default::default()
-            },
-            &reading,
-        )
-    });
+    let (j, _) = py.detach(|| judge_one(&line, t_ulps, &reading));
     Ok(j.value().to_string())
 }
 

@@ -4,12 +4,6 @@
 
 use super::*;
 
-/// The exact cross-checks for one query: any message returned is a bug
-/// (each test's independent oracles, [`crate::query::Test::oracle_checks`]).
-pub fn oracle_checks(query: &Query, exact: &ExactVerdict, simple: bool) -> Vec<String> {
-    crate::with_test!(query, |T, i| T::oracle_checks(i, exact, simple))
-}
-
 /// The conventions every rug cross-check is made under: the defaults,
 /// back-face culling with an open `tmin`, and the right/up tie rule.
 pub const CHECKED_CONVENTIONS: [Conventions; 3] = [
@@ -33,7 +27,7 @@ pub const CHECKED_CONVENTIONS: [Conventions; 3] = [
 /// The cross-checks against the rug reference (expensive): under every
 /// convention the fast exact verdict (fractions included) and the robust
 /// verdict (rounded) equal the reference's, and the reference oracles
-/// agree with each other ([`oracle_checks`]). Any message is a bug.
+/// agree with each other ([`Query::oracle_checks`]). Any message is a bug.
 pub fn reference_checks(query: &Query, simple: bool) -> Vec<String> {
     let mut problems = Vec::new();
     let mut default_reference = None;
@@ -43,7 +37,7 @@ pub fn reference_checks(query: &Query, simple: bool) -> Vec<String> {
         default_reference.get_or_insert(reference);
     }
     let reference = default_reference.expect("at least one convention");
-    problems.extend(oracle_checks(query, &reference, simple));
+    problems.extend(query.oracle_checks(&reference, simple));
     problems
 }
 
@@ -58,8 +52,8 @@ pub fn reference_check_under(query: &Query, c: &Conventions) -> (Vec<String>, Ex
     if exact != reference {
         problems.push(format!(
             "fast exact ({}) != rug reference ({}) under {c:?}: {exact:?} vs {reference:?}",
-            describe_exact(&exact),
-            describe_exact(&reference),
+            exact.describe(),
+            reference.describe(),
         ));
     }
     let robust = query.robust_with(c);

@@ -399,7 +399,7 @@ fn sample_case(test: &str, form: &str, class: &str, seed: u64, s: &Sample) -> Va
         "campaign seed {seed}: {} {form} says {}, exact says {}{}",
         f.precision,
         describe(&f),
-        describe_exact(&exact),
+        exact.describe(),
         tu.map(|u| format!(", t off by {u} ulps"))
             .unwrap_or_default()
     );
@@ -425,20 +425,6 @@ pub fn describe(f: &FormVerdict) -> String {
         (Some(t), _) if f.precision == Precision::F64 => format!("{what} at t = {t}"),
         (Some(t), _) => format!("{what} at t = {}", t as f32),
         _ => what.to_string(),
-    }
-}
-
-/// An exact answer in words, for notes and failure messages.
-pub fn describe_exact(e: &ExactVerdict) -> String {
-    let what = if e.hit { "hit" } else { "miss" };
-    let loc = e
-        .location
-        .map(|l| format!(" ({})", l.name()))
-        .unwrap_or_default();
-    match (e.exact_t(), e.winding) {
-        (_, Some(w)) => format!("{what}{loc} (winding {w})"),
-        (Some(t), _) => format!("{what}{loc} at t = {t}"),
-        _ => format!("{what}{loc}"),
     }
 }
 

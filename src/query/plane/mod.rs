@@ -177,18 +177,19 @@ fn with_t<T>(s: &Ints, f: impl Fn(&dyn Param) -> T) -> Option<T> {
     })
 }
 
+/// Whether the exact `t` lies in the closed `[tmin, tmax]`: the one
+/// interval test of the exact verdict and the robust form.
+fn inside<F: Real>(t: &dyn Param, interval: &crate::geom::IntervalOf<F>) -> bool {
+    let (tmin, tmax) = (interval.tmin().to_f64(), interval.tmax().to_f64());
+    t.cmp_float(tmin) != Ordering::Less
+        && (!tmax.is_finite() || t.cmp_float(tmax) != Ordering::Greater)
+}
+
 /// The exact verdict by the fast exact stage (closed interval; see
 /// [`Test::exact`] for `tmin_open`).
 pub fn exact_verdict_of<F: Real>(input: &InputOf<F>) -> ExactVerdict {
-    let s = Ints::of(input);
-    let (tmin, tmax) = (
-        input.interval.tmin().to_f64(),
-        input.interval.tmax().to_f64(),
-    );
-    let found = with_t(&s, |t| {
-        let inside = t.cmp_float(tmin) != Ordering::Less
-            && (!tmax.is_finite() || t.cmp_float(tmax) != Ordering::Greater);
-        inside.then(|| t.fraction())
+    let found = with_t(&Ints::of(input), |t| {
+        inside(t, &input.interval).then(|| t.fraction())
     });
     match found {
         None => ExactVerdict {
@@ -237,15 +238,8 @@ pub fn robust_of<P: Real, F: Real>(input: &InputOf<F>) -> RobustOf<P> {
     if let Some(r) = filter::<P, F>(input) {
         return r;
     }
-    let s = Ints::of(input);
-    let (tmin, tmax) = (
-        input.interval.tmin().to_f64(),
-        input.interval.tmax().to_f64(),
-    );
-    let found = with_t(&s, |t| {
-        let inside = t.cmp_float(tmin) != Ordering::Less
-            && (!tmax.is_finite() || t.cmp_float(tmax) != Ordering::Greater);
-        inside.then(|| {
+    let found = with_t(&Ints::of(input), |t| {
+        inside(t, &input.interval).then(|| {
             if P::PRECISION == 24 {
                 P::from_f64(f64::from(t.round32()))
             } else {

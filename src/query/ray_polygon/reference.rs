@@ -154,7 +154,6 @@ pub fn exact_verdict(input: &Input) -> ExactVerdict {
 /// reference. Any message is a bug.
 #[cfg(feature = "rug")]
 pub(super) fn oracle_checks(i: &Input, exact: &ExactVerdict) -> Vec<String> {
-    use crate::harness::campaign::describe_exact;
     use crate::query::Tie;
     let mut problems = Vec::new();
     if let Ok(plane) = reference_plane(i, Cull::None) {
@@ -181,8 +180,8 @@ pub(super) fn oracle_checks(i: &Input, exact: &ExactVerdict) -> Vec<String> {
         if bary.location != exact.location || !same_hit || !same_t {
             problems.push(format!(
                 "exact ray_polygon on a triangle ({}) != exact barycentric ({})",
-                describe_exact(exact),
-                describe_exact(&bary)
+                exact.describe(),
+                bary.describe()
             ));
         }
     }

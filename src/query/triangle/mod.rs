@@ -574,14 +574,13 @@ pub(crate) const AROUND: &[(&str, &str)] = &[("edge", "mesh_edge"), ("vertex", "
 /// on degenerate triangles, where only the former says why).
 #[cfg(feature = "rug")]
 pub(crate) fn oracle_checks(i: &super::TriangleInput) -> Vec<String> {
-    use crate::harness::campaign::describe_exact;
     let b = super::barycentric::exact_verdict(i);
     let p = super::plucker::exact_verdict(i);
     if b.location != Some(Location::Degenerate) && b != p {
         vec![format!(
             "exact barycentric ({}) != exact plucker ({})",
-            describe_exact(&b),
-            describe_exact(&p)
+            b.describe(),
+            p.describe()
         )]
     } else {
         Vec::new()
