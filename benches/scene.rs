@@ -15,13 +15,13 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rayproof::Query;
 use rayproof::case::{CaseOf, write_case};
+use rayproof::classes::Rng;
 use rayproof::geom::{Interval, Ray};
-use rayproof::harness::generate::Rng;
 use rayproof::judge::{Options, judge_line};
 use rayproof::query::Conventions;
 use rayproof::query::closest_hit::classes::{MeshInfo, NAMES, generate, terrain};
+use rayproof::query::closest_hit::engine::Scene;
 use rayproof::query::closest_hit::{InputOf, MeshSource};
-use rayproof::scene::Scene;
 use std::hint::black_box;
 use std::sync::Arc;
 use std::time::Instant;
@@ -51,7 +51,7 @@ fn f32_form(scene: &Arc<Scene>, ray: Ray, interval: Interval) -> rayproof::query
 }
 
 fn bench(c: &mut Criterion) {
-    let bunny = rayproof::scene::load::<f32>(
+    let bunny = rayproof::query::closest_hit::engine::load::<f32>(
         &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bunny.obj"),
         1 << 24,
     )

@@ -20,88 +20,9 @@
 use crate::arith::{Fraction, Precision};
 use crate::case::{AnyCase, Case};
 use crate::query::{Answer, Conventions, ExactT, ExactVerdict};
+pub use crate::verdict::{ExactRow, exact_value, exact_value_in};
 use serde::Serialize;
 use serde_json::{Map, Value, json};
-
-/// The exact verdict as the JSON object `check` and `judge` print (keys
-/// in this order; absent ones are not printed, `null` ones are).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ExactRow {
-    /// Hit (inside).
-    pub hit: bool,
-    /// The exact `t` as a reduced fraction `p/q` (`null` on a miss);
-    /// absent for 2D queries.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub t: Option<Value>,
-    /// The f32 nearest the exact `t` (f32 cases of `check`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub t_f32: Option<Value>,
-    /// The float of the case's precision nearest the exact `t`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub t_nearest: Option<Value>,
-    /// Where the hit lies (`null` when nowhere).
-    pub location: Option<&'static str>,
-    /// The winding number (winding queries).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub winding: Option<i64>,
-    /// The crossing count (crossing queries).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub crossings: Option<u64>,
-    /// Whether the ray meets the front face (triangles and polygons).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub front_face: Option<bool>,
-    /// The exact exit `t` of a slab hit, `p/q`.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub t_exit: Option<String>,
-    /// A closest hit: every triangle at the closest `t`, ascending.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub prims: Option<Vec<u32>>,
-}
-
-impl ExactRow {
-    /// The row of `e`. 2D queries (`planar`) have no `t` and print none;
-    /// `precision` names the float the nearest `t` rounds to (printed as
-    /// `t_f32` for f32, as the spec has it, else `t_nearest`).
-    pub fn new(e: &ExactVerdict, planar: bool, precision: Precision) -> ExactRow {
-        let mut row = ExactRow {
-            hit: e.hit,
-            t: None,
-            t_f32: None,
-            t_nearest: None,
-            location: e.location.map(|l| l.name()),
-            winding: e.winding,
-            crossings: e.crossings,
-            front_face: e.front_face,
-            t_exit: e.t_exit.as_ref().map(Fraction::to_string),
-            prims: e.prims.clone(),
-        };
-        if !planar {
-            row.t = Some(
-                e.exact_t()
-                    .map_or(Value::Null, |t| Value::String(t.to_string())),
-            );
-            let nearest = e
-                .exact_t()
-                .map_or(Value::Null, |t| precision.num(t.round_in(precision)));
-            if precision == Precision::F64 {
-                row.t_nearest = Some(nearest);
-            } else {
-                row.t_f32 = Some(nearest);
-            }
-        }
-        row
-    }
-}
-
-/// [`ExactRow`] as a JSON value.
-pub fn exact_value_in(e: &ExactVerdict, planar: bool, precision: Precision) -> Value {
-    serde_json::to_value(ExactRow::new(e, planar, precision)).expect("a row always serializes")
-}
-
-/// [`exact_value_in`] for an f32 case.
-pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
-    exact_value_in(e, planar, Precision::F32)
-}
 
 /// `t_ulps` of a form's answer against the exact one: the distance from
 /// the form's `t` to the float nearest the exact `t`, in units in the last

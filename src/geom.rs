@@ -502,3 +502,55 @@ fn check_count(count: usize) -> Result<(), GeomError> {
         Ok(())
     }
 }
+
+/// What a test casts against its primitive: a ray (3D tests) or a point
+/// (2D tests). Maps and minimisers move it; the generators aim it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Probe<F: Real> {
+    /// A ray and the interval it is searched over.
+    Ray(crate::geom::RayOf<F>, crate::geom::IntervalOf<F>),
+    /// A 2D point.
+    Point(F::V2),
+}
+
+/// A ray with every coordinate mapped (see [`Test::map`]).
+pub fn map_ray<F: Real, G: Real>(
+    ray: &crate::geom::RayOf<F>,
+    pos: &dyn Fn(F) -> G,
+    dir: &dyn Fn(F) -> G,
+) -> Option<crate::geom::RayOf<G>> {
+    crate::geom::RayOf::new(map3(ray.origin(), pos), map3(ray.dir(), dir)).ok()
+}
+
+/// A 3-vector with every component mapped.
+pub fn map3<F: Real, G: Real>(v: F::V3, f: &dyn Fn(F) -> G) -> G::V3 {
+    use crate::arith::Vec3Like;
+    G::V3::new(f(v[0]), f(v[1]), f(v[2]))
+}
+
+/// A 2-vector with every component mapped.
+pub fn map2<F: Real, G: Real>(v: F::V2, f: &dyn Fn(F) -> G) -> G::V2 {
+    use crate::arith::Vec2Like;
+    G::V2::new(f(v[0]), f(v[1]))
+}
+
+/// An interval in another precision. `t` is a ratio of lengths, which a
+/// map that scales positions and directions alike leaves unchanged, so its
+/// ends convert as numbers (exactly, from f32 to f64).
+pub fn map_interval<F: Real, G: Real>(
+    i: &crate::geom::IntervalOf<F>,
+) -> Option<crate::geom::IntervalOf<G>> {
+    crate::geom::IntervalOf::new(
+        G::from_f64(i.tmin().to_f64()),
+        G::from_f64(i.tmax().to_f64()),
+    )
+    .ok()
+}
+
+/// The probe of a ray input.
+pub fn ray_probe<F: Real>(
+    ray: &crate::geom::RayOf<F>,
+    interval: &crate::geom::IntervalOf<F>,
+) -> Probe<F> {
+    Probe::Ray(*ray, *interval)
+}

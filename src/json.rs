@@ -15,6 +15,7 @@ use serde_json::{Map, Number, Value};
 use std::borrow::Cow;
 use std::collections::HashSet;
 use std::fmt;
+use std::str::FromStr;
 
 /// Objects of up to this many keys are checked for a repeated key by a
 /// scan (a case's objects have a handful); larger ones by a hash set.
@@ -489,6 +490,47 @@ impl<'a> Parser<'a> {
                 }
             }
         }
+    }
+}
+
+/// An f32 as a JSON number, written as the shortest decimal that reads back
+/// as the same f32 (`format!("{}", x)`; `-0` keeps its sign). Non-finite
+/// values (which no validated coordinate holds, but an f32 result can)
+/// become the strings `"inf"`, `"-inf"`, `"nan"`.
+pub fn num(x: f32) -> Value {
+    if x.is_finite() {
+        Value::Number(Number::from_str(&format!("{x}")).expect("f32 Display is a JSON number"))
+    } else {
+        non_finite(f64::from(x))
+    }
+}
+
+/// `"nan"`, `"inf"` or `"-inf"`.
+fn non_finite(x: f64) -> Value {
+    Value::String(
+        if x.is_nan() {
+            "nan"
+        } else if x > 0.0 {
+            "inf"
+        } else {
+            "-inf"
+        }
+        .into(),
+    )
+}
+
+/// An f64 as a JSON number, the shortest decimal that reads back as the
+/// same f64 (`-0.0` keeps its sign); non-finite values as in [`num`].
+pub fn num64(x: f64) -> Value {
+    if x.is_finite() {
+        let text = if x == 0.0 && x.is_sign_negative() {
+            "-0.0".to_string()
+        } else {
+            format!("{x:?}")
+        };
+        Value::Number(Number::from_str(&text).expect("f64 Debug is a JSON number"))
+    } else {
+        non_finite(x)
     }
 }
 

@@ -59,19 +59,24 @@ pub mod arith;
 pub mod bound;
 pub mod case;
 pub mod check;
+pub mod classes;
 #[cfg(feature = "rug")]
 pub mod exact;
+pub mod fields;
 pub mod files;
 pub mod geom;
 pub mod json;
 pub mod judge;
 #[cfg(feature = "rug")]
 pub mod map;
+#[cfg(feature = "rug")]
+pub mod margin;
+pub mod mesh;
 pub mod query;
 pub mod rows;
-pub mod scene;
 pub mod stream;
 pub mod trial;
+pub mod verdict;
 
 use query::{Answer, Conventions, ExactVerdict, Robust, Test};
 
@@ -393,7 +398,28 @@ impl Query {
     /// simple (2D tests).
     #[cfg(feature = "rug")]
     pub fn oracle_checks(&self, reference: &ExactVerdict, simple: bool) -> Vec<String> {
-        with_test!(self, |T, i| T::oracle_checks(i, reference, simple))
+        let mut checks = with_test!(self, |T, i| T::oracle_checks(i, reference, simple));
+        if let QueryOf::Barycentric(i) | QueryOf::Plucker(i) = self {
+            checks.extend(triangle_oracle_checks(i));
+        }
+        checks
+    }
+
+    /// The margin of the query in units of one f32 rounding (`0` on the
+    /// boundary of its decision; see [`Test::margin`]).
+    #[cfg(feature = "rug")]
+    pub fn margin(&self) -> f64 {
+        with_test!(self, |T, i| T::margin(i))
+    }
+
+    /// The rug reference's decision under the default conventions (`t`
+    /// rounded to f32) and the margin of the query, sharing the rug work
+    /// where the two use the same exact quantities: what the campaign
+    /// computes for every query where an f32 form disagrees (see
+    /// [`Test::reference_and_margin`]).
+    #[cfg(feature = "rug")]
+    pub fn reference_and_margin(&self, robust: &Robust) -> (Robust, f64) {
+        with_test!(self, |T, i| T::reference_and_margin(i, robust))
     }
 
     /// The name and the precision of each form [`Query::run_forms`] runs,
@@ -433,9 +459,12 @@ impl Query {
     }
 
     /// The mesh the query's ray is cast into, named by path (see
-    /// [`Test::scene`]).
-    pub fn scene(&self) -> Option<(std::sync::Arc<scene::Scene>, String)> {
-        with_test!(self, |T, i| T::scene(i))
+    /// [`query::closest_hit::ClosestHitTest::scene`]).
+    pub fn scene(&self) -> Option<(std::sync::Arc<query::closest_hit::engine::Scene>, String)> {
+        match self {
+            QueryOf::ClosestHit(i) => query::closest_hit::ClosestHitTest::scene(i),
+            _ => None,
+        }
     }
 
     /// The forms that cannot honour the conventions `c`, and why: they are
@@ -445,6 +474,49 @@ impl Query {
             .iter()
             .filter_map(|f| f.can_run(c).err().map(|why| (f.name, why)))
             .collect())
+    }
+}
+
+/// The tie rule form `form` of test `test` declares where it is not the
+/// default one ([`Tie::LeftDown`], which a case and the campaign state
+/// unless told otherwise): the convention the form is judged under, for
+/// reports to name beside its figures. `Some(Tie::RightUp)` for crossing's
+/// `pnpoly`; `None` for a form that decides by the default rule or states
+/// none, and for an unknown test or form.
+///
+/// ```
+/// use rayproof::{own_tie, query::Tie};
+/// assert_eq!(own_tie("crossing", "pnpoly"), Some(Tie::RightUp));
+/// assert_eq!(own_tie("crossing", "textbook"), None);
+/// assert_eq!(own_tie("slab", "fast"), None);
+/// ```
+pub fn own_tie(test: &str, form: &str) -> Option<query::Tie> {
+    with_test_named!(
+        test,
+        |T| T::forms()
+            .iter()
+            .find(|f| f.name == form)
+            .and_then(|f| f.tie)
+            .filter(|t| *t != query::Tie::default()),
+        None
+    )
+}
+
+/// The two triangle tests' independent oracles against each other: Cramer's rule (the
+/// barycentric reference) and the Plücker reference decide alike (except
+/// on degenerate triangles, where only the former says why).
+#[cfg(feature = "rug")]
+fn triangle_oracle_checks(i: &query::TriangleInput) -> Vec<String> {
+    let b = query::barycentric::exact_verdict(i);
+    let p = query::plucker::exact_verdict(i);
+    if b.location != Some(query::Location::Degenerate) && b != p {
+        vec![format!(
+            "exact barycentric ({}) != exact plucker ({})",
+            b.describe(),
+            p.describe()
+        )]
+    } else {
+        Vec::new()
     }
 }
 

@@ -47,7 +47,8 @@
 //! ```
 
 use crate::arith::Precision;
-use crate::case::{AnyCase, CaseError, abbreviate, parse_bits, parse_num_raw, parse_raw, shape};
+use crate::case::{AnyCase, CaseError, parse_bits, parse_num_raw, parse_raw};
+use crate::fields::{abbreviate, shape};
 use crate::json::Raw;
 use serde_json::Value;
 use thiserror::Error;
@@ -275,7 +276,7 @@ pub fn widen_case_line(line: &str) -> Result<Value, CaseError> {
         .as_str()
         .ok_or_else(|| shape("query", "a string", query))?;
     if !crate::TEST_NAMES.contains(&query) {
-        return Err(CaseError::UnknownQuery(query.to_string()));
+        return Err(CaseError::unknown_query(query));
     }
     let precision = crate::case::arith_of(&raw)?;
     widen_raw(&raw, query, precision, &mut Vec::new())

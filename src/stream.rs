@@ -380,7 +380,9 @@ impl Records {
             text,
         };
         // (An array, whose first byte is `[`, was streamed instead.)
-        match crate::case::parse_json(text) {
+        match crate::json::parse(text.strip_prefix('\u{feff}').unwrap_or(text))
+            .map(|v| v.to_value())
+        {
             Ok(v) => {
                 let line =
                     blank_lines + text.lines().position(|l| !l.trim().is_empty()).unwrap_or(0) + 1;
@@ -641,9 +643,7 @@ impl Iterator for Records {
                             }
                         };
                         if let Ok(s) = &text
-                            && crate::case::is_blank_or_comment(
-                                s.strip_prefix('\u{feff}').unwrap_or(s),
-                            )
+                            && is_blank_or_comment(s.strip_prefix('\u{feff}').unwrap_or(s))
                         {
                             cur.buf = text.unwrap_or_default().into_bytes();
                             continue;
@@ -812,6 +812,12 @@ where
         resume_unwind(p);
     }
     result
+}
+
+/// Whether a JSONL line holds no case: blank, or a `#` / `//` comment.
+pub fn is_blank_or_comment(line: &str) -> bool {
+    let l = line.trim();
+    l.is_empty() || l.starts_with('#') || l.starts_with("//")
 }
 
 #[cfg(test)]

@@ -522,8 +522,9 @@ pub struct MeshFuzz {
 const MESH_MAX: usize = 12;
 
 fn closest_hit_query(m: MeshFuzz) -> Option<Query> {
+    use rayproof::mesh::Mesh;
+    use rayproof::query::closest_hit::engine::Scene;
     use rayproof::query::closest_hit::{InputOf, MeshSource};
-    use rayproof::scene::{Scene, mesh::Mesh};
     let vertices: Vec<Vec3> = m
         .vertices
         .iter()
@@ -747,7 +748,12 @@ pub fn every_input_checks(query: &Query, data: &[u8], all: bool) -> EveryInput {
                 // (On a sampled input the rug oracles make this check,
                 // under every convention.)
                 let engine = i.closest_hit(c);
-                let brute = rayproof::scene::brute_force(i.scene.mesh(), &i.ray, &i.interval, c);
+                let brute = rayproof::query::closest_hit::engine::brute_force(
+                    i.scene.mesh(),
+                    &i.ray,
+                    &i.interval,
+                    c,
+                );
                 if engine != brute {
                     out.problems.push(format!(
                         "the exact engine ({engine:?}) != the exact brute force ({brute:?}) under {c:?}"
@@ -1013,7 +1019,7 @@ pub fn run_scene_parser(data: &[u8]) {
     if let Ok(scene) = Scene::from_json(&text) {
         check_scene(&scene);
     }
-    if let Ok(mesh) = rayproof::scene::mesh::parse_obj_bytes::<f32>(data) {
+    if let Ok(mesh) = rayproof::mesh::parse_obj_bytes::<f32>(data) {
         assert!(!mesh.triangles().is_empty(), "an OBJ mesh without a face");
         let n = mesh.vertices().len();
         assert!(

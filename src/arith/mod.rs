@@ -76,6 +76,7 @@ pub mod fraction;
 pub mod lanes;
 pub mod precision;
 pub mod real;
+pub mod root;
 pub mod round;
 pub mod scaled;
 pub mod vec;

@@ -127,11 +127,11 @@ impl Precision {
     }
 
     /// The float as a JSON number, the shortest decimal that reads back as
-    /// the same float of this precision (see [`crate::case::num`]).
+    /// the same float of this precision (see [`crate::json::num`]).
     pub fn num(self, x: f64) -> serde_json::Value {
         match self {
-            Precision::F32 => crate::case::num(x as f32),
-            Precision::F64 => crate::case::num64(x),
+            Precision::F32 => crate::json::num(x as f32),
+            Precision::F64 => crate::json::num64(x),
         }
     }
 }

@@ -38,7 +38,7 @@ fn read_cases(paths: &[PathBuf]) -> Result<Vec<Case>> {
             Err(e) if rec.line == 0 => bail!("{e}"),
             Err(e) => bail!("{}:{}: {e}", rec.file, rec.line),
         };
-        if case::is_blank_or_comment(&text) {
+        if rayproof::stream::is_blank_or_comment(&text) {
             continue;
         }
         let c = case::parse_line(&text).with_context(|| format!("{}:{}", rec.file, rec.line))?;

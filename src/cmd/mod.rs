@@ -114,7 +114,7 @@ pub struct ConventionArgs {
     pub tmin_open: bool,
     /// The largest mesh file (a closest_hit case's OBJ) read, in bytes;
     /// a larger one is an error naming it.
-    #[arg(long, value_name = "BYTES", default_value_t = rayproof::scene::mesh::DEFAULT_MAX_BYTES)]
+    #[arg(long, value_name = "BYTES", default_value_t = rayproof::mesh::DEFAULT_MAX_BYTES)]
     pub max_mesh_bytes: u64,
 }
 

@@ -71,7 +71,7 @@ impl Default for Plan {
             precision: Precision::F32,
             mesh: None,
             mesh_name: None,
-            max_mesh_bytes: crate::scene::mesh::DEFAULT_MAX_BYTES,
+            max_mesh_bytes: crate::mesh::DEFAULT_MAX_BYTES,
             conventions: ConventionDefaults::default(),
         }
     }

@@ -13,9 +13,10 @@
 //! Like the f32 classes, a case is addressed by `(seed, test, class,
 //! index)`, so shards are disjoint and any case can be rebuilt alone.
 
-use super::generate::{self, Rng};
+use super::generate;
 use crate::Query64;
 use crate::case::widen;
+use crate::classes::Rng;
 use crate::geom::RayOf;
 use crate::query::Probe;
 use glam::{DVec2, DVec3};

@@ -9,10 +9,9 @@
 //! mantissa cut to fewer bits), and for polygons the removal of a vertex,
 //! keeping each change that leaves the case valid and as interesting.
 
-use super::campaign::{check_invariants, describe};
+use super::campaign::{check_invariants, describe, expect};
 use crate::Query;
 use crate::case::{Case, from_value, query_value};
-use crate::check::exact_value;
 use crate::query::Conventions;
 use serde_json::{Value, json};
 
@@ -174,15 +173,6 @@ pub fn minimise(query: &Query, keep: impl Fn(&Query) -> bool, rounds: usize) -> 
         }
     }
     best_query
-}
-
-/// The `expect` object of a query: its exact verdict (`t` as `p/q`).
-pub fn expect(query: &Query, c: &Conventions) -> Value {
-    let mut e = exact_value(&query.exact_with(c), query.planar());
-    if let Some(o) = e.as_object_mut() {
-        o.remove("t_f32");
-    }
-    e
 }
 
 /// A corpus entry for `case`: minimised while its [`Signature`] stays the

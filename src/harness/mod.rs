@@ -10,8 +10,6 @@ pub mod export;
 pub mod generate;
 pub mod generate64;
 #[cfg(feature = "rug")]
-pub mod margin;
-#[cfg(feature = "rug")]
 pub mod minimise;
 #[cfg(feature = "rug")]
 pub mod report;

@@ -287,7 +287,7 @@ pub fn parse_args(args: &[String]) -> Result<Option<Args>, CliError> {
         stats: false,
         to_json: None,
         filter: false,
-        max_mesh_bytes: crate::scene::mesh::DEFAULT_MAX_BYTES,
+        max_mesh_bytes: crate::mesh::DEFAULT_MAX_BYTES,
     };
     fn value<'a>(
         it: &mut impl Iterator<Item = &'a String>,

@@ -2,7 +2,7 @@
 //! draws beside `report.md` for each mesh its closest-hit claims name.
 //!
 //! The mesh is rendered by rayproof's exact closest-hit engine
-//! ([`crate::scene`]) from a perspective camera framing its bounding box
+//! ([`crate::query::closest_hit::engine`]) from a perspective camera framing its bounding box
 //! (from the `+z` side, a little above and to the right), shaded by a
 //! headlight (the cosine between the view ray and the face normal). Each
 //! failing claim's point is then drawn as a dot of its verdict's colour:
@@ -12,7 +12,7 @@
 //! seen at its pixel is drawn hollow.
 
 use super::image::Image;
-use crate::scene::Scene;
+use crate::query::closest_hit::engine::Scene;
 use glam::{DVec3, Vec3};
 
 /// What a dot stands for.
@@ -188,7 +188,7 @@ pub fn picture(scene: &Scene, marks: &[([f64; 3], Kind)], size: u32) -> Image {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::mesh::Mesh;
+    use crate::mesh::Mesh;
 
     #[test]
     fn a_mark_on_the_surface_is_drawn_in_its_colour_and_the_mesh_is_shaded() {

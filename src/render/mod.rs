@@ -3,7 +3,7 @@
 //!
 //! * [`scene`]: the scene as plain data (also its JSON form);
 //!   [`parse`]: the course's text format; OBJ meshes are read by
-//!   [`crate::scene::mesh`], as `cases --mesh` reads them.
+//!   [`crate::mesh`], as `cases --mesh` reads them.
 //! * [`world`]: the scene flattened to validated primitives in world space,
 //!   transforms applied (see there for how), and the bounding-box
 //!   hierarchy with its padding bound.

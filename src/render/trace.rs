@@ -17,7 +17,7 @@
 //! f32.
 //!
 //! In exact arithmetic the triangles' closest hit comes from the exact
-//! closest-hit engine ([`crate::scene`], the one `check` and `judge` use for
+//! closest-hit engine ([`crate::query::closest_hit::engine`], the one `check` and `judge` use for
 //! `closest_hit` cases) over all the scene's triangles as one mesh
 //! ([`World::triangles`]); the other primitives are walked in the renderer's
 //! hierarchy, below that hit, and the two compared exactly. With the
@@ -169,7 +169,7 @@ pub struct Stats {
     /// certified f32 miss instead of exactly (counted in `tests` too).
     pub certified_misses: u64,
     /// Exact arithmetic: closest-hit queries answered by the exact
-    /// closest-hit engine ([`crate::scene`]) over the scene's triangles
+    /// closest-hit engine ([`crate::query::closest_hit::engine`]) over the scene's triangles
     /// (its triangle decisions are counted in `tests`).
     pub engine_queries: u64,
     /// The engine's hierarchy nodes tested (its own hierarchy, its exact

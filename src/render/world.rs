@@ -95,7 +95,7 @@ pub enum WorldError {
     /// A mesh file could not be read: not a regular file, larger than the
     /// limit, unreadable or malformed (the error names the file).
     #[error("{0}")]
-    Mesh(#[from] crate::scene::mesh::FileError),
+    Mesh(#[from] crate::mesh::FileError),
 }
 
 /// The kinds of primitive, for statistics.
@@ -461,10 +461,10 @@ pub struct World {
     /// Primitives tested for every ray: planes and instances.
     pub unbounded: Vec<u32>,
     /// Every triangle primitive (all are in world space) as one mesh for
-    /// the exact closest-hit engine ([`crate::scene`]), in scene order:
+    /// the exact closest-hit engine ([`crate::query::closest_hit::engine`]), in scene order:
     /// the mesh's triangle `k` is primitive `triangle_prims[k]`. `None`
     /// when the scene has no triangle.
-    pub triangles: Option<std::sync::Arc<crate::scene::Scene>>,
+    pub triangles: Option<std::sync::Arc<crate::query::closest_hit::engine::Scene>>,
     /// The primitive index of each triangle of [`World::triangles`],
     /// ascending.
     pub triangle_prims: Vec<u32>,
@@ -473,9 +473,9 @@ pub struct World {
 impl World {
     /// Flattens and validates `scene`; mesh files are read relative to `dir`
     /// (regular files of at most
-    /// [`DEFAULT_MAX_BYTES`](crate::scene::mesh::DEFAULT_MAX_BYTES)).
+    /// [`DEFAULT_MAX_BYTES`](crate::mesh::DEFAULT_MAX_BYTES)).
     pub fn build(scene: &Scene, dir: &Path) -> Result<World, WorldError> {
-        World::build_limited(scene, dir, crate::scene::mesh::DEFAULT_MAX_BYTES)
+        World::build_limited(scene, dir, crate::mesh::DEFAULT_MAX_BYTES)
     }
 
     /// [`World::build`] reading mesh files of at most `max_mesh_bytes`
@@ -559,7 +559,9 @@ impl World {
     /// The triangle primitives as one mesh (three vertices each: the
     /// engine decides from coordinates, so sharing them changes nothing),
     /// and fills [`World::triangle_prims`].
-    fn triangle_mesh(&mut self) -> Option<std::sync::Arc<crate::scene::Scene>> {
+    fn triangle_mesh(
+        &mut self,
+    ) -> Option<std::sync::Arc<crate::query::closest_hit::engine::Scene>> {
         let mut vertices = Vec::new();
         let mut triangles = Vec::new();
         for (p, prim) in self.prims.iter().enumerate() {
@@ -570,8 +572,10 @@ impl World {
                 self.triangle_prims.push(p as u32);
             }
         }
-        let mesh = crate::scene::mesh::Mesh::new(vertices, triangles).ok()?;
-        Some(std::sync::Arc::new(crate::scene::Scene::new(mesh)))
+        let mesh = crate::mesh::Mesh::new(vertices, triangles).ok()?;
+        Some(std::sync::Arc::new(
+            crate::query::closest_hit::engine::Scene::new(mesh),
+        ))
     }
 
     /// Whether primitive `prim` is a triangle of [`World::triangles`].
@@ -675,8 +679,7 @@ impl Builder<'_> {
                 let name = format!("{name}.mesh");
                 let material = self.material(*material, &name)?;
                 let path = self.dir.join(obj_file);
-                let (mesh, _) =
-                    crate::scene::mesh::read_obj_file::<f32>(&path, self.max_mesh_bytes)?;
+                let (mesh, _) = crate::mesh::read_obj_file::<f32>(&path, self.max_mesh_bytes)?;
                 let world: Vec<Vec3> = mesh
                     .vertices()
                     .iter()

@@ -459,10 +459,8 @@ fn an_obj_with_a_byte_order_mark_reads_as_its_bytes_say_and_as_a_second_reader_r
     let marked = format!("\u{feff}{obj}");
     std::fs::write(dir.join("bom.obj"), &marked).unwrap();
     std::fs::write(dir.join("plain.obj"), obj).unwrap();
-    let (mesh, _) =
-        rayproof::scene::mesh::read_obj_file::<f32>(&dir.join("bom.obj"), 1 << 20).unwrap();
-    let (plain, _) =
-        rayproof::scene::mesh::read_obj_file::<f32>(&dir.join("plain.obj"), 1 << 20).unwrap();
+    let (mesh, _) = rayproof::mesh::read_obj_file::<f32>(&dir.join("bom.obj"), 1 << 20).unwrap();
+    let (plain, _) = rayproof::mesh::read_obj_file::<f32>(&dir.join("plain.obj"), 1 << 20).unwrap();
     assert_eq!(mesh, plain);
     let (v, f) = second_reading(marked.as_bytes());
     let read: Vec<[f32; 3]> = mesh.vertices().iter().map(|p| p.to_array()).collect();

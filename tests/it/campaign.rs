@@ -5,7 +5,6 @@
 use proptest::prelude::*;
 use rayproof::harness::campaign::{self, Plan, Report};
 use rayproof::harness::generate::{class_names, generate};
-use rayproof::harness::margin::margin;
 use rayproof::harness::report;
 use rayproof::query::Tie;
 use rayproof::{Query, TEST_NAMES};
@@ -171,7 +170,7 @@ fn far_from_boundary(test: &'static str) -> impl Strategy<Value = Query> {
     (0u64..1_000_000).prop_filter_map("too close to the boundary", move |index| {
         let q = generate(test, "random", 99, index)?.queries.remove(0);
         // 2^16 roundings: a relative margin of about 0.004.
-        (margin(&q) > 65536.0).then_some(q)
+        (q.margin() > 65536.0).then_some(q)
     })
 }
 

@@ -9,8 +9,8 @@ use glam::Vec3;
 use proptest::prelude::*;
 use rayproof::geom::{Interval, Ray};
 use rayproof::harness::campaign::CHECKED_CONVENTIONS;
-use rayproof::scene::mesh::Mesh;
-use rayproof::scene::{Scene, SceneOf, brute_force, reference};
+use rayproof::mesh::Mesh;
+use rayproof::query::closest_hit::engine::{Scene, SceneOf, brute_force, reference};
 
 /// A mesh of `n × n` grid cells (two triangles each, sharing the cell's
 /// diagonal and every grid edge) with integer heights, and a few loose
@@ -111,10 +111,10 @@ proptest! {
 
 #[test]
 fn on_the_bunny_every_class_agrees_with_the_rug_reference() {
-    use rayproof::harness::generate::Rng;
+    use rayproof::classes::Rng;
     use rayproof::query::closest_hit::classes::{MeshInfo, NAMES, generate};
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/bunny.obj");
-    let loaded = rayproof::scene::load::<f32>(&path, 1 << 24).unwrap();
+    let loaded = rayproof::query::closest_hit::engine::load::<f32>(&path, 1 << 24).unwrap();
     let scene = &loaded.scene;
     let info = MeshInfo::of(scene.mesh());
     let mut hits = 0;

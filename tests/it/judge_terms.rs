@@ -30,7 +30,9 @@ fn cases() -> Vec<Value> {
 
 /// The mesh's vertices and triangles, read as a second program would.
 fn mesh() -> (Vec<[f32; 3]>, Vec<[u32; 3]>) {
-    let loaded = rayproof::scene::load::<f32>(std::path::Path::new(MESH), 1 << 30).unwrap();
+    let loaded =
+        rayproof::query::closest_hit::engine::load::<f32>(std::path::Path::new(MESH), 1 << 30)
+            .unwrap();
     let m = loaded.scene.mesh();
     let v = m.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
     (v, m.triangles().to_vec())

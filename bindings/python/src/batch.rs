@@ -4,9 +4,9 @@
 use crate::numbers::line_of;
 use crate::{Reading, judge_row, row_to_py};
 use oracle::arith::Precision;
-use oracle::case::is_blank_or_comment;
 use oracle::judge::{Judged, Options, Summary};
-use oracle::scene::mesh::DEFAULT_MAX_BYTES;
+use oracle::mesh::DEFAULT_MAX_BYTES;
+use oracle::stream::is_blank_or_comment;
 use pyo3::exceptions::{PyOSError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};

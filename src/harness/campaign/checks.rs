@@ -4,25 +4,7 @@
 
 use super::*;
 
-/// The conventions every rug cross-check is made under: the defaults,
-/// back-face culling with an open `tmin`, and the right/up tie rule.
-pub const CHECKED_CONVENTIONS: [Conventions; 3] = [
-    Conventions {
-        cull: Cull::None,
-        tie: Tie::LeftDown,
-        tmin_open: false,
-    },
-    Conventions {
-        cull: Cull::Back,
-        tie: Tie::LeftDown,
-        tmin_open: true,
-    },
-    Conventions {
-        cull: Cull::None,
-        tie: Tie::RightUp,
-        tmin_open: false,
-    },
-];
+pub use crate::verdict::CHECKED_CONVENTIONS;
 
 /// The cross-checks against the rug reference (expensive): under every
 /// convention the fast exact verdict (fractions included) and the robust

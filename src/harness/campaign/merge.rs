@@ -100,7 +100,7 @@ pub fn validate_report(r: &Report) -> Result<Vec<(u64, u64)>, String> {
         if form.is_empty() {
             return Err(format!("cells[{key:?}]: names no form"));
         }
-        if c.tie != crate::query::own_tie(test, form) {
+        if c.tie != crate::own_tie(test, form) {
             return Err(format!(
                 "cells[{key:?}].tie is not the rule the form declares"
             ));

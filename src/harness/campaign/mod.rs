@@ -3,10 +3,9 @@
 //! oracles cross-checked against each other on the same cases.
 
 use super::generate::{self, Generated};
-use super::margin::{self, margin};
 use crate::arith::Precision;
 use crate::case::query_value;
-use crate::query::{Answer, Conventions, Cull, ExactVerdict, Robust, RobustOf, Tie};
+use crate::query::{Answer, Conventions, ExactVerdict, Robust, RobustOf, Tie};
 use crate::{FormVerdict, Query};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -90,7 +89,7 @@ pub struct Cell {
     /// The worst cases, most severe first.
     pub samples: Vec<Sample>,
     /// The tie rule the form declares and is judged under, where it is
-    /// not the campaign's default ([`crate::query::own_tie`]).
+    /// not the campaign's default ([`crate::own_tie`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tie: Option<Tie>,
 }
@@ -404,7 +403,7 @@ fn sample_case(test: &str, form: &str, class: &str, seed: u64, s: &Sample) -> Va
             .unwrap_or_default()
     );
     // The corpus's rule for `expect`: every field `check` accepts.
-    let expect = super::minimise::expect(&query, &Conventions::default());
+    let expect = expect(&query, &Conventions::default());
     case_value(
         &query,
         vec![
@@ -413,6 +412,15 @@ fn sample_case(test: &str, form: &str, class: &str, seed: u64, s: &Sample) -> Va
             ("expect", expect),
         ],
     )
+}
+
+/// The `expect` object of a query: its exact verdict (`t` as `p/q`).
+pub fn expect(query: &Query, c: &Conventions) -> Value {
+    let mut e = crate::verdict::exact_value(&query.exact_with(c), query.planar());
+    if let Some(o) = e.as_object_mut() {
+        o.remove("t_f32");
+    }
+    e
 }
 
 /// A form's answer in words, for notes and failure messages: its `t` as
@@ -578,7 +586,7 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
             problems.extend(reference_checks(query, simple));
         } else if disagreement || !problems.is_empty() {
             part.reference_checks += 1;
-            let (reference, m) = margin::reference_and_margin(query, &robust);
+            let (reference, m) = query.reference_and_margin(&robust);
             disagreement_margin = Some(m);
             if reference != robust {
                 problems.push(format!(
@@ -625,7 +633,7 @@ fn run_case(test: &str, class: &'static str, seed: u64, index: u64, part: &mut P
                 cell.wrong_winding += 1;
             }
             if !agree {
-                let margin = *m.get_or_insert_with(|| margin(query));
+                let margin = *m.get_or_insert_with(|| query.margin());
                 cell.disagree_margin_hist[bucket(&MARGIN_BUCKETS, margin)] += 1;
                 cell.disagree_margin_max = cell.disagree_margin_max.max(margin);
             }

@@ -131,33 +131,12 @@ use super::{Answer, Conventions, Cull, ExactVerdict, Form, Test, TriangleInput, 
 use crate::arith::Precision;
 use crate::arith::Real;
 
-/// The solution of the system, or why there is none.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Solve<T> {
-    /// `|A| ≠ 0`: the unique solution.
-    Solved {
-        /// `|A| = det[a−b, a−c, D]` (`= D · n`, negative on the front face).
-        det: T,
-        /// Weight of `b`.
-        beta: T,
-        /// Weight of `c`.
-        gamma: T,
-        /// Ray parameter.
-        t: T,
-    },
-    /// `|A| = 0` with a non-degenerate triangle.
-    Parallel,
-    /// The triangle has zero area.
-    Degenerate,
-}
-
 mod forms;
-#[cfg(feature = "rug")]
-mod reference;
 
-pub use forms::*;
+pub use super::triangle::Solve;
 #[cfg(feature = "rug")]
-pub use reference::*;
+pub use super::triangle::reference::*;
+pub use forms::*;
 
 /// The robust form (see [`super::triangle`]): the exact verdict of the
 /// closed triangle at near-f32 speed, `t` the f32 nearest to the exact

@@ -24,10 +24,12 @@
 //! exactly the hard case. A case is addressed by `(seed, class, index)`,
 //! so any case can be rebuilt on its own.
 
+use super::engine::Scene;
 use super::{Input, InputOf, MeshSource};
+use crate::classes::{Built, Class, End, Rng};
 use crate::geom::{Interval, IntervalOf, Ray, RayOf};
-use crate::harness::generate::{Built, Class, End, Rng, at_interval_end};
-use crate::scene::{Scene, mesh::Mesh};
+use crate::mesh::Mesh;
+use crate::query::at_interval_end;
 use glam::{DVec3, Vec3};
 use std::collections::HashMap;
 use std::sync::{Arc, LazyLock};
@@ -523,7 +525,7 @@ fn obj_polygon(rng: &mut Rng) -> Option<Built<Input>> {
         obj += &format!(" {k}");
     }
     obj += "\n";
-    let mesh = crate::scene::mesh::parse_obj::<f32>(&obj).ok()?;
+    let mesh = crate::mesh::parse_obj::<f32>(&obj).ok()?;
     // A point strictly inside the fan triangle (p0, pk, pk+1).
     let k = rng.int(1, n as i64 - 2) as usize;
     let w = rng.pick(&[
@@ -680,8 +682,9 @@ impl OwnMesh {
     /// cases (its path relative to where they are read; `path` if
     /// `None`). The error is the reader's message.
     pub fn load(path: &str, name: Option<&str>, max_bytes: u64) -> Result<OwnMesh, String> {
-        let loaded = crate::scene::load::<f32>(std::path::Path::new(path), max_bytes)
-            .map_err(|e| e.to_string())?;
+        let loaded =
+            crate::query::closest_hit::engine::load::<f32>(std::path::Path::new(path), max_bytes)
+                .map_err(|e| e.to_string())?;
         let stem = std::path::Path::new(path)
             .file_stem()
             .map_or("mesh".to_string(), |s| s.to_string_lossy().into_owned());

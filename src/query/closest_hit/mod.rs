@@ -4,7 +4,7 @@
 //!
 //! A case names a triangle mesh and a ray (`docs/format.md`,
 //! "Scenes"); the statement and the exact engine are
-//! [`crate::scene`]'s: among the mesh's **closed** triangles (under
+//! [`crate::query::closest_hit::engine`]'s: among the mesh's **closed** triangles (under
 //! `cull`) that the ray meets at some `t` in the interval (closed, or
 //! open at `tmin` under `tmin_open`), the least such `t`, and **every**
 //! triangle attaining it (`prims`, ascending). `exact.location` is where
@@ -16,7 +16,7 @@
 //!
 //! `mesh` is a path to a Wavefront OBJ file (relative to the case file's
 //! folder; for standard input, the current folder; read as
-//! [`crate::scene::mesh`] says, regular files of at most the stated size)
+//! [`crate::mesh`] says, regular files of at most the stated size)
 //! or an inline `{"vertices": [[x, y, z], …], "triangles": [[i, j, k], …]}`
 //! (0-based indices), in the case's precision. `mesh_sha256` (optional) is
 //! the SHA-256 of the file's bytes: a file that differs is an error. A
@@ -40,13 +40,16 @@
 //! have to bound every box the traversal rejects): the forms are not
 //! certified.
 
+pub mod bvh;
 pub mod classes;
+pub mod engine;
 
 use super::{Answer, Conventions, ExactVerdict, Form, Probe, Robust, RobustOf, Test};
 use crate::arith::{Precision, Real};
-use crate::case::{CaseError, Fields};
+use crate::fields::{CaseError, Fields};
 use crate::geom::{Aabb, IntervalOf, RayOf};
-use crate::scene::{ClosestHit, SceneOf, mesh::MeshOf};
+use crate::mesh::MeshOf;
+use engine::{ClosestHit, SceneOf};
 use serde_json::{Map, Value};
 use std::sync::Arc;
 
@@ -129,8 +132,9 @@ fn read_mesh<F: Real>(f: &Fields) -> Result<(Arc<SceneOf<F>>, MeshSource), CaseE
     let sha = f.str_in("mesh_sha256", "64 hex digits")?;
     if let Some(path) = v.as_str() {
         let full = f.context().base.join(path);
-        let loaded = crate::scene::load::<F>(&full, f.context().max_mesh_bytes)
-            .map_err(|e| CaseError::Mesh(format!("mesh {path:?}: {e}")))?;
+        let loaded =
+            crate::query::closest_hit::engine::load::<F>(&full, f.context().max_mesh_bytes)
+                .map_err(|e| CaseError::Mesh(format!("mesh {path:?}: {e}")))?;
         if let Some(want) = sha
             && !want.eq_ignore_ascii_case(&loaded.sha256)
         {
@@ -212,7 +216,7 @@ fn write_mesh<F: Real>(i: &InputOf<F>, m: &mut Map<String, Value>) {
             let mut o = Map::new();
             o.insert(
                 "vertices".into(),
-                crate::case::points3_value::<F>(mesh.vertices()),
+                crate::fields::points3_value::<F>(mesh.vertices()),
             );
             o.insert(
                 "triangles".into(),
@@ -310,7 +314,7 @@ impl Test for ClosestHitTest {
         })
     }
     fn write<F: Real>(i: &InputOf<F>, m: &mut Map<String, Value>) {
-        crate::case::ray_fields(m, &i.ray, &i.interval);
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
         write_mesh(i, m);
     }
     fn map<F: Real, G: Real>(
@@ -349,7 +353,7 @@ impl Test for ClosestHitTest {
     }
     #[cfg(feature = "rug")]
     fn reference<F: Real>(i: &InputOf<F>, c: &Conventions) -> ExactVerdict {
-        verdict(crate::scene::reference(
+        verdict(crate::query::closest_hit::engine::reference(
             i.scene.mesh(),
             &i.ray,
             &i.interval,
@@ -395,7 +399,7 @@ impl Test for ClosestHitTest {
             _ => true,
         }
     }
-    fn classes() -> &'static [crate::harness::generate::Class<Input>] {
+    fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = &[
@@ -409,9 +413,14 @@ impl Test for ClosestHitTest {
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &Input, reference: &ExactVerdict, _: bool) -> Vec<String> {
         let mut problems = Vec::new();
-        for c in crate::harness::campaign::CHECKED_CONVENTIONS {
+        for c in crate::verdict::CHECKED_CONVENTIONS {
             let engine = i.closest_hit(&c);
-            let brute = crate::scene::brute_force(i.scene.mesh(), &i.ray, &i.interval, &c);
+            let brute = crate::query::closest_hit::engine::brute_force(
+                i.scene.mesh(),
+                &i.ray,
+                &i.interval,
+                &c,
+            );
             if engine != brute {
                 problems.push(format!(
                     "the exact engine ({engine:?}) != the exact brute force ({brute:?}) under {c:?}"
@@ -502,14 +511,19 @@ impl Test for ClosestHitTest {
         );
         Some(super::triangle::hole_kind(ray, &i.scene.vertices_of(prims)))
     }
-    fn scene(i: &Input) -> Option<(Arc<SceneOf<f32>>, String)> {
+    fn scale<F: Real>(i: &InputOf<F>) -> f64 {
+        let o = crate::arith::real::v3_f64::<F>(i.ray.origin());
+        o.iter().fold(i.scene.max_abs(), |m, x| m.max(x.abs()))
+    }
+}
+
+impl ClosestHitTest {
+    /// The mesh an input's ray is cast into, when it names one by path:
+    /// what `judge --report` draws failures on.
+    pub fn scene(i: &Input) -> Option<(Arc<SceneOf<f32>>, String)> {
         match &i.source {
             MeshSource::Path { path, .. } => Some((i.scene.clone(), path.clone())),
             MeshSource::Inline => None,
         }
-    }
-    fn scale<F: Real>(i: &InputOf<F>) -> f64 {
-        let o = crate::arith::real::v3_f64::<F>(i.ray.origin());
-        o.iter().fold(i.scene.max_abs(), |m, x| m.max(x.abs()))
     }
 }

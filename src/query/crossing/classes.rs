@@ -1,9 +1,9 @@
 //! The generator classes of the 2D tests (crossing and winding) ([`super::Test::classes`]):
 //! seeded, deterministic hard cases, built so that a class's claimed
-//! placement holds exactly (see [`crate::harness::generate`]).
+//! placement holds exactly (see [`crate::classes`]).
 
+use crate::classes::*;
 use crate::geom::Polygon2;
-use crate::harness::generate::*;
 use crate::query::{Location, PointInput};
 use glam::Vec2;
 

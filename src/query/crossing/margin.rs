@@ -1,8 +1,8 @@
-//! The margin of a 2D point input (see [`crate::harness::margin`]): how far it is
+//! The margin of a 2D point input (see [`crate::margin`]): how far it is
 //! from the boundary of its decision, exactly, in units of one f32 rounding.
 
 use crate::exact::{QVec2, q2};
-use crate::harness::margin::{ROUNDING, polygon_distance_f64, polygon_margin_exact};
+use crate::margin::{ROUNDING, polygon_distance_f64, polygon_margin_exact};
 
 /// The margin of a 2D point input: its distance from the polygon's
 /// boundary, relative to the largest coordinate.

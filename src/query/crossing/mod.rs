@@ -179,8 +179,8 @@ impl Test for Crossing {
     const FIELDS: &'static [&'static str] = PointInput::FIELDS;
 
     fn read<F: Real>(
-        fields: &crate::case::Fields,
-    ) -> Result<PointInputOf<F>, crate::case::CaseError> {
+        fields: &crate::fields::Fields,
+    ) -> Result<PointInputOf<F>, crate::fields::CaseError> {
         PointInputOf::read(fields)
     }
     fn write<F: Real>(i: &PointInputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
@@ -253,7 +253,7 @@ impl Test for Crossing {
         ];
         FORMS
     }
-    fn classes() -> &'static [crate::harness::generate::Class<PointInput>] {
+    fn classes() -> &'static [crate::classes::Class<PointInput>] {
         classes::POLYGON
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = F64_BASES;

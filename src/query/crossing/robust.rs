@@ -40,7 +40,7 @@ pub fn orient_sign_exact(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
     // Differences below 2^(w+1), products below 2^(2w+2), their difference
     // below 2^(2w+3): 2w + 4 bits, at most 4200 for f64 inputs (w ≤ 2098,
     // the table in arith::scaled), which with_width! covers.
-    crate::with_width!(2 * s.w() + 4, |N| eval::<N>(&s), else unreachable!("2w + 4 ≤ 4200 bits for finite inputs (arith::scaled)"))
+    crate::arith::scaled::with_width!(2 * s.w() + 4, |N| eval::<N>(&s), else unreachable!("2w + 4 ≤ 4200 bits for finite inputs (arith::scaled)"))
 }
 
 /// The crossing rules, written once over *oracles*: `side_y(i)` and

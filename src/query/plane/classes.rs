@@ -1,12 +1,13 @@
-//! The plane test's generator classes (see `crate::harness::generate`).
+//! The plane test's generator classes (see [`crate::classes`]).
 //! Claims are built on a small integer grid, where `n · D`, `n · R` and
 //! `offset` are exact: `D = n × w` is exactly parallel to the plane, and
 //! `offset = n · R` puts the origin exactly on it.
 
 use super::Input;
+use crate::classes::{Built, Class, End, Rng, nudge3};
 use crate::geom::{Interval, Plane, Ray};
-use crate::harness::generate::{Built, Class, End, Rng, at_interval_end, nudge3};
 use crate::query::Location;
+use crate::query::at_interval_end;
 use glam::Vec3;
 
 fn input(o: Vec3, d: Vec3, n: Vec3, offset: f32) -> Option<Input> {

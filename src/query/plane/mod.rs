@@ -51,10 +51,10 @@
 //! ```
 
 use super::{Answer, ExactVerdict, Form, Location, RobustOf, Test};
+use crate::arith::root::Ring;
 use crate::arith::{Fraction, Precision, Real, Scaled, certain_round, split};
 use crate::bound::Rounded;
 use crate::geom::{IntervalOf, PlaneOf, RayOf};
-use crate::query::sphere::root::Ring;
 use num_bigint::BigInt;
 use std::cmp::Ordering;
 
@@ -168,7 +168,7 @@ fn with_t<T>(s: &Ints, f: impl Fn(&dyn Param) -> T) -> Option<T> {
             self.0.clone()
         }
     }
-    crate::with_width!(2 * s.w + 4, |N| {
+    crate::arith::scaled::with_width!(2 * s.w + 4, |N| {
         let (num, den) = s.num_den::<N>();
         (!crate::arith::Int::is_zero(&den)).then(|| f(&Fixed(num, den)))
     }, else {
@@ -377,7 +377,9 @@ impl Test for PlaneTest {
     const CONVENTIONS: &'static [super::Convention] = super::RAY_CONVENTIONS;
     const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "plane"];
 
-    fn read<F: Real>(fields: &crate::case::Fields) -> Result<InputOf<F>, crate::case::CaseError> {
+    fn read<F: Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<InputOf<F>, crate::fields::CaseError> {
         let mut prefix = String::new();
         let p = fields.object("plane", "an object {\"normal\", \"offset\"}", &mut prefix)?;
         let (normal, offset) = (p.vec3::<F>("normal")?, p.num::<F>("offset")?);
@@ -388,8 +390,8 @@ impl Test for PlaneTest {
         })
     }
     fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        use crate::case::{num_of, vec3_value};
-        crate::case::ray_fields(m, &i.ray, &i.interval);
+        use crate::fields::{num_of, vec3_value};
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
         let mut p = serde_json::Map::new();
         p.insert("normal".into(), vec3_value::<F>(i.plane.normal()));
         p.insert("offset".into(), num_of::<F>(i.plane.offset()));
@@ -468,7 +470,7 @@ impl Test for PlaneTest {
         ];
         FORMS
     }
-    fn classes() -> &'static [crate::harness::generate::Class<Input>] {
+    fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = &[
@@ -519,7 +521,7 @@ fn oracle_checks(i: &Input, reference: &ExactVerdict) -> Vec<String> {
 #[cfg(feature = "rug")]
 fn margin(i: &Input) -> f64 {
     use crate::exact::{dot3, q3};
-    use crate::harness::margin::ROUNDING;
+    use crate::margin::ROUNDING;
     let n = q3(i.plane.normal());
     let d = q3(i.ray.dir());
     let den = dot3(&n, &d);

@@ -1,9 +1,10 @@
 //! The generator classes of the ray–polygon test ([`super::Test::classes`]):
 //! seeded, deterministic hard cases, built so that a class's claimed
-//! placement holds exactly (see [`crate::harness::generate`]).
+//! placement holds exactly (see [`crate::classes`]).
 
+use crate::classes::*;
 use crate::geom::{Interval, Polygon3};
-use crate::harness::generate::*;
+use crate::query::at_interval_end;
 use crate::query::crossing::classes::*;
 use crate::query::{Location, ray_polygon};
 use glam::{Vec2, Vec3};

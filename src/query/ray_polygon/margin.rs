@@ -1,7 +1,7 @@
-//! The margin of a ray–polygon input (see [`crate::harness::margin`]): how far it is
+//! The margin of a ray–polygon input (see [`crate::margin`]): how far it is
 //! from the boundary of its decision, exactly, in units of one f32 rounding.
 
-use crate::harness::margin::{interval_margin, polygon_margin};
+use crate::margin::{interval_margin, polygon_margin};
 use crate::query::ray_polygon;
 
 /// The margin of a ray–polygon input.

@@ -142,7 +142,7 @@ impl Test for RayPolygon {
     ];
     const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "polygon", "rule"];
 
-    fn read<F: Real>(f: &crate::case::Fields) -> Result<InputOf<F>, crate::case::CaseError> {
+    fn read<F: Real>(f: &crate::fields::Fields) -> Result<InputOf<F>, crate::fields::CaseError> {
         let rule = match f.lookup("rule") {
             None => Rule::Crossing,
             Some(v) => match v.as_str() {
@@ -159,10 +159,10 @@ impl Test for RayPolygon {
         })
     }
     fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        crate::case::ray_fields(m, &i.ray, &i.interval);
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
         m.insert(
             "polygon".into(),
-            crate::case::points3_value::<F>(i.polygon.vertices()),
+            crate::fields::points3_value::<F>(i.polygon.vertices()),
         );
         m.insert(
             "rule".into(),
@@ -225,7 +225,7 @@ impl Test for RayPolygon {
         )];
         FORMS
     }
-    fn classes() -> &'static [crate::harness::generate::Class<Input>] {
+    fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::RAY_POLYGON
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = super::triangle::F64_BASES;

@@ -276,7 +276,7 @@ pub(super) fn exact_stage<P: Real, V: Fn(usize) -> [f64; 3]>(
     );
     // Module doc of the robust form: 5w + L + 8 bits, L = ⌈log2 n⌉ + 1.
     let l = usize::BITS - q.n.leading_zeros() + 1;
-    crate::with_width!(5 * s.w() + l + 8, |N| Some(exact_run::<N, P, V>(q, &s, fraction)), else None)
+    crate::arith::scaled::with_width!(5 * s.w() + l + 8, |N| Some(exact_run::<N, P, V>(q, &s, fraction)), else None)
 }
 
 /// The ray–polygon test decided exactly, `t` correctly rounded to `P`:

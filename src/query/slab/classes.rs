@@ -1,9 +1,10 @@
 //! The generator classes of the slab test ([`super::Test::classes`]):
 //! seeded, deterministic hard cases, built so that a class's claimed
-//! placement holds exactly (see [`crate::harness::generate`]).
+//! placement holds exactly (see [`crate::classes`]).
 
+use crate::classes::*;
 use crate::geom::{Aabb, Interval};
-use crate::harness::generate::*;
+use crate::query::at_interval_end;
 use crate::query::{Location, slab};
 use glam::Vec3;
 

@@ -1,8 +1,8 @@
-//! The margin of a slab input (see [`crate::harness::margin`]): how far it is
+//! The margin of a slab input (see [`crate::margin`]): how far it is
 //! from the boundary of its decision, exactly, in units of one f32 rounding.
 
 use super::reference::slabs;
-use crate::harness::margin::rel;
+use crate::margin::rel;
 use crate::query::slab;
 
 /// The margin of a slab input: over the reference's slab algorithm, the

@@ -214,7 +214,9 @@ impl Test for Slab {
     const CONVENTIONS: &'static [super::Convention] = super::RAY_CONVENTIONS;
     const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "box"];
 
-    fn read<F: Real>(fields: &crate::case::Fields) -> Result<InputOf<F>, crate::case::CaseError> {
+    fn read<F: Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<InputOf<F>, crate::fields::CaseError> {
         let mut prefix = String::new();
         let b = fields.object("box", "an object {\"min\", \"max\"}", &mut prefix)?;
         let (min, max) = (b.vec3::<F>("min")?, b.vec3::<F>("max")?);
@@ -225,8 +227,8 @@ impl Test for Slab {
         })
     }
     fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        use crate::case::vec3_value;
-        crate::case::ray_fields(m, &i.ray, &i.interval);
+        use crate::fields::vec3_value;
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
         let mut b = serde_json::Map::new();
         b.insert("min".into(), vec3_value::<F>(i.aabb.min()));
         b.insert("max".into(), vec3_value::<F>(i.aabb.max()));
@@ -307,7 +309,7 @@ impl Test for Slab {
         ];
         FORMS
     }
-    fn classes() -> &'static [crate::harness::generate::Class<Input>] {
+    fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::SLAB
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = &[

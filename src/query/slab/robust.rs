@@ -100,7 +100,7 @@ fn with_exact<T>((x, o, d): (f64, f64, f64), f: impl Fn(&dyn ExactRatio) -> T) -
     let s = Scaled::new([x, o, d]);
     // |X − R| < 2^(w+1): the ratio code needs no more; w + 2 ≤ 2100 bits
     // for any f64 values (arith::scaled's table), which with_width! covers.
-    crate::with_width!(s.w() + 2, |N| {
+    crate::arith::scaled::with_width!(s.w() + 2, |N| {
         let (num, den) = (s.get::<N>(0) - s.get::<N>(1), s.get::<N>(2));
         if den.signum() < 0 {
             f(&R(-num, -den))
@@ -212,7 +212,7 @@ fn cmp_exact(q: &Coords, a: &End, b: &End) -> Ordering {
             // the difference below 2^(2w+2): 2w + 4 ≤ 4200 bits for any f64
             // values (arith::scaled's table), which with_width! covers.
             let s = Scaled::new([xa, oa, da, xb, ob, db]);
-            let det = crate::with_width!(2 * s.w() + 4, |N| sign::<N>(&s), else unreachable!("2w + 4 ≤ 4200 bits for finite inputs (arith::scaled)"));
+            let det = crate::arith::scaled::with_width!(2 * s.w() + 4, |N| sign::<N>(&s), else unreachable!("2w + 4 ≤ 4200 bits for finite inputs (arith::scaled)"));
             let same = (da > 0.0) == (db > 0.0);
             (if same { det } else { -det }).cmp(&0)
         }

@@ -1,4 +1,4 @@
-//! The sphere test's generator classes (see `crate::harness::generate`).
+//! The sphere test's generator classes (see [`crate::classes`]).
 //!
 //! Claims are built exactly: on a small integer grid, a tangent point is
 //! `p = c + k u` for an integer vector `u` of integer length `den`
@@ -7,9 +7,10 @@
 //! touches the sphere at `t = s` with `Δ = 0` exactly.
 
 use super::Input;
+use crate::classes::{Built, Class, End, Rng, nudge3};
 use crate::geom::{Interval, Ray, Sphere};
-use crate::harness::generate::{Built, Class, End, Rng, at_interval_end, nudge3};
 use crate::query::Location;
+use crate::query::at_interval_end;
 use glam::Vec3;
 
 /// Integer vectors of integer length: `(u, |u|)`.

@@ -57,7 +57,7 @@
 //! or f64 a little more for the rare roots far outside the inputs' range.
 //! For f64 inputs `w ≤ 2098` and `4w + 10` reaches 8402 bits: every width
 //! is taken from `i128`, `Wide<4…32>` up to 2048 bits and from [`BigInt`]
-//! (num-bigint) beyond ([`with_ring!`](crate::with_ring)), so the whole f64
+//! (num-bigint) beyond ([`with_ring!`](crate::arith::root::with_ring)), so the whole f64
 //! range is decided and nothing panics.
 //!
 //! The rug reference ([`reference_verdict`]) decides by [`Surd`]s
@@ -120,20 +120,19 @@
 //! assert_eq!(sphere::robust(&off).unwrap().0, (5.0f64 - 2.0f64.sqrt()) as f32);
 //! ```
 
-pub mod root;
 #[cfg(feature = "rug")]
 mod surd;
 
-pub use root::Root;
+pub use crate::arith::root::Root;
 #[cfg(feature = "rug")]
 pub use surd::Surd;
 
 use super::{Answer, ExactVerdict, Form, Location, RobustOf, Test};
+use crate::arith::root::{self, Dyadic, Ring, cmp_bits, cmp_root, round_root};
 use crate::arith::{Fraction, Precision, Real, Scaled, certain_round, split};
 use crate::bound::{Range, Rounded};
 use crate::geom::{Interval, IntervalOf, RayOf, SphereOf};
 use num_bigint::BigInt;
-use root::{Dyadic, Ring, cmp_bits, cmp_root, round_root};
 use std::cmp::Ordering;
 
 mod robust;
@@ -172,7 +171,9 @@ impl Test for SphereTest {
     const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "sphere"];
     const BOUNDARY: &'static [Location] = &[Location::Tangent];
 
-    fn read<F: Real>(fields: &crate::case::Fields) -> Result<InputOf<F>, crate::case::CaseError> {
+    fn read<F: Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<InputOf<F>, crate::fields::CaseError> {
         let mut prefix = String::new();
         let s = fields.object("sphere", "an object {\"center\", \"radius\"}", &mut prefix)?;
         let (center, radius) = (s.vec3::<F>("center")?, s.num::<F>("radius")?);
@@ -183,8 +184,8 @@ impl Test for SphereTest {
         })
     }
     fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        use crate::case::{num_of, vec3_value};
-        crate::case::ray_fields(m, &i.ray, &i.interval);
+        use crate::fields::{num_of, vec3_value};
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
         let mut s = serde_json::Map::new();
         s.insert("center".into(), vec3_value::<F>(i.sphere.center()));
         s.insert("radius".into(), num_of::<F>(i.sphere.radius()));
@@ -274,7 +275,7 @@ impl Test for SphereTest {
         ];
         FORMS
     }
-    fn classes() -> &'static [crate::harness::generate::Class<Input>] {
+    fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = &[

@@ -2,7 +2,7 @@
 
 use super::{Input, Surd, reference_coefficients, reference_hit};
 use crate::exact::{q, q3};
-use crate::harness::margin::ROUNDING;
+use crate::margin::ROUNDING;
 use crate::query::ExactVerdict;
 use rug::Rational;
 

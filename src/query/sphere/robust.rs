@@ -96,7 +96,7 @@ impl Ints {
             let [a, b, c] = s.coefficients::<T>();
             (b.clone() * b - T::make(4, false, 0) * a * c).sgn()
         }
-        crate::with_ring!(4 * self.w + 10, |T| sign::<T>(self))
+        crate::arith::root::with_ring!(4 * self.w + 10, |T| sign::<T>(self))
     }
 
     /// Compares a root with the dyadic `x`, exactly.
@@ -105,7 +105,7 @@ impl Ints {
             let [a, b, c] = s.coefficients::<T>();
             cmp_root(&a, &b, &c, larger, x)
         }
-        crate::with_ring!(cmp_bits(self.cb(), x.e), |T| at::<T>(self, larger, x))
+        crate::arith::root::with_ring!(cmp_bits(self.cb(), x.e), |T| at::<T>(self, larger, x))
     }
 }
 

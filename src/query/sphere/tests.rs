@@ -111,7 +111,7 @@ fn the_interval_is_closed_at_both_ends() {
 
 #[test]
 fn the_exact_stage_alone_agrees_with_the_filtered_robust_form() {
-    let mut rng = crate::harness::generate::Rng::new(7);
+    let mut rng = crate::classes::Rng::new(7);
     for class in classes::CLASSES {
         for _ in 0..200 {
             let Some(b) = (class.build)(&mut rng) else {

@@ -1,9 +1,9 @@
 //! The generator classes of the triangle tests (barycentric and Plücker) ([`super::Test::classes`]):
 //! seeded, deterministic hard cases, built so that a class's claimed
-//! placement holds exactly (see [`crate::harness::generate`]).
+//! placement holds exactly (see [`crate::classes`]).
 
+use crate::classes::*;
 use crate::geom::{Interval, Triangle};
-use crate::harness::generate::*;
 use crate::query::crossing::classes::cos_sin;
 use crate::query::{Location, TriangleInput};
 use glam::Vec3;
@@ -287,21 +287,23 @@ pub const TRIANGLE: &[Class<TriangleInput>] = &[
     Class {
         name: "hit_at_tmin",
         about: "an edge aim with tmin moved onto its t (an f32): a hit at exactly tmin",
-        build: |r| {
-            at_interval_end::<crate::query::barycentric::Barycentric>(
-                tri_claimed(r, Location::Edge)?,
-                End::Min,
-            )
-        },
+        build: |r| at_interval_end_triangle(tri_claimed(r, Location::Edge)?, End::Min),
     },
     Class {
         name: "hit_at_tmax",
         about: "an edge aim with tmax moved onto its t (an f32): a hit at exactly tmax",
-        build: |r| {
-            at_interval_end::<crate::query::barycentric::Barycentric>(
-                tri_claimed(r, Location::Edge)?,
-                End::Max,
-            )
-        },
+        build: |r| at_interval_end_triangle(tri_claimed(r, Location::Edge)?, End::Max),
     },
 ];
+
+/// [`crate::query::at_interval_end`] for the triangle tests' input, decided
+/// by their shared exact form.
+fn at_interval_end_triangle(built: Built<TriangleInput>, end: End) -> Option<Built<TriangleInput>> {
+    crate::query::at_interval_end_by(
+        built,
+        end,
+        |i| super::exact_under(i, &crate::query::Conventions::default()),
+        |i| crate::geom::ray_probe(&i.ray, &i.interval),
+        |i, p| i.with_probe(p),
+    )
+}

@@ -297,9 +297,9 @@ mod tests {
     use super::super::hole_kind;
     use super::*;
     use crate::geom::{IntervalOf, RayOf};
+    use crate::mesh::MeshOf;
+    use crate::query::closest_hit::engine::SceneOf;
     use crate::query::{Conventions, Cull};
-    use crate::scene::SceneOf;
-    use crate::scene::mesh::MeshOf;
     use glam::DVec3;
     use proptest::prelude::*;
 
@@ -324,7 +324,7 @@ mod tests {
         origin: [f64; 3],
         dir: [f64; 3],
         cull: Cull,
-    ) -> (SceneOf<f64>, crate::scene::ClosestHit) {
+    ) -> (SceneOf<f64>, crate::query::closest_hit::engine::ClosestHit) {
         let mesh = MeshOf::<f64>::new(
             vertices.iter().map(|&v| DVec3::from(v)).collect(),
             triangles.to_vec(),

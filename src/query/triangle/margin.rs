@@ -1,8 +1,8 @@
-//! The margin of a ray–triangle input (see [`crate::harness::margin`]): how far it is
+//! The margin of a ray–triangle input (see [`crate::margin`]): how far it is
 //! from the boundary of its decision, exactly, in units of one f32 rounding.
 
-use crate::harness::margin::{interval_margin, rel};
-use crate::query::barycentric;
+use super::reference as barycentric;
+use crate::margin::{interval_margin, rel};
 use rug::Rational;
 
 /// The margin of a ray–triangle input.
@@ -10,12 +10,9 @@ pub(crate) fn triangle_margin(i: &crate::query::TriangleInput) -> f64 {
     triangle_margin_of(&barycentric::reference_solve(i), i)
 }
 
-fn triangle_margin_of(
-    solve: &barycentric::Solve<Rational>,
-    i: &crate::query::TriangleInput,
-) -> f64 {
+fn triangle_margin_of(solve: &super::Solve<Rational>, i: &crate::query::TriangleInput) -> f64 {
     match solve {
-        barycentric::Solve::Solved { beta, gamma, t, .. } => {
+        super::Solve::Solved { beta, gamma, t, .. } => {
             let alpha = Rational::from(1) - beta - gamma;
             let bary = [beta, gamma, &alpha]
                 .iter()

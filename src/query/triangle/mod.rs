@@ -60,6 +60,7 @@ use super::{Cull, Location, RobustOf};
 use crate::arith::filter::{SLACK, TINY, bound_product, gamma64};
 use crate::arith::vec::{add, cross, dot, is_zero, sub};
 use crate::arith::{Fraction, Int, Real, Scaled, certain_round, ratio_cmp, ratio_round};
+pub use crate::verdict::HoleKind;
 use std::cmp::Ordering;
 use std::ops::{Add, Mul, Sub};
 
@@ -203,7 +204,7 @@ fn decide_exact<N: Int, P: Real>(
 /// Runs the exact stage at the width the query needs.
 fn exact_stage<P: Real>(q: &Coords, known_t: Option<P>, fraction: bool) -> Option<ExactOutcome<P>> {
     let s = q.scaled();
-    crate::with_width!(3 * s.w() + 8, |N| Some(decide_exact::<N, P>(
+    crate::arith::scaled::with_width!(3 * s.w() + 8, |N| Some(decide_exact::<N, P>(
         q,
         exact_parts::<N>(&s),
         known_t,
@@ -377,7 +378,7 @@ fn reference_fallback<F: Real>(
     input: &super::TriangleInputOf<F>,
     cull: Cull,
 ) -> (RobustOf<F>, Option<Fraction>) {
-    let v = super::barycentric::reference_of(input, cull);
+    let v = reference::reference_of(input, cull);
     let r = v.rounded::<F>();
     (r, v.t)
 }
@@ -388,34 +389,6 @@ fn reference_fallback<F: Real>(
     _: Cull,
 ) -> (RobustOf<F>, Option<Fraction>) {
     unreachable!("3w + 8 ≤ 6302 bits for finite inputs: the exact stage always decides")
-}
-
-/// Whether a hole (an exact hit that no triangle was claimed for) is a
-/// crack or a graze: whether the closed triangles the exact rule hits at
-/// the closest point cover a neighbourhood of it as seen along the ray
-/// ([`hole_kind`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum HoleKind {
-    /// The triangles cover a neighbourhood of the point, seen along the
-    /// ray: every ray near it meets them there, so a watertight renderer
-    /// that misses every one lets the ray through the surface (a shared
-    /// edge, a vertex inside the surface, a corner entered).
-    Crack,
-    /// Some rays arbitrarily close pass beside them (a silhouette edge or
-    /// vertex, a boundary, a concave silhouette corner, a reflex vertex
-    /// only touched, a pinch): a watertight renderer may rightly miss.
-    Graze,
-}
-
-impl HoleKind {
-    /// The name rows and reports use: `crack` or `graze`.
-    pub fn name(self) -> &'static str {
-        match self {
-            HoleKind::Crack => "crack",
-            HoleKind::Graze => "graze",
-        }
-    }
 }
 
 /// A ray as `(R, D)` in f64 coordinates (f32 inputs widen exactly).
@@ -492,8 +465,8 @@ macro_rules! triangle_test_items {
         const AROUND: &'static [(&'static str, &'static str)] = super::triangle::AROUND;
 
         fn read<F: Real>(
-            fields: &crate::case::Fields,
-        ) -> Result<TriangleInputOf<F>, crate::case::CaseError> {
+            fields: &crate::fields::Fields,
+        ) -> Result<TriangleInputOf<F>, crate::fields::CaseError> {
             TriangleInputOf::read(fields)
         }
         fn write<F: Real>(
@@ -534,12 +507,8 @@ macro_rules! triangle_test_items {
         fn reference<F: Real>(input: &TriangleInputOf<F>, c: &Conventions) -> ExactVerdict {
             super::open_at_tmin(reference_of(input, c.cull), input.interval.tmin(), c)
         }
-        fn classes() -> &'static [crate::harness::generate::Class<TriangleInput>] {
+        fn classes() -> &'static [crate::classes::Class<TriangleInput>] {
             super::triangle::classes::TRIANGLE
-        }
-        #[cfg(feature = "rug")]
-        fn oracle_checks(i: &TriangleInput, _: &ExactVerdict, _: bool) -> Vec<String> {
-            super::triangle::oracle_checks(i)
         }
         #[cfg(feature = "rug")]
         fn margin(i: &TriangleInput) -> f64 {
@@ -568,24 +537,6 @@ pub(crate) const F64_BASES: &[(&str, &str)] = &[
 
 /// What the triangle tests' maps are drawn around.
 pub(crate) const AROUND: &[(&str, &str)] = &[("edge", "mesh_edge"), ("vertex", "mesh_fan")];
-
-/// The independent oracles of the triangle tests: Cramer's rule (the
-/// barycentric reference) and the Plücker reference decide alike (except
-/// on degenerate triangles, where only the former says why).
-#[cfg(feature = "rug")]
-pub(crate) fn oracle_checks(i: &super::TriangleInput) -> Vec<String> {
-    let b = super::barycentric::exact_verdict(i);
-    let p = super::plucker::exact_verdict(i);
-    if b.location != Some(Location::Degenerate) && b != p {
-        vec![format!(
-            "exact barycentric ({}) != exact plucker ({})",
-            b.describe(),
-            p.describe()
-        )]
-    } else {
-        Vec::new()
-    }
-}
 
 /// The face test a triangle form makes in its precision `F`:
 /// `D · ((b − a) × (c − a)) < 0` computed in `F` (front), and whether its
@@ -620,6 +571,26 @@ pub fn front_face_f64(input: &super::TriangleInput) -> (bool, bool) {
     front_face_of(&input.to_precision::<f64>())
 }
 
+/// The solution of the system, or why there is none.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Solve<T> {
+    /// `|A| ≠ 0`: the unique solution.
+    Solved {
+        /// `|A| = det[a−b, a−c, D]` (`= D · n`, negative on the front face).
+        det: T,
+        /// Weight of `b`.
+        beta: T,
+        /// Weight of `c`.
+        gamma: T,
+        /// Ray parameter.
+        t: T,
+    },
+    /// `|A| = 0` with a non-degenerate triangle.
+    Parallel,
+    /// The triangle has zero area.
+    Degenerate,
+}
+
 pub mod batch;
 /// The generator classes.
 pub mod classes;
@@ -627,6 +598,9 @@ pub mod hole;
 /// The margin (how far from the decision's boundary).
 #[cfg(feature = "rug")]
 pub mod margin;
+/// The rug reference of the triangle tests: Cramer's rule over rationals.
+#[cfg(feature = "rug")]
+pub mod reference;
 
 #[cfg(test)]
 mod tests {

@@ -100,8 +100,8 @@ impl Test for Winding {
     const FIELDS: &'static [&'static str] = PointInput::FIELDS;
 
     fn read<F: crate::arith::Real>(
-        fields: &crate::case::Fields,
-    ) -> Result<PointInputOf<F>, crate::case::CaseError> {
+        fields: &crate::fields::Fields,
+    ) -> Result<PointInputOf<F>, crate::fields::CaseError> {
         PointInputOf::read(fields)
     }
     fn write<F: crate::arith::Real>(
@@ -144,7 +144,7 @@ impl Test for Winding {
         let e = crossing::reference_full(input, c.tie);
         ExactVerdict::from_robust(&crossing::verdict_from_counts(&e, true), None, None)
     }
-    fn classes() -> &'static [crate::harness::generate::Class<PointInput>] {
+    fn classes() -> &'static [crate::classes::Class<PointInput>] {
         super::crossing::classes::POLYGON
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = crossing::F64_BASES;

@@ -6,8 +6,8 @@
 use super::{CaseError, shape};
 use crate::arith::{Precision, Real, Vec2Like, Vec3Like};
 use crate::json::Raw;
-use serde_json::{Number, Value};
-use std::str::FromStr;
+pub use crate::json::{num, num64};
+use serde_json::Value;
 
 /// Reads one coordinate as an f32 (see [`parse_num`]).
 pub fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
@@ -248,47 +248,6 @@ fn round_scaled<F: Real>(m: u64, sticky: bool, e: i64) -> F {
     // kept · 2^q with kept ≤ 2^p and q ≥ the subnormal quantum (−149 or
     // −1074): exact in f64, and a float of F (or its overflow to ∞).
     F::from_f64((kept as f64) * crate::arith::wide::pow2(q as i32))
-}
-
-/// An f32 as a JSON number, written as the shortest decimal that reads back
-/// as the same f32 (`format!("{}", x)`; `-0` keeps its sign). Non-finite
-/// values (which no validated coordinate holds, but an f32 result can)
-/// become the strings `"inf"`, `"-inf"`, `"nan"`.
-pub fn num(x: f32) -> Value {
-    if x.is_finite() {
-        Value::Number(Number::from_str(&format!("{x}")).expect("f32 Display is a JSON number"))
-    } else {
-        non_finite(f64::from(x))
-    }
-}
-
-/// `"nan"`, `"inf"` or `"-inf"`.
-fn non_finite(x: f64) -> Value {
-    Value::String(
-        if x.is_nan() {
-            "nan"
-        } else if x > 0.0 {
-            "inf"
-        } else {
-            "-inf"
-        }
-        .into(),
-    )
-}
-
-/// An f64 as a JSON number, the shortest decimal that reads back as the
-/// same f64 (`-0.0` keeps its sign); non-finite values as in [`num`].
-pub fn num64(x: f64) -> Value {
-    if x.is_finite() {
-        let text = if x == 0.0 && x.is_sign_negative() {
-            "-0.0".to_string()
-        } else {
-            format!("{x:?}")
-        };
-        Value::Number(Number::from_str(&text).expect("f64 Debug is a JSON number"))
-    } else {
-        non_finite(x)
-    }
 }
 
 /// A float of either precision as a JSON number in its own shortest form.

@@ -86,12 +86,13 @@ impl Ring for BigInt {
 #[doc(hidden)]
 macro_rules! with_ring {
     ($bits:expr, |$T:ident| $body:expr) => {
-        $crate::with_width!($bits, |$T| $body, else {
+        $crate::arith::scaled::with_width!($bits, |$T| $body, else {
             type $T = num_bigint::BigInt;
             $body
         })
     };
 }
+pub use with_ring;
 
 /// The dyadic `±m · 2^e` (`m = 0`: zero).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -210,7 +211,7 @@ pub fn round_root<F: Real>(cmp: impl Fn(Dyadic) -> Ordering, estimate: f64) -> F
 /// `b² − 4ac ≥ 0`): the smaller or the larger.
 ///
 /// ```
-/// use rayproof::query::sphere::Root;
+/// use rayproof::arith::root::Root;
 /// // t² − 2 = 0: the larger root is √2.
 /// let r = Root::parse("root:larger:1/1,0/1,-2/1").unwrap();
 /// assert_eq!(r.round::<f64>(), 2f64.sqrt());

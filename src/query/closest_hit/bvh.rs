@@ -16,8 +16,8 @@
 //! place, and [`Bvh::prim`] maps a leaf position back to the triangle's
 //! index in the mesh.
 
-use super::mesh::MeshOf;
 use crate::arith::Real;
+use crate::mesh::MeshOf;
 
 /// The most triangles in a leaf.
 pub const MAX_LEAF: usize = 4;

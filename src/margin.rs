@@ -1,4 +1,5 @@
-//! How far a case is from the boundary of its decision, exactly.
+//! How far a case is from the boundary of its decision, exactly: the
+//! toolkit a test's margin ([`crate::query::Test::margin`]) is written with.
 //!
 //! A margin is a relative distance, expressed in units of `2^-24` (one f32
 //! rounding): a margin of 3 means that perturbing the deciding quantity by
@@ -6,7 +7,6 @@
 //! the exact answer only at small margins is wrong only near the boundary,
 //! as its error bound says; a disagreement at a large margin is a bug.
 
-use crate::Query;
 use crate::exact::{QVec2, q};
 use rug::Rational;
 
@@ -22,11 +22,6 @@ pub(crate) fn rel(gap: &Rational, scale: f64) -> f64 {
     } else {
         g / scale / ROUNDING
     }
-}
-
-/// The margin of a query in units of one rounding (`0` on the boundary).
-pub fn margin(query: &Query) -> f64 {
-    crate::with_test!(query, |T, i| T::margin(i))
 }
 
 pub(crate) fn interval_margin(t: &Rational, interval: &crate::geom::Interval) -> f64 {
@@ -101,16 +96,4 @@ pub(crate) fn polygon_margin_exact(p: &QVec2, v: &[QVec2], scale: f64) -> f64 {
     }
     let d = best.map_or(0.0, |d2| d2.to_f64().sqrt());
     rel(&Rational::from_f64(d).unwrap_or_default(), scale)
-}
-
-/// The rug reference's decision under the default conventions (`t`
-/// rounded to f32) and the margin of a query, sharing the rug work where
-/// the two use the same exact quantities: what the campaign computes for
-/// every query where an f32 form disagrees (see
-/// [`crate::query::Test::reference_and_margin`]).
-pub fn reference_and_margin(
-    query: &Query,
-    robust: &crate::query::Robust,
-) -> (crate::query::Robust, f64) {
-    crate::with_test!(query, |T, i| T::reference_and_margin(i, robust))
 }

@@ -29,7 +29,7 @@
 //! file.
 //!
 //! ```
-//! use rayproof::scene::mesh::{parse_obj, parse_obj_bytes};
+//! use rayproof::mesh::{parse_obj, parse_obj_bytes};
 //! let mesh = parse_obj::<f32>("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").unwrap();
 //! assert_eq!(mesh.triangles(), [[0, 1, 2], [0, 2, 3]]);
 //! assert_eq!(parse_obj::<f32>("v 0 0\n").unwrap_err().line, 1);
@@ -160,7 +160,7 @@ impl<F: Real> MeshOf<F> {
         MeshOf::new(
             self.vertices
                 .iter()
-                .map(|&v| crate::query::map3::<F, G>(v, f))
+                .map(|&v| crate::geom::map3::<F, G>(v, f))
                 .collect(),
             self.triangles.clone(),
         )

@@ -16,8 +16,8 @@
 //! # Why the engine is exact
 //!
 //! * **No subtree holding a hit is skipped.** A node's box holds its
-//!   triangles exactly ([`bvh`]), and the box test is conservative
-//!   ([`bvh::ConservativeRay`]): it may visit a box the ray misses, never
+//!   triangles exactly ([`super::bvh`]), and the box test is conservative
+//!   ([`super::bvh::ConservativeRay`]): it may visit a box the ray misses, never
 //!   reject one it meets within the interval searched.
 //! * **Each triangle is decided exactly**, by the robust form of the
 //!   triangle tests ([`crate::query::triangle`]: an f64 filter, an exact
@@ -38,7 +38,8 @@
 //! checked against in the tests and the fuzz target.
 //!
 //! ```
-//! use rayproof::scene::{Scene, mesh::Mesh};
+//! use rayproof::query::closest_hit::engine::Scene;
+//! use rayproof::mesh::Mesh;
 //! use rayproof::geom::{Interval, Ray};
 //! use rayproof::query::Conventions;
 //! use glam::Vec3;
@@ -54,17 +55,14 @@
 //! assert_eq!(hit.t.unwrap().to_string(), "1/1");
 //! ```
 
-pub mod bvh;
-pub mod mesh;
-
+use super::bvh::{BvhOf, ConservativeRay};
 use crate::arith::real::v3_f64;
 use crate::arith::{Fraction, Real};
 use crate::geom::{IntervalOf, RayOf};
+use crate::mesh::{self, MeshOf};
 use crate::query::triangle::batch::{TriangleRay, Triangles};
 use crate::query::triangle::{self, Coords as TriangleCoords};
 use crate::query::{Conventions, Cull, Location, RobustOf};
-use bvh::{BvhOf, ConservativeRay};
-use mesh::MeshOf;
 use std::any::Any;
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -74,7 +72,7 @@ use std::time::SystemTime;
 
 /// The lanes of the batch triangle test a leaf is decided with (a leaf
 /// holds at most this many).
-const LEAF_LANES: usize = bvh::MAX_LEAF;
+const LEAF_LANES: usize = super::bvh::MAX_LEAF;
 
 /// A mesh and its hierarchy.
 #[derive(Debug, Clone)]
