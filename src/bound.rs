@@ -40,7 +40,7 @@ pub const fn gamma32(n: u32) -> f64 {
 }
 
 /// `γₙ = n u / (1 − n u)` with the unit roundoff `u` of precision `F`.
-pub fn gamma_of<F: Real>(n: u32) -> f64 {
+pub(crate) fn gamma_of<F: Real>(n: u32) -> f64 {
     crate::arith::Precision::of::<F>().gamma(n)
 }
 
@@ -107,12 +107,12 @@ impl Range {
     }
 
     /// Whether zero lies in the range.
-    pub fn contains_zero(&self) -> bool {
+    pub(crate) fn contains_zero(&self) -> bool {
         self.lo <= 0.0 && self.hi >= 0.0
     }
 
     /// `self / other`; `None` when `other` may be zero.
-    pub fn div(&self, other: &Range) -> Option<Range> {
+    pub(crate) fn div(&self, other: &Range) -> Option<Range> {
         if other.contains_zero() {
             return None;
         }
@@ -129,7 +129,7 @@ impl Range {
     }
 
     /// `self · other`.
-    pub fn mul(&self, other: &Range) -> Option<Range> {
+    pub(crate) fn mul(&self, other: &Range) -> Option<Range> {
         let c = [
             self.lo * other.lo,
             self.lo * other.hi,
@@ -166,7 +166,7 @@ impl Range {
     }
 
     /// `true value >= x` decided for the whole range, or `None`.
-    pub fn ge(&self, x: f64) -> Option<bool> {
+    pub(crate) fn ge(&self, x: f64) -> Option<bool> {
         if self.lo >= x {
             Some(true)
         } else if self.hi < x {
@@ -191,7 +191,7 @@ impl Range {
 
     /// `true value > x` decided for the whole range (strictly on both
     /// sides: a range touching `x` is undecided), or `None`.
-    pub fn gt(&self, x: f64) -> Option<bool> {
+    pub(crate) fn gt(&self, x: f64) -> Option<bool> {
         if self.lo > x {
             Some(true)
         } else if self.hi < x {
@@ -237,7 +237,7 @@ pub fn sum_of_products(computed: f32, permanent: f64, roundings: u32, ops: u32) 
 }
 
 /// [`sum_of_products`] for a value computed in precision `F`.
-pub fn sum_of_products_of<F: Real>(
+pub(crate) fn sum_of_products_of<F: Real>(
     computed: F,
     permanent: f64,
     roundings: u32,
@@ -265,7 +265,7 @@ pub fn sum_of_products_of<F: Real>(
 
 /// `|u · (v × w)|` expanded into its six terms, in f64: the permanent of
 /// the 3×3 determinant with columns `u, v, w`.
-pub fn permanent3(u: [f64; 3], v: [f64; 3], w: [f64; 3]) -> f64 {
+pub(crate) fn permanent3(u: [f64; 3], v: [f64; 3], w: [f64; 3]) -> f64 {
     let a = |x: f64| x.abs();
     a(u[0]) * (a(v[1]) * a(w[2]) + a(v[2]) * a(w[1]))
         + a(u[1]) * (a(v[2]) * a(w[0]) + a(v[0]) * a(w[2]))
@@ -280,7 +280,7 @@ pub fn cross_products_normal(v: [f64; 3], w: [f64; 3]) -> bool {
 }
 
 /// [`cross_products_normal`] for the subnormal range of precision `F`.
-pub fn cross_products_normal_of<F: Real>(v: [f64; 3], w: [f64; 3]) -> bool {
+pub(crate) fn cross_products_normal_of<F: Real>(v: [f64; 3], w: [f64; 3]) -> bool {
     [(1, 2), (2, 0), (0, 1), (2, 1), (0, 2), (1, 0)]
         .iter()
         .all(|&(j, k)| {
@@ -290,7 +290,7 @@ pub fn cross_products_normal_of<F: Real>(v: [f64; 3], w: [f64; 3]) -> bool {
 }
 
 /// A 3-vector of f32 as f64.
-pub fn f64x3(v: glam::Vec3) -> [f64; 3] {
+pub(crate) fn f64x3(v: glam::Vec3) -> [f64; 3] {
     [f64::from(v.x), f64::from(v.y), f64::from(v.z)]
 }
 
@@ -391,7 +391,7 @@ impl<F: Real> Rounded<F> {
             .plus(x[2].times(y[2])?)
     }
     /// The three components of a vector, exact.
-    pub fn exact3(v: [f64; 3]) -> [Self; 3] {
+    pub(crate) fn exact3(v: [f64; 3]) -> [Self; 3] {
         v.map(Self::exact)
     }
     /// `fl(x − y)` componentwise.

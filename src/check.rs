@@ -20,7 +20,7 @@
 use crate::arith::{Fraction, Precision};
 use crate::case::{AnyCase, Case};
 use crate::query::{Answer, Conventions, ExactT, ExactVerdict};
-pub use crate::verdict::{ExactRow, exact_value, exact_value_in};
+pub use crate::verdict::{ExactRow, exact_value_in};
 use serde::Serialize;
 use serde_json::{Map, Value, json};
 

@@ -32,7 +32,7 @@ impl Rng {
         Rng::new(mix(h ^ index))
     }
     /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
+    pub(crate) fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         mix(self.0)
     }
@@ -70,7 +70,7 @@ impl Rng {
     }
     /// A random point of the grid of spacing 2^-12 with components in
     /// `[lo, hi]`: sums of a few such values are exact in f32, products are not.
-    pub fn fine3(&mut self, lo: i64, hi: i64) -> Vec3 {
+    pub(crate) fn fine3(&mut self, lo: i64, hi: i64) -> Vec3 {
         let mut c = || self.int(lo * 4096, hi * 4096) as f32 / 4096.0;
         Vec3::new(c(), c(), c())
     }
@@ -98,7 +98,7 @@ pub fn nudge(rng: &mut Rng, x: f32, max_ulps: i64) -> f32 {
 
 /// Each component of `v`, with probability one half, nudged by a few ulps;
 /// at least one component is nudged.
-pub fn nudge3(rng: &mut Rng, v: Vec3, max_ulps: i64) -> Vec3 {
+pub(crate) fn nudge3(rng: &mut Rng, v: Vec3, max_ulps: i64) -> Vec3 {
     let first = rng.int(0, 2) as usize;
     let mut out = v;
     for i in 0..3 {
@@ -133,7 +133,7 @@ impl<I> Built<I> {
     }
 }
 
-/// Which end of the interval [`at_interval_end`] moves to the hit.
+/// Which end of the interval `query::at_interval_end` moves to the hit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum End {
     /// `tmin = t`: the hit at exactly the interval's lower end.

@@ -30,12 +30,12 @@ pub fn q(x: f32) -> Rational {
 }
 
 /// The exact rational value of a finite f64 (or f32 widened to f64).
-pub fn q64(x: f64) -> Rational {
+pub(crate) fn q64(x: f64) -> Rational {
     Rational::from_f64(x).unwrap_or_default()
 }
 
 /// The exact rational coordinates of a 3-vector of any precision.
-pub fn q3_of<F: crate::arith::Real>(v: F::V3) -> QVec3 {
+pub(crate) fn q3_of<F: crate::arith::Real>(v: F::V3) -> QVec3 {
     [q64(v[0].to_f64()), q64(v[1].to_f64()), q64(v[2].to_f64())]
 }
 
@@ -45,7 +45,7 @@ pub fn q2_of<F: crate::arith::Real>(v: F::V2) -> QVec2 {
 }
 
 /// The exact interval `tmin` and `tmax` (None for +inf) of any precision.
-pub fn interval_of<F: crate::arith::Real>(
+pub(crate) fn interval_of<F: crate::arith::Real>(
     i: &crate::geom::IntervalOf<F>,
 ) -> (Rational, Option<Rational>) {
     let tmax = i.tmax();
@@ -113,7 +113,7 @@ pub fn dyadic_integers<const N: usize>(xs: [f64; N]) -> ([Integer; N], i32) {
 }
 
 /// [`dyadic_integers`] of any number of values.
-pub fn dyadic_integer_vec(xs: &[f64]) -> Vec<Integer> {
+pub(crate) fn dyadic_integer_vec(xs: &[f64]) -> Vec<Integer> {
     dyadic(xs).0
 }
 
@@ -135,7 +135,7 @@ fn dyadic(xs: &[f64]) -> (Vec<Integer>, i32) {
 }
 
 /// `a - b` in integers.
-pub fn sub3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
+pub(crate) fn sub3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
     [
         Integer::from(&a[0] - &b[0]),
         Integer::from(&a[1] - &b[1]),
@@ -144,7 +144,7 @@ pub fn sub3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
 }
 
 /// `a × b` in integers.
-pub fn cross3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
+pub(crate) fn cross3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
     [
         Integer::from(&a[1] * &b[2]) - Integer::from(&a[2] * &b[1]),
         Integer::from(&a[2] * &b[0]) - Integer::from(&a[0] * &b[2]),
@@ -153,7 +153,7 @@ pub fn cross3i(a: &ZVec3, b: &ZVec3) -> ZVec3 {
 }
 
 /// `a · b` in integers.
-pub fn dot3i(a: &ZVec3, b: &ZVec3) -> Integer {
+pub(crate) fn dot3i(a: &ZVec3, b: &ZVec3) -> Integer {
     Integer::from(&a[0] * &b[0]) + Integer::from(&a[1] * &b[1]) + Integer::from(&a[2] * &b[2])
 }
 
@@ -199,7 +199,7 @@ impl RugNum for Integer {
 }
 
 /// [`orient2`] over any [`RugNum`].
-pub fn orient2_of<T: RugNum>(a: &[T; 2], b: &[T; 2], c: &[T; 2]) -> T {
+pub(crate) fn orient2_of<T: RugNum>(a: &[T; 2], b: &[T; 2], c: &[T; 2]) -> T {
     let (bx, by) = (b[0].minus(&a[0]), b[1].minus(&a[1]));
     let (cx, cy) = (c[0].minus(&a[0]), c[1].minus(&a[1]));
     bx.times(&cy).minus(&by.times(&cx))

@@ -243,7 +243,7 @@ pub fn sync_folder(path: &Path) -> io::Result<()> {
 
 /// The hidden temporary name beside `target` for this process and moment
 /// (never a case file: it ends in `.tmp`).
-pub fn temp_beside(target: &Path) -> PathBuf {
+pub(crate) fn temp_beside(target: &Path) -> PathBuf {
     use std::sync::atomic::{AtomicU64, Ordering};
     static COUNT: AtomicU64 = AtomicU64::new(0);
     let nanos = std::time::SystemTime::now()

@@ -514,7 +514,7 @@ pub enum Probe<F: Real> {
 }
 
 /// A ray with every coordinate mapped (see [`Test::map`]).
-pub fn map_ray<F: Real, G: Real>(
+pub(crate) fn map_ray<F: Real, G: Real>(
     ray: &crate::geom::RayOf<F>,
     pos: &dyn Fn(F) -> G,
     dir: &dyn Fn(F) -> G,
@@ -523,13 +523,13 @@ pub fn map_ray<F: Real, G: Real>(
 }
 
 /// A 3-vector with every component mapped.
-pub fn map3<F: Real, G: Real>(v: F::V3, f: &dyn Fn(F) -> G) -> G::V3 {
+pub(crate) fn map3<F: Real, G: Real>(v: F::V3, f: &dyn Fn(F) -> G) -> G::V3 {
     use crate::arith::Vec3Like;
     G::V3::new(f(v[0]), f(v[1]), f(v[2]))
 }
 
 /// A 2-vector with every component mapped.
-pub fn map2<F: Real, G: Real>(v: F::V2, f: &dyn Fn(F) -> G) -> G::V2 {
+pub(crate) fn map2<F: Real, G: Real>(v: F::V2, f: &dyn Fn(F) -> G) -> G::V2 {
     use crate::arith::Vec2Like;
     G::V2::new(f(v[0]), f(v[1]))
 }
@@ -537,7 +537,7 @@ pub fn map2<F: Real, G: Real>(v: F::V2, f: &dyn Fn(F) -> G) -> G::V2 {
 /// An interval in another precision. `t` is a ratio of lengths, which a
 /// map that scales positions and directions alike leaves unchanged, so its
 /// ends convert as numbers (exactly, from f32 to f64).
-pub fn map_interval<F: Real, G: Real>(
+pub(crate) fn map_interval<F: Real, G: Real>(
     i: &crate::geom::IntervalOf<F>,
 ) -> Option<crate::geom::IntervalOf<G>> {
     crate::geom::IntervalOf::new(
@@ -548,7 +548,7 @@ pub fn map_interval<F: Real, G: Real>(
 }
 
 /// The probe of a ray input.
-pub fn ray_probe<F: Real>(
+pub(crate) fn ray_probe<F: Real>(
     ray: &crate::geom::RayOf<F>,
     interval: &crate::geom::IntervalOf<F>,
 ) -> Probe<F> {

@@ -212,7 +212,7 @@ pub type Query64 = QueryOf<f64>;
 
 impl<F: arith::Real> QueryOf<F> {
     /// The test's name.
-    pub fn test_name(&self) -> &'static str {
+    pub(crate) fn test_name(&self) -> &'static str {
         with_test!(self, |T, _i| T::NAME)
     }
 
@@ -222,7 +222,7 @@ impl<F: arith::Real> QueryOf<F> {
     }
 
     /// Whether the test's hits have an exit parameter (see [`Test::EXIT`]).
-    pub fn has_exit(&self) -> bool {
+    pub(crate) fn has_exit(&self) -> bool {
         with_test!(self, |T, _i| T::EXIT)
     }
 
@@ -265,7 +265,7 @@ impl<F: arith::Real> QueryOf<F> {
 
     /// The triangle of a ray–triangle query, its ray, and its vertices, as
     /// f64 (exact): what tells a group's crack from a graze.
-    pub fn triangle_coords(
+    pub(crate) fn triangle_coords(
         &self,
     ) -> Option<(query::triangle::RayCoords, query::triangle::TriangleCoords)> {
         use arith::real::v3_f64;
@@ -300,7 +300,7 @@ impl<F: arith::Real> QueryOf<F> {
     }
 
     /// The query's fields in the case format (see [`Test::write`]).
-    pub fn write_fields(&self, out: &mut serde_json::Map<String, serde_json::Value>) {
+    pub(crate) fn write_fields(&self, out: &mut serde_json::Map<String, serde_json::Value>) {
         with_test!(self, |T, i| T::write(i, out))
     }
 }
@@ -382,7 +382,7 @@ impl Query {
     }
 
     /// The robust verdict with `t` as the nearest f64.
-    pub fn robust64_with(&self, c: &Conventions) -> query::RobustOf<f64> {
+    pub(crate) fn robust64_with(&self, c: &Conventions) -> query::RobustOf<f64> {
         with_test!(self, |T, i| T::robust64(i, c))
     }
 
@@ -424,7 +424,7 @@ impl Query {
 
     /// The name and the precision of each form [`Query::run_forms`] runs,
     /// in its order, without running them.
-    pub fn form_precisions(&self) -> Vec<(&'static str, arith::Precision)> {
+    pub(crate) fn form_precisions(&self) -> Vec<(&'static str, arith::Precision)> {
         with_test!(self, |T, _i| T::forms()
             .iter()
             .map(|f| (f.name, f.precision))
@@ -478,7 +478,7 @@ impl Query {
 }
 
 /// The tie rule form `form` of test `test` declares where it is not the
-/// default one ([`Tie::LeftDown`], which a case and the campaign state
+/// default one ([`query::Tie::LeftDown`], which a case and the campaign state
 /// unless told otherwise): the convention the form is judged under, for
 /// reports to name beside its figures. `Some(Tie::RightUp)` for crossing's
 /// `pnpoly`; `None` for a form that decides by the default rule or states

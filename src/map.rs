@@ -212,7 +212,7 @@ pub fn check_size(ulps: u32, scale: u32) -> Result<(), SizeError> {
 
 /// Checks the work of a map of `ulps × ulps` cells over a case of
 /// `members` primitives against [`MAX_DECISIONS`].
-pub fn check_decisions(ulps: u32, members: usize) -> Result<(), SizeError> {
+pub(crate) fn check_decisions(ulps: u32, members: usize) -> Result<(), SizeError> {
     let m = (members as u64).max(1);
     let decisions = u64::from(ulps) * u64::from(ulps) * m;
     if decisions > MAX_DECISIONS {
@@ -290,7 +290,7 @@ pub struct Counts {
 
 /// `x` moved by `k` representable f32 values (through zero as the number
 /// line does; clamped to the finite range).
-pub fn step_ulps(x: f32, k: i64) -> f32 {
+pub(crate) fn step_ulps(x: f32, k: i64) -> f32 {
     // The order-preserving map of finite f32s to integers (−0 and +0 both 0).
     let key = |x: f32| -> i64 {
         let b = x.to_bits();

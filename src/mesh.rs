@@ -168,7 +168,7 @@ impl<F: Real> MeshOf<F> {
     }
 
     /// The largest absolute value of any coordinate.
-    pub fn max_abs(&self) -> f64 {
+    pub(crate) fn max_abs(&self) -> f64 {
         self.vertices.iter().fold(0.0f64, |m, v| {
             (0..3).fold(m, |m, k| m.max(v[k].to_f64().abs()))
         })

@@ -664,7 +664,7 @@ impl Iterator for Records {
 
 /// The message of a panic's payload (a `&str` or `String` payload, as
 /// `panic!` makes; another payload is named as such).
-pub fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+pub(crate) fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
         (*s).to_string()
     } else if let Some(s) = payload.downcast_ref::<String>() {

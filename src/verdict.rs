@@ -125,7 +125,7 @@ impl ExactT<'_> {
         }
     }
     /// The nearest float of `precision`, as an f64.
-    pub fn round_in(&self, precision: Precision) -> f64 {
+    pub(crate) fn round_in(&self, precision: Precision) -> f64 {
         match precision {
             Precision::F32 => f64::from(self.round::<f32>()),
             Precision::F64 => self.round::<f64>(),
@@ -139,7 +139,7 @@ impl ExactT<'_> {
         }
     }
     /// An f64 approximation.
-    pub fn approx(&self) -> f64 {
+    pub(crate) fn approx(&self) -> f64 {
         match self {
             ExactT::Rational(t) => t.approx(),
             ExactT::Root(r) => r.approx(),
@@ -205,7 +205,7 @@ impl ExactVerdict {
 
     /// The decision a robust form makes, with the exact `t` and `t_exit`
     /// as fractions where the verdict has them.
-    pub fn from_robust<P>(r: &RobustOf<P>, t: Option<Fraction>, t_exit: Option<Fraction>) -> Self {
+    pub(crate) fn from_robust<P>(r: &RobustOf<P>, t: Option<Fraction>, t_exit: Option<Fraction>) -> Self {
         ExactVerdict {
             hit: r.hit,
             t,
@@ -237,7 +237,7 @@ impl ExactVerdict {
 
 impl Answer {
     /// A 3D answer from a form's `t` of any precision.
-    pub fn hit_at<F: Real>(t: Option<F>) -> Self {
+    pub(crate) fn hit_at<F: Real>(t: Option<F>) -> Self {
         Answer {
             hit: t.is_some(),
             t: t.map(Real::to_f64),
@@ -452,7 +452,7 @@ pub enum ClaimedPrim {
 /// Whether a hole (an exact hit that no triangle was claimed for) is a
 /// crack or a graze: whether the closed triangles the exact rule hits at
 /// the closest point cover a neighbourhood of it as seen along the ray
-/// ([`hole_kind`]).
+/// (`query::triangle::hole_kind`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum HoleKind {
@@ -504,7 +504,7 @@ pub fn open_at_tmin<F: Real>(v: ExactVerdict, tmin: F, c: &Conventions) -> Exact
 /// [`open_at_tmin`] for a robust verdict, whose `t` is rounded: the exact
 /// `t` equals `tmin` only if the rounded one does, and then the exact
 /// verdict (`exact`, computed only in that case) decides.
-pub fn open_at_tmin_robust<P: Real, F: Real>(
+pub(crate) fn open_at_tmin_robust<P: Real, F: Real>(
     r: RobustOf<P>,
     tmin: F,
     c: &Conventions,

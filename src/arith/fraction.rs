@@ -107,7 +107,7 @@ impl Fraction {
     }
 
     /// `num / den` for exact-stage integers (`den ≠ 0`).
-    pub fn from_ints<N: Int>(num: N, den: N) -> Fraction {
+    pub(crate) fn from_ints<N: Int>(num: N, den: N) -> Fraction {
         // Most exact parameters fit 128 bits: reduce them there (Stein's
         // binary gcd), not in BigUint.
         let small = |x: N| -> Option<u128> {
@@ -155,7 +155,7 @@ impl Fraction {
     }
 
     /// The numerator.
-    pub fn numer(&self) -> &BigInt {
+    pub(crate) fn numer(&self) -> &BigInt {
         &self.num
     }
 
@@ -201,7 +201,7 @@ impl Fraction {
     }
 
     /// An f64 approximation.
-    pub fn approx(&self) -> f64 {
+    pub(crate) fn approx(&self) -> f64 {
         self.with_ratio(|r| r.approx())
     }
 

@@ -117,13 +117,13 @@ impl<const N: usize> F64s<N> {
 
     /// `a < b`.
     #[inline(always)]
-    pub fn lt(self, b: Self) -> Mask<N> {
+    pub(crate) fn lt(self, b: Self) -> Mask<N> {
         self.test(b, |x, y| x < y)
     }
 
     /// `a > b`.
     #[inline(always)]
-    pub fn gt(self, b: Self) -> Mask<N> {
+    pub(crate) fn gt(self, b: Self) -> Mask<N> {
         self.test(b, |x, y| x > y)
     }
 
@@ -135,7 +135,7 @@ impl<const N: usize> F64s<N> {
 
     /// `a >= b`.
     #[inline(always)]
-    pub fn ge(self, b: Self) -> Mask<N> {
+    pub(crate) fn ge(self, b: Self) -> Mask<N> {
         self.test(b, |x, y| x >= y)
     }
 

@@ -86,7 +86,7 @@ impl Precision {
     /// One unit in the last place of this precision at `|x|`: the gap
     /// above `|x|` rounded to this precision (the smallest subnormal at 0;
     /// the gap below the largest finite value beyond it).
-    pub fn ulp_of(self, x: f64) -> f64 {
+    pub(crate) fn ulp_of(self, x: f64) -> f64 {
         match self {
             Precision::F32 => {
                 let a = (x.abs() as f32).min(f32::MAX);

@@ -338,25 +338,25 @@ real_impl!(f64, DVec3, DVec2, "f64", 53, u64);
 
 /// A 3-vector of any precision as f64 (exact).
 #[inline]
-pub fn v3_f64<F: Real>(v: F::V3) -> [f64; 3] {
+pub(crate) fn v3_f64<F: Real>(v: F::V3) -> [f64; 3] {
     [v[0].to_f64(), v[1].to_f64(), v[2].to_f64()]
 }
 
 /// A 2-vector of any precision as f64 (exact).
 #[inline]
-pub fn v2_f64<F: Real>(v: F::V2) -> [f64; 2] {
+pub(crate) fn v2_f64<F: Real>(v: F::V2) -> [f64; 2] {
     [v[0].to_f64(), v[1].to_f64()]
 }
 
 /// An f32 3-vector in precision `F` (exact).
 #[inline]
-pub fn v3_from_f32<F: Real>(v: Vec3) -> F::V3 {
+pub(crate) fn v3_from_f32<F: Real>(v: Vec3) -> F::V3 {
     F::V3::new(F::from_f32(v.x), F::from_f32(v.y), F::from_f32(v.z))
 }
 
 /// An f32 2-vector in precision `F` (exact).
 #[inline]
-pub fn v2_from_f32<F: Real>(v: Vec2) -> F::V2 {
+pub(crate) fn v2_from_f32<F: Real>(v: Vec2) -> F::V2 {
     F::V2::new(F::from_f32(v.x), F::from_f32(v.y))
 }
 

@@ -271,7 +271,7 @@ impl Root {
     }
 
     /// An f64 approximation.
-    pub fn approx(&self) -> f64 {
+    pub(crate) fn approx(&self) -> f64 {
         estimate(
             self.a.approx(),
             self.b.approx(),

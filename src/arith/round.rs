@@ -143,7 +143,7 @@ impl Ratio<'_> {
     }
 
     /// An f64 approximation (relative error about `2^-52`).
-    pub fn approx(&self) -> f64 {
+    pub(crate) fn approx(&self) -> f64 {
         let (fnum, enum_) = approx(self.num);
         if fnum == 0.0 {
             return 0.0;

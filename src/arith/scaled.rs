@@ -134,7 +134,7 @@ impl<const K: usize> Scaled<K> {
 
     /// Values `i, i+1, i+2` as integers.
     #[inline]
-    pub fn get3<N: Int>(&self, i: usize) -> [N; 3] {
+    pub(crate) fn get3<N: Int>(&self, i: usize) -> [N; 3] {
         [self.get(i), self.get(i + 1), self.get(i + 2)]
     }
 }
@@ -183,7 +183,7 @@ impl Scale {
 
     /// A 3-vector of scaled values as integers.
     #[inline]
-    pub fn int3<N: Int>(&self, v: [f64; 3]) -> [N; 3] {
+    pub(crate) fn int3<N: Int>(&self, v: [f64; 3]) -> [N; 3] {
         [self.int(v[0]), self.int(v[1]), self.int(v[2])]
     }
 }

@@ -261,7 +261,7 @@ impl<const L: usize> Int for Wide<L> {
 }
 
 /// Bits of the magnitude `limbs` (0 for zero).
-pub fn bit_length(limbs: &[u64]) -> u32 {
+pub(crate) fn bit_length(limbs: &[u64]) -> u32 {
     let n = significant(limbs);
     if n == 0 {
         0
@@ -271,7 +271,7 @@ pub fn bit_length(limbs: &[u64]) -> u32 {
 }
 
 /// Compares two magnitudes.
-pub fn cmp_magnitude(a: &[u64], b: &[u64]) -> Ordering {
+pub(crate) fn cmp_magnitude(a: &[u64], b: &[u64]) -> Ordering {
     let (la, lb) = (significant(a), significant(b));
     if la != lb {
         return la.cmp(&lb);
@@ -286,7 +286,7 @@ pub fn cmp_magnitude(a: &[u64], b: &[u64]) -> Ordering {
 }
 
 /// `a · 2^k` into `out` (which must be long enough); returns its length.
-pub fn shl_into(a: &[u64], k: u32, out: &mut [u64]) -> usize {
+pub(crate) fn shl_into(a: &[u64], k: u32, out: &mut [u64]) -> usize {
     let la = significant(a);
     let (limbs, bits) = ((k / 64) as usize, k % 64);
     let n = la + limbs + 1;
@@ -301,7 +301,7 @@ pub fn shl_into(a: &[u64], k: u32, out: &mut [u64]) -> usize {
 }
 
 /// `a · m` into `out` (length ≥ `len(a) + 1`); returns its length.
-pub fn mul_small_into(a: &[u64], m: u64, out: &mut [u64]) -> usize {
+pub(crate) fn mul_small_into(a: &[u64], m: u64, out: &mut [u64]) -> usize {
     let la = significant(a);
     let mut carry: u128 = 0;
     for i in 0..la {
@@ -315,7 +315,7 @@ pub fn mul_small_into(a: &[u64], m: u64, out: &mut [u64]) -> usize {
 
 /// An approximation of the magnitude `limbs` as `(f, e)` with the value
 /// within a relative `2^-63` of `f · 2^e`, `f` in `[1, 2)` (or `(0, 0)` for zero).
-pub fn approx(limbs: &[u64]) -> (f64, i32) {
+pub(crate) fn approx(limbs: &[u64]) -> (f64, i32) {
     let bl = bit_length(limbs);
     if bl == 0 {
         return (0.0, 0);
@@ -338,7 +338,7 @@ pub fn approx(limbs: &[u64]) -> (f64, i32) {
 }
 
 /// `x = m · 2^e` with `m` in `[1, 2)`, for finite `x > 0`.
-pub fn frexp(x: f64) -> (f64, i32) {
+pub(crate) fn frexp(x: f64) -> (f64, i32) {
     let bits = x.to_bits();
     let exp = ((bits >> 52) & 0x7ff) as i32;
     debug_assert!(exp > 0, "frexp of a subnormal or zero");

@@ -28,8 +28,7 @@
 
 pub use crate::fields::{
     CaseError, ConventionDefaults, Fields, ReadContext, TminFloor, num, num_of, num64, parse_bits,
-    parse_coord, parse_hex, parse_hex_float, parse_num, parse_num_raw, points3_value, ray_fields,
-    vec2_value, vec3_value,
+    parse_hex, parse_hex_float, parse_num, parse_num_raw,
 };
 
 use crate::arith::{Precision, Real};
@@ -41,7 +40,7 @@ use serde_json::{Map, Value};
 
 impl CaseError {
     /// A case naming no test of the registry: the error lists them all.
-    pub fn unknown_query(name: &str) -> CaseError {
+    pub(crate) fn unknown_query(name: &str) -> CaseError {
         CaseError::UnknownQuery(name.to_string(), crate::TEST_NAMES.join(", "))
     }
 }
@@ -98,7 +97,7 @@ impl AnyCase {
         }
     }
     /// The test's name.
-    pub fn test_name(&self) -> &'static str {
+    pub(crate) fn test_name(&self) -> &'static str {
         match self {
             AnyCase::F32(c) => c.query.test_name(),
             AnyCase::F64(c) => c.query.test_name(),
@@ -119,7 +118,7 @@ impl AnyCase {
         }
     }
     /// Whether the test's hits have an exit parameter (a box's).
-    pub fn has_exit(&self) -> bool {
+    pub(crate) fn has_exit(&self) -> bool {
         match self {
             AnyCase::F32(c) => c.query.has_exit(),
             AnyCase::F64(c) => c.query.has_exit(),
@@ -209,7 +208,7 @@ fn conventions(
 }
 
 /// Reads a case of either precision from a parsed JSON value.
-pub fn from_value_any(v: &Value) -> Result<AnyCase, CaseError> {
+pub(crate) fn from_value_any(v: &Value) -> Result<AnyCase, CaseError> {
     from_raw(&Raw::from_value(v))
 }
 
@@ -226,7 +225,7 @@ pub fn from_raw_skipping(v: &Raw, skip: &[&str]) -> Result<AnyCase, CaseError> {
 
 /// [`from_raw_skipping`] of a case read from `context` (its mesh paths
 /// relative to the case file's folder).
-pub fn from_raw_in(v: &Raw, skip: &[&str], context: &ReadContext) -> Result<AnyCase, CaseError> {
+pub(crate) fn from_raw_in(v: &Raw, skip: &[&str], context: &ReadContext) -> Result<AnyCase, CaseError> {
     let obj = v
         .as_object()
         .ok_or_else(|| CaseError::NotObject(abbreviate(v)))?;
@@ -406,6 +405,7 @@ pub fn widen(q: &Query) -> Query64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::fields::parse_coord;
     use serde_json::json;
 
     #[test]

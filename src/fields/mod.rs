@@ -13,8 +13,9 @@ mod numbers;
 use numbers::num_at;
 pub use numbers::{
     num, num_of, num64, parse_bits, parse_coord, parse_hex, parse_hex_float, parse_num,
-    parse_num_raw, vec2_value, vec3_value,
+    parse_num_raw,
 };
+pub(crate) use numbers::{vec2_value, vec3_value};
 
 use crate::arith::{Precision, Real, Vec2Like, Vec3Like};
 use crate::geom::{GeomError, IntervalOf, Polygon2Of, Polygon3Of, RayOf, TriangleOf};
@@ -225,7 +226,7 @@ impl TminFloor {
 
 impl ConventionDefaults {
     /// The conventions these defaults give a test that may state `applies`.
-    pub fn applied_to(&self, applies: &[Convention]) -> Conventions {
+    pub(crate) fn applied_to(&self, applies: &[Convention]) -> Conventions {
         let mut c = Conventions::default();
         if applies.contains(&Convention::Cull) {
             c.cull = self.cull.unwrap_or(c.cull);
@@ -307,7 +308,7 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The value of `field`, if given.
-    pub fn lookup(&self, field: &str) -> Option<&'r Raw<'a>> {
+    pub(crate) fn lookup(&self, field: &str) -> Option<&'r Raw<'a>> {
         lookup(self.obj, field)
     }
 
@@ -370,7 +371,7 @@ impl<'r, 'a> Fields<'r, 'a> {
 
     /// A string field, if given (another type is an error naming what is
     /// expected).
-    pub fn str_in(&self, field: &str, expected: &str) -> Result<Option<&'r str>, CaseError> {
+    pub(crate) fn str_in(&self, field: &str, expected: &str) -> Result<Option<&'r str>, CaseError> {
         match self.lookup(field) {
             None => Ok(None),
             Some(v) => v
@@ -415,7 +416,7 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The list `field` of 3D points.
-    pub fn points3<F: Real>(&self, field: &str) -> Result<Vec<F::V3>, CaseError> {
+    pub(crate) fn points3<F: Real>(&self, field: &str) -> Result<Vec<F::V3>, CaseError> {
         let name = path(self.prefix, field);
         let a = array(&|| name.clone(), self.get(field)?, None)?;
         a.iter()
@@ -425,7 +426,7 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The list `field` of 2D points.
-    pub fn points2<F: Real>(&self, field: &str) -> Result<Vec<F::V2>, CaseError> {
+    pub(crate) fn points2<F: Real>(&self, field: &str) -> Result<Vec<F::V2>, CaseError> {
         let name = path(self.prefix, field);
         let a = array(&|| name.clone(), self.get(field)?, None)?;
         a.iter()
@@ -440,7 +441,7 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The case's `polygon` of 3D vertices.
-    pub fn polygon3<F: Real>(&self) -> Result<Polygon3Of<F>, CaseError> {
+    pub(crate) fn polygon3<F: Real>(&self) -> Result<Polygon3Of<F>, CaseError> {
         Ok(Polygon3Of::new(self.points3::<F>("polygon")?)?)
     }
 
@@ -470,7 +471,7 @@ impl From<json::JsonError> for CaseError {
 }
 
 /// Writes `ray` and the interval ends that differ from the defaults.
-pub fn ray_fields<F: Real>(m: &mut Map<String, Value>, ray: &RayOf<F>, interval: &IntervalOf<F>) {
+pub(crate) fn ray_fields<F: Real>(m: &mut Map<String, Value>, ray: &RayOf<F>, interval: &IntervalOf<F>) {
     let mut r = Map::new();
     r.insert("origin".into(), vec3_value::<F>(ray.origin()));
     r.insert("dir".into(), vec3_value::<F>(ray.dir()));
@@ -484,6 +485,6 @@ pub fn ray_fields<F: Real>(m: &mut Map<String, Value>, ray: &RayOf<F>, interval:
 }
 
 /// A list of 3D points as a JSON array.
-pub fn points3_value<F: Real>(points: &[F::V3]) -> Value {
+pub(crate) fn points3_value<F: Real>(points: &[F::V3]) -> Value {
     Value::Array(points.iter().map(|&v| vec3_value::<F>(v)).collect())
 }

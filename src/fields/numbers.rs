@@ -260,11 +260,11 @@ pub fn num_of<F: Real>(x: F) -> Value {
 }
 
 /// A 3-vector as a JSON array of shortest decimals of its precision.
-pub fn vec3_value<F: Real>(v: F::V3) -> Value {
+pub(crate) fn vec3_value<F: Real>(v: F::V3) -> Value {
     Value::Array(v.to_array().iter().map(|&x| num_of(x)).collect())
 }
 
 /// A 2-vector as a JSON array of shortest decimals of its precision.
-pub fn vec2_value<F: Real>(v: F::V2) -> Value {
+pub(crate) fn vec2_value<F: Real>(v: F::V2) -> Value {
     Value::Array(v.to_array().iter().map(|&x| num_of(x)).collect())
 }

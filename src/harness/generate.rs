@@ -10,7 +10,7 @@
 //! `parallel`, …) build it so that it holds exactly: coordinates on a small
 //! integer or dyadic grid, where every difference and product the
 //! construction needs is exact in f32, and the aim point is representable.
-//! The claim travels with the case ([`Built::claim`]) and the campaign and
+//! The claim travels with the case ([`crate::classes::Built::claim`]) and the campaign and
 //! the tests verify it with the exact oracle, so a generator cannot quietly
 //! drift away from what its name says.
 

@@ -58,7 +58,7 @@ impl Signature {
             && (!self.violation || !check_invariants(query, false).is_empty())
     }
     /// Whether there is anything to preserve.
-    pub fn is_interesting(&self) -> bool {
+    pub(crate) fn is_interesting(&self) -> bool {
         self.violation || !self.disagreeing.is_empty()
     }
 }
@@ -143,7 +143,7 @@ pub fn minimise(query: &Query, keep: impl Fn(&Query) -> bool, rounds: usize) -> 
                     let current = {
                         let mut p = part.clone();
                         let leaf = at(&mut p, &path).cloned();
-                        leaf.and_then(|l| crate::case::parse_coord("", &l).ok())
+                        leaf.and_then(|l| crate::fields::parse_coord("", &l).ok())
                     };
                     let Some(x) = current else { continue };
                     for candidate in simpler(x) {

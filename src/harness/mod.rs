@@ -1,5 +1,5 @@
 //! The differential harness: generators of hard cases ([`generate`]), exact
-//! margins ([`margin`]), the campaign ([`campaign`]) and its reports
+//! margins ([`crate::margin`]), the campaign ([`campaign`]) and its reports
 //! ([`report`]), the export of generated cases ([`export`], what
 //! `rayproof cases` and the bindings write), and `--shard auto`'s reading
 //! of a batch engine's variables ([`shard`]).

@@ -87,7 +87,7 @@ pub fn watertight_table(r: &Report) -> String {
 }
 
 /// Throughput per test.
-pub fn timing_table(r: &Report) -> String {
+pub(crate) fn timing_table(r: &Report) -> String {
     let mut s = String::new();
     s.push_str("| test | queries | seconds | queries/s |\n|---|---:|---:|---:|\n");
     for (test, t) in &r.timing {

@@ -230,7 +230,7 @@ pub fn case_index(line: &str) -> Option<u64> {
 /// The parts of a name `TEST/CLASS/INDEX[/MEMBER]` (`MESH/CLASS/INDEX` for
 /// closest-hit cases) as `rayproof cases` writes it: the test (or mesh),
 /// the class and the index; `None` for a name of another form.
-pub fn name_parts(name: &str) -> Option<(&str, &str, u64)> {
+pub(crate) fn name_parts(name: &str) -> Option<(&str, &str, u64)> {
     let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
     let mut parts = name.split('/');
     let (test, class, index) = (parts.next()?, parts.next()?, parts.next()?);

@@ -37,12 +37,14 @@ pub mod triangle;
 pub mod winding;
 
 pub use crate::arith::root::Root;
-pub use crate::geom::{Probe, map_interval, map_ray, map2, map3, ray_probe};
+pub use crate::geom::Probe;
+pub(crate) use crate::geom::{map_interval, map_ray, map2, map3, ray_probe};
 pub use crate::verdict::{
     Answer, ClaimedPrim, Convention, Conventions, Cull, ExactT, ExactVerdict, Location,
     PLANAR_CONVENTIONS, PrimIs, RAY_CONVENTIONS, Robust, RobustOf, TRIANGLE_CONVENTIONS, Tie,
-    open_at_tmin, open_at_tmin_robust, without_t,
+    open_at_tmin, without_t,
 };
+pub(crate) use crate::verdict::open_at_tmin_robust;
 
 use crate::arith::{Precision, Real};
 
@@ -207,7 +209,7 @@ impl<I: Clone> Form<I> {
     }
 }
 /// The certificate of a form with no known bound.
-pub fn no_bound<I>(_: &I) -> bool {
+pub(crate) fn no_bound<I>(_: &I) -> bool {
     false
 }
 
@@ -230,7 +232,7 @@ pub fn at_interval_end<T: Test>(
 
 /// [`at_interval_end`] for inputs decided by `exact`, cast by `probe` and
 /// moved by `with_probe` (a family of tests sharing one input type).
-pub fn at_interval_end_by<I>(
+pub(crate) fn at_interval_end_by<I>(
     built: crate::classes::Built<I>,
     end: crate::classes::End,
     exact: impl Fn(&I) -> ExactVerdict,

@@ -268,7 +268,7 @@ impl Args {
 
 /// Parses the arguments after `render`; `Ok(None)` for `-help`. Checks
 /// everything that does not need the file system (see the module doc).
-pub fn parse_args(args: &[String]) -> Result<Option<Args>, CliError> {
+pub(crate) fn parse_args(args: &[String]) -> Result<Option<Args>, CliError> {
     let mut it = args.iter();
     let mut input = None;
     let mut size = None;
@@ -434,7 +434,7 @@ pub fn parse_args(args: &[String]) -> Result<Option<Args>, CliError> {
 /// Checks, before any work, that every output can be written where it is
 /// to go and that no two outputs, nor an output and the input, are the
 /// same file (each would overwrite the other).
-pub fn check_outputs(args: &Args) -> Result<(), CliError> {
+pub(crate) fn check_outputs(args: &Args) -> Result<(), CliError> {
     let outputs = args.outputs();
     let mut files: Vec<(&'static str, PathBuf)> = Vec::new();
     if let Ok(input) = std::fs::canonicalize(&args.input) {

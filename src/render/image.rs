@@ -84,7 +84,7 @@ impl Image {
     }
 
     /// PNG bytes.
-    pub fn png_bytes(&self) -> Result<Vec<u8>, String> {
+    pub(crate) fn png_bytes(&self) -> Result<Vec<u8>, String> {
         let mut out = Vec::new();
         {
             let mut enc = png::Encoder::new(&mut out, self.width, self.height);
@@ -98,7 +98,7 @@ impl Image {
     }
 
     /// Uncompressed 24-bit TGA bytes (type 2, top-left origin, BGR).
-    pub fn tga_bytes(&self) -> Vec<u8> {
+    pub(crate) fn tga_bytes(&self) -> Vec<u8> {
         let mut out = Vec::with_capacity(18 + self.pixels.len() * 3);
         let (w, h) = (self.width as u16, self.height as u16);
         out.extend_from_slice(&[0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0]);

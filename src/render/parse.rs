@@ -135,7 +135,7 @@ pub struct Token<'a> {
 
 /// Splits `text` into tokens: white space separates, `{`/`}` stand alone,
 /// `#` comments to the end of the line.
-pub fn tokenize(text: &str) -> Vec<Token<'_>> {
+pub(crate) fn tokenize(text: &str) -> Vec<Token<'_>> {
     let mut tokens = Vec::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.split('#').next().unwrap_or("");

@@ -203,7 +203,7 @@ impl Stats {
     }
 
     /// Intersection tests of one kind.
-    pub fn tests_of(&self, kind: Kind) -> u64 {
+    pub(crate) fn tests_of(&self, kind: Kind) -> u64 {
         self.tests[kind_index(kind)]
     }
 
@@ -343,7 +343,7 @@ impl<'w> Tracer<'w> {
     }
 
     /// The f32 test of one primitive.
-    pub fn test_f32(&mut self, prim: u32, ray: &Ray, interval: Interval) -> Option<f32> {
+    pub(crate) fn test_f32(&mut self, prim: u32, ray: &Ray, interval: Interval) -> Option<f32> {
         let shape = self.world.prims[prim as usize].shape;
         self.stats.tests[kind_index(shape.kind())] += 1;
         let ray = self.local_ray(prim, ray)?;
@@ -383,7 +383,7 @@ impl<'w> Tracer<'w> {
 
     /// The exact test of one primitive by its robust form: the f32
     /// nearest to the exact `t`, and where the hit lies.
-    pub fn test_exact(
+    pub(crate) fn test_exact(
         &mut self,
         prim: u32,
         ray: &Ray,
@@ -693,7 +693,7 @@ impl<'w> Tracer<'w> {
     }
 
     /// Whether anything is hit in `[tmin, tmax]` (shadow rays).
-    pub fn occluded(&mut self, ray: &Ray, tmin: f32, tmax: f32) -> bool {
+    pub(crate) fn occluded(&mut self, ray: &Ray, tmin: f32, tmax: f32) -> bool {
         let mut bound = tmax;
         let exact = self.settings.arith == Arith::Exact;
         self.candidates(ray, tmin, &mut bound, |tr, p, bound| {

@@ -186,7 +186,7 @@ pub struct Instance {
 impl Instance {
     /// The world ray mapped into object space in f32 (`None` if the mapped
     /// direction underflows to zero).
-    pub fn object_ray(&self, ray: &Ray) -> Option<Ray> {
+    pub(crate) fn object_ray(&self, ray: &Ray) -> Option<Ray> {
         Ray::new(
             self.to_object.transform_point3(ray.origin()),
             self.to_object.transform_vector3(ray.dir()),
@@ -481,7 +481,7 @@ impl World {
     /// [`World::build`] reading mesh files of at most `max_mesh_bytes`
     /// (checked before reading). Scenes nested deeper than [`MAX_NESTING`]
     /// are refused first: the flattening recurses once per level.
-    pub fn build_limited(
+    pub(crate) fn build_limited(
         scene: &Scene,
         dir: &Path,
         max_mesh_bytes: u64,
@@ -579,7 +579,7 @@ impl World {
     }
 
     /// Whether primitive `prim` is a triangle of [`World::triangles`].
-    pub fn in_engine(&self, prim: u32) -> bool {
+    pub(crate) fn in_engine(&self, prim: u32) -> bool {
         let p = &self.prims[prim as usize];
         matches!((p.shape, p.instance), (Shape::Triangle(_), None)) && self.triangles.is_some()
     }
@@ -790,7 +790,7 @@ fn instance(m: &Affine3A, name: &str) -> Result<Instance, WorldError> {
 
 /// The matrix of a transform list: `M = T₁ · T₂ · …`, so the first listed
 /// is applied last.
-pub fn transform_matrix(ops: &[TransformOp]) -> Result<Affine3A, String> {
+pub(crate) fn transform_matrix(ops: &[TransformOp]) -> Result<Affine3A, String> {
     let mut m = Affine3A::IDENTITY;
     for op in ops {
         let t = match *op {

@@ -76,7 +76,7 @@ impl<'q> Truth<'q> {
     }
 
     /// The robust verdict form `f` is judged against.
-    pub fn for_form(&mut self, f: &FormVerdict) -> Robust {
+    pub(crate) fn for_form(&mut self, f: &FormVerdict) -> Robust {
         if f.judged_under == self.conventions {
             return self.robust;
         }

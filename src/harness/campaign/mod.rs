@@ -297,7 +297,7 @@ impl Report {
     }
 
     /// Total queries decided.
-    pub fn total_queries(&self) -> u64 {
+    pub(crate) fn total_queries(&self) -> u64 {
         let mut seen = BTreeMap::new();
         for (k, c) in &self.cells {
             // Every form of a test sees the same queries: count one form.
@@ -437,7 +437,7 @@ pub fn describe(f: &FormVerdict) -> String {
 }
 
 /// A robust verdict in words.
-pub fn describe_robust(r: &Robust) -> String {
+pub(crate) fn describe_robust(r: &Robust) -> String {
     let what = if r.hit { "hit" } else { "miss" };
     let loc = r
         .location
@@ -452,7 +452,7 @@ pub fn describe_robust(r: &Robust) -> String {
 
 /// `t_ulps` of an f32 form's answer against a robust verdict: the
 /// distance from its `t` to the f32 nearest the exact `t`, when both hit.
-pub fn t_ulps_robust(f: &Answer, r: &Robust) -> Option<u64> {
+pub(crate) fn t_ulps_robust(f: &Answer, r: &Robust) -> Option<u64> {
     match (f.t, r.t) {
         (Some(t), Some(exact)) if f.hit && r.hit => Some(crate::arith::Real::ulps(t as f32, exact)),
         _ => None,
@@ -461,7 +461,7 @@ pub fn t_ulps_robust(f: &Answer, r: &Robust) -> Option<u64> {
 
 /// `t_ulps` of an f64 form's answer against the robust verdict with `t`
 /// the f64 nearest the exact `t`: in f64 ulps, when both hit.
-pub fn t_ulps_robust64(f: &Answer, r: &RobustOf<f64>) -> Option<u64> {
+pub(crate) fn t_ulps_robust64(f: &Answer, r: &RobustOf<f64>) -> Option<u64> {
     match (f.t, r.t) {
         (Some(t), Some(exact)) if f.hit && r.hit => Some(crate::arith::Real::ulps(t, exact)),
         _ => None,

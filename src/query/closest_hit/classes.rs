@@ -275,7 +275,7 @@ fn barycentric(rng: &mut Rng) -> (f64, f64) {
 /// faces, vertices on the unit sphere rounded to f32, wound outward),
 /// closed, every edge shared by two faces. Small, so that a case written
 /// with it inline stays a line of a few kilobytes.
-pub fn builtin() -> &'static (Arc<Scene>, MeshInfo) {
+pub(crate) fn builtin() -> &'static (Arc<Scene>, MeshInfo) {
     static BUILTIN: LazyLock<(Arc<Scene>, MeshInfo)> = LazyLock::new(|| {
         let mesh = icosphere(1);
         let info = MeshInfo::of(&mesh);
@@ -652,7 +652,7 @@ pub fn margin(i: &Input) -> f64 {
 
 /// A case of `class` on a user's mesh as a query, the mesh named by
 /// `source` (its path as the case will write it).
-pub fn mesh_case(
+pub(crate) fn mesh_case(
     scene: &Arc<Scene>,
     info: &MeshInfo,
     source: &MeshSource,

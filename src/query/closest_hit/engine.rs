@@ -309,7 +309,7 @@ impl<F: Real> SceneOf<F> {
     /// The triangles whose three vertex indices are `vertices`, in any
     /// order (a claim from a BVH that renumbers its triangles), in index
     /// order; empty when none is.
-    pub fn prims_with_vertices(&self, mut vertices: [u32; 3]) -> &[u32] {
+    pub(crate) fn prims_with_vertices(&self, mut vertices: [u32; 3]) -> &[u32] {
         let index = self.by_vertices.get_or_init(|| {
             let mut m = std::collections::HashMap::<[u32; 3], Vec<u32>>::new();
             for (p, t) in self.mesh.triangles().iter().enumerate() {
@@ -335,7 +335,7 @@ impl<F: Real> SceneOf<F> {
 
     /// The largest absolute vertex coordinate (the scale `t` errors are
     /// measured against).
-    pub fn max_abs(&self) -> f64 {
+    pub(crate) fn max_abs(&self) -> f64 {
         self.max_abs
     }
 
@@ -476,7 +476,7 @@ impl<F: Real> SceneOf<F> {
     /// The exact decision of the ray against one triangle of the mesh
     /// (`None` for an index out of range): its robust verdict (`t`
     /// rounded to f64) and exact `t`.
-    pub fn triangle_hit(
+    pub(crate) fn triangle_hit(
         &self,
         prim: u32,
         ray: &RayOf<F>,
@@ -512,7 +512,7 @@ impl<F: Real> SceneOf<F> {
 
     /// The triangles (indices) the ray meets exactly at `t` (the closest
     /// point), for telling a crack from a graze: their vertices, in f64.
-    pub fn vertices_of(&self, prims: &[u32]) -> Vec<[[f64; 3]; 3]> {
+    pub(crate) fn vertices_of(&self, prims: &[u32]) -> Vec<[[f64; 3]; 3]> {
         prims
             .iter()
             .map(|&p| self.mesh.triangle(p).map(v3_f64::<F>))

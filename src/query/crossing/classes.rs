@@ -182,7 +182,7 @@ pub(crate) fn poly_repeated(rng: &mut Rng) -> Option<Built<PointInput>> {
 /// last bits differ, and a case generator must give the same cases for the
 /// same seed everywhere (`rayproof cases`, the WebAssembly build, shards run
 /// on other machines). The `libm` crate is pure Rust: one answer.
-pub fn cos_sin(a: f32) -> (f32, f32) {
+pub(crate) fn cos_sin(a: f32) -> (f32, f32) {
     (libm::cosf(a), libm::sinf(a))
 }
 

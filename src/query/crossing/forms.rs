@@ -33,7 +33,7 @@ pub fn counts_of<F: Real>(p: F::V2, n: usize, vertex: impl Fn(usize) -> F::V2) -
 }
 
 /// Counts crossings in f32 as the textbook does (see [`counts_of`]).
-pub fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
+pub(crate) fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> Counts {
     counts_of::<f32>(p, n, vertex)
 }
 

@@ -274,7 +274,7 @@ pub fn robust(input: &Input) -> Option<f32> {
 /// The exact plane parameter `t` by rug, or `Err(Location::Parallel)` when
 /// `n · D = 0`. The interval is not checked.
 #[cfg(feature = "rug")]
-pub fn reference_t<F: Real>(ray: &RayOf<F>, plane: &PlaneOf<F>) -> Result<rug::Rational, Location> {
+pub(crate) fn reference_t<F: Real>(ray: &RayOf<F>, plane: &PlaneOf<F>) -> Result<rug::Rational, Location> {
     use crate::exact::{dot3, q3_of, q64};
     let n = q3_of::<F>(plane.normal());
     let denom = dot3(&n, &q3_of::<F>(ray.dir()));

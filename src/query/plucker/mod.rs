@@ -142,7 +142,7 @@ pub fn robust(input: &TriangleInput) -> crate::query::Robust {
 }
 
 /// The side products in precision `F`.
-pub fn sides_of<F: Real>(input: &TriangleInputOf<F>) -> [F; 3] {
+pub(crate) fn sides_of<F: Real>(input: &TriangleInputOf<F>) -> [F; 3] {
     let [a, b, c] = input.triangle.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let moment = o.cross(d);

@@ -5,7 +5,7 @@ use super::*;
 
 /// The Newell normal `Σ vᵢ × vᵢ₊₁` in f32, summed in vertex order (the
 /// order [`textbook_certified`]'s bound assumes).
-pub fn newell_normal(v: &[Vec3]) -> Vec3 {
+pub(crate) fn newell_normal(v: &[Vec3]) -> Vec3 {
     (0..v.len()).fold(Vec3::ZERO, |n, i| n + v[i].cross(v[(i + 1) % v.len()]))
 }
 

@@ -103,7 +103,7 @@ pub fn reference_of<F: Real>(
 /// [`reference_of`] from the plane step's result (for callers that also
 /// need it, as the campaign's margins do).
 #[cfg(feature = "rug")]
-pub fn reference_from<F: Real>(
+pub(crate) fn reference_from<F: Real>(
     plane: Result<ExactPlaneHit, PlaneMiss>,
     input: &InputOf<F>,
     conventions: &crate::query::Conventions,

@@ -220,7 +220,7 @@ pub fn textbook_f64_certified(input: &Input) -> bool {
 /// `|D| > 2^126`), nor where `0 × ∞` makes a NaN (a ray on a face plane with
 /// `D = 0`). With `D = 0` and `R` strictly inside or outside the slab the
 /// infinities are exact.
-pub fn fast_certified(input: &Input) -> bool {
+pub(crate) fn fast_certified(input: &Input) -> bool {
     let ray = FastRay::new(&input.ray, &input.interval);
     let (o, inv, d) = (ray.origin, ray.inv_dir, input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
@@ -430,7 +430,7 @@ pub fn williams(r: &WilliamsRay, aabb: &Aabb, t0: f32, t1: f32) -> Option<Hit> {
 }
 
 /// [`williams`] for a slab query: the interval `(tmin, tmax)`.
-pub fn williams_query(input: &Input) -> Option<Hit> {
+pub(crate) fn williams_query(input: &Input) -> Option<Hit> {
     williams(
         &WilliamsRay::new(&input.ray),
         &input.aabb,

@@ -159,7 +159,7 @@ pub fn textbook_certified_of<F: Real>(i: &Input) -> bool {
 }
 
 /// The half-`b` form's certificate in precision `F`.
-pub fn half_b_certified_of<F: Real>(i: &Input) -> bool {
+pub(crate) fn half_b_certified_of<F: Real>(i: &Input) -> bool {
     (|| {
         let (o, d, c, r) = exact_inputs::<F>(i);
         let oc = R::sub3(o, c)?;
@@ -184,7 +184,7 @@ pub fn half_b_certified_of<F: Real>(i: &Input) -> bool {
 /// `sign(b')` is the form's own (computed in `F`): with either sign `c/q`
 /// and `q/a` are the two roots exactly, so the enclosures hold the true
 /// roots whichever branch the form takes.
-pub fn rtg_certified_of<F: Real>(i: &Input) -> bool {
+pub(crate) fn rtg_certified_of<F: Real>(i: &Input) -> bool {
     use crate::arith::Vec3Like;
     (|| {
         let (o, d, c, r) = exact_inputs::<F>(i);

@@ -40,7 +40,7 @@ pub(super) fn reference_coefficients<F: Real>(input: &InputOf<F>) -> [rug::Ratio
 
 /// The rug reference: the least root in the interval (open at `tmin` when
 /// `open`), or `None` for a miss.
-pub fn reference_hit<F: Real>(input: &InputOf<F>, open: bool) -> Option<ExactHit> {
+pub(crate) fn reference_hit<F: Real>(input: &InputOf<F>, open: bool) -> Option<ExactHit> {
     use rug::Rational;
     let [a, b, cc] = reference_coefficients(input);
     let disc = Rational::from(&b * &b) - a.clone() * &cc;

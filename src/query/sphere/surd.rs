@@ -37,7 +37,7 @@ impl Surd {
     }
 
     /// The value, when [`Surd::is_rational`].
-    pub fn as_rational(&self) -> Option<&Rational> {
+    pub(crate) fn as_rational(&self) -> Option<&Rational> {
         self.is_rational().then_some(&self.a)
     }
 
@@ -47,7 +47,7 @@ impl Surd {
     }
 
     /// Compares `self` with the rational `x` exactly.
-    pub fn cmp_rational(&self, x: &Rational) -> Ordering {
+    pub(crate) fn cmp_rational(&self, x: &Rational) -> Ordering {
         sign1(&Rational::from(&self.a - x), &self.b, &self.d)
     }
 

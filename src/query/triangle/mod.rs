@@ -320,7 +320,7 @@ pub fn robust_exact<P: Real>(
 /// The robust verdict and, on a hit, the exact `t` as a reduced fraction
 /// (what `check` and `judge` print): the filter decides, the exact stage
 /// supplies the fraction.
-pub fn robust_with_fraction<P: Real>(q: &Coords) -> Option<(RobustOf<P>, Option<Fraction>)> {
+pub(crate) fn robust_with_fraction<P: Real>(q: &Coords) -> Option<(RobustOf<P>, Option<Fraction>)> {
     match filter::<P>(q) {
         Filtered::Done(r) if !r.hit => Some((r, None)),
         Filtered::Done(r) => exact_stage(q, r.t, true).map(|x| (x.robust, x.fraction)),
@@ -346,7 +346,7 @@ pub fn query_of<F: Real>(input: &super::TriangleInputOf<F>, cull: Cull) -> Coord
 /// The robust form of an f32 triangle input: the exact verdict, `t` the
 /// nearest f32.
 #[inline]
-pub fn robust_f32(input: &super::TriangleInput, cull: Cull) -> super::Robust {
+pub(crate) fn robust_f32(input: &super::TriangleInput, cull: Cull) -> super::Robust {
     // The query is rebuilt in the cold path, so that the hot one keeps it
     // in registers.
     #[cold]
@@ -433,7 +433,7 @@ pub fn hole_kind(ray: RayCoords, touched: &[TriangleCoords]) -> HoleKind {
 
 /// The exact verdict of a triangle input under the conventions (`cull`,
 /// and `tmin_open` on the result).
-pub fn exact_under<F: Real>(
+pub(crate) fn exact_under<F: Real>(
     input: &super::TriangleInputOf<F>,
     c: &super::Conventions,
 ) -> super::ExactVerdict {
@@ -442,14 +442,14 @@ pub fn exact_under<F: Real>(
 
 /// The robust verdict of an f32 triangle input under the conventions.
 #[inline]
-pub fn robust_under(input: &super::TriangleInput, c: &super::Conventions) -> super::Robust {
+pub(crate) fn robust_under(input: &super::TriangleInput, c: &super::Conventions) -> super::Robust {
     super::open_at_tmin_robust(robust_f32(input, c.cull), input.interval.tmin(), c, || {
         exact_verdict(input, c.cull)
     })
 }
 
 /// The robust verdict with `t` the nearest f64, under the conventions.
-pub fn robust64_under(input: &super::TriangleInput, c: &super::Conventions) -> RobustOf<f64> {
+pub(crate) fn robust64_under(input: &super::TriangleInput, c: &super::Conventions) -> RobustOf<f64> {
     let r = robust::<f64>(&query_of(input, c.cull)).expect("f32 inputs always fit the exact stage");
     super::open_at_tmin_robust(r, input.interval.tmin(), c, || exact_verdict(input, c.cull))
 }
@@ -567,7 +567,7 @@ pub fn front_face(input: &super::TriangleInput) -> (bool, bool) {
 }
 
 /// [`front_face_of`] in f64, on the f32 input converted exactly.
-pub fn front_face_f64(input: &super::TriangleInput) -> (bool, bool) {
+pub(crate) fn front_face_f64(input: &super::TriangleInput) -> (bool, bool) {
     front_face_of(&input.to_precision::<f64>())
 }
 

@@ -115,7 +115,7 @@ pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVer
 
 /// [`reference_of`] from the solved system (for callers that also need
 /// the solution, as the campaign's margins do).
-pub fn reference_from<F: Real>(
+pub(crate) fn reference_from<F: Real>(
     solve: Solve<Rational>,
     input: &TriangleInputOf<F>,
     cull: Cull,

@@ -57,7 +57,7 @@ pub fn robust(input: &PointInput) -> Robust {
 
 /// The winding number of the polygon whose `i`-th of `n` vertices is
 /// `vertex(i)` around `p`, by summing angles in f32.
-pub fn angle_sum_with(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> i64 {
+pub(crate) fn angle_sum_with(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> i64 {
     if n == 0 {
         return 0;
     }
