@@ -55,7 +55,7 @@ pub struct Range {
 
 impl Range {
     /// `x ± radius`, with the f64 slack; `None` if `x` or `radius` is not finite.
-    pub fn around(x: f64, radius: f64) -> Option<Range> {
+    pub(crate) fn around(x: f64, radius: f64) -> Option<Range> {
         if !x.is_finite() || !radius.is_finite() {
             return None;
         }
@@ -67,7 +67,7 @@ impl Range {
     }
 
     /// The exact value `x`.
-    pub fn exact(x: f64) -> Range {
+    pub(crate) fn exact(x: f64) -> Range {
         Range { lo: x, hi: x }
     }
 
@@ -84,12 +84,12 @@ impl Range {
     /// contains the range, so a decision on it holds for the true value
     /// and for the f32 value alike; the absolute step keeps a value that
     /// could underflow to `±0` undecided.
-    pub fn with_rounding(&self, n: u32) -> Range {
+    pub(crate) fn with_rounding(&self, n: u32) -> Range {
         self.with_rounding_of::<f32>(n)
     }
 
     /// [`Range::with_rounding`] for `n` roundings in precision `F`.
-    pub fn with_rounding_of<F: Real>(&self, n: u32) -> Range {
+    pub(crate) fn with_rounding_of<F: Real>(&self, n: u32) -> Range {
         let r = self.lo.abs().max(self.hi.abs()) * gamma_of::<F>(n) * (1.0 + F64_SLACK)
             + f64::from(n) * F::SMALLEST_SUBNORMAL;
         Range {
@@ -99,7 +99,7 @@ impl Range {
     }
 
     /// The smallest range holding both.
-    pub fn hull(&self, other: &Range) -> Range {
+    pub(crate) fn hull(&self, other: &Range) -> Range {
         Range {
             lo: self.lo.min(other.lo),
             hi: self.hi.max(other.hi),
@@ -143,12 +143,12 @@ impl Range {
     }
 
     /// `√self`; `None` unless the range is non-negative.
-    pub fn sqrt(&self) -> Option<Range> {
+    pub(crate) fn sqrt(&self) -> Option<Range> {
         (self.lo >= 0.0).then(|| Range::widen(self.lo.sqrt(), self.hi.sqrt()))?
     }
 
     /// `−self`.
-    pub fn neg(&self) -> Range {
+    pub(crate) fn neg(&self) -> Range {
         Range {
             lo: -self.hi,
             hi: -self.lo,
@@ -156,12 +156,12 @@ impl Range {
     }
 
     /// `self + other`.
-    pub fn add(&self, other: &Range) -> Option<Range> {
+    pub(crate) fn add(&self, other: &Range) -> Option<Range> {
         Range::widen(self.lo + other.lo, self.hi + other.hi)
     }
 
     /// `self − other`.
-    pub fn sub(&self, other: &Range) -> Option<Range> {
+    pub(crate) fn sub(&self, other: &Range) -> Option<Range> {
         Range::widen(self.lo - other.hi, self.hi - other.lo)
     }
 
@@ -177,7 +177,7 @@ impl Range {
     }
 
     /// `tmin <= true value <= tmax` decided for the whole range, or `None`.
-    pub fn within<F: Real>(&self, interval: &crate::geom::IntervalOf<F>) -> Option<bool> {
+    pub(crate) fn within<F: Real>(&self, interval: &crate::geom::IntervalOf<F>) -> Option<bool> {
         let tmax = interval.tmax();
         all(&[
             self.ge(interval.tmin().to_f64()),
@@ -202,7 +202,7 @@ impl Range {
     }
 
     /// `true value <= x` decided for the whole range, or `None`.
-    pub fn le(&self, x: f64) -> Option<bool> {
+    pub(crate) fn le(&self, x: f64) -> Option<bool> {
         if self.hi <= x {
             Some(true)
         } else if self.lo > x {
@@ -214,7 +214,7 @@ impl Range {
 
     /// The sign (`-1`, `0`, `1`) decided for the whole range, or `None`.
     /// A range `[0, 0]` is certainly zero.
-    pub fn sign(&self) -> Option<i8> {
+    pub(crate) fn sign(&self) -> Option<i8> {
         if self.lo > 0.0 {
             Some(1)
         } else if self.hi < 0.0 {
@@ -297,7 +297,7 @@ pub(crate) fn f64x3(v: glam::Vec3) -> [f64; 3] {
 /// Combines decided sub-predicates of a conjunction: certainly false if
 /// any part is certainly false, certainly true if all are certainly true,
 /// otherwise undecided.
-pub fn all(parts: &[Option<bool>]) -> Option<bool> {
+pub(crate) fn all(parts: &[Option<bool>]) -> Option<bool> {
     if parts.contains(&Some(false)) {
         Some(false)
     } else if parts.iter().all(|p| *p == Some(true)) {
@@ -310,7 +310,7 @@ pub fn all(parts: &[Option<bool>]) -> Option<bool> {
 /// An enclosure of a quantity a form computes in precision `F` by a
 /// chain of rounded operations, built by evaluating the same chain on
 /// [`Range`]s, each operation widened by one rounding of `F`
-/// ([`Range::with_rounding_of`]). By induction it holds both the exact
+/// (`Range::with_rounding_of`). By induction it holds both the exact
 /// value of the chain (no roundings) and the value the form computes
 /// (each of its results is the rounding of an operation on values in the
 /// operands' ranges): so a decision that holds for the whole range — a
@@ -318,7 +318,7 @@ pub fn all(parts: &[Option<bool>]) -> Option<bool> {
 /// arithmetic. An operation whose range leaves `[−MAX, MAX]` of `F` (the
 /// form may overflow), divides by a range holding zero, or takes the
 /// square root of a range reaching below zero has no enclosure (`None`).
-/// Multiplication by a power of two ([`Rounded::scale`]) is exact.
+/// Multiplication by a power of two (`Rounded::scale`) is exact.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rounded<F> {
     /// The enclosure.
@@ -328,7 +328,7 @@ pub struct Rounded<F> {
 
 impl<F: Real> Rounded<F> {
     /// An exact input.
-    pub fn exact(x: f64) -> Self {
+    pub(crate) fn exact(x: f64) -> Self {
         Rounded {
             range: Range::exact(x),
             precision: std::marker::PhantomData,
@@ -345,34 +345,34 @@ impl<F: Real> Rounded<F> {
     }
 
     /// `fl(self + o)`.
-    pub fn plus(self, o: Self) -> Option<Self> {
+    pub(crate) fn plus(self, o: Self) -> Option<Self> {
         Self::step(self.range.add(&o.range), 1)
     }
     /// `fl(self − o)`.
-    pub fn minus(self, o: Self) -> Option<Self> {
+    pub(crate) fn minus(self, o: Self) -> Option<Self> {
         Self::step(self.range.sub(&o.range), 1)
     }
     /// `fl(self · o)`.
-    pub fn times(self, o: Self) -> Option<Self> {
+    pub(crate) fn times(self, o: Self) -> Option<Self> {
         Self::step(self.range.mul(&o.range), 1)
     }
     /// `fl(self / o)`.
-    pub fn over(self, o: Self) -> Option<Self> {
+    pub(crate) fn over(self, o: Self) -> Option<Self> {
         Self::step(self.range.div(&o.range), 1)
     }
     /// `fl(√self)`.
-    pub fn sqrt(self) -> Option<Self> {
+    pub(crate) fn sqrt(self) -> Option<Self> {
         Self::step(self.range.sqrt(), 1)
     }
     /// `−self` (exact).
-    pub fn negated(self) -> Self {
+    pub(crate) fn negated(self) -> Self {
         Rounded {
             range: self.range.neg(),
             precision: std::marker::PhantomData,
         }
     }
     /// `self · k` for a power of two `k` (exact unless it overflows).
-    pub fn scale(self, k: f64) -> Option<Self> {
+    pub(crate) fn scale(self, k: f64) -> Option<Self> {
         let (a, b) = (self.range.lo * k, self.range.hi * k);
         let max = F::MAX.to_f64();
         let r = Range {
@@ -385,7 +385,7 @@ impl<F: Real> Rounded<F> {
         })
     }
     /// `fl(fl(fl(x₀y₀) + fl(x₁y₁)) + fl(x₂y₂))`: glam's `dot`, in its order.
-    pub fn dot(x: [Self; 3], y: [Self; 3]) -> Option<Self> {
+    pub(crate) fn dot(x: [Self; 3], y: [Self; 3]) -> Option<Self> {
         x[0].times(y[0])?
             .plus(x[1].times(y[1])?)?
             .plus(x[2].times(y[2])?)
@@ -395,7 +395,7 @@ impl<F: Real> Rounded<F> {
         v.map(Self::exact)
     }
     /// `fl(x − y)` componentwise.
-    pub fn sub3(x: [Self; 3], y: [Self; 3]) -> Option<[Self; 3]> {
+    pub(crate) fn sub3(x: [Self; 3], y: [Self; 3]) -> Option<[Self; 3]> {
         Some([x[0].minus(y[0])?, x[1].minus(y[1])?, x[2].minus(y[2])?])
     }
 }

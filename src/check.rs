@@ -27,7 +27,7 @@ use serde_json::{Map, Value, json};
 /// `t_ulps` of a form's answer against the exact one: the distance from
 /// the form's `t` to the float nearest the exact `t`, in units in the last
 /// place of the form's `precision`, when both hit.
-pub fn t_ulps(f: &Answer, precision: Precision, e: &ExactVerdict) -> Option<u64> {
+pub(crate) fn t_ulps(f: &Answer, precision: Precision, e: &ExactVerdict) -> Option<u64> {
     match (f.t, e.exact_t()) {
         (Some(t), Some(exact)) if f.hit && e.hit => {
             Some(precision.ulps(t, exact.round_in(precision)))

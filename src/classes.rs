@@ -37,31 +37,31 @@ impl Rng {
         mix(self.0)
     }
     /// Uniform in `[0, 1)`.
-    pub fn unit(&mut self) -> f64 {
+    pub(crate) fn unit(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
     /// Uniform f32 in `[lo, hi)` (rounded).
-    pub fn range(&mut self, lo: f32, hi: f32) -> f32 {
+    pub(crate) fn range(&mut self, lo: f32, hi: f32) -> f32 {
         (f64::from(lo) + self.unit() * (f64::from(hi) - f64::from(lo))) as f32
     }
     /// Uniform integer in `[lo, hi]`.
-    pub fn int(&mut self, lo: i64, hi: i64) -> i64 {
+    pub(crate) fn int(&mut self, lo: i64, hi: i64) -> i64 {
         lo + (self.next_u64() % (hi - lo + 1) as u64) as i64
     }
     /// A fair coin.
-    pub fn coin(&mut self) -> bool {
+    pub(crate) fn coin(&mut self) -> bool {
         self.next_u64() & 1 == 1
     }
     /// One of `items`.
-    pub fn pick<T: Copy>(&mut self, items: &[T]) -> T {
+    pub(crate) fn pick<T: Copy>(&mut self, items: &[T]) -> T {
         items[self.int(0, items.len() as i64 - 1) as usize]
     }
     /// A random vector with components in `[lo, hi)`.
-    pub fn vec3(&mut self, lo: f32, hi: f32) -> Vec3 {
+    pub(crate) fn vec3(&mut self, lo: f32, hi: f32) -> Vec3 {
         Vec3::new(self.range(lo, hi), self.range(lo, hi), self.range(lo, hi))
     }
     /// A random integer grid point with components in `[lo, hi]`.
-    pub fn grid3(&mut self, lo: i64, hi: i64) -> Vec3 {
+    pub(crate) fn grid3(&mut self, lo: i64, hi: i64) -> Vec3 {
         Vec3::new(
             self.int(lo, hi) as f32,
             self.int(lo, hi) as f32,
@@ -75,7 +75,7 @@ impl Rng {
         Vec3::new(c(), c(), c())
     }
     /// A random unit-ish direction (not normalised exactly).
-    pub fn direction(&mut self) -> Vec3 {
+    pub(crate) fn direction(&mut self) -> Vec3 {
         loop {
             let v = self.vec3(-1.0, 1.0);
             if v.length_squared() > 0.01 {
@@ -90,7 +90,7 @@ impl Rng {
 pub(crate) const HUGE_TINY: [f32; 4] = [1e30, 1e-30, 3e25, 2e-25];
 
 /// `x` moved by 1 to `max_ulps` representable steps, up or down.
-pub fn nudge(rng: &mut Rng, x: f32, max_ulps: i64) -> f32 {
+pub(crate) fn nudge(rng: &mut Rng, x: f32, max_ulps: i64) -> f32 {
     let steps = rng.int(1, max_ulps);
     let up = rng.coin();
     (0..steps).fold(x, |y, _| if up { y.next_up() } else { y.next_down() })
@@ -153,6 +153,6 @@ pub struct Class<I: 'static> {
 }
 
 /// The ray from `o` along `d`, if valid.
-pub(crate) fn ray(o: Vec3, d: Vec3) -> Option<Ray> {
+pub fn ray(o: Vec3, d: Vec3) -> Option<Ray> {
     Ray::new(o, d).ok()
 }

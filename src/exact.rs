@@ -4,7 +4,7 @@
 //! Every finite f32 is a dyadic rational `m * 2^e`; [`q`] converts it
 //! exactly. All exact tests build on these helpers so there is one place
 //! where floats enter the rational world and one place where they leave it
-//! ([`round_to_f32`]).
+//! (`round_to_f32`).
 
 use glam::{Vec2, Vec3};
 use rug::{Integer, Rational};
@@ -37,11 +37,6 @@ pub(crate) fn q64(x: f64) -> Rational {
 /// The exact rational coordinates of a 3-vector of any precision.
 pub(crate) fn q3_of<F: crate::arith::Real>(v: F::V3) -> QVec3 {
     [q64(v[0].to_f64()), q64(v[1].to_f64()), q64(v[2].to_f64())]
-}
-
-/// The exact rational coordinates of a 2-vector of any precision.
-pub fn q2_of<F: crate::arith::Real>(v: F::V2) -> QVec2 {
-    [q64(v[0].to_f64()), q64(v[1].to_f64())]
 }
 
 /// The exact interval `tmin` and `tmax` (None for +inf) of any precision.
@@ -98,7 +93,7 @@ pub fn axpy3(a: &QVec3, t: &Rational, b: &QVec3) -> QVec3 {
 }
 
 /// A point or vector with integer coordinates (over a common power-of-two
-/// denominator, see [`dyadic_integers`]).
+/// denominator, see `dyadic_integers`).
 pub type ZVec3 = [Integer; 3];
 
 /// Finite floats as integers times one power of two: `xᵢ = Xᵢ · 2^e`,
@@ -106,7 +101,7 @@ pub type ZVec3 = [Integer; 3];
 /// is dyadic, so polynomials of the `xᵢ` are computed exactly in integers
 /// (no gcd per operation, as rational arithmetic needs), and only a final
 /// quotient is a rational.
-pub fn dyadic_integers<const N: usize>(xs: [f64; N]) -> ([Integer; N], i32) {
+pub(crate) fn dyadic_integers<const N: usize>(xs: [f64; N]) -> ([Integer; N], i32) {
     let (ints, k) = dyadic(&xs);
     let mut it = ints.into_iter();
     (std::array::from_fn(|_| it.next().expect("N values")), k)
@@ -267,7 +262,8 @@ pub fn fraction(r: &Rational) -> String {
 }
 
 /// Parses a `"p/q"` (or integer) fraction as written by [`fraction`].
-pub fn parse_fraction(s: &str) -> Option<Rational> {
+#[cfg(test)]
+pub(crate) fn parse_fraction(s: &str) -> Option<Rational> {
     let (p, d) = s.split_once('/').unwrap_or((s, "1"));
     let p = Integer::from_str_radix(p.trim(), 10).ok()?;
     let d = Integer::from_str_radix(d.trim(), 10).ok()?;

@@ -9,7 +9,7 @@
 //! zeros. So nothing here is sized from a claimed length: [`read_bounded`]
 //! reads any kind of file into a buffer that grows with what was actually
 //! read, and stops with [`ReadError::TooLarge`] as soon as one byte more
-//! than its limit arrives; [`read_line_bounded`] reads one line of a
+//! than its limit arrives; `read_line_bounded` reads one line of a
 //! stream, reporting a line over its limit as soon as the limit is passed
 //! (and skipping the rest of it in flat memory). A regular file whose
 //! stated size is already over the limit is refused before it is read.
@@ -138,7 +138,7 @@ pub(crate) fn fill_buf(r: &mut dyn BufRead) -> io::Result<&[u8]> {
 /// rest of it is skipped (without being stored) by the next call, which
 /// `skipping` tells. An endless line (`/dev/zero`) thus gives one error
 /// at once, then is skipped in flat memory.
-pub fn read_line_bounded(
+pub(crate) fn read_line_bounded(
     r: &mut dyn BufRead,
     buf: &mut Vec<u8>,
     max: usize,

@@ -82,7 +82,7 @@ pub enum GeomError {
 }
 
 /// Checks that `value` is finite, naming `field` otherwise.
-pub fn finite<F: Real>(field: &str, value: F) -> Result<F, GeomError> {
+pub(crate) fn finite<F: Real>(field: &str, value: F) -> Result<F, GeomError> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -330,12 +330,12 @@ impl<F: Real> SphereOf<F> {
     }
     /// The centre.
     #[inline]
-    pub fn center(&self) -> F::V3 {
+    pub(crate) fn center(&self) -> F::V3 {
         self.center
     }
     /// The radius.
     #[inline]
-    pub fn radius(&self) -> F {
+    pub(crate) fn radius(&self) -> F {
         self.radius
     }
 }
@@ -371,12 +371,12 @@ impl<F: Real> PlaneOf<F> {
     }
     /// The normal, as given.
     #[inline]
-    pub fn normal(&self) -> F::V3 {
+    pub(crate) fn normal(&self) -> F::V3 {
         self.normal
     }
     /// The offset, as given.
     #[inline]
-    pub fn offset(&self) -> F {
+    pub(crate) fn offset(&self) -> F {
         self.offset
     }
 }

@@ -80,7 +80,7 @@ impl<'a> Raw<'a> {
     }
 
     /// The fields, if this is an object.
-    pub fn as_object(&self) -> Option<&[(Cow<'a, str>, Raw<'a>)]> {
+    pub(crate) fn as_object(&self) -> Option<&[(Cow<'a, str>, Raw<'a>)]> {
         match self {
             Raw::Obj(fields) => Some(fields),
             _ => None,
@@ -115,7 +115,7 @@ impl<'a> Raw<'a> {
     }
 
     /// A value borrowing from a `serde_json::Value` (numbers by their text).
-    pub fn from_value(v: &'a Value) -> Raw<'a> {
+    pub(crate) fn from_value(v: &'a Value) -> Raw<'a> {
         match v {
             Value::Null => Raw::Null,
             Value::Bool(b) => Raw::Bool(*b),

@@ -244,12 +244,12 @@ impl<F: arith::Real> QueryOf<F> {
     }
 
     /// What the query casts: its ray and interval, or its 2D point.
-    pub fn probe(&self) -> query::Probe<F> {
+    pub(crate) fn probe(&self) -> query::Probe<F> {
         with_test!(self, |T, i| T::probe(i))
     }
 
     /// The query with another probe (`None` if the result is invalid).
-    pub fn with_probe(&self, probe: query::Probe<F>) -> Option<QueryOf<F>> {
+    pub(crate) fn with_probe(&self, probe: query::Probe<F>) -> Option<QueryOf<F>> {
         with_test!(self, |T, i| T::with_probe(i, probe).map(T::wrap))
     }
 
@@ -280,7 +280,7 @@ impl<F: arith::Real> QueryOf<F> {
     }
 
     /// Where the ray meets a claimed triangle (see [`Test::claimed_prim`]).
-    pub fn claimed_prim(
+    pub(crate) fn claimed_prim(
         &self,
         prim: query::ClaimedPrim,
         c: &Conventions,
@@ -290,12 +290,12 @@ impl<F: arith::Real> QueryOf<F> {
     }
 
     /// The kind of hole a missed exact hit leaves (see [`Test::hole`]).
-    pub fn hole(&self, exact: &ExactVerdict) -> Option<query::triangle::HoleKind> {
+    pub(crate) fn hole(&self, exact: &ExactVerdict) -> Option<query::triangle::HoleKind> {
         with_test!(self, |T, i| T::hole(i, exact))
     }
 
     /// The largest absolute coordinate of the query (see [`Test::scale`]).
-    pub fn scale(&self) -> f64 {
+    pub(crate) fn scale(&self) -> f64 {
         with_test!(self, |T, i| T::scale(i))
     }
 
@@ -397,7 +397,7 @@ impl Query {
     /// a bug ([`query::Test::oracle_checks`]). `simple`: the polygon is
     /// simple (2D tests).
     #[cfg(feature = "rug")]
-    pub fn oracle_checks(&self, reference: &ExactVerdict, simple: bool) -> Vec<String> {
+    pub(crate) fn oracle_checks(&self, reference: &ExactVerdict, simple: bool) -> Vec<String> {
         let mut checks = with_test!(self, |T, i| T::oracle_checks(i, reference, simple));
         if let QueryOf::Barycentric(i) | QueryOf::Plucker(i) = self {
             checks.extend(triangle_oracle_checks(i));
@@ -418,7 +418,7 @@ impl Query {
     /// computes for every query where an f32 form disagrees (see
     /// [`Test::reference_and_margin`]).
     #[cfg(feature = "rug")]
-    pub fn reference_and_margin(&self, robust: &Robust) -> (Robust, f64) {
+    pub(crate) fn reference_and_margin(&self, robust: &Robust) -> (Robust, f64) {
         with_test!(self, |T, i| T::reference_and_margin(i, robust))
     }
 
@@ -438,7 +438,7 @@ impl Query {
     }
 
     /// Runs every form of the test that can honour the conventions `c`
-    /// (see [`Query::skipped_forms`]), primary first.
+    /// (see `Query::skipped_forms`), primary first.
     pub fn run_forms_with(&self, c: &Conventions) -> Vec<FormVerdict> {
         with_test!(self, |T, i| T::forms()
             .iter()
@@ -449,7 +449,8 @@ impl Query {
 
     /// Whether form answer `f` decides as the exact verdict `truth` (under
     /// the conventions it is judged under) does: see [`Test::agrees`].
-    pub fn form_agrees(&self, f: &FormVerdict, truth: &Robust) -> bool {
+    #[cfg(feature = "rug")]
+    pub(crate) fn form_agrees(&self, f: &FormVerdict, truth: &Robust) -> bool {
         with_test!(self, |T, i| T::agrees(
             i,
             &f.verdict,
@@ -460,7 +461,9 @@ impl Query {
 
     /// The mesh the query's ray is cast into, named by path (see
     /// [`query::closest_hit::ClosestHitTest::scene`]).
-    pub fn scene(&self) -> Option<(std::sync::Arc<query::closest_hit::engine::Scene>, String)> {
+    pub(crate) fn scene(
+        &self,
+    ) -> Option<(std::sync::Arc<query::closest_hit::engine::Scene>, String)> {
         match self {
             QueryOf::ClosestHit(i) => query::closest_hit::ClosestHitTest::scene(i),
             _ => None,
@@ -469,7 +472,7 @@ impl Query {
 
     /// The forms that cannot honour the conventions `c`, and why: they are
     /// not run on such a case.
-    pub fn skipped_forms(&self, c: &Conventions) -> Vec<(&'static str, &'static str)> {
+    pub(crate) fn skipped_forms(&self, c: &Conventions) -> Vec<(&'static str, &'static str)> {
         with_test!(self, |T, _i| T::forms()
             .iter()
             .filter_map(|f| f.can_run(c).err().map(|why| (f.name, why)))

@@ -365,7 +365,7 @@ fn parse_precision(s: &str) -> std::result::Result<rayproof::arith::Precision, S
 
 /// `--shard K/N`, parsed as the reports record it, or `--shard auto`,
 /// read from the batch engine's variables (noted on standard error).
-pub fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
+pub(crate) fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
     let a = rayproof::harness::shard::parse_arg(s, |v| {
         std::env::var_os(v).map(|x| x.to_string_lossy().into_owned())
     })?;

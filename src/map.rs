@@ -92,7 +92,7 @@ impl Cell {
     }
 
     /// Whether the form's answer is wrong.
-    pub fn wrong(self) -> bool {
+    pub(crate) fn wrong(self) -> bool {
         !matches!(
             self,
             Cell::CorrectMiss | Cell::CorrectHit | Cell::CorrectMultiple

@@ -177,7 +177,8 @@ impl<F: Real> MeshOf<F> {
     /// The mesh as OBJ text (`v` lines in the shortest decimals that read
     /// back as the same floats, then one `f` line per triangle): reading
     /// it back gives the same mesh.
-    pub fn to_obj(&self) -> String {
+    #[cfg(test)]
+    pub(crate) fn to_obj(&self) -> String {
         use std::fmt::Write;
         let mut s = String::new();
         let p = Precision::of::<F>();
@@ -395,7 +396,7 @@ pub enum FileError {
 
 impl FileError {
     /// The same error, naming the file as `path`.
-    pub fn at(mut self, path: &Path) -> FileError {
+    pub(crate) fn at(mut self, path: &Path) -> FileError {
         match &mut self {
             FileError::Io { path: p, .. }
             | FileError::NotAFile { path: p }
@@ -499,7 +500,8 @@ pub fn read_obj_file<F: Real>(path: &Path, limit: u64) -> Result<(MeshOf<F>, Str
 
 /// The SHA-256 of `bytes`, as 64 lowercase hex digits (a case's
 /// `mesh_sha256`).
-pub fn sha256_hex(bytes: &[u8]) -> String {
+#[cfg(test)]
+pub(crate) fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
     hex(&sha2::Sha256::digest(bytes))
 }

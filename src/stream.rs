@@ -69,7 +69,7 @@ pub enum Source {
 
 impl Source {
     /// The name shown in records.
-    pub fn name(&self) -> String {
+    pub(crate) fn name(&self) -> String {
         match self {
             Source::Stdin => "-".to_string(),
             Source::File(p) => p.display().to_string(),
@@ -248,12 +248,6 @@ impl Records {
             pending: Default::default(),
             max_line: MAX_LINE,
         }
-    }
-
-    /// The same, with another line limit (for tests).
-    pub fn with_max_line(mut self, max: usize) -> Records {
-        self.max_line = max;
-        self
     }
 
     /// Whether the current source has input buffered (a next record would

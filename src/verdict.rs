@@ -177,7 +177,7 @@ pub struct Answer {
 
 impl ExactVerdict {
     /// A miss with nothing more to say (fields are filled in as known).
-    pub fn miss() -> Self {
+    pub(crate) fn miss() -> Self {
         ExactVerdict::default()
     }
 
@@ -205,7 +205,11 @@ impl ExactVerdict {
 
     /// The decision a robust form makes, with the exact `t` and `t_exit`
     /// as fractions where the verdict has them.
-    pub(crate) fn from_robust<P>(r: &RobustOf<P>, t: Option<Fraction>, t_exit: Option<Fraction>) -> Self {
+    pub(crate) fn from_robust<P>(
+        r: &RobustOf<P>,
+        t: Option<Fraction>,
+        t_exit: Option<Fraction>,
+    ) -> Self {
         ExactVerdict {
             hit: r.hit,
             t,
@@ -249,7 +253,7 @@ impl Answer {
     }
 
     /// The same answer with the hit dropped (by a convention).
-    pub fn missed(self) -> Self {
+    pub(crate) fn missed(self) -> Self {
         Answer {
             hit: false,
             t: None,
@@ -263,7 +267,7 @@ impl Answer {
     /// `hit` and `winding` does: the same hit or miss and, where both give
     /// one, the same winding number. (For the crossing test, the same hit
     /// is the same parity.)
-    pub fn agrees_with(&self, hit: bool, winding: Option<i64>) -> bool {
+    pub(crate) fn agrees_with(&self, hit: bool, winding: Option<i64>) -> bool {
         self.hit == hit
             && match (self.winding, winding) {
                 (Some(a), Some(b)) => a == b,
@@ -271,7 +275,7 @@ impl Answer {
             }
     }
 
-    /// [`Answer::agrees_with`] an exact verdict, and where both name the
+    /// `Answer::agrees_with` an exact verdict, and where both name the
     /// triangle hit (a closest hit), the answer's is among the exact ones.
     pub fn agrees(&self, exact: &ExactVerdict) -> bool {
         self.agrees_with(exact.hit, exact.winding)
@@ -332,7 +336,7 @@ pub enum Convention {
 
 impl Convention {
     /// The case field that states it.
-    pub fn field(self) -> &'static str {
+    pub(crate) fn field(self) -> &'static str {
         match self {
             Convention::Cull => "cull",
             Convention::Tie => "tie",
@@ -428,7 +432,7 @@ pub enum PrimIs {
 
 impl PrimIs {
     /// The name a judge row gives (`prim_is`).
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             PrimIs::Among => "among",
             PrimIs::Farther => "farther",
@@ -469,7 +473,7 @@ pub enum HoleKind {
 
 impl HoleKind {
     /// The name rows and reports use: `crack` or `graze`.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             HoleKind::Crack => "crack",
             HoleKind::Graze => "graze",
@@ -601,6 +605,7 @@ pub fn exact_value_in(e: &ExactVerdict, planar: bool, precision: Precision) -> V
 }
 
 /// [`exact_value_in`] for an f32 case.
-pub fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
+#[cfg(feature = "rug")]
+pub(crate) fn exact_value(e: &ExactVerdict, planar: bool) -> Value {
     exact_value_in(e, planar, Precision::F32)
 }

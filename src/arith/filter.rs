@@ -58,7 +58,7 @@ pub const TINY: f64 = 1.0
 /// is never scaled up: in the other order `E · |D| · M²` with a subnormal
 /// `|D|` and `M` near 2^350 underflowed to 0 and certified a wrong sign.
 #[inline(always)]
-pub fn bound_product<const N: usize>(c: f64, xs: [f64; N]) -> f64 {
+pub(crate) fn bound_product<const N: usize>(c: f64, xs: [f64; N]) -> f64 {
     let plain = xs.iter().fold(true, |ok, &x| ok & plain_factor(x));
     if plain {
         xs.iter().fold(c, |p, &x| p * x)
@@ -88,7 +88,7 @@ pub(crate) fn plain_factor(x: f64) -> bool {
 /// Whether the sign of `x`, known to within `bound`, is certain; the sign
 /// then (`-1` or `1`; a filter never certifies zero).
 #[inline(always)]
-pub fn sign(x: f64, bound: f64) -> Option<i8> {
+pub(crate) fn sign(x: f64, bound: f64) -> Option<i8> {
     if x > bound {
         Some(1)
     } else if x < -bound {
@@ -100,7 +100,8 @@ pub fn sign(x: f64, bound: f64) -> Option<i8> {
 
 /// The largest absolute component of some vectors.
 #[inline(always)]
-pub fn max_abs<const N: usize>(vs: &[[f64; 3]; N]) -> f64 {
+#[cfg(test)]
+pub(crate) fn max_abs<const N: usize>(vs: &[[f64; 3]; N]) -> f64 {
     let mut m = 0.0f64;
     for v in vs {
         m = m.max(v[0].abs()).max(v[1].abs()).max(v[2].abs());

@@ -160,12 +160,12 @@ impl Fraction {
     }
 
     /// The (positive) denominator.
-    pub fn denom(&self) -> &BigUint {
+    pub(crate) fn denom(&self) -> &BigUint {
         &self.den
     }
 
     /// The sign: `-1`, `0` or `1`.
-    pub fn signum(&self) -> i8 {
+    pub(crate) fn signum(&self) -> i8 {
         match self.num.sign() {
             Sign::Minus => -1,
             Sign::NoSign => 0,
@@ -196,7 +196,7 @@ impl Fraction {
     }
 
     /// Compares with a finite float, exactly.
-    pub fn cmp_float(&self, x: f64) -> Ordering {
+    pub(crate) fn cmp_float(&self, x: f64) -> Ordering {
         self.with_ratio(|r| r.cmp_float(x))
     }
 

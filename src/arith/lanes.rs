@@ -63,7 +63,7 @@ pub struct Mask<const N: usize>([i64; N]);
 impl<const N: usize> F64s<N> {
     /// Every lane `x`.
     #[inline(always)]
-    pub fn splat(x: f64) -> Self {
+    pub(crate) fn splat(x: f64) -> Self {
         F64s([x; N])
     }
 
@@ -79,7 +79,7 @@ impl<const N: usize> F64s<N> {
 
     /// `f` of each pair of lanes.
     #[inline(always)]
-    pub fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+    pub(crate) fn zip(self, other: Self, f: impl Fn(f64, f64) -> f64) -> Self {
         let mut out = [0.0; N];
         for k in 0..N {
             out[k] = f(self.0[k], other.0[k]);
@@ -89,7 +89,7 @@ impl<const N: usize> F64s<N> {
 
     /// The condition `f` of each pair of lanes.
     #[inline(always)]
-    pub fn test(self, other: Self, f: impl Fn(f64, f64) -> bool) -> Mask<N> {
+    pub(crate) fn test(self, other: Self, f: impl Fn(f64, f64) -> bool) -> Mask<N> {
         let mut out = [0; N];
         for k in 0..N {
             out[k] = -i64::from(f(self.0[k], other.0[k]));
@@ -99,19 +99,19 @@ impl<const N: usize> F64s<N> {
 
     /// `|x|`.
     #[inline(always)]
-    pub fn abs(self) -> Self {
+    pub(crate) fn abs(self) -> Self {
         self.map(f64::abs)
     }
 
     /// `if a > b { a } else { b }`, the scalar filters' maximum.
     #[inline(always)]
-    pub fn max(self, b: Self) -> Self {
+    pub(crate) fn max(self, b: Self) -> Self {
         self.zip(b, |x, y| if x > y { x } else { y })
     }
 
     /// `if a < b { a } else { b }`, the scalar filters' minimum.
     #[inline(always)]
-    pub fn min(self, b: Self) -> Self {
+    pub(crate) fn min(self, b: Self) -> Self {
         self.zip(b, |x, y| if x < y { x } else { y })
     }
 
@@ -129,7 +129,7 @@ impl<const N: usize> F64s<N> {
 
     /// `a <= b`.
     #[inline(always)]
-    pub fn le(self, b: Self) -> Mask<N> {
+    pub(crate) fn le(self, b: Self) -> Mask<N> {
         self.test(b, |x, y| x <= y)
     }
 
@@ -141,7 +141,7 @@ impl<const N: usize> F64s<N> {
 
     /// `a == b`.
     #[inline(always)]
-    pub fn eq(self, b: Self) -> Mask<N> {
+    pub(crate) fn eq(self, b: Self) -> Mask<N> {
         self.test(b, |x, y| x == y)
     }
 
@@ -153,7 +153,7 @@ impl<const N: usize> F64s<N> {
 
     /// `if m { a } else { b }`, per lane.
     #[inline(always)]
-    pub fn select(m: Mask<N>, a: Self, b: Self) -> Self {
+    pub(crate) fn select(m: Mask<N>, a: Self, b: Self) -> Self {
         let mut out = [0.0; N];
         for k in 0..N {
             let m = m.0[k] as u64;
@@ -166,7 +166,7 @@ impl<const N: usize> F64s<N> {
 impl<const N: usize> Mask<N> {
     /// Every lane `b`.
     #[inline(always)]
-    pub fn splat(b: bool) -> Self {
+    pub(crate) fn splat(b: bool) -> Self {
         Mask([-i64::from(b); N])
     }
 
@@ -188,7 +188,7 @@ impl<const N: usize> Mask<N> {
 
     /// Lane `k`'s condition as bit `k`.
     #[inline(always)]
-    pub fn bits(self) -> u32 {
+    pub(crate) fn bits(self) -> u32 {
         let mut b = 0;
         for k in 0..N {
             b |= ((self.0[k] as u64 >> 63) as u32) << k;
@@ -198,7 +198,7 @@ impl<const N: usize> Mask<N> {
 
     /// The first `len` lanes.
     #[inline(always)]
-    pub fn first(len: usize) -> Self {
+    pub(crate) fn first(len: usize) -> Self {
         let mut out = [0; N];
         for (k, o) in out.iter_mut().enumerate() {
             *o = -i64::from(k < len);
@@ -208,7 +208,7 @@ impl<const N: usize> Mask<N> {
 
     /// The lanes of `bools`.
     #[inline(always)]
-    pub fn from_array(bools: [bool; N]) -> Self {
+    pub(crate) fn from_array(bools: [bool; N]) -> Self {
         let mut out = [0; N];
         for k in 0..N {
             out[k] = -i64::from(bools[k]);
@@ -535,7 +535,7 @@ pub(crate) fn set_lanes(mut bits: u32) -> impl Iterator<Item = usize> {
 /// each lane's exact value, and where it is certain (the same test: the
 /// two ends of the widened enclosure round to the same `P`).
 #[inline(always)]
-pub(crate) fn certain_round<P: super::Real, L: Lanes<N>, const N: usize>(
+pub fn certain_round<P: super::Real, L: Lanes<N>, const N: usize>(
     estimate: L,
     error: L,
 ) -> ([P; N], L::Mask) {

@@ -40,7 +40,7 @@
 //!
 //! Nothing in the exact stage depends on whether a value is representable
 //! as a float: integers hold every quantity, and the ray parameter is
-//! compared ([`ratio_cmp`]) and rounded ([`ratio_round`]) as the exact
+//! compared (`ratio_cmp`) and rounded (`ratio_round`) as the exact
 //! ratio, so a hit whose `t` rounds to 0, to a subnormal or to infinity is
 //! decided as any other. The f64 filters in front of the exact stages
 //! evaluate f64 inputs in f64, where both can happen: each bound carries an
@@ -55,8 +55,8 @@
 //! split of a float into odd integer significand and exponent
 //! ([`scaled::split`]); (2) integer `+ − ×`, exact below the stated bit
 //! bound; (3) the exact comparison of a ratio `num/den` with a float
-//! `m · 2^e` as the sign of `num − m·den·2^e` ([`Ratio::cmp_float`]),
-//! which is all that correct rounding needs ([`Ratio::round`]).
+//! `m · 2^e` as the sign of `num − m·den·2^e` (`Ratio::cmp_float`),
+//! which is all that correct rounding needs (`Ratio::round`).
 //!
 //! # Adaptive evaluation
 //!
@@ -130,7 +130,7 @@ impl IntRatio {
 
     /// The borrowed [`Ratio`].
     #[inline]
-    pub fn ratio(&self) -> Ratio<'_> {
+    pub(crate) fn ratio(&self) -> Ratio<'_> {
         let (num, den) = if self.wide.is_empty() {
             (&self.num[..self.nl], &self.den[..self.dl])
         } else {
@@ -169,7 +169,7 @@ fn estimate<N: Int>(num: N, den: N) -> Option<(f64, f64)> {
 /// ([`Ratio::cmp_float`]) only when the ratio is within an estimate's
 /// error of `x`.
 #[inline]
-pub fn ratio_cmp<N: Int>(num: N, den: N, x: f64) -> std::cmp::Ordering {
+pub(crate) fn ratio_cmp<N: Int>(num: N, den: N, x: f64) -> std::cmp::Ordering {
     use std::cmp::Ordering;
     let s = num.signum() * den.signum();
     let sx: i8 = if x > 0.0 {
@@ -204,7 +204,7 @@ pub fn ratio_cmp<N: Int>(num: N, den: N, x: f64) -> std::cmp::Ordering {
 /// even: the f64 estimate when every value within its error rounds alike
 /// ([`certain_round`]), else the exact search of [`Ratio::round`].
 #[inline]
-pub fn ratio_round<N: Int, P: Real>(num: N, den: N) -> P {
+pub(crate) fn ratio_round<N: Int, P: Real>(num: N, den: N) -> P {
     if num.is_zero() {
         return P::ZERO;
     }

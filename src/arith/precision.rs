@@ -19,7 +19,7 @@ pub enum Precision {
 
 impl Precision {
     /// The precision of the float type `F`.
-    pub fn of<F: Real>() -> Precision {
+    pub(crate) fn of<F: Real>() -> Precision {
         if F::PRECISION == 24 {
             Precision::F32
         } else {
@@ -75,14 +75,6 @@ impl Precision {
         }
     }
 
-    /// The float of this precision nearest to the f64 `x`.
-    pub fn round_f64(self, x: f64) -> f64 {
-        match self {
-            Precision::F32 => f64::from(x as f32),
-            Precision::F64 => x,
-        }
-    }
-
     /// One unit in the last place of this precision at `|x|`: the gap
     /// above `|x|` rounded to this precision (the smallest subnormal at 0;
     /// the gap below the largest finite value beyond it).
@@ -110,7 +102,7 @@ impl Precision {
     /// The distance from `a` to `b`, floats of this precision held in f64s,
     /// in units in the last place of this precision (`+0` and `-0` are one
     /// value).
-    pub fn ulps(self, a: f64, b: f64) -> u64 {
+    pub(crate) fn ulps(self, a: f64, b: f64) -> u64 {
         match self {
             Precision::F32 => Real::ulps(a as f32, b as f32),
             Precision::F64 => Real::ulps(a, b),

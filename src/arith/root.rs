@@ -3,13 +3,13 @@
 //! The parameter of a sphere hit is a root of `A t² + B t + C = 0` with
 //! `A > 0` and `B² − 4AC ≥ 0`: irrational in general, so it cannot be a
 //! [`Fraction`]. It is compared with a float `x` exactly, without a square
-//! root, by two signs ([`cmp_root`]): that of the quadratic at `x`,
+//! root, by two signs (`cmp_root`): that of the quadratic at `x`,
 //! `q(x) = A x² + B x + C` (negative strictly between the roots, zero at
 //! a root, positive outside), and that of `q'(x) = 2A x + B` (which side of
 //! the vertex `−B / 2A` the point `x` lies on). Every float and every
 //! midpoint between two neighbouring floats is a dyadic `m · 2^e`, so both
 //! signs are signs of integer polynomials, computed exactly in a [`Ring`]
-//! wide enough for them ([`cmp_bits`]); correct rounding is then the
+//! wide enough for them (`cmp_bits`); correct rounding is then the
 //! midpoint search of [`round_search`], with the exact comparisons as its
 //! oracle and an f64 estimate only choosing where to start.
 //!
@@ -107,7 +107,7 @@ pub struct Dyadic {
 
 impl Dyadic {
     /// The exact value of a finite float.
-    pub fn of(x: f64) -> Dyadic {
+    pub(crate) fn of(x: f64) -> Dyadic {
         match split(x) {
             None => Dyadic {
                 m: 0,
@@ -127,7 +127,7 @@ impl Dyadic {
 /// `2^(cb+110)`, `2^(cb+55+j)`, `2^(cb+2j)`. Either sum is below
 /// `2^(cb+112+2|e|)`, so `cb + 113 + 2|e|` signed bits hold it (and the
 /// smaller `q'`).
-pub fn cmp_bits(cb: u32, e: i32) -> u32 {
+pub(crate) fn cmp_bits(cb: u32, e: i32) -> u32 {
     cb + 113 + 2 * e.unsigned_abs()
 }
 
@@ -135,7 +135,7 @@ pub fn cmp_bits(cb: u32, e: i32) -> u32 {
 /// `a t² + b t + c` (`a > 0`, `b² − 4ac ≥ 0`) with the dyadic `x`, exactly:
 /// by the signs of `q(x)` and `q'(x)` (see the module doc), in a ring at
 /// least [`cmp_bits`] wide.
-pub fn cmp_root<T: Ring>(a: &T, b: &T, c: &T, larger: bool, x: Dyadic) -> Ordering {
+pub(crate) fn cmp_root<T: Ring>(a: &T, b: &T, c: &T, larger: bool, x: Dyadic) -> Ordering {
     let (q, lin) = if x.m == 0 {
         (c.sgn(), b.sgn())
     } else if x.e >= 0 {
@@ -184,7 +184,7 @@ pub fn cmp_root<T: Ring>(a: &T, b: &T, c: &T, larger: bool, x: Dyadic) -> Orderi
 /// (by the cancellation-free `q = −(b + sign(b) √Δ) / 2`, roots `q / a`
 /// and `c / q`), or `1` where that leaves the f64 range: it only chooses
 /// where [`round_search`] starts.
-pub fn estimate(a: f64, b: f64, c: f64, larger: bool) -> f64 {
+pub(crate) fn estimate(a: f64, b: f64, c: f64, larger: bool) -> f64 {
     let disc = (b * b - 4.0 * a * c).max(0.0);
     let q = -0.5 * (b + b.signum() * disc.sqrt());
     let (r1, r2) = (q / a, c / q);
@@ -195,7 +195,7 @@ pub fn estimate(a: f64, b: f64, c: f64, larger: bool) -> f64 {
 
 /// The float of precision `F` nearest to a root (ties to even), given its
 /// exact comparison with dyadics and an estimate.
-pub fn round_root<F: Real>(cmp: impl Fn(Dyadic) -> Ordering, estimate: f64) -> F {
+pub(crate) fn round_root<F: Real>(cmp: impl Fn(Dyadic) -> Ordering, estimate: f64) -> F {
     let zero = cmp(Dyadic::of(0.0));
     if zero == Ordering::Equal {
         return F::ZERO;
@@ -258,7 +258,7 @@ impl Root {
 
     /// The coefficients times the least common multiple of their
     /// denominators: integers with the same roots.
-    pub fn ints(&self) -> (BigInt, BigInt, BigInt) {
+    pub(crate) fn ints(&self) -> (BigInt, BigInt, BigInt) {
         let l = self.a.denom().lcm(self.b.denom()).lcm(self.c.denom());
         let int = |f: &Fraction| f.numer() * BigInt::from(&l / f.denom());
         (int(&self.a), int(&self.b), int(&self.c))

@@ -2,10 +2,10 @@
 //! to f32 or f64 without rational arithmetic.
 //!
 //! A ray parameter is `t = num / den` with integers from the exact stage.
-//! [`Ratio::cmp_float`] compares it with a float `x = m · 2^e` exactly, as
+//! `Ratio::cmp_float` compares it with a float `x = m · 2^e` exactly, as
 //! the sign of `num − m · den · 2^e`: a multiplication by a one-limb `m`,
 //! a shift and a limb comparison, after a bit-length test that settles
-//! most comparisons without either. [`Ratio::round`] finds the nearest
+//! most comparisons without either. `Ratio::round` finds the nearest
 //! float (ties to even) from an estimate, by exact comparisons with the
 //! midpoints between neighbouring floats — the rounding boundaries — so it
 //! is correct however rough the estimate; a gallop-then-bisect search
@@ -100,7 +100,7 @@ fn mid_up<F: Real>(x: F) -> Dyadic {
 
 impl Ratio<'_> {
     /// The sign of the ratio.
-    pub fn signum(&self) -> i8 {
+    pub(crate) fn signum(&self) -> i8 {
         if bit_length(self.num) == 0 {
             0
         } else if self.negative {
@@ -125,7 +125,7 @@ impl Ratio<'_> {
     }
 
     /// Compares the ratio with the finite float `x`, exactly.
-    pub fn cmp_float(&self, x: f64) -> Ordering {
+    pub(crate) fn cmp_float(&self, x: f64) -> Ordering {
         let sx: i8 = if x > 0.0 {
             1
         } else if x < 0.0 {
@@ -209,7 +209,7 @@ fn from_key<F: Real>(k: u64) -> F {
 /// rounding boundaries), found by galloping away from `estimate` (any
 /// non-negative f64; a poor one costs only comparisons) and bisecting, so
 /// the result is correct however rough the estimate. What
-/// [`Ratio::round`] does for a ratio, and the sphere test for a quadratic
+/// `Ratio::round` does for a ratio, and the sphere test for a quadratic
 /// root.
 pub fn round_search<F: Real>(
     negative: bool,

@@ -9,7 +9,7 @@
 //! times the same polynomial in the integers `X`. Its sign, and the ratio
 //! of two such polynomials of equal degree (a ray parameter `t`), are
 //! therefore decided exactly by integer arithmetic on the `X`, at a width
-//! that [`Scaled::w`] and the polynomial's degree bound.
+//! that `Scaled::w` and the polynomial's degree bound.
 //!
 //! For f32 inputs `w ≤ 277` (from `2^-149` up to `2^127`'s bit); inputs
 //! spread over a few binades, as almost every query is, give `w ≤ 40`,
@@ -41,7 +41,7 @@
 
 use super::wide::Int;
 
-/// The largest [`Scaled::w`] of finite f64 values (module doc): from the
+/// The largest `Scaled::w` of finite f64 values (module doc): from the
 /// least subnormal `2^-1074` up to bit 1023.
 pub const F64_MAX_W: u32 = 2098;
 
@@ -111,19 +111,19 @@ impl<const K: usize> Scaled<K> {
 
     /// Bits of the largest integer: every `|X| < 2^w`.
     #[inline]
-    pub fn w(&self) -> u32 {
+    pub(crate) fn w(&self) -> u32 {
         self.w
     }
 
     /// The common exponent `E`: value `i` is `X_i · 2^E`.
     #[inline]
-    pub fn exponent(&self) -> i32 {
+    pub(crate) fn exponent(&self) -> i32 {
         self.exponent
     }
 
     /// Value `i` as the integer `X_i`.
     #[inline]
-    pub fn get<N: Int>(&self, i: usize) -> N {
+    pub(crate) fn get<N: Int>(&self, i: usize) -> N {
         let (m, e, neg) = self.parts[i];
         if m == 0 {
             N::ZERO
@@ -140,7 +140,7 @@ impl<const K: usize> Scaled<K> {
 }
 
 /// The common exponent of any number of values, streamed (no storage):
-/// [`Scale::int`] splits a value again when it is needed.
+/// `Scale::int` splits a value again when it is needed.
 #[derive(Debug, Clone, Copy)]
 pub struct Scale {
     exponent: i32,
@@ -149,7 +149,7 @@ pub struct Scale {
 
 impl Scale {
     /// The scaling of `values` (all finite).
-    pub fn of(values: impl IntoIterator<Item = f64>) -> Scale {
+    pub(crate) fn of(values: impl IntoIterator<Item = f64>) -> Scale {
         let (mut lo, mut hi) = (i32::MAX, i32::MIN);
         for x in values {
             if let Some((m, e, _)) = split(x) {
@@ -168,13 +168,13 @@ impl Scale {
     }
 
     /// Bits of the largest integer.
-    pub fn w(&self) -> u32 {
+    pub(crate) fn w(&self) -> u32 {
         self.w
     }
 
     /// `x` (one of the values scaled) as the integer `x · 2^-E`.
     #[inline]
-    pub fn int<N: Int>(&self, x: f64) -> N {
+    pub(crate) fn int<N: Int>(&self, x: f64) -> N {
         match split(x) {
             None => N::ZERO,
             Some((m, e, neg)) => N::from_parts(m, neg, (e - self.exponent) as u32),

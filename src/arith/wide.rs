@@ -93,7 +93,7 @@ impl Int for i128 {
 
 /// Number of limbs up to the most significant non-zero one.
 #[inline]
-pub fn significant(limbs: &[u64]) -> usize {
+pub(crate) fn significant(limbs: &[u64]) -> usize {
     limbs.iter().rposition(|&l| l != 0).map_or(0, |i| i + 1)
 }
 
@@ -347,7 +347,7 @@ pub(crate) fn frexp(x: f64) -> (f64, i32) {
 }
 
 /// `2^e` as an f64, saturating to `0` and `+∞` outside the range.
-pub fn pow2(e: i32) -> f64 {
+pub(crate) fn pow2(e: i32) -> f64 {
     if e > 1023 {
         f64::INFINITY
     } else if e >= -1022 {

@@ -104,7 +104,7 @@ impl AnyCase {
         }
     }
     /// The precision of its coordinates.
-    pub fn precision(&self) -> Precision {
+    pub(crate) fn precision(&self) -> Precision {
         match self {
             AnyCase::F32(_) => Precision::F32,
             AnyCase::F64(_) => Precision::F64,
@@ -125,7 +125,7 @@ impl AnyCase {
         }
     }
     /// Whether the test is 2D (no `t`).
-    pub fn planar(&self) -> bool {
+    pub(crate) fn planar(&self) -> bool {
         match self {
             AnyCase::F32(c) => c.query.planar(),
             AnyCase::F64(c) => c.query.planar(),
@@ -213,19 +213,23 @@ pub(crate) fn from_value_any(v: &Value) -> Result<AnyCase, CaseError> {
 }
 
 /// Reads a case of either precision from a [`json::parse`]d value.
-pub fn from_raw(v: &Raw) -> Result<AnyCase, CaseError> {
+pub(crate) fn from_raw(v: &Raw) -> Result<AnyCase, CaseError> {
     from_raw_skipping(v, &[])
 }
 
 /// [`from_raw`], leaving the fields named in `skip` out of the extras
 /// (a reader that takes them itself, as `judge` takes `claim`).
-pub fn from_raw_skipping(v: &Raw, skip: &[&str]) -> Result<AnyCase, CaseError> {
+pub(crate) fn from_raw_skipping(v: &Raw, skip: &[&str]) -> Result<AnyCase, CaseError> {
     from_raw_in(v, skip, &ReadContext::default())
 }
 
 /// [`from_raw_skipping`] of a case read from `context` (its mesh paths
 /// relative to the case file's folder).
-pub(crate) fn from_raw_in(v: &Raw, skip: &[&str], context: &ReadContext) -> Result<AnyCase, CaseError> {
+pub(crate) fn from_raw_in(
+    v: &Raw,
+    skip: &[&str],
+    context: &ReadContext,
+) -> Result<AnyCase, CaseError> {
     let obj = v
         .as_object()
         .ok_or_else(|| CaseError::NotObject(abbreviate(v)))?;
@@ -338,7 +342,8 @@ pub fn parse_file_in(
 }
 
 /// [`parse_file_any`], f32 cases only (an f64 case is an error item).
-pub fn parse_file(name: &str, bytes: &[u8]) -> Vec<(usize, Result<Case, CaseError>)> {
+#[cfg(test)]
+pub(crate) fn parse_file(name: &str, bytes: &[u8]) -> Vec<(usize, Result<Case, CaseError>)> {
     parse_file_any(name, bytes)
         .into_iter()
         .map(|(line, item)| {

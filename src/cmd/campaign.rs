@@ -123,7 +123,7 @@ fn list_classes() -> Result<ExitCode> {
 }
 
 /// Runs `rayproof campaign`.
-pub fn run(args: &Args) -> Result<ExitCode> {
+pub(crate) fn run(args: &Args) -> Result<ExitCode> {
     use std::io::IsTerminal;
     if args.list_classes {
         return list_classes();
@@ -211,7 +211,7 @@ pub fn run(args: &Args) -> Result<ExitCode> {
 }
 
 /// Runs `rayproof campaign merge`.
-pub fn merge(paths: &[PathBuf], out: &Path, partial: bool) -> Result<ExitCode> {
+pub(crate) fn merge(paths: &[PathBuf], out: &Path, partial: bool) -> Result<ExitCode> {
     ensure_dir(out)?;
     let mut reports = Vec::new();
     for path in paths {

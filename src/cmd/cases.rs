@@ -25,7 +25,7 @@ impl From<PlanError> for Failure {
 
 /// Writes the plan's cases to `out` (a file, checked first) or standard
 /// output.
-pub fn run(plan: &Plan, out: Option<&Path>) -> Result<ExitCode> {
+pub(crate) fn run(plan: &Plan, out: Option<&Path>) -> Result<ExitCode> {
     validate(plan)?;
     // A case names its mesh relative to its own file's folder.
     let mut plan = plan.clone();

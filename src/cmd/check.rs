@@ -11,7 +11,7 @@ use std::process::ExitCode;
 /// Checks every case of `paths`; exit status 1 when a line or a file was
 /// in error, an `expect` did not hold, or an exact form disagreed with
 /// the others (`cross_check`).
-pub fn run(
+pub(crate) fn run(
     paths: &[PathBuf],
     threads: usize,
     read: &super::ConventionArgs,

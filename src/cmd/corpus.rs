@@ -234,7 +234,7 @@ fn write_batch(dir: &Path, by_file: &BTreeMap<PathBuf, Vec<String>>) -> Result<(
 }
 
 /// Runs `rayproof corpus add`.
-pub fn add(
+pub(crate) fn add(
     files: &[PathBuf],
     name: Option<&str>,
     note: Option<&str>,

@@ -57,7 +57,7 @@ pub struct Flags<'a> {
 /// Judges every claim of `paths` (of `shard` only, when given). Exit
 /// status 1 when a line was in error or a verdict was not `correct` (0
 /// with `no_fail`).
-pub fn run(
+pub(crate) fn run(
     paths: &[PathBuf],
     flags: &Flags,
     threads: usize,

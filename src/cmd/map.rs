@@ -67,7 +67,7 @@ fn check_out(out: &Path) -> Result<()> {
 
 /// Runs `rayproof map`: writes the picture, prints the counts as one JSON
 /// line.
-pub fn run(args: &Args) -> Result<ExitCode> {
+pub(crate) fn run(args: &Args) -> Result<ExitCode> {
     let class = match &args.class {
         Some(c) => c.clone(),
         None => match map::class_around(&args.test, &args.around) {

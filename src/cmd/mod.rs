@@ -22,7 +22,7 @@ pub const BROKEN_PIPE: u8 = 141;
 
 /// Worker threads for a command: all cores by default; an explicit count
 /// must be at least 1 and at most 8 × max(cores, 8) (more only costs).
-pub fn threads(asked: Option<usize>) -> Result<usize> {
+pub(crate) fn threads(asked: Option<usize>) -> Result<usize> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     match asked {
         None => Ok(cores),
@@ -36,13 +36,13 @@ pub fn threads(asked: Option<usize>) -> Result<usize> {
 }
 
 /// Whether an I/O error means the reader of our output has gone.
-pub fn is_broken_pipe(e: &io::Error) -> bool {
+pub(crate) fn is_broken_pipe(e: &io::Error) -> bool {
     e.kind() == io::ErrorKind::BrokenPipe
 }
 
 /// The exit status of an output error: quiet for a broken pipe, else the
 /// error is reported.
-pub fn output_failure(e: io::Error, what: &str) -> Result<ExitCode> {
+pub(crate) fn output_failure(e: io::Error, what: &str) -> Result<ExitCode> {
     if is_broken_pipe(&e) {
         Ok(ExitCode::from(BROKEN_PIPE))
     } else {
@@ -51,13 +51,13 @@ pub fn output_failure(e: io::Error, what: &str) -> Result<ExitCode> {
 }
 
 /// A buffered standard output that rows are written to.
-pub fn stdout() -> io::BufWriter<io::StdoutLock<'static>> {
+pub(crate) fn stdout() -> io::BufWriter<io::StdoutLock<'static>> {
     io::BufWriter::with_capacity(1 << 16, io::stdout().lock())
 }
 
 /// One JSON row and its newline, as bytes (made on a worker thread, so
 /// that the writer only copies).
-pub fn row_bytes(row: &impl serde::Serialize) -> Vec<u8> {
+pub(crate) fn row_bytes(row: &impl serde::Serialize) -> Vec<u8> {
     let mut v = serde_json::to_vec(row).expect("a row always serializes");
     v.push(b'\n');
     v
@@ -65,7 +65,7 @@ pub fn row_bytes(row: &impl serde::Serialize) -> Vec<u8> {
 
 /// Writes a row made by [`row_bytes`]; a broken pipe exits as in
 /// [`exit_if_gone`].
-pub fn write_bytes(out: &mut impl Write, row: &[u8]) -> io::Result<()> {
+pub(crate) fn write_bytes(out: &mut impl Write, row: &[u8]) -> io::Result<()> {
     exit_if_gone(out.write_all(row))
 }
 
@@ -73,7 +73,7 @@ pub fn write_bytes(out: &mut impl Write, row: &[u8]) -> io::Result<()> {
 /// [`BROKEN_PIPE`]: when the reader of standard output has gone, as a
 /// Unix tool killed by SIGPIPE does: nothing is left to say, and waiting
 /// for more input (a slow pipe) would only hang.
-pub fn exit_if_gone(r: io::Result<()>) -> io::Result<()> {
+pub(crate) fn exit_if_gone(r: io::Result<()>) -> io::Result<()> {
     match r {
         Err(e) if is_broken_pipe(&e) => std::process::exit(i32::from(BROKEN_PIPE)),
         r => r,
@@ -81,7 +81,7 @@ pub fn exit_if_gone(r: io::Result<()>) -> io::Result<()> {
 }
 
 /// `dir` exists as a directory (created if need be): checked before any work.
-pub fn ensure_dir(dir: &Path) -> Result<()> {
+pub(crate) fn ensure_dir(dir: &Path) -> Result<()> {
     if dir.exists() && !dir.is_dir() {
         bail!("{} exists and is not a directory", dir.display());
     }
@@ -120,7 +120,7 @@ pub struct ConventionArgs {
 
 impl ConventionArgs {
     /// The conventions stated for every line.
-    pub fn defaults(&self) -> rayproof::case::ConventionDefaults {
+    pub(crate) fn defaults(&self) -> rayproof::case::ConventionDefaults {
         use rayproof::query::{Cull, Tie};
         rayproof::case::ConventionDefaults {
             cull: self

@@ -11,9 +11,10 @@
 mod numbers;
 
 use numbers::num_at;
+#[cfg(any(test, feature = "rug"))]
+pub(crate) use numbers::parse_coord;
 pub use numbers::{
-    num, num_of, num64, parse_bits, parse_coord, parse_hex, parse_hex_float, parse_num,
-    parse_num_raw,
+    num, num_of, num64, parse_bits, parse_hex, parse_hex_float, parse_num, parse_num_raw,
 };
 pub(crate) use numbers::{vec2_value, vec3_value};
 
@@ -216,7 +217,7 @@ impl TminFloor {
     }
 
     /// The floor in precision `F`.
-    pub fn get<F: Real>(&self) -> F {
+    pub(crate) fn get<F: Real>(&self) -> F {
         match Precision::of::<F>() {
             Precision::F32 => F::from_f32(f32::from_bits(self.f32_bits)),
             Precision::F64 => F::from_f64(f64::from_bits(self.f64_bits)),
@@ -313,19 +314,19 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The value of `field`, which must be given.
-    pub fn get(&self, field: &str) -> Result<&'r Raw<'a>, CaseError> {
+    pub(crate) fn get(&self, field: &str) -> Result<&'r Raw<'a>, CaseError> {
         self.lookup(field)
             .ok_or_else(|| CaseError::Missing(path(self.prefix, field)))
     }
 
     /// The error of a field of the wrong shape.
-    pub fn shape(&self, field: &str, expected: &str, found: &Raw) -> CaseError {
+    pub(crate) fn shape(&self, field: &str, expected: &str, found: &Raw) -> CaseError {
         shape(&path(self.prefix, field), expected, found)
     }
 
     /// The object `field`, whose fields are named `field.…` in errors;
     /// `expected` says what it should hold.
-    pub fn object<'p>(
+    pub(crate) fn object<'p>(
         &self,
         field: &str,
         expected: &str,
@@ -345,12 +346,12 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// Where the case is read from.
-    pub fn context(&self) -> &ReadContext<'_> {
+    pub(crate) fn context(&self) -> &ReadContext<'_> {
         self.context
     }
 
     /// The field's full name, as errors give it.
-    pub fn path(&self, field: &str) -> String {
+    pub(crate) fn path(&self, field: &str) -> String {
         path(self.prefix, field)
     }
 
@@ -360,12 +361,12 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// A 3-vector of precision `F`.
-    pub fn vec3<F: Real>(&self, field: &str) -> Result<F::V3, CaseError> {
+    pub(crate) fn vec3<F: Real>(&self, field: &str) -> Result<F::V3, CaseError> {
         vec3::<F>(&|| path(self.prefix, field), self.get(field)?)
     }
 
     /// A 2-vector of precision `F`.
-    pub fn vec2<F: Real>(&self, field: &str) -> Result<F::V2, CaseError> {
+    pub(crate) fn vec2<F: Real>(&self, field: &str) -> Result<F::V2, CaseError> {
         vec2::<F>(&|| path(self.prefix, field), self.get(field)?)
     }
 
@@ -389,7 +390,7 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The case's interval: `tmin` (default 0) and `tmax` (default +∞).
-    pub fn interval<F: Real>(&self) -> Result<IntervalOf<F>, CaseError> {
+    pub(crate) fn interval<F: Real>(&self) -> Result<IntervalOf<F>, CaseError> {
         let tmin = self
             .lookup("tmin")
             .map(|_| self.num::<F>("tmin"))
@@ -436,7 +437,7 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The case's `polygon` of 2D vertices.
-    pub fn polygon2<F: Real>(&self) -> Result<Polygon2Of<F>, CaseError> {
+    pub(crate) fn polygon2<F: Real>(&self) -> Result<Polygon2Of<F>, CaseError> {
         Ok(Polygon2Of::new(self.points2::<F>("polygon")?)?)
     }
 
@@ -446,7 +447,7 @@ impl<'r, 'a> Fields<'r, 'a> {
     }
 
     /// The case's `triangle`: three 3D vertices.
-    pub fn triangle<F: Real>(&self) -> Result<TriangleOf<F>, CaseError> {
+    pub(crate) fn triangle<F: Real>(&self) -> Result<TriangleOf<F>, CaseError> {
         let v = self.get("triangle")?;
         let a = array(&|| "triangle".into(), v, Some(3)).map_err(|e| match e {
             CaseError::Shape { field, found, .. } => CaseError::Shape {
@@ -471,7 +472,11 @@ impl From<json::JsonError> for CaseError {
 }
 
 /// Writes `ray` and the interval ends that differ from the defaults.
-pub(crate) fn ray_fields<F: Real>(m: &mut Map<String, Value>, ray: &RayOf<F>, interval: &IntervalOf<F>) {
+pub(crate) fn ray_fields<F: Real>(
+    m: &mut Map<String, Value>,
+    ray: &RayOf<F>,
+    interval: &IntervalOf<F>,
+) {
     let mut r = Map::new();
     r.insert("origin".into(), vec3_value::<F>(ray.origin()));
     r.insert("dir".into(), vec3_value::<F>(ray.dir()));

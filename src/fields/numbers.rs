@@ -10,7 +10,8 @@ pub use crate::json::{num, num64};
 use serde_json::Value;
 
 /// Reads one coordinate as an f32 (see [`parse_num`]).
-pub fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
+#[cfg(any(test, feature = "rug"))]
+pub(crate) fn parse_coord(field: &str, v: &Value) -> Result<f32, CaseError> {
     parse_num::<f32>(field, v)
 }
 

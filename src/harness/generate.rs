@@ -76,7 +76,8 @@ pub fn parse_shard_label(s: &str) -> Result<(u64, u64), String> {
 }
 
 /// How many of the global indices `0..cases` shard `k` of `n` runs.
-pub fn shard_cases(cases: u64, (k, n): (u64, u64)) -> u64 {
+#[cfg(feature = "rug")]
+pub(crate) fn shard_cases(cases: u64, (k, n): (u64, u64)) -> u64 {
     if cases > k {
         (cases - k).div_ceil(n)
     } else {

@@ -42,7 +42,7 @@ impl Signature {
     }
 
     /// The signature of a query under the case's conventions `c`.
-    pub fn under(query: &Query, c: &Conventions) -> Signature {
+    pub(crate) fn under(query: &Query, c: &Conventions) -> Signature {
         Signature {
             disagreeing: disagreeing(query, c),
             violation: !check_invariants(query, false).is_empty(),
@@ -99,7 +99,7 @@ const GEOMETRY_FIELDS: [&str; 5] = ["ray", "box", "triangle", "polygon", "point"
 
 /// Shrinks `query` while `keep` holds of the result, up to `rounds`
 /// passes. Returns the smallest query found (the input if nothing shrinks).
-pub fn minimise(query: &Query, keep: impl Fn(&Query) -> bool, rounds: usize) -> Query {
+pub(crate) fn minimise(query: &Query, keep: impl Fn(&Query) -> bool, rounds: usize) -> Query {
     let mut best = query_value(query);
     let mut best_query = query.clone();
     for _ in 0..rounds {

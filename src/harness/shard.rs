@@ -19,7 +19,7 @@
 //! value that is not a plain decimal number, an index not below the
 //! count, a variable missing from a set) is an error naming the variable.
 //!
-//! [`from_env`] takes the variables as a function, so it is tested without
+//! `from_env` takes the variables as a function, so it is tested without
 //! touching the process environment.
 //!
 //! ```
@@ -198,7 +198,7 @@ pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Auto, String> {
 }
 
 /// Parses a `--shard` argument: `K/N` ([`super::generate::parse_shard_label`])
-/// or `auto`, resolved by [`from_env`] with `var`.
+/// or `auto`, resolved by `from_env` with `var`.
 pub fn parse_arg(s: &str, var: impl Fn(&str) -> Option<String>) -> Result<Auto, String> {
     if s == "auto" {
         from_env(var)

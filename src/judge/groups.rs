@@ -14,7 +14,7 @@
 //! triangle: the closest point is the least `t` among them): they are
 //! appended to an unlinked temporary file (in the system's temporary
 //! folder; in memory only where no file can be made), and read back at
-//! the end, a group's chain at a time, by [`hole_kind_streaming`], which
+//! the end, a group's chain at a time, by `hole_kind_streaming`, which
 //! keeps in memory only the sectors of the triangles that meet the
 //! closest point, however many others the chain holds. A group that gets
 //! a claim forgets its chain.

@@ -19,7 +19,7 @@
 //! (cases sharing an id are the triangles one ray is tested against) the
 //! group's claimed hits — holes (none claimed where the exact test hits
 //! some member), single, multiple — with each hole classed as a `crack`
-//! or a `graze` ([`crate::query::triangle::hole_kind`]).
+//! or a `graze` (`crate::query::triangle::hole_kind`).
 //!
 //! ```
 //! use rayproof::judge::{judge_line, Options};
@@ -578,15 +578,6 @@ fn scale_ulps<F: Real>(
     } else {
         u64::MAX
     })
-}
-
-/// Judges one parsed claim case.
-pub fn judge_case(line: usize, case: &AnyCase, opts: &Options) -> Judged {
-    let claim = case.extra().get("claim").map(Raw::from_value);
-    match read_claim(claim.as_ref(), claims_precision(case, opts)) {
-        Ok(claim) => judge_claim(line, case, &claim, opts),
-        Err(e) => Judged::error(line, e),
-    }
 }
 
 /// What a verdict needs of the case's query, in either precision.

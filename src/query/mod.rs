@@ -39,12 +39,12 @@ pub mod winding;
 pub use crate::arith::root::Root;
 pub use crate::geom::Probe;
 pub(crate) use crate::geom::{map_interval, map_ray, map2, map3, ray_probe};
+pub(crate) use crate::verdict::open_at_tmin_robust;
 pub use crate::verdict::{
     Answer, ClaimedPrim, Convention, Conventions, Cull, ExactT, ExactVerdict, Location,
     PLANAR_CONVENTIONS, PrimIs, RAY_CONVENTIONS, Robust, RobustOf, TRIANGLE_CONVENTIONS, Tie,
     open_at_tmin, without_t,
 };
-pub(crate) use crate::verdict::open_at_tmin_robust;
 
 use crate::arith::{Precision, Real};
 
@@ -54,11 +54,11 @@ use crate::arith::{Precision, Real};
 /// A form runs on the closed interval with no culling, as the slides (or
 /// its paper) write it; the conventions are applied to its answer the way
 /// a renderer applies them in the form's own precision
-/// ([`Form::answer`]):
+/// (`Form::answer`):
 ///
 /// * `cull: back`: a hit the form's own face test ([`Form::front_face`])
 ///   finds back-facing is dropped; a form without one is not run on such
-///   a case ([`Form::can_run`] says why).
+///   a case (`Form::can_run` says why).
 /// * `tmin_open`: a hit at exactly `t = tmin` (for the slab, an exit at
 ///   `tmin`) is dropped, and the form is run again on `[next_up(tmin),
 ///   tmax]` (`t > tmin` in f32), which finds a sphere's second root.
@@ -137,7 +137,7 @@ impl<I> Form<I> {
 
     /// The conventions the form is judged under on a case stating `c`:
     /// the case's, with the form's own tie rule where it has one.
-    pub fn judged_under(&self, c: &Conventions) -> Conventions {
+    pub(crate) fn judged_under(&self, c: &Conventions) -> Conventions {
         Conventions {
             tie: self.tie.unwrap_or(c.tie),
             ..*c
@@ -146,7 +146,7 @@ impl<I> Form<I> {
 
     /// `Err(why)` when the form cannot honour the case's conventions (and
     /// so is not run on it).
-    pub fn can_run(&self, c: &Conventions) -> Result<(), &'static str> {
+    pub(crate) fn can_run(&self, c: &Conventions) -> Result<(), &'static str> {
         if c.cull == Cull::Back && self.front_face.is_none() && self.run_under.is_none() {
             Err("makes no face test, so cannot cull back faces")
         } else {
@@ -161,7 +161,7 @@ impl<I: Clone> Form<I> {
     /// gives the input searched over another interval (for the open
     /// lower end: a hit certified on `[next_up(tmin), tmax]` lies in
     /// `(tmin, tmax]`); `tmin` is the interval's lower end.
-    pub fn answer(
+    pub(crate) fn answer(
         &self,
         input: &I,
         c: &Conventions,
@@ -217,7 +217,7 @@ pub(crate) fn no_bound<I>(_: &I) -> bool {
 /// a hit whose `t` is an f32 (each input of a group separately): the
 /// closed interval keeps the hit, a form open at that end loses it. `None`
 /// (another draw) for a miss or a `t` that no f32 is.
-pub fn at_interval_end<T: Test>(
+pub(crate) fn at_interval_end<T: Test>(
     built: crate::classes::Built<T::Input<f32>>,
     end: crate::classes::End,
 ) -> Option<crate::classes::Built<T::Input<f32>>> {
@@ -509,7 +509,7 @@ impl<F: Real> PointInputOf<F> {
     pub const FIELDS: &'static [&'static str] = &["point", "polygon"];
 
     /// Reads `point` and `polygon`.
-    pub fn read(fields: &crate::fields::Fields) -> Result<Self, crate::fields::CaseError> {
+    pub(crate) fn read(fields: &crate::fields::Fields) -> Result<Self, crate::fields::CaseError> {
         Ok(PointInputOf::new(
             fields.vec2::<F>("point")?,
             fields.polygon2::<F>()?,
@@ -517,7 +517,7 @@ impl<F: Real> PointInputOf<F> {
     }
 
     /// Writes `point` and `polygon`.
-    pub fn write(&self, m: &mut serde_json::Map<String, serde_json::Value>) {
+    pub(crate) fn write(&self, m: &mut serde_json::Map<String, serde_json::Value>) {
         use crate::fields::vec2_value;
         m.insert("point".into(), vec2_value::<F>(self.point));
         m.insert(
@@ -547,7 +547,7 @@ impl<F: Real> PointInputOf<F> {
 
     /// The input with another point (`None` for a ray probe or an invalid
     /// point).
-    pub fn with_probe(&self, p: Probe<F>) -> Option<Self> {
+    pub(crate) fn with_probe(&self, p: Probe<F>) -> Option<Self> {
         match p {
             Probe::Point(point) => PointInputOf::new(point, self.polygon.clone()).ok(),
             Probe::Ray(..) => None,
@@ -560,7 +560,7 @@ impl<F: Real> TriangleInputOf<F> {
     pub const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "triangle"];
 
     /// Reads `ray`, the interval and `triangle`.
-    pub fn read(fields: &crate::fields::Fields) -> Result<Self, crate::fields::CaseError> {
+    pub(crate) fn read(fields: &crate::fields::Fields) -> Result<Self, crate::fields::CaseError> {
         Ok(TriangleInputOf {
             ray: fields.ray()?,
             interval: fields.interval()?,
@@ -569,7 +569,7 @@ impl<F: Real> TriangleInputOf<F> {
     }
 
     /// Writes `ray`, the interval and `triangle`.
-    pub fn write(&self, m: &mut serde_json::Map<String, serde_json::Value>) {
+    pub(crate) fn write(&self, m: &mut serde_json::Map<String, serde_json::Value>) {
         crate::fields::ray_fields(m, &self.ray, &self.interval);
         m.insert(
             "triangle".into(),
@@ -592,7 +592,7 @@ impl<F: Real> TriangleInputOf<F> {
     }
 
     /// The input with another ray and interval (`None` for a point).
-    pub fn with_probe(&self, p: Probe<F>) -> Option<Self> {
+    pub(crate) fn with_probe(&self, p: Probe<F>) -> Option<Self> {
         match p {
             Probe::Ray(ray, interval) => Some(TriangleInputOf {
                 ray,

@@ -242,7 +242,7 @@ impl Args {
     /// Every file the command writes, with the option that names it: the
     /// images, the f32 colour image of `--arith both` beside `-output`, and
     /// the JSON form.
-    pub fn outputs(&self) -> Vec<(&'static str, PathBuf)> {
+    pub(crate) fn outputs(&self) -> Vec<(&'static str, PathBuf)> {
         let mut out = Vec::new();
         if let Some(p) = &self.output {
             out.push(("-output", p.clone()));

@@ -47,7 +47,7 @@ impl Format {
     /// Whether the format can hold a `width × height` image: TGA stores
     /// each side in 16 bits; PNG's 2³¹ − 1 is beyond any size the renderer
     /// accepts.
-    pub fn fits(self, width: u32, height: u32) -> bool {
+    pub(crate) fn fits(self, width: u32, height: u32) -> bool {
         match self {
             Format::Png => true,
             Format::Tga => width <= u32::from(u16::MAX) && height <= u32::from(u16::MAX),

@@ -346,7 +346,7 @@ pub const MAX_SCENE_BYTES: u64 = 64 << 20;
 /// byte becomes U+FFFD), so that a comment in another encoding does not
 /// reject the scene while a token with such a byte is an error naming its
 /// line; JSON must be UTF-8.
-pub fn load_scene(path: &Path) -> Result<scene::Scene, LoadError> {
+pub(crate) fn load_scene(path: &Path) -> Result<scene::Scene, LoadError> {
     let name = path.display().to_string();
     let bytes = crate::files::read_bounded(path, MAX_SCENE_BYTES).map_err(|e| match e {
         crate::files::ReadError::Io { source, .. } => LoadError::Io {
@@ -373,7 +373,7 @@ pub fn load_scene(path: &Path) -> Result<scene::Scene, LoadError> {
     }
 }
 
-/// Reads a scene file ([`load_scene`]) and builds its [`World`], meshes
+/// Reads a scene file (`load_scene`) and builds its [`World`], meshes
 /// read relative to the file's folder.
 pub fn load(path: &Path) -> Result<World, LoadError> {
     let scene = load_scene(path)?;

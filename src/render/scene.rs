@@ -225,7 +225,7 @@ fn one() -> f32 {
 
 impl Material {
     /// A diffuse-only material.
-    pub fn diffuse(color: V3) -> Self {
+    pub(crate) fn diffuse(color: V3) -> Self {
         Material {
             diffuse_color: color,
             specular_color: [0.0; 3],

@@ -110,7 +110,7 @@ impl TriangleTest {
 
     /// The f32 test.
     #[inline]
-    pub fn run(self, input: &TriangleInput) -> Option<f32> {
+    pub(crate) fn run(self, input: &TriangleInput) -> Option<f32> {
         match self {
             TriangleTest::Barycentric => barycentric::textbook(input),
             TriangleTest::Plucker => plucker::textbook(input),
@@ -121,7 +121,7 @@ impl TriangleTest {
 
     /// Whether the f32 test's answer is certified by its error bound.
     #[inline]
-    pub fn certified(self, input: &TriangleInput) -> bool {
+    pub(crate) fn certified(self, input: &TriangleInput) -> bool {
         match self {
             TriangleTest::Barycentric => barycentric::textbook_certified(input),
             TriangleTest::Plucker => plucker::textbook_certified(input),
@@ -179,7 +179,7 @@ pub struct Stats {
 
 impl Stats {
     /// Adds `other` into `self`.
-    pub fn add(&mut self, o: &Stats) {
+    pub(crate) fn add(&mut self, o: &Stats) {
         self.primary_rays += o.primary_rays;
         self.shadow_rays += o.shadow_rays;
         self.reflection_rays += o.reflection_rays;
@@ -729,7 +729,7 @@ impl<'w> Tracer<'w> {
 
     /// The unit world-space normal of `hit` on `ray` (f32), as the
     /// primitive orients it.
-    pub fn normal(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
+    pub(crate) fn normal(&mut self, ray: &Ray, hit: &Hit) -> Vec3 {
         self.stats.normals += 1;
         let world = self.world;
         let prim = &world.prims[hit.prim as usize];

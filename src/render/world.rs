@@ -23,7 +23,7 @@
 //! tested for every ray. Each node box is **padded** so that the f32
 //! [`slab::fast`](crate::query::slab::fast) test can never reject a ray that exactly meets anything
 //! inside it, which lets the exact renderer traverse in f32 and decide only
-//! the leaves exactly. The bound ([`Bvh::padding`]): `slab::fast` computes
+//! the leaves exactly. The bound (`Bvh::padding`): `slab::fast` computes
 //! `t = fl(fl(X − R) · fl(1/D))`, three roundings, so `|t̃ − t| ≤ ε|t|` with
 //! `ε = (1 + 2⁻²⁴)³ − 1 < 3.001 · 2⁻²⁴`. If the exact ray meets the unpadded
 //! box at `t*`, each exact padded slab end lies at least `δᵢ / |Dᵢ|` beyond
@@ -32,7 +32,7 @@
 //! of `t*` and the test answers hit. With `W` a bound on `|Rᵢ|` and
 //! `Lᵢ = max(|minᵢ|, |maxᵢ|)` the padding is `δᵢ = 4 · 2⁻²⁴ (Lᵢ + W) + 2⁻⁸⁰`,
 //! applied with outward rounding. The argument assumes no overflow or
-//! underflow in the slab arithmetic and `|Rᵢ| ≤ W`; [`Bvh::padded_ok`]
+//! underflow in the slab arithmetic and `|Rᵢ| ≤ W`; `Bvh::padded_ok`
 //! checks that (`|Rᵢ| ≤ W`, every non-zero `|Dᵢ|` in `[2⁻⁶⁰, 2⁶⁰]`), and a
 //! ray that fails it is traversed with the exact slab test instead (counted
 //! in the statistics). Both arithmetics traverse the same padded boxes, so
@@ -124,7 +124,7 @@ impl Kind {
     ];
 
     /// The name statistics print.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Kind::Sphere => "sphere",
             Kind::Plane => "plane",
@@ -152,7 +152,7 @@ pub enum Shape {
 
 impl Shape {
     /// Its kind.
-    pub fn kind(&self) -> Kind {
+    pub(crate) fn kind(&self) -> Kind {
         match self {
             Shape::Sphere(_) => Kind::Sphere,
             Shape::Plane(_) => Kind::Plane,
@@ -311,7 +311,7 @@ impl CameraFrame {
 pub struct Node {
     /// The box of the primitives below, as computed.
     pub bounds: Aabb,
-    /// `bounds` padded by [`Bvh::padding`].
+    /// `bounds` padded by `Bvh::padding`.
     pub padded: Aabb,
     /// Inner node: the children; leaf: `u32::MAX`.
     pub left: u32,
@@ -342,7 +342,7 @@ const LEAF: usize = 4;
 impl Bvh {
     /// Builds over `items` (primitive index, bounds), splitting at the
     /// median centroid along the axis of largest centroid spread.
-    pub fn build(mut items: Vec<(u32, Aabb)>, origin_bound: f32) -> Bvh {
+    pub(crate) fn build(mut items: Vec<(u32, Aabb)>, origin_bound: f32) -> Bvh {
         let mut bvh = Bvh {
             nodes: Vec::new(),
             order: Vec::with_capacity(items.len()),
@@ -398,7 +398,7 @@ impl Bvh {
     /// The padded box (see the module doc): `δᵢ = 4 · 2⁻²⁴ (Lᵢ + W) + 2⁻⁸⁰`,
     /// rounded up, subtracted from `min` and added to `max` with outward
     /// rounding.
-    pub fn padding(&self, b: &Aabb) -> Aabb {
+    pub(crate) fn padding(&self, b: &Aabb) -> Aabb {
         let (lo, hi) = (b.min(), b.max());
         let w = f64::from(self.origin_bound);
         let mut plo = lo;
@@ -415,7 +415,7 @@ impl Bvh {
 
     /// Whether the padding guarantees `slab::fast` for this ray (see the
     /// module doc); otherwise traversal must use the exact slab test.
-    pub fn padded_ok(&self, ray: &Ray) -> bool {
+    pub(crate) fn padded_ok(&self, ray: &Ray) -> bool {
         let (o, d) = (ray.origin(), ray.dir());
         let small = 2f32.powi(-60);
         let big = 2f32.powi(60);
@@ -585,7 +585,7 @@ impl World {
     }
 
     /// The material of primitive `prim`.
-    pub fn material(&self, prim: u32) -> &Material {
+    pub(crate) fn material(&self, prim: u32) -> &Material {
         &self.materials[self.prims[prim as usize].material as usize]
     }
 }

@@ -9,7 +9,7 @@ pub use crate::verdict::CHECKED_CONVENTIONS;
 /// The cross-checks against the rug reference (expensive): under every
 /// convention the fast exact verdict (fractions included) and the robust
 /// verdict (rounded) equal the reference's, and the reference oracles
-/// agree with each other ([`Query::oracle_checks`]). Any message is a bug.
+/// agree with each other (`Query::oracle_checks`). Any message is a bug.
 pub fn reference_checks(query: &Query, simple: bool) -> Vec<String> {
     let mut problems = Vec::new();
     let mut default_reference = None;
@@ -90,7 +90,7 @@ impl<'q> Truth<'q> {
 
     /// Whether form `f` decides as the exact test does (under the
     /// conventions it is judged under).
-    pub fn agrees(&mut self, f: &FormVerdict) -> bool {
+    pub(crate) fn agrees(&mut self, f: &FormVerdict) -> bool {
         let r = self.for_form(f);
         self.query.form_agrees(f, &r)
     }

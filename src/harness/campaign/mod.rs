@@ -96,7 +96,7 @@ pub struct Cell {
 
 impl Cell {
     /// Disagreements of any kind.
-    pub fn disagree(&self) -> u64 {
+    pub(crate) fn disagree(&self) -> u64 {
         self.false_hit + self.false_miss + self.wrong_winding
     }
 
@@ -107,7 +107,7 @@ impl Cell {
     }
 
     /// Adds another cell's counts.
-    pub fn merge(&mut self, o: &Cell) {
+    pub(crate) fn merge(&mut self, o: &Cell) {
         self.cases += o.cases;
         self.agree += o.agree;
         self.false_hit += o.false_hit;
@@ -415,7 +415,7 @@ fn sample_case(test: &str, form: &str, class: &str, seed: u64, s: &Sample) -> Va
 }
 
 /// The `expect` object of a query: its exact verdict (`t` as `p/q`).
-pub fn expect(query: &Query, c: &Conventions) -> Value {
+pub(crate) fn expect(query: &Query, c: &Conventions) -> Value {
     let mut e = crate::verdict::exact_value(&query.exact_with(c), query.planar());
     if let Some(o) = e.as_object_mut() {
         o.remove("t_f32");

@@ -42,7 +42,7 @@ fn dets<F: Real>(input: &TriangleInputOf<F>) -> Dets<F> {
 
 /// Solves the system in precision `F` by Cramer's rule, as the slides
 /// write it.
-pub fn solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<F> {
+pub(crate) fn solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<F> {
     let Dets { ab, ac, det, .. } = dets(input);
     let det_a = det[0];
     if det_a == F::ZERO {
@@ -58,11 +58,6 @@ pub fn solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<F> {
         gamma: det[2] / det_a,
         t: det[3] / det_a,
     }
-}
-
-/// Solves the system in f32 by Cramer's rule, as the slides write it.
-pub fn f32_solve(input: &TriangleInput) -> Solve<f32> {
-    solve(input)
 }
 
 /// The enclosure of the true determinant `u · (v × w)` computed in
@@ -96,7 +91,7 @@ pub(crate) fn det3_range<F: Real>(
 /// (`β ≥ 0`, `γ ≥ 0`, `β + γ ≤ 1`, `tmin ≤ t ≤ tmax`) decided by the
 /// quotient ranges the same way the form decided it. A quotient that
 /// underflows to `−0` is not certified.
-pub fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
+pub(crate) fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
     let Dets { ab, ac, ao, d, det } = dets(input);
     let Some(ra) = det3_range::<F>(ab, ac, d, det[0], 2) else {
         return false;
@@ -134,13 +129,13 @@ pub fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
     .is_some()
 }
 
-/// [`textbook_certified_of`] for the f32 form.
+/// `textbook_certified_of` for the f32 form.
 pub fn textbook_certified(input: &TriangleInput) -> bool {
     textbook_certified_of(input)
 }
 
 /// The slides' test in precision `F`: `Some(t)` on a hit.
-pub fn textbook_of<F: Real>(input: &TriangleInputOf<F>) -> Option<F> {
+pub(crate) fn textbook_of<F: Real>(input: &TriangleInputOf<F>) -> Option<F> {
     let Solve::Solved { beta, gamma, t, .. } = solve(input) else {
         return None;
     };
@@ -162,7 +157,7 @@ pub fn textbook_f64(input: &TriangleInput) -> Option<f64> {
 
 /// [`textbook_certified_of`] for [`textbook_f64`]: the same bound with
 /// `u = 2^-53`.
-pub fn textbook_f64_certified(input: &TriangleInput) -> bool {
+pub(crate) fn textbook_f64_certified(input: &TriangleInput) -> bool {
     textbook_certified_of(&input.to_precision::<f64>())
 }
 
@@ -318,7 +313,7 @@ pub struct Shear {
 impl Shear {
     /// The shear of a ray direction, as the paper computes it (`max_dim`
     /// breaks ties towards the later axis, as Embree's and pbrt's do).
-    pub fn of(dir: Vec3) -> Shear {
+    pub(crate) fn of(dir: Vec3) -> Shear {
         let a = dir.abs();
         let kz = if a.x > a.y {
             if a.x > a.z { 0 } else { 2 }

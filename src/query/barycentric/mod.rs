@@ -19,9 +19,9 @@
 //!
 //! * `textbook` ([`textbook`]): Cramer's rule in f32, as the slides write it.
 //! * `textbook_f64` ([`textbook_f64`]): the same formula (written once,
-//!   [`textbook_of`], over [`Real`]) computed in f64 on the f32 inputs
+//!   `textbook_of`, over [`Real`]) computed in f64 on the f32 inputs
 //!   converted exactly, as most CPU renderers compute. Its bound is the one
-//!   below with `u = 2^-53` ([`textbook_f64_certified`]): about `2^29`
+//!   below with `u = 2^-53` (`textbook_f64_certified`): about `2^29`
 //!   times narrower, so it errs only for rays within about `2^-50`
 //!   (relative) of an edge, and never on f32 inputs through the subnormal
 //!   or overflow ranges (a degree-3 product of f32 values always lies in

@@ -7,13 +7,13 @@
 //! outward to f32 (exact for an f32 mesh; for an f64 mesh the nearest f32
 //! at or beyond each end, `±∞` past the f32 range). The hierarchy decides
 //! nothing by itself: a traversal asks a box test whether a ray may meet a
-//! box ([`Bvh::traverse`]), and is exact when that test is conservative
+//! box (`Bvh::traverse`), and is exact when that test is conservative
 //! (it never answers "no" for a box the exact ray meets within the
 //! interval) — see [`ConservativeRay`].
 //!
 //! The triangles' vertices are copied into leaf order
-//! ([`Bvh::leaf_triangles`]) so that a leaf's triangles are read from one
-//! place, and [`Bvh::prim`] maps a leaf position back to the triangle's
+//! (`Bvh::leaf_triangles`) so that a leaf's triangles are read from one
+//! place, and `Bvh::prim` maps a leaf position back to the triangle's
 //! index in the mesh.
 
 use crate::arith::Real;
@@ -105,7 +105,7 @@ impl Bounds {
 impl<F: Real> BvhOf<F> {
     /// Builds the hierarchy of `mesh` (the top levels' subtrees on all
     /// cores; the result does not depend on how many there are).
-    pub fn build(mesh: &MeshOf<F>) -> BvhOf<F> {
+    pub(crate) fn build(mesh: &MeshOf<F>) -> BvhOf<F> {
         use rayon::prelude::*;
         // A small mesh on this thread: handing a few triangles to the
         // pool costs more than their boxes (the same result either way).
@@ -141,18 +141,18 @@ impl<F: Real> BvhOf<F> {
 
     /// The mesh index of the triangle at leaf position `k`.
     #[inline]
-    pub fn prim(&self, k: usize) -> u32 {
+    pub(crate) fn prim(&self, k: usize) -> u32 {
         self.prims[k]
     }
 
     /// The triangles' vertices in leaf order.
     #[inline]
-    pub fn leaf_triangles(&self) -> &[[F::V3; 3]] {
+    pub(crate) fn leaf_triangles(&self) -> &[[F::V3; 3]] {
         &self.triangles
     }
 
     /// Bytes held (nodes, leaf order and the copied vertices).
-    pub fn heap_bytes(&self) -> usize {
+    pub(crate) fn heap_bytes(&self) -> usize {
         self.nodes.capacity() * std::mem::size_of::<Node>()
             + self.prims.capacity() * 4
             + self.triangles.capacity() * std::mem::size_of::<[F::V3; 3]>()
@@ -164,7 +164,7 @@ impl<F: Real> BvhOf<F> {
     /// `None` when it certainly does not. `leaf(first, count)` visits a
     /// leaf's positions. Exact when `enter` is conservative.
     #[inline]
-    pub fn traverse(
+    pub(crate) fn traverse(
         &self,
         mut enter: impl FnMut(&Node) -> Option<f64>,
         mut leaf: impl FnMut(usize, usize),
@@ -468,7 +468,7 @@ impl ConservativeRay {
     /// `t` in `[tmin, tmax]` (`entry` a lower bound of the first such
     /// `t`), `None` when it certainly does not.
     #[inline]
-    pub fn enter(&self, node: &Node, tmin: f64, tmax: f64) -> Option<f64> {
+    pub(crate) fn enter(&self, node: &Node, tmin: f64, tmax: f64) -> Option<f64> {
         let mut near = tmin;
         let mut far = tmax;
         for k in 0..3 {

@@ -285,7 +285,7 @@ pub(crate) fn builtin() -> &'static (Arc<Scene>, MeshInfo) {
 }
 
 /// An icosphere of `levels` subdivisions.
-pub fn icosphere(levels: u32) -> Mesh {
+pub(crate) fn icosphere(levels: u32) -> Mesh {
     let p = (1.0 + 5f64.sqrt()) / 2.0;
     let mut v: Vec<DVec3> = [
         (-1.0, p, 0.0),
@@ -629,7 +629,7 @@ pub const CLASSES: &[Class<Input>] = &[
 /// own decisions (each triangle tested alone), in rounding units. A ray
 /// through a shared edge or vertex has margin 0.
 #[cfg(feature = "rug")]
-pub fn margin(i: &Input) -> f64 {
+pub(crate) fn margin(i: &Input) -> f64 {
     let mesh = i.scene.mesh();
     (0..mesh.len() as u32)
         .filter_map(|p| {
@@ -681,7 +681,7 @@ impl OwnMesh {
     /// Reads the mesh at `path` (at most `max_bytes`), named `name` in the
     /// cases (its path relative to where they are read; `path` if
     /// `None`). The error is the reader's message.
-    pub fn load(path: &str, name: Option<&str>, max_bytes: u64) -> Result<OwnMesh, String> {
+    pub(crate) fn load(path: &str, name: Option<&str>, max_bytes: u64) -> Result<OwnMesh, String> {
         let loaded =
             crate::query::closest_hit::engine::load::<f32>(std::path::Path::new(path), max_bytes)
                 .map_err(|e| e.to_string())?;
@@ -701,7 +701,12 @@ impl OwnMesh {
 
     /// Case `index` of `class` under `seed`, and its name
     /// (`STEM/CLASS/INDEX`); `None` where 64 draws found no valid case.
-    pub fn case(&self, seed: u64, class: &str, index: u64) -> Option<(InputOf<f32>, String)> {
+    pub(crate) fn case(
+        &self,
+        seed: u64,
+        class: &str,
+        index: u64,
+    ) -> Option<(InputOf<f32>, String)> {
         let mut rng = Rng::for_case(seed, "closest_hit", class, index);
         let input = (0..64)
             .find_map(|_| mesh_case(&self.scene, &self.info, &self.source, class, &mut rng))?;

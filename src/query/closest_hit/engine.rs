@@ -329,7 +329,7 @@ impl<F: Real> SceneOf<F> {
     }
 
     /// The hierarchy.
-    pub fn bvh(&self) -> &BvhOf<F> {
+    pub(crate) fn bvh(&self) -> &BvhOf<F> {
         &self.bvh
     }
 
@@ -378,7 +378,7 @@ impl<F: Real> SceneOf<F> {
     }
 
     /// [`SceneOf::closest_hit`], and the work it took.
-    pub fn closest_hit_counted(
+    pub(crate) fn closest_hit_counted(
         &self,
         ray: &RayOf<F>,
         interval: &IntervalOf<F>,
@@ -388,7 +388,7 @@ impl<F: Real> SceneOf<F> {
         (nearest.finish(), work)
     }
 
-    /// The closest hit as [`SceneOf::closest_hit_counted`] decides it, with
+    /// The closest hit as `SceneOf::closest_hit_counted` decides it, with
     /// its `t` correctly rounded to `P` instead of exact (`None`: no hit):
     /// the exact `t` as a fraction, which a hit otherwise costs, is
     /// computed only where the rounding needs it.

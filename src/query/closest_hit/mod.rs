@@ -35,7 +35,7 @@
 //!
 //! Each applies the conventions as a renderer does: under `cull: back` it
 //! skips a triangle its f32 face test finds back-facing
-//! ([`super::triangle::front_face`]), under `tmin_open` a hit at exactly
+//! (`super::triangle::front_face`), under `tmin_open` a hit at exactly
 //! `t = tmin`. No error bound is stated for a closest hit in f32 (it would
 //! have to bound every box the traversal rejects): the forms are not
 //! certified.
@@ -520,7 +520,7 @@ impl Test for ClosestHitTest {
 impl ClosestHitTest {
     /// The mesh an input's ray is cast into, when it names one by path:
     /// what `judge --report` draws failures on.
-    pub fn scene(i: &Input) -> Option<(Arc<SceneOf<f32>>, String)> {
+    pub(crate) fn scene(i: &Input) -> Option<(Arc<SceneOf<f32>>, String)> {
         match &i.source {
             MeshSource::Path { path, .. } => Some((i.scene.clone(), path.clone())),
             MeshSource::Inline => None,

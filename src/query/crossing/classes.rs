@@ -187,7 +187,7 @@ pub(crate) fn cos_sin(a: f32) -> (f32, f32) {
 }
 
 /// The regular star polygon `{n/k}` (`k` coprime to `n`).
-pub fn star(n: usize, k: usize, centre: Vec2, radius: f32, phase: f32) -> Vec<Vec2> {
+pub(crate) fn star(n: usize, k: usize, centre: Vec2, radius: f32, phase: f32) -> Vec<Vec2> {
     (0..n)
         .map(|i| {
             let ang = phase + std::f32::consts::TAU * ((i * k) % n) as f32 / n as f32;

@@ -6,7 +6,7 @@ use super::*;
 /// Counts crossings in precision `F` as the textbook does, for `p` against
 /// the polygon whose `i`-th of `n` vertices is `vertex(i)` (so callers can
 /// pass a projection, or a conversion, without allocating).
-pub fn counts_of<F: Real>(p: F::V2, n: usize, vertex: impl Fn(usize) -> F::V2) -> Counts {
+pub(crate) fn counts_of<F: Real>(p: F::V2, n: usize, vertex: impl Fn(usize) -> F::V2) -> Counts {
     let mut counts = Counts {
         crossings: 0,
         winding: 0,
@@ -47,7 +47,7 @@ pub(crate) fn f32_counts(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> C
 /// sum; the count is certified when every `x ≥ p.x` is decided for the
 /// whole enclosure. A product in the subnormal range (whose underflow the
 /// division could amplify) or a non-finite intermediate leaves it uncertain.
-pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool {
+pub(crate) fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool {
     certified_near_of::<f32>(p, [0.0, 0.0], n, vertex)
 }
 
@@ -56,7 +56,7 @@ pub fn f32_certified(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> bool 
 /// point of [`crate::query::ray_polygon`]: every `y` comparison must be decided for
 /// the whole interval, and each `x ≥ p.x` for the enclosure widened by
 /// `radius.y · |slope| + radius.x`.
-pub fn f32_certified_near(
+pub(crate) fn f32_certified_near(
     p: Vec2,
     radius: [f64; 2],
     n: usize,
@@ -104,7 +104,7 @@ pub(super) fn crossing_x_range<F: Real>(
 }
 
 /// [`f32_certified_near`] for the textbook count in precision `F`.
-pub fn certified_near_of<F: Real>(
+pub(crate) fn certified_near_of<F: Real>(
     p: F::V2,
     radius: [f64; 2],
     n: usize,
@@ -134,7 +134,7 @@ pub fn certified_near_of<F: Real>(
     true
 }
 
-/// [`f32_certified`] for a point query.
+/// `f32_certified` for a point query.
 pub fn textbook_certified(input: &PointInput) -> bool {
     let v = input.polygon().vertices();
     f32_certified(input.point(), v.len(), |i| v[i])
@@ -153,7 +153,7 @@ pub fn textbook_certified(input: &PointInput) -> bool {
 /// ```
 ///
 /// Returns how many times `c` is toggled (inside iff odd).
-pub fn pnpoly_count(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> u64 {
+pub(crate) fn pnpoly_count(p: Vec2, n: usize, vertex: impl Fn(usize) -> Vec2) -> u64 {
     let (testx, testy) = (p.x, p.y);
     let mut toggles = 0;
     if n == 0 {
@@ -189,7 +189,7 @@ pub fn pnpoly(input: &PointInput) -> bool {
 /// on a crossed edge is never certified. The boundary points no crossed
 /// edge sees are the vertices and the points of horizontal edges at the
 /// point's height: those are not certified either.
-pub fn pnpoly_certified(input: &PointInput) -> bool {
+pub(crate) fn pnpoly_certified(input: &PointInput) -> bool {
     let v = input.polygon().vertices();
     let p = input.point();
     let n = v.len();
@@ -232,7 +232,7 @@ pub fn textbook_f64(input: &PointInput) -> Counts {
 
 /// [`certified_near_of`] for [`textbook_f64`]: the same bound with
 /// `u = 2^-53`.
-pub fn textbook_f64_certified(input: &PointInput) -> bool {
+pub(crate) fn textbook_f64_certified(input: &PointInput) -> bool {
     let v = input.polygon().vertices();
     certified_near_of::<f64>(
         v2_from_f32::<f64>(input.point()),

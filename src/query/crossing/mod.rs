@@ -17,7 +17,7 @@
 //!
 //! These two rules are exactly the symbolic perturbation
 //! `p' = (p.x - δ, p.y - ε)` with `0 < ε ≪ δ` infinitesimal: the count is the
-//! true crossing count of `p'`, which lies on no edge. [`perturbed_counts`]
+//! true crossing count of `p'`, which lies on no edge. `perturbed_counts`
 //! checks that claim independently, with explicit small rationals. That is why crossing
 //! parity and the winding number of [`super::winding`] (same rules) always
 //! have the same parity, and why the two tests agree on simple polygons.
@@ -36,13 +36,13 @@
 //! * `textbook` ([`textbook`]): the intersection `x` of each crossed edge
 //!   in f32, counted when `x >= p.x`.
 //! * `textbook_f64` ([`textbook_f64`]): the same count (written once,
-//!   [`counts_of`], over [`Real`]) in f64 on the f32 inputs converted
+//!   `counts_of`, over [`Real`]) in f64 on the f32 inputs converted
 //!   exactly; the bound below with `u = 2^-53`
-//!   ([`textbook_f64_certified`]).
-//! * `pnpoly` ([`pnpoly`], [`pnpoly_count`]): W. Randolph Franklin's
+//!   (`textbook_f64_certified`).
+//! * `pnpoly` ([`pnpoly`], `pnpoly_count`): W. Randolph Franklin's
 //!   PNPOLY ("PNPOLY – Point Inclusion in Polygon Test",
 //!   <https://wrfranklin.org/Research/Short_Notes/pnpoly.html>), in f32, as
-//!   commonly copied (the C loop is in [`pnpoly_count`]'s doc). Its tie
+//!   commonly copied (the C loop is in `pnpoly_count`'s doc). Its tie
 //!   rule is the **mirror** of this module's: a vertex is above the ray
 //!   only when strictly above (`verty > testy`), so a vertex level with
 //!   `p` counts as *below* it, and an edge counts only when its
@@ -59,7 +59,7 @@
 //!   `on_vertex`). Its `x`, `(vx[j] − vx[i])(testy − vy[i])/(vy[j] − vy[i]) + vx[i]`,
 //!   is the textbook's expression for the edge taken from `v[i]` (IEEE `+`
 //!   and `×` commute: the same bits), with the same bound
-//!   ([`pnpoly_certified`]: off the boundary only, where the two tie rules
+//!   (`pnpoly_certified`: off the boundary only, where the two tie rules
 //!   agree).
 //!
 //! # Error bound of the textbook forms

@@ -7,7 +7,11 @@ use super::*;
 /// Counts crossings exactly for `p` against the closed polygon `vertices`
 /// under the tie rule `tie` (the rug reference), over rationals or, for
 /// dyadic inputs over a common denominator, integers.
-pub fn reference_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) -> ExactCounts {
+pub(crate) fn reference_counts<T: RugNum>(
+    p: &[T; 2],
+    vertices: &[[T; 2]],
+    tie: Tie,
+) -> ExactCounts {
     let n = vertices.len();
     let right_up = tie == Tie::RightUp;
     let mut counts = Counts {
@@ -62,7 +66,7 @@ pub fn reference_counts<T: RugNum>(p: &[T; 2], vertices: &[[T; 2]], tie: Tie) ->
 /// perturbation, so the two must agree everywhere, on the boundary too.
 /// Returns `None` if a tie appears at `p'` anyway (which would mean `δ`,
 /// `ε` were chosen too large).
-pub fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Counts> {
+pub(crate) fn perturbed_counts(p: &QVec2, vertices: &[QVec2], tie: Tie) -> Option<Counts> {
     let n = vertices.len();
     let edges = || (0..n).map(|i| (&vertices[i], &vertices[(i + 1) % n]));
     // ε below the smallest distance from p.y to another vertex height.

@@ -10,7 +10,7 @@ use super::*;
 /// product, the difference), else in integers over the six coordinates'
 /// common exponent (`2w + 4` bits: `i128` up to `w = 62`).
 #[inline(always)]
-pub fn orient_sign(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
+pub(crate) fn orient_sign(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
     use crate::arith::filter::{SLACK, TINY, gamma64};
     let t1 = (a[0] - p[0]) * (b[1] - p[1]);
     let t2 = (a[1] - p[1]) * (b[0] - p[0]);
@@ -25,7 +25,7 @@ pub fn orient_sign(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
     }
 }
 
-/// [`orient_sign`]'s exact stage alone.
+/// `orient_sign`'s exact stage alone.
 #[cold]
 #[inline(never)]
 pub fn orient_sign_exact(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
@@ -55,7 +55,7 @@ pub fn orient_sign_exact(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> i8 {
 /// its intersection is strictly right of `p`), one entirely left is not,
 /// and only the rest need the orientation.
 #[inline(always)]
-pub fn count_with(
+pub(crate) fn count_with(
     n: usize,
     tie: Tie,
     mut side_y: impl FnMut(usize) -> Option<i8>,
@@ -145,7 +145,7 @@ pub(super) fn cmp_sign(v: f64, p: f64) -> i8 {
 /// [`orient_sign`], computed only for edges that cross the ray or whose
 /// bounding box holds `p`.
 #[inline]
-pub fn robust_counts(
+pub(crate) fn robust_counts(
     p: [f64; 2],
     n: usize,
     vertex: impl Fn(usize) -> [f64; 2],
@@ -161,7 +161,7 @@ pub fn robust_counts(
     .expect("exact oracles never decline")
 }
 
-/// [`robust_counts`] for a point query of any precision.
+/// `robust_counts` for a point query of any precision.
 pub fn robust_of<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
     let v = input.polygon().vertices();
     let f = |q: F::V2| crate::arith::real::v2_f64::<F>(q);
@@ -169,7 +169,7 @@ pub fn robust_of<F: Real>(input: &PointInputOf<F>, tie: Tie) -> ExactCounts {
 }
 
 /// The robust form: the exact crossing count and location, by
-/// [`robust_counts`] under the default tie rule.
+/// `robust_counts` under the default tie rule.
 pub fn robust(input: &PointInput) -> crate::query::Robust {
     verdict_from_counts(&robust_of(input, Tie::LeftDown), false)
 }

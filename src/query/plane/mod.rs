@@ -28,9 +28,9 @@
 //!
 //! # The forms and their error bounds
 //!
-//! [`textbook_of`] (`textbook`, f32, and `textbook_f64`): `denom = n · D`,
+//! `textbook_of` (`textbook`, f32, and `textbook_f64`): `denom = n · D`,
 //! `denom == 0` a miss, `t = (offset − n · R) / denom`, kept if in the
-//! interval. Its certificate ([`textbook_certified_of`]) evaluates the same
+//! interval. Its certificate (`textbook_certified_of`) evaluates the same
 //! chain on [`Rounded`] enclosures in the form's precision: each dot
 //! product carries about `2u` of its absolute terms, the quotient one more
 //! rounding, so a wrong hit or miss needs `t` within a few `u |t|` of
@@ -234,7 +234,7 @@ fn filter<P: Real, F: Real>(input: &InputOf<F>) -> Option<RobustOf<P>> {
 
 /// The robust verdict, `t` the nearest float of precision `P` (closed
 /// interval).
-pub fn robust_of<P: Real, F: Real>(input: &InputOf<F>) -> RobustOf<P> {
+pub(crate) fn robust_of<P: Real, F: Real>(input: &InputOf<F>) -> RobustOf<P> {
     if let Some(r) = filter::<P, F>(input) {
         return r;
     }
@@ -274,7 +274,10 @@ pub fn robust(input: &Input) -> Option<f32> {
 /// The exact plane parameter `t` by rug, or `Err(Location::Parallel)` when
 /// `n · D = 0`. The interval is not checked.
 #[cfg(feature = "rug")]
-pub(crate) fn reference_t<F: Real>(ray: &RayOf<F>, plane: &PlaneOf<F>) -> Result<rug::Rational, Location> {
+pub(crate) fn reference_t<F: Real>(
+    ray: &RayOf<F>,
+    plane: &PlaneOf<F>,
+) -> Result<rug::Rational, Location> {
     use crate::exact::{dot3, q3_of, q64};
     let n = q3_of::<F>(plane.normal());
     let denom = dot3(&n, &q3_of::<F>(ray.dir()));
@@ -296,7 +299,7 @@ pub fn reference(input: &Input) -> Option<rug::Rational> {
 /// The rug reference's verdict (closed interval): a hit located
 /// `interior`, or a miss located `parallel` when `n · D = 0`.
 #[cfg(feature = "rug")]
-pub fn reference_verdict<F: Real>(input: &InputOf<F>) -> ExactVerdict {
+pub(crate) fn reference_verdict<F: Real>(input: &InputOf<F>) -> ExactVerdict {
     match reference_t(&input.ray, &input.plane) {
         Err(parallel) => ExactVerdict {
             location: Some(parallel),
@@ -321,7 +324,7 @@ pub fn reference_verdict<F: Real>(input: &InputOf<F>) -> ExactVerdict {
 // ----------------------------------------------------------------- forms
 
 /// The textbook test in precision `F`: `Some(t)` on a hit.
-pub fn textbook_of<F: Real>(input: &Input) -> Option<F> {
+pub(crate) fn textbook_of<F: Real>(input: &Input) -> Option<F> {
     use crate::arith::Vec3Like;
     let v = crate::arith::real::v3_from_f32::<F>;
     let n = v(input.plane.normal());
@@ -345,7 +348,7 @@ pub fn textbook(input: &Input) -> Option<f32> {
 /// The textbook form's certificate in precision `F` (see the module doc):
 /// `n · D` certainly non-zero and `t` certainly on one side of each
 /// interval end.
-pub fn textbook_certified_of<F: Real>(i: &Input) -> bool {
+pub(crate) fn textbook_certified_of<F: Real>(i: &Input) -> bool {
     type R<F> = Rounded<F>;
     let f = crate::bound::f64x3;
     (|| {

@@ -26,9 +26,9 @@
 //!
 //! * `textbook` ([`textbook`]): the side products in f32.
 //! * `textbook_f64` ([`textbook_f64`]): the same formula (written once,
-//!   [`textbook_of`], over [`Real`]) in f64 on the f32 inputs converted
+//!   `textbook_of`, over [`Real`]) in f64 on the f32 inputs converted
 //!   exactly; the bound below with `u = 2^-53`
-//!   ([`textbook_f64_certified`]).
+//!   (`textbook_f64_certified`).
 //!
 //! # Error bound of the textbook forms
 //!
@@ -90,7 +90,7 @@ fn signs_hit(signs: [Ordering; 3]) -> bool {
 /// The rug reference's verdict; with `cull: back` a back face
 /// (`s₀ + s₁ + s₂ = n · D > 0`) is a miss located nowhere.
 #[cfg(feature = "rug")]
-pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
+pub(crate) fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
     let sides = reference_sides(input);
     let mut verdict = ExactVerdict::miss();
     let sum = Rational::from(&sides.s[0] + &sides.s[1]) + &sides.s[2];
@@ -150,13 +150,8 @@ pub(crate) fn sides_of<F: Real>(input: &TriangleInputOf<F>) -> [F; 3] {
     [side(a, b), side(b, c), side(c, a)]
 }
 
-/// The f32 side products.
-pub fn f32_sides(input: &TriangleInput) -> [f32; 3] {
-    sides_of(input)
-}
-
 /// The Plücker test in precision `F`: `Some(t)` on a hit.
-pub fn textbook_of<F: Real>(input: &TriangleInputOf<F>) -> Option<F> {
+pub(crate) fn textbook_of<F: Real>(input: &TriangleInputOf<F>) -> Option<F> {
     let s = sides_of(input);
     let signs = s.map(|x| x.partial_cmp(&F::ZERO).unwrap_or(Ordering::Equal));
     if !signs_hit(signs) {
@@ -190,7 +185,7 @@ pub fn textbook_f64(input: &TriangleInput) -> Option<f64> {
 /// the quotient of two determinant ranges (see
 /// `barycentric::det3_range`), is certainly inside or outside
 /// `[tmin, tmax]` as the form decided.
-pub fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
+pub(crate) fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
     let [a, b, c] = input.triangle.vertices();
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let s = sides_of(input);
@@ -233,14 +228,14 @@ pub fn textbook_certified_of<F: Real>(input: &TriangleInputOf<F>) -> bool {
     t.within(&input.interval).is_some()
 }
 
-/// [`textbook_certified_of`] for the f32 form.
+/// `textbook_certified_of` for the f32 form.
 pub fn textbook_certified(input: &TriangleInput) -> bool {
     textbook_certified_of(input)
 }
 
 /// [`textbook_certified_of`] for [`textbook_f64`]: the same bound with
 /// `u = 2^-53`.
-pub fn textbook_f64_certified(input: &TriangleInput) -> bool {
+pub(crate) fn textbook_f64_certified(input: &TriangleInput) -> bool {
     textbook_certified_of(&input.to_precision::<f64>())
 }
 

@@ -54,7 +54,7 @@ pub fn textbook(input: &Input) -> Answer {
 /// `R + t̂ D` is within `u(|p| + |t̂ D|) + |t̂ − t| |D|` of the exact one per
 /// component; the dominant axis must be the same for every normal in its
 /// enclosure (so a tilted plane with equal `|nₖ|` is never certified), and
-/// the 2D count is certified by [`crossing::f32_certified_near`] for the
+/// the 2D count is certified by `crossing::f32_certified_near` for the
 /// point's enclosure.
 pub fn textbook_certified(input: &Input) -> bool {
     let v = input.polygon.vertices();

@@ -70,7 +70,7 @@ pub enum Rule {
 
 impl Rule {
     /// The name used in case files.
-    pub fn name(self) -> &'static str {
+    pub(crate) fn name(self) -> &'static str {
         match self {
             Rule::Crossing => "crossing",
             Rule::Winding => "winding",

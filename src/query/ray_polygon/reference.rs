@@ -93,7 +93,7 @@ pub fn reference_plane<F: Real>(
 
 /// The rug reference's verdict under the given conventions.
 #[cfg(feature = "rug")]
-pub fn reference_of<F: Real>(
+pub(crate) fn reference_of<F: Real>(
     input: &InputOf<F>,
     conventions: &crate::query::Conventions,
 ) -> ExactVerdict {

@@ -12,7 +12,7 @@ use crate::geom::{Aabb, Interval, IntervalOf, Ray};
 use glam::Vec3;
 
 /// The slides' slab test in precision `F`, branch for branch.
-pub fn textbook_of<F: Real>(input: &InputOf<F>) -> Option<HitOf<F>> {
+pub(crate) fn textbook_of<F: Real>(input: &InputOf<F>) -> Option<HitOf<F>> {
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
     let (tmin, tmax) = (input.interval.tmin(), input.interval.tmax());
@@ -185,7 +185,7 @@ fn interval_ends<F: Real>(interval: &IntervalOf<F>) -> (Range, Range) {
 /// `γ(3) |t̂|`, the parallel test exact, and the hit decision
 /// `max(entries) ≤ min(exits)` (with `tmin`, `tmax`) the same for every
 /// value in the ranges.
-pub fn textbook_certified_of<F: Real>(input: &InputOf<F>) -> bool {
+pub(crate) fn textbook_certified_of<F: Real>(input: &InputOf<F>) -> bool {
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
     let (near, far) = interval_ends(&input.interval);
@@ -203,14 +203,14 @@ pub fn textbook_certified_of<F: Real>(input: &InputOf<F>) -> bool {
     certified(walk(&mut Enclosures(axis), near, far))
 }
 
-/// [`textbook_certified_of`] for the f32 form.
+/// `textbook_certified_of` for the f32 form.
 pub fn textbook_certified(input: &Input) -> bool {
     textbook_certified_of(input)
 }
 
 /// [`textbook_certified_of`] for [`textbook_f64`]: the same bound with
 /// `u = 2^-53`.
-pub fn textbook_f64_certified(input: &Input) -> bool {
+pub(crate) fn textbook_f64_certified(input: &Input) -> bool {
     textbook_certified_of(&input.to_precision::<f64>())
 }
 
@@ -313,7 +313,7 @@ fn ignored(t_near: f32, t_far: f32) -> bool {
 /// certified only where pbrt ignores it (as the closed box does). A
 /// reciprocal outside the normal range, or a non-finite end, is not
 /// certified.
-pub fn pbrt_certified(input: &Input) -> bool {
+pub(crate) fn pbrt_certified(input: &Input) -> bool {
     let (o, d) = (input.ray.origin(), input.ray.dir());
     let (lo, hi) = (input.aabb.min(), input.aabb.max());
     let (near, far) = interval_ends(&input.interval);
@@ -451,7 +451,7 @@ pub(crate) fn williams_query(input: &Input) -> Option<Hit> {
 /// but poisons `tmin` or `tmax` on the `x` axis (not certified). A
 /// reciprocal outside the normal range, or a non-finite end, is not
 /// certified.
-pub fn williams_certified(input: &Input) -> bool {
+pub(crate) fn williams_certified(input: &Input) -> bool {
     let r = WilliamsRay::new(&input.ray);
     let parameters = [input.aabb.min(), input.aabb.max()];
     let (o, d) = (r.origin, r.direction);

@@ -24,9 +24,9 @@
 //!   `tfar < tmin → miss`. For a ray along a face it answers **hit**, as the
 //!   closed box does, because the parallel test uses strict comparisons.
 //! * [`textbook_f64`] (`textbook_f64`): the same algorithm (written once,
-//!   [`textbook_of`], over [`Real`]) in f64 on the f32 inputs converted
+//!   `textbook_of`, over [`Real`]) in f64 on the f32 inputs converted
 //!   exactly; the bound below with `u = 2^-53`
-//!   ([`textbook_f64_certified`]). It decides the along-face rays as the
+//!   (`textbook_f64_certified`). It decides the along-face rays as the
 //!   f32 textbook form does (the parallel test is exact in both).
 //! * [`fast`]: precomputed `1/D` ([`FastRay`], shared across boxes), the
 //!   loop unrolled, and IEEE infinities for `D = 0` instead of a branch
@@ -63,7 +63,7 @@
 //!   dropped and the ray, which truly leaves the slab at once, hits (the
 //!   campaign's `nearly_parallel` false hits, far from any boundary in `t`).
 //!   Bound
-//!   ([`pbrt_certified`]): the ends as [`fast`]'s, the widened exit one
+//!   (`pbrt_certified`): the ends as [`fast`]'s, the widened exit one
 //!   more rounding.
 //! * [`williams`] (`williams`): A. Williams, S. Barrus, R. K. Morley and
 //!   P. Shirley, "An Efficient and Robust Ray–Box Intersection Algorithm",
@@ -82,7 +82,7 @@
 //!   comparisons drop it (a hit, as the closed box), but a NaN `x` end is
 //!   kept as `tmin` or `tmax`, and the final test fails (a false miss).
 //!   A subnormal `D[i]` overflows `1/D[i]` as in pbrt's form (false hits
-//!   and misses in `nearly_parallel`). Bound ([`williams_certified`]): the ends as [`fast`]'s; the interval
+//!   and misses in `nearly_parallel`). Bound (`williams_certified`): the ends as [`fast`]'s; the interval
 //!   comparisons decided strictly.
 //!
 //! # Error bound of the textbook and fast forms

@@ -22,7 +22,7 @@ pub(super) fn first_in<F: Real>(ts: [F; 2], i: &Interval) -> Option<F> {
 
 /// The slides' test in precision `F`: `Some(t)` of the first root in the
 /// interval.
-pub fn textbook_of<F: Real>(input: &Input) -> Option<F> {
+pub(crate) fn textbook_of<F: Real>(input: &Input) -> Option<F> {
     use crate::arith::Vec3Like;
     let (o, d, c) = (
         v3::<F>(input.ray.origin()),
@@ -51,7 +51,7 @@ pub fn textbook(input: &Input) -> Option<f32> {
 }
 
 /// The half-`b` form in precision `F`.
-pub fn half_b_of<F: Real>(input: &Input) -> Option<F> {
+pub(crate) fn half_b_of<F: Real>(input: &Input) -> Option<F> {
     use crate::arith::Vec3Like;
     let (o, d, c) = (
         v3::<F>(input.ray.origin()),
@@ -74,7 +74,7 @@ pub fn half_b_of<F: Real>(input: &Input) -> Option<F> {
 /// The form of *Ray Tracing Gems* ch. 7 in precision `F` (see the module
 /// doc): the discriminant from the centre's distance to the line, the
 /// stable root pair, sorted.
-pub fn rtg_of<F: Real>(input: &Input) -> Option<F> {
+pub(crate) fn rtg_of<F: Real>(input: &Input) -> Option<F> {
     use crate::arith::Vec3Like;
     let (o, d, c) = (
         v3::<F>(input.ray.origin()),
@@ -136,7 +136,7 @@ pub(super) fn disc_decided<F: Real>(disc: R<F>) -> Option<bool> {
 }
 
 /// The textbook form's certificate in precision `F` (see the module doc).
-pub fn textbook_certified_of<F: Real>(i: &Input) -> bool {
+pub(crate) fn textbook_certified_of<F: Real>(i: &Input) -> bool {
     (|| {
         let (o, d, c, r) = exact_inputs::<F>(i);
         let oc = R::sub3(o, c)?;

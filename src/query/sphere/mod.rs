@@ -48,9 +48,9 @@
 //! `cb = 2w + 4`. The discriminant `B² − 4AC` is below `2^(4w+8) + 2^(4w+8)
 //! = 2^(4w+9)`, so its sign is exact in `4w + 10` bits. A root is compared
 //! with a float (or a rounding midpoint) `x = m · 2^e` by the signs of
-//! `q(x)` and `q'(x)` ([`root::cmp_root`], no square root), exact in
-//! `cb + 113 + 2|e|` bits ([`root::cmp_bits`]), and rounded correctly by
-//! the midpoint search over those comparisons ([`root::round_root`]).
+//! `q(x)` and `q'(x)` (`root::cmp_root`, no square root), exact in
+//! `cb + 113 + 2|e|` bits (`root::cmp_bits`), and rounded correctly by
+//! the midpoint search over those comparisons (`root::round_root`).
 //! For f32 inputs `w ≤ 277` (from `2^-149` to `2^127`'s top bit), so the
 //! discriminant needs at most 1118 bits; the comparisons with `tmin`,
 //! `tmax` (`|e| ≤ 149`) at most 980, and the rounding of a root to f32
@@ -60,7 +60,7 @@
 //! (num-bigint) beyond ([`with_ring!`](crate::arith::root::with_ring)), so the whole f64
 //! range is decided and nothing panics.
 //!
-//! The rug reference ([`reference_verdict`]) decides by [`Surd`]s
+//! The rug reference (`reference_verdict`) decides by [`Surd`]s
 //! `α + β√δ` (exact comparison by squaring with sign bookkeeping): a
 //! different formulation (the quarter discriminant, surds, GMP) of the
 //! same statement, cross-checked against the fast stage in the tests, the
@@ -71,14 +71,14 @@
 //! Each in f32 and (suffix `_f64`) in f64 on the f32 inputs, written once
 //! over [`Real`]:
 //!
-//! * `textbook` ([`textbook_of`]): the slides: `a = D·D`, `b = 2 D·(R−c)`,
+//! * `textbook` (`textbook_of`): the slides: `a = D·D`, `b = 2 D·(R−c)`,
 //!   `c = (R−c)·(R−c) − r²`, `disc = b² − 4ac`, `t = (−b ∓ √disc) / 2a`.
 //!   `b² − 4ac` cancels for grazing rays, and `−b + √disc` cancels for the
 //!   near root of a ray starting near the surface (the reason renderers
 //!   need an epsilon for secondary rays).
-//! * `half_b` ([`half_b_of`]): `b = D·(R−c)`, `disc = b² − ac`,
+//! * `half_b` (`half_b_of`): `b = D·(R−c)`, `disc = b² − ac`,
 //!   `t = (−b ∓ √disc) / a`: two fewer roundings, the same cancellations.
-//! * `rtg` ([`rtg_of`]): E. Haines, J. Günther, T. Akenine-Möller,
+//! * `rtg` (`rtg_of`): E. Haines, J. Günther, T. Akenine-Möller,
 //!   "Precision Improvements for Ray/Sphere Intersection", *Ray Tracing
 //!   Gems* ch. 7 (2019): the discriminant from the distance of the centre
 //!   to the line, `Δ/(4a) = r² − |f + (b'/a) D|²` with `f = R − c`,
@@ -88,7 +88,7 @@
 //!
 //! # Error bounds of the forms
 //!
-//! Each form's certificate ([`textbook_certified_of`] and the others)
+//! Each form's certificate (`textbook_certified_of` and the others)
 //! evaluates the form's own chain of operations on [`Rounded`] enclosures
 //! in its precision (`u = 2^-24` or `2^-53`, plus the subnormal step per
 //! operation): each enclosure holds both the form's computed value and the

@@ -110,7 +110,7 @@ pub fn reference(input: &Input) -> Option<ExactHit> {
 
 /// The rug reference's verdict: `t` as a fraction where rational, else
 /// `t_root` with `A = a`, `B = 2b`, `C = c` from rug.
-pub fn reference_verdict<F: Real>(input: &InputOf<F>, open: bool) -> ExactVerdict {
+pub(crate) fn reference_verdict<F: Real>(input: &InputOf<F>, open: bool) -> ExactVerdict {
     let Some(hit) = reference_hit(input, open) else {
         return ExactVerdict::miss();
     };

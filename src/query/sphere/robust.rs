@@ -26,7 +26,7 @@ pub struct Coords {
 
 impl Coords {
     /// The query of an input of any precision.
-    pub fn of<F: Real>(i: &InputOf<F>) -> Coords {
+    pub(crate) fn of<F: Real>(i: &InputOf<F>) -> Coords {
         use crate::arith::real::v3_f64;
         Coords {
             origin: v3_f64::<F>(i.ray.origin()),

@@ -21,7 +21,7 @@ pub struct Surd {
 
 impl Surd {
     /// The rational `a` as a surd.
-    pub fn rational(a: Rational) -> Self {
+    pub(crate) fn rational(a: Rational) -> Self {
         Surd {
             a,
             b: Rational::new(),

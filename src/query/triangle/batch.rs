@@ -17,7 +17,7 @@
 //! priority, with no branch. One difference, on the safe side: where a
 //! bound's factors leave `[2^-300, 2^300]` (f64 inputs, or a triangle
 //! whose vertices all coincide with the origin) the scalar filter
-//! reorders the product ([`crate::arith::filter::bound_product`]); the
+//! reorders the product (`crate::arith::filter::bound_product`); the
 //! batch filter leaves that lane undecided instead.
 //!
 //! An undecided lane is decided by the scalar exact stage on that lane

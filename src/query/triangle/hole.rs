@@ -263,7 +263,7 @@ impl Cover {
 /// [`super::hole_kind`] for the triangles `touched()` yields, which it
 /// calls twice (once for the common exponent, once to decide): memory for
 /// the triangles that meet the closest point only (see the module doc).
-pub fn hole_kind_streaming<I: Iterator<Item = TriangleCoords>>(
+pub(crate) fn hole_kind_streaming<I: Iterator<Item = TriangleCoords>>(
     ray: RayCoords,
     touched: impl Fn() -> I,
 ) -> HoleKind {

@@ -40,7 +40,7 @@
 //! f64 inputs can underflow and overflow in f64: each bound adds
 //! [`TINY`] per operation that can underflow (times the factors that
 //! scale it later), and the bounds themselves are products taken so that
-//! no underflow is scaled up ([`crate::arith::filter::bound_product`]), `t̂ = Ṽ · fl(1/s̃)` one more for its product; a
+//! no underflow is scaled up (`crate::arith::filter::bound_product`), `t̂ = Ṽ · fl(1/s̃)` one more for its product; a
 //! subnormal `fl(1/s̃)` (no relative bound) or a non-finite value is left
 //! to the exact stage. So a hit whose `t` underflows (to 0 or a
 //! subnormal) is never taken from the filter: its interval test and its
@@ -449,7 +449,10 @@ pub(crate) fn robust_under(input: &super::TriangleInput, c: &super::Conventions)
 }
 
 /// The robust verdict with `t` the nearest f64, under the conventions.
-pub(crate) fn robust64_under(input: &super::TriangleInput, c: &super::Conventions) -> RobustOf<f64> {
+pub(crate) fn robust64_under(
+    input: &super::TriangleInput,
+    c: &super::Conventions,
+) -> RobustOf<f64> {
     let r = robust::<f64>(&query_of(input, c.cull)).expect("f32 inputs always fit the exact stage");
     super::open_at_tmin_robust(r, input.interval.tmin(), c, || exact_verdict(input, c.cull))
 }
@@ -545,7 +548,7 @@ pub(crate) const AROUND: &[(&str, &str)] = &[("edge", "mesh_edge"), ("vertex", "
 /// difference of the cross product, the product with `Dᵢ`, two sums), so
 /// the computed value is within `γ₇` of the permanent (plus underflow
 /// slack; no bound where a partial product may be subnormal).
-pub fn front_face_of<F: Real>(input: &super::TriangleInputOf<F>) -> (bool, bool) {
+pub(crate) fn front_face_of<F: Real>(input: &super::TriangleInputOf<F>) -> (bool, bool) {
     use crate::arith::Vec3Like;
     use crate::arith::real::v3_f64;
     use crate::bound::{cross_products_normal_of, permanent3, sum_of_products_of};
@@ -562,7 +565,7 @@ pub fn front_face_of<F: Real>(input: &super::TriangleInputOf<F>) -> (bool, bool)
 }
 
 /// [`front_face_of`] in f32.
-pub fn front_face(input: &super::TriangleInput) -> (bool, bool) {
+pub(crate) fn front_face(input: &super::TriangleInput) -> (bool, bool) {
     front_face_of(input)
 }
 

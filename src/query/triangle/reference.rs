@@ -109,7 +109,7 @@ fn decide<F: Real>(solve: Solve<Rational>, input: &TriangleInputOf<F>) -> Option
 /// The rug reference's verdict: the hit, or a miss located `parallel` or
 /// `degenerate` when `|A| = 0`; with `cull: back`, a back face (`|A| > 0`)
 /// is a miss located nowhere.
-pub fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
+pub(crate) fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
     reference_from(reference_solve(input), input, cull)
 }
 
