@@ -78,6 +78,10 @@ pub mod stream;
 pub mod trial;
 pub mod verdict;
 
+/// The exact closest-hit engine (see [`query::closest_hit::engine`]): a
+/// mesh and its hierarchy, queried for the closest hit of a ray.
+pub use query::closest_hit::engine::{ClosestHit, RoundedHit, Scene, SceneOf};
+
 use query::{Answer, Conventions, ExactVerdict, Robust, Test};
 
 /// The registry: every test, once. Each line is `Variant => type`: the
@@ -520,6 +524,29 @@ fn triangle_oracle_checks(i: &query::TriangleInput) -> Vec<String> {
         )]
     } else {
         Vec::new()
+    }
+}
+
+/// The classes of the cases `cases --mesh` aims at a renderer author's own
+/// mesh: the closest-hit test's.
+pub(crate) const MESH_CLASSES: &[&str] = &query::closest_hit::classes::NAMES;
+
+/// A renderer author's own mesh as the source of `cases --mesh`.
+pub(crate) struct UserMesh(query::closest_hit::classes::OwnMesh);
+
+impl UserMesh {
+    /// Reads the mesh at `path` (at most `max_bytes`), named `name` in the
+    /// cases; the error is the reader's message.
+    pub(crate) fn load(path: &str, name: Option<&str>, max_bytes: u64) -> Result<UserMesh, String> {
+        query::closest_hit::classes::OwnMesh::load(path, name, max_bytes).map(UserMesh)
+    }
+
+    /// Case `index` of `class` under `seed` as a query, and its name;
+    /// `None` where no valid case was drawn.
+    pub(crate) fn case(&self, seed: u64, class: &str, index: u64) -> Option<(Query, String)> {
+        self.0
+            .case(seed, class, index)
+            .map(|(i, name)| (Query::ClosestHit(i), name))
     }
 }
 

@@ -104,7 +104,7 @@ pub enum PlanError {
     #[error("--mesh {0}")]
     Mesh(String),
     /// A class the mesh cases do not have.
-    #[error("--mesh cases have no class {class:?}; the classes are {}", crate::query::closest_hit::classes::NAMES.join(", "))]
+    #[error("--mesh cases have no class {class:?}; the classes are {}", crate::MESH_CLASSES.join(", "))]
     UnknownMeshClass {
         /// The name given.
         class: String,
@@ -146,7 +146,7 @@ pub fn validate(plan: &Plan) -> Result<(), PlanError> {
             return Err(PlanError::MeshF64);
         }
         for c in &plan.classes {
-            if !crate::query::closest_hit::classes::NAMES.contains(&c.as_str()) {
+            if !crate::MESH_CLASSES.contains(&c.as_str()) {
                 return Err(PlanError::UnknownMeshClass { class: c.clone() });
             }
         }
@@ -255,18 +255,16 @@ fn mesh_lines<E: From<PlanError>>(
     path: &str,
     sink: &mut impl FnMut(String) -> Result<(), E>,
 ) -> Result<Written, E> {
-    use crate::query::closest_hit::classes::{NAMES, OwnMesh};
-    let mesh = OwnMesh::load(path, plan.mesh_name.as_deref(), plan.max_mesh_bytes)
+    let mesh = crate::UserMesh::load(path, plan.mesh_name.as_deref(), plan.max_mesh_bytes)
         .map_err(PlanError::Mesh)?;
     let mut written = Written::default();
-    for class in NAMES
+    for class in crate::MESH_CLASSES
         .iter()
         .filter(|c| plan.classes.is_empty() || plan.classes.iter().any(|p| p == *c))
     {
         for index in shard_indices(plan) {
             match mesh.case(plan.seed, class, index) {
-                Some((i, name)) => {
-                    let q = crate::Query::ClosestHit(i);
+                Some((q, name)) => {
                     let mut extra = Map::new();
                     extra.insert("class".into(), json!(class));
                     extra.insert("name".into(), json!(name));

@@ -253,10 +253,7 @@ fn read_claim(claim: Option<&Raw>, precision: Precision) -> Result<Claim, String
 #[derive(Debug, Clone)]
 pub struct Mark {
     /// The mesh and its path as the case names it.
-    pub scene: (
-        std::sync::Arc<crate::query::closest_hit::engine::Scene>,
-        String,
-    ),
+    pub scene: (std::sync::Arc<crate::Scene>, String),
     /// The exact closest hit point (the claimed point for a false hit).
     pub point: [f64; 3],
     /// The verdict.
@@ -280,7 +277,7 @@ impl PartialEq for Mark {
 #[derive(Debug, Clone)]
 pub struct MeshMarks {
     /// The mesh.
-    pub scene: std::sync::Arc<crate::query::closest_hit::engine::Scene>,
+    pub scene: std::sync::Arc<crate::Scene>,
     /// The points, with verdict, hole and `prim_is`.
     pub points: Vec<MarkPoint>,
 }
