@@ -8,7 +8,9 @@ scripts/fuzz-seeds.sh
 # The base image sets the sanitizer flags; elsewhere cargo-fuzz's defaults apply.
 cargo +nightly fuzz build -O
 release=fuzz/target/x86_64-unknown-linux-gnu/release
-for t in slab crossing winding barycentric plucker ray_polygon case_parser scene_parser; do
+for t in $(cargo +nightly fuzz list); do
   cp "$release/$t" "$OUT/"
-  (cd "fuzz/corpus/$t" && zip -q -r "$OUT/${t}_seed_corpus.zip" .)
+  if [ -d "fuzz/corpus/$t" ]; then
+    (cd "fuzz/corpus/$t" && zip -q -r "$OUT/${t}_seed_corpus.zip" .)
+  fi
 done

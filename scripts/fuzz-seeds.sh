@@ -5,7 +5,9 @@
 # the shipped scenes (text and JSON) and a small OBJ.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-for target in slab crossing winding barycentric plucker ray_polygon sphere plane closest_hit; do
+# A test's seeds are its corpus folder's cases (corpus/TEST/ holds them).
+for dir in corpus/*/; do
+  target=$(basename "$dir")
   mkdir -p "fuzz/corpus/$target"
   for f in corpus/"$target"/*.jsonl; do
     [ -e "$f" ] || continue
@@ -42,4 +44,4 @@ printf '\357\273\277v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n' > fuzz/corpus/scene_pa
 keys=$(for i in $(seq 0 1999); do printf '"k%d":%d,' "$i" "$i"; done)
 printf '{"query":"slab","ray":{"origin":[0,0,0],"dir":[1,0,0]},"box":{"min":[1,-1,-1],"max":[2,1,1]},"note":{%s"end":0}}\n' "$keys" > fuzz/corpus/case_parser/seed-many-keys
 printf '{"query":"slab","ray":{"origin":[0,0,0],"dir":[1,0,0]},"box":{"min":[1,-1,-1],"max":[2,1,1]},"note":{%s"k0":0}}\n' "$keys" > fuzz/corpus/case_parser/seed-many-keys-dup
-echo "seeded: $(for t in slab crossing winding barycentric plucker ray_polygon sphere plane closest_hit case_parser scene_parser; do printf '%s=%s ' "$t" "$(ls fuzz/corpus/$t | grep -c '^seed-' || true)"; done)"
+echo "seeded: $(for t in $(ls fuzz/corpus); do printf '%s=%s ' "$t" "$(ls fuzz/corpus/$t | grep -c '^seed-' || true)"; done)"

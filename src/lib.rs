@@ -64,6 +64,8 @@ pub mod classes;
 pub mod exact;
 pub mod fields;
 pub mod files;
+#[cfg(feature = "fuzz")]
+pub mod fuzzing;
 pub mod geom;
 pub mod json;
 pub mod judge;

@@ -14,8 +14,10 @@ use std::process::ExitCode;
 /// The arguments of `rayproof campaign`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Tests to run, comma-separated (default: all): slab, crossing, winding, barycentric, plucker, ray_polygon.
-    #[arg(long, value_delimiter = ',')]
+    #[arg(long, value_delimiter = ',', help = format!(
+        "Tests to run, comma-separated (default: all): {}.",
+        rayproof::TEST_NAMES.join(", ")
+    ))]
     pub tests: Vec<String>,
     /// Classes to run, comma-separated (default: all classes of each test). `--list-classes` shows them.
     #[arg(long, value_delimiter = ',')]

@@ -9,8 +9,15 @@ use std::process::ExitCode;
 /// The arguments of `rayproof map`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The test: slab, crossing, winding, barycentric, plucker, ray_polygon.
-    #[arg(long)]
+    #[arg(long, help = format!(
+        "The test: {} (the tests with map presets).",
+        rayproof::TEST_NAMES
+            .iter()
+            .filter(|t| !rayproof::map::arounds(t).is_empty())
+            .copied()
+            .collect::<Vec<_>>()
+            .join(", ")
+    ))]
     pub test: String,
     /// The form to map (`robust` for the exact decision); an unknown name
     /// lists the test's forms.
@@ -77,7 +84,14 @@ pub(crate) fn run(args: &Args) -> Result<ExitCode> {
                 args.around,
                 args.test,
                 if map::arounds(&args.test).is_empty() {
-                    "no map presets (unknown test)".to_string()
+                    if rayproof::TEST_NAMES.contains(&args.test.as_str()) {
+                        "no map presets: map does not draw it (`rayproof judge --report DIR` draws a mesh's wrong claims)".to_string()
+                    } else {
+                        format!(
+                            "no map presets: it is no test (the tests are {})",
+                            rayproof::TEST_NAMES.join(", ")
+                        )
+                    }
                 } else {
                     map::arounds(&args.test).join(", ")
                 }

@@ -377,6 +377,14 @@ pub trait Test: 'static {
     }
     /// The generator classes of hard cases (drawn by the harness's generators).
     fn classes() -> &'static [crate::classes::Class<Self::Input<f32>>];
+    /// An input built from a fuzzer's bytes with structure that reaches the
+    /// hard cases (feature `fuzz`; see [`crate::fuzzing`]), and whether its
+    /// polygon is simple by construction (2D tests); `None` when the bytes
+    /// build no valid input.
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(
+        u: &mut arbitrary::Unstructured<'_>,
+    ) -> arbitrary::Result<Option<(Self::Input<f32>, bool)>>;
     /// The f32 class each f64-only class starts from
     /// (drawn by the harness's f64 generators): `(f64 class, base class)`.
     const F64_BASES: &'static [(&'static str, &'static str)];

@@ -83,6 +83,16 @@ fn the_help_texts_and_the_format_page_list_what_the_code_knows() {
     let claims = section("## Claims and judge rows");
     let expect = section("## `expect`");
     let mut missing = Vec::new();
+    let (campaign, map) = (help("campaign"), help("map"));
+    for test in rayproof::TEST_NAMES {
+        if !campaign.contains(test) {
+            missing.push(format!("campaign --help does not name the test {test}"));
+        }
+        let has_presets = !rayproof::map::arounds(test).is_empty();
+        if map.contains(test) != has_presets {
+            missing.push(format!("map --help and the map presets differ on {test}"));
+        }
+    }
     for v in rayproof::judge::Verdict::ALL {
         let name = format!("`{}`", v.name());
         for (what, text) in [("judge --help", &judge), ("format.md's claims", &claims)] {

@@ -43,6 +43,8 @@
 pub mod bvh;
 pub mod classes;
 pub mod engine;
+#[cfg(feature = "fuzz")]
+pub(crate) mod fuzz;
 
 use super::{Answer, Conventions, ExactVerdict, Form, Probe, Robust, RobustOf, Test};
 use crate::arith::{Precision, Real};
@@ -398,6 +400,11 @@ impl Test for ClosestHitTest {
             }
             _ => true,
         }
+    }
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::MeshFuzz::arbitrary(u)?).map(|i| (i, false)))
     }
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES

@@ -253,6 +253,13 @@ impl Test for Crossing {
         ];
         FORMS
     }
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(
+        u: &mut arbitrary::Unstructured<'_>,
+    ) -> arbitrary::Result<Option<(PointInput, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::point_input(fuzz::PointFuzz::arbitrary(u)?))
+    }
     fn classes() -> &'static [crate::classes::Class<PointInput>] {
         classes::POLYGON
     }
@@ -279,8 +286,10 @@ pub(crate) const F64_BASES: &[(&str, &str)] = &[
 /// What the maps of the 2D tests are drawn around.
 pub(crate) const AROUND: &[(&str, &str)] = &[("edge", "on_edge"), ("vertex", "on_vertex")];
 
-/// The generator classes.
 pub mod classes;
+/// The generator classes.
+#[cfg(feature = "fuzz")]
+pub(crate) mod fuzz;
 /// The margin (how far from the decision's boundary).
 #[cfg(feature = "rug")]
 pub mod margin;

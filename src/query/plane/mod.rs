@@ -473,6 +473,11 @@ impl Test for PlaneTest {
         ];
         FORMS
     }
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::PlaneFuzz::arbitrary(u)?).map(|i| (i, false)))
+    }
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
@@ -552,6 +557,8 @@ fn margin(i: &Input) -> f64 {
 }
 
 pub mod classes;
+#[cfg(feature = "fuzz")]
+pub(crate) mod fuzz;
 
 #[cfg(test)]
 mod tests;

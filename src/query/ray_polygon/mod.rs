@@ -225,6 +225,11 @@ impl Test for RayPolygon {
         )];
         FORMS
     }
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::RayPolygonFuzz::arbitrary(u)?).map(|i| (i, false)))
+    }
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::RAY_POLYGON
     }
@@ -250,8 +255,10 @@ impl Test for RayPolygon {
     }
 }
 
-/// The generator classes.
 pub mod classes;
+/// The generator classes.
+#[cfg(feature = "fuzz")]
+pub(crate) mod fuzz;
 /// The margin (how far from the decision's boundary).
 #[cfg(feature = "rug")]
 pub mod margin;

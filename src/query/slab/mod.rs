@@ -309,6 +309,11 @@ impl Test for Slab {
         ];
         FORMS
     }
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::SlabInput::arbitrary(u)?).map(|i| (i, false)))
+    }
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::SLAB
     }
@@ -396,8 +401,10 @@ fn graze() -> Option<Input> {
     })
 }
 
-/// The generator classes.
 pub mod classes;
+/// The generator classes.
+#[cfg(feature = "fuzz")]
+pub(crate) mod fuzz;
 /// The margin (how far from the decision's boundary).
 #[cfg(feature = "rug")]
 pub mod margin;

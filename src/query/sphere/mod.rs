@@ -275,6 +275,11 @@ impl Test for SphereTest {
         ];
         FORMS
     }
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::SphereFuzz::arbitrary(u)?).map(|i| (i, false)))
+    }
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
@@ -295,6 +300,8 @@ impl Test for SphereTest {
 }
 
 pub mod classes;
+#[cfg(feature = "fuzz")]
+pub(crate) mod fuzz;
 #[cfg(feature = "rug")]
 mod oracles;
 

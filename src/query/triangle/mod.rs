@@ -510,6 +510,16 @@ macro_rules! triangle_test_items {
         fn reference<F: Real>(input: &TriangleInputOf<F>, c: &Conventions) -> ExactVerdict {
             super::open_at_tmin(reference_of(input, c.cull), input.interval.tmin(), c)
         }
+        #[cfg(feature = "fuzz")]
+        fn fuzz_input(
+            u: &mut arbitrary::Unstructured<'_>,
+        ) -> arbitrary::Result<Option<(TriangleInput, bool)>> {
+            use arbitrary::Arbitrary;
+            Ok(super::triangle::fuzz::triangle_input(
+                super::triangle::fuzz::TriangleFuzz::arbitrary(u)?,
+            )
+            .map(|i| (i, false)))
+        }
         fn classes() -> &'static [crate::classes::Class<TriangleInput>] {
             super::triangle::classes::TRIANGLE
         }
@@ -597,6 +607,8 @@ pub enum Solve<T> {
 pub mod batch;
 /// The generator classes.
 pub mod classes;
+#[cfg(feature = "fuzz")]
+pub(crate) mod fuzz;
 pub mod hole;
 /// The margin (how far from the decision's boundary).
 #[cfg(feature = "rug")]

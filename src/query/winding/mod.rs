@@ -144,6 +144,15 @@ impl Test for Winding {
         let e = crossing::reference_full(input, c.tie);
         ExactVerdict::from_robust(&crossing::verdict_from_counts(&e, true), None, None)
     }
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(
+        u: &mut arbitrary::Unstructured<'_>,
+    ) -> arbitrary::Result<Option<(PointInput, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(super::crossing::fuzz::point_input(
+            super::crossing::fuzz::PointFuzz::arbitrary(u)?,
+        ))
+    }
     fn classes() -> &'static [crate::classes::Class<PointInput>] {
         super::crossing::classes::POLYGON
     }
