@@ -86,46 +86,13 @@ pub use query::closest_hit::engine::{ClosestHit, RoundedHit, Scene, SceneOf};
 
 use query::{Answer, Conventions, ExactVerdict, Robust, Test};
 
-/// The registry: every test, once. Each line is `Variant => type`: the
-/// variant of [`QueryOf`] and the type implementing [`Test`]. Everything
-/// that dispatches on a test (reading and writing cases, `check`,
-/// `judge`, the campaign, the maps, the generators, the fuzz targets) is
-/// derived from this list: adding a test is its folder under
-/// [`query`] and one line here.
-#[macro_export]
-#[doc(hidden)]
-macro_rules! registry {
-    ($callback:ident ! ($($args:tt)*)) => {
-        $crate::$callback! { $($args)* [
-            /// Ray versus box.
-            Slab => $crate::query::slab::Slab,
-            /// Point in polygon by crossing parity.
-            Crossing => $crate::query::crossing::Crossing,
-            /// Point in polygon by winding number.
-            Winding => $crate::query::winding::Winding,
-            /// Ray versus triangle by Cramer's rule.
-            Barycentric => $crate::query::barycentric::Barycentric,
-            /// Ray versus triangle by Plücker coordinates.
-            Plucker => $crate::query::plucker::Plucker,
-            /// Ray versus 3D polygon.
-            RayPolygon => $crate::query::ray_polygon::RayPolygon,
-            /// Ray versus sphere.
-            Sphere => $crate::query::sphere::SphereTest,
-            /// Ray versus plane.
-            Plane => $crate::query::plane::PlaneTest,
-            /// The closest hit of a ray over a triangle mesh.
-            ClosestHit => $crate::query::closest_hit::ClosestHitTest,
-        ] }
-    };
-}
-
 /// Defines [`QueryOf`], [`TEST_NAMES`] and the variant of each test.
 #[macro_export]
 #[doc(hidden)]
 macro_rules! define_queries {
     ([$($(#[$doc:meta])* $variant:ident => $test:ty,)*]) => {
         /// One query of any test, with coordinates of precision `F`: the
-        /// registry of tests, one variant a test (see [`registry!`]).
+        /// registry of tests, one variant a test (see the registry in [`query`]).
         #[derive(Debug, Clone, PartialEq)]
         pub enum QueryOf<F: arith::Real> {
             $($(#[$doc])* $variant(<$test as Test>::Input<F>),)*

@@ -36,6 +36,40 @@ pub mod sphere;
 pub mod triangle;
 pub mod winding;
 
+/// The registry: every test, once, beside its module. Each line is
+/// `Variant => type`: the variant of `QueryOf` (at the crate root) and the type
+/// implementing [`Test`]. Everything that dispatches on a test (reading
+/// and writing cases, `check`, `judge`, the campaign, the maps, the
+/// generators, the fuzz targets) is derived from this list (the crate
+/// root's `QueryOf` and its dispatchers): adding a test is its folder, its
+/// `pub mod` above and one line here.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! registry {
+    ($callback:ident ! ($($args:tt)*)) => {
+        $crate::$callback! { $($args)* [
+            /// Ray versus box.
+            Slab => $crate::query::slab::Slab,
+            /// Point in polygon by crossing parity.
+            Crossing => $crate::query::crossing::Crossing,
+            /// Point in polygon by winding number.
+            Winding => $crate::query::winding::Winding,
+            /// Ray versus triangle by Cramer's rule.
+            Barycentric => $crate::query::barycentric::Barycentric,
+            /// Ray versus triangle by Plücker coordinates.
+            Plucker => $crate::query::plucker::Plucker,
+            /// Ray versus 3D polygon.
+            RayPolygon => $crate::query::ray_polygon::RayPolygon,
+            /// Ray versus sphere.
+            Sphere => $crate::query::sphere::SphereTest,
+            /// Ray versus plane.
+            Plane => $crate::query::plane::PlaneTest,
+            /// The closest hit of a ray over a triangle mesh.
+            ClosestHit => $crate::query::closest_hit::ClosestHitTest,
+        ] }
+    };
+}
+
 pub use crate::arith::root::Root;
 pub use crate::geom::Probe;
 pub(crate) use crate::geom::{map_interval, map_ray, map2, map3, ray_probe};
@@ -264,7 +298,7 @@ pub(crate) fn at_interval_end_by<I>(
 
 /// One test: everything about it that the rest of the crate needs, in one
 /// place (its folder under `src/query/`). The registry (the `registry!` macro
-/// in `lib.rs`) lists every test once; every dispatcher — case reading and
+/// above) lists every test once; every dispatcher — case reading and
 /// writing, `check`, `judge`, the campaign, the maps, the generators, in
 /// f32 and f64 alike — is derived from that list through this trait.
 ///

@@ -83,6 +83,22 @@ fn the_help_texts_and_the_format_page_list_what_the_code_knows() {
     let claims = section("## Claims and judge rows");
     let expect = section("## `expect`");
     let mut missing = Vec::new();
+    for test in rayproof::TEST_NAMES {
+        let row = format!("| `{test}` |");
+        match format.lines().find(|l| l.starts_with(&row)) {
+            None => missing.push(format!("format.md's query table has no row for {test}")),
+            Some(line) => {
+                // The fields column: the cell after the query's name.
+                let line = line.split('|').nth(2).unwrap_or("");
+                let fields: &[&str] = rayproof::with_test_named!(test, |T| T::FIELDS, &[]);
+                for field in fields {
+                    if !line.contains(&format!("`{field}")) {
+                        missing.push(format!("format.md's row of {test} does not name `{field}`"));
+                    }
+                }
+            }
+        }
+    }
     let (campaign, map) = (help("campaign"), help("map"));
     for test in rayproof::TEST_NAMES {
         if !campaign.contains(test) {
