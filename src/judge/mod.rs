@@ -42,7 +42,7 @@ use serde_json::Value;
 pub mod groups;
 mod report;
 
-pub use report::*;
+pub use report::{Counts, GroupCensus, GroupTotals, Report, Summary, T_ULPS_BUCKETS};
 
 /// How claims are judged.
 #[derive(Debug, Clone, Copy, Default)]

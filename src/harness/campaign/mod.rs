@@ -14,9 +14,12 @@ use std::collections::BTreeMap;
 use std::time::Instant;
 
 mod checks;
-pub use checks::*;
+pub use checks::{
+    CHECKED_CONVENTIONS, Truth, certificate_checks, check_invariants, reference_check_under,
+    reference_checks,
+};
 mod merge;
-pub use merge::*;
+pub use merge::{merge_reports, validate_report};
 
 /// Upper edges of the `t_ulps` histogram buckets (the last is open).
 pub const T_ULPS_BUCKETS: [u64; 7] = [0, 1, 2, 4, 16, 256, 65536];

@@ -135,8 +135,16 @@ mod forms;
 
 pub use super::triangle::Solve;
 #[cfg(feature = "rug")]
-pub use super::triangle::reference::*;
-pub use forms::*;
+pub(crate) use super::triangle::reference::reference_of;
+#[cfg(feature = "rug")]
+pub use super::triangle::reference::{
+    ExactHit, exact_verdict, location, reference, reference_solve,
+};
+pub use forms::{
+    MT_EPSILON, Shear, moller_trumbore, moller_trumbore_certified, textbook, textbook_certified,
+    textbook_f64, watertight, watertight_certified,
+};
+pub(crate) use forms::{det3_range, textbook_f64_certified};
 
 /// The robust form (see [`super::triangle`]): the exact verdict of the
 /// closed triangle at near-f32 speed, `t` the f32 nearest to the exact
@@ -205,6 +213,7 @@ impl Test for Barycentric {
 mod tests {
     use super::*;
     use crate::geom::{Interval, Ray, Triangle};
+    use forms::textbook_of;
     use glam::Vec3;
 
     pub(crate) fn input(o: [f32; 3], d: [f32; 3], tri: [[f32; 3]; 3]) -> TriangleInput {

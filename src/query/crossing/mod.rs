@@ -99,11 +99,17 @@ use std::cmp::Ordering;
 #[cfg(feature = "rug")]
 mod reference;
 #[cfg(feature = "rug")]
-pub use reference::*;
+pub(crate) use reference::{oracle_checks, perturbed_counts, reference_counts};
+#[cfg(feature = "rug")]
+pub use reference::{reference, reference_full};
 mod robust;
-pub use robust::*;
+pub(crate) use robust::count_with;
+pub use robust::{orient_sign_exact, robust, robust_of};
 mod forms;
-pub use forms::*;
+pub(crate) use forms::{
+    f32_certified_near, f32_counts, pnpoly_certified, pnpoly_count, textbook_f64_certified,
+};
+pub use forms::{pnpoly, textbook, textbook_certified, textbook_f64};
 
 /// Crossings counted by the tie rules, and the signed sum of them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -52,11 +52,19 @@ use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 
 mod reference;
-pub use reference::*;
+pub use reference::PlaneMiss;
+#[cfg(feature = "rug")]
+use reference::oracle_checks;
+#[cfg(feature = "rug")]
+pub use reference::{ExactPlaneHit, exact_verdict, reference_plane};
+#[cfg(feature = "rug")]
+pub(crate) use reference::{reference_from, reference_of};
 mod robust;
-pub use robust::*;
+pub use robust::{Coords, exact_verdict_of, query_of, robust, robust_exact, robust_query};
 mod forms;
-pub use forms::*;
+#[cfg(feature = "rug")]
+pub(crate) use forms::newell_normal;
+pub use forms::{textbook, textbook_certified};
 
 /// Which 2D test decides.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -180,7 +180,13 @@ mod reference;
 mod robust;
 mod walk;
 
-pub use forms::*;
+pub use forms::{
+    FastRay, PBRT_WIDEN, WilliamsRay, fast, pbrt, pbrt_gamma, textbook, textbook_certified,
+    textbook_f64, williams,
+};
+pub(crate) use forms::{
+    fast_certified, pbrt_certified, textbook_f64_certified, williams_certified, williams_query,
+};
 #[cfg(feature = "rug")]
 pub use reference::{exact_naive, reference};
 pub use robust::{Coords, exact_verdict_of, robust, robust_exact, robust_query};

@@ -136,13 +136,23 @@ use num_bigint::BigInt;
 use std::cmp::Ordering;
 
 mod robust;
-pub use robust::*;
+#[cfg(feature = "rug")]
+use robust::location;
+pub use robust::{Coords, exact_verdict_of, robust, robust_exact, robust_query};
 #[cfg(feature = "rug")]
 mod reference;
 #[cfg(feature = "rug")]
-pub use reference::*;
+use reference::reference_coefficients;
+#[cfg(feature = "rug")]
+pub use reference::{ExactHit, reference};
+#[cfg(feature = "rug")]
+pub(crate) use reference::{reference_hit, reference_verdict};
 mod forms;
-pub use forms::*;
+use forms::answer;
+pub use forms::textbook;
+pub(crate) use forms::{
+    half_b_certified_of, half_b_of, rtg_certified_of, rtg_of, textbook_certified_of, textbook_of,
+};
 
 /// A ray against a sphere, coordinates of precision `F`.
 #[derive(Debug, Clone, Copy, PartialEq)]
