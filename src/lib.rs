@@ -242,29 +242,46 @@ impl<F: arith::Real> QueryOf<F> {
         &self,
     ) -> Option<(query::triangle::RayCoords, query::triangle::TriangleCoords)> {
         use arith::real::v3_f64;
-        let (triangle, probe) = with_test!(self, |T, i| (T::triangle(i), T::probe(i)));
-        match (triangle, probe) {
-            (Some(v), query::Probe::Ray(ray, _)) => Some((
-                (v3_f64::<F>(ray.origin()), v3_f64::<F>(ray.dir())),
-                v.map(v3_f64::<F>),
+        match self {
+            QueryOf::Barycentric(i) | QueryOf::Plucker(i) => Some((
+                (v3_f64::<F>(i.ray.origin()), v3_f64::<F>(i.ray.dir())),
+                i.triangle.vertices().map(v3_f64::<F>),
             )),
             _ => None,
         }
     }
 
-    /// Where the ray meets a claimed triangle (see [`Test::claimed_prim`]).
+    /// Where the ray meets a claimed triangle: a closest hit's claim (see
+    /// [`query::closest_hit::ClosestHitTest::claimed_prim`]); no other
+    /// test's claims name a triangle.
     pub(crate) fn claimed_prim(
         &self,
         prim: query::ClaimedPrim,
         c: &Conventions,
         exact: &ExactVerdict,
-    ) -> Result<query::PrimIs, String> {
-        with_test!(self, |T, i| T::claimed_prim(i, prim, c, exact))
+    ) -> Result<query::PrimIs, verdict::ClaimError> {
+        match self {
+            QueryOf::ClosestHit(i) => {
+                query::closest_hit::ClosestHitTest::claimed_prim(i, prim, c, exact)
+            }
+            _ => Err(verdict::ClaimError::NotAField {
+                field: match prim {
+                    query::ClaimedPrim::Index(_) => "prim",
+                    query::ClaimedPrim::Vertices(_) => "vertices",
+                },
+                test: self.test_name(),
+            }),
+        }
     }
 
-    /// The kind of hole a missed exact hit leaves (see [`Test::hole`]).
-    pub(crate) fn hole(&self, exact: &ExactVerdict) -> Option<query::triangle::HoleKind> {
-        with_test!(self, |T, i| T::hole(i, exact))
+    /// The kind of hole a missed exact hit leaves: a closest hit's (see
+    /// [`query::closest_hit::ClosestHitTest::hole`]); `None` for the other
+    /// tests.
+    pub(crate) fn hole(&self, exact: &ExactVerdict) -> Option<verdict::HoleKind> {
+        match self {
+            QueryOf::ClosestHit(i) => query::closest_hit::ClosestHitTest::hole(i, exact),
+            _ => None,
+        }
     }
 
     /// The largest absolute coordinate of the query (see [`Test::scale`]).

@@ -442,6 +442,38 @@ impl PrimIs {
     }
 }
 
+/// Why a claimed triangle cannot be judged.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ClaimError {
+    /// The test's claims name no triangle.
+    #[error("`claim.{field}` is not a claim field of a {test} case")]
+    NotAField {
+        /// `prim` or `vertices`.
+        field: &'static str,
+        /// The case's test.
+        test: &'static str,
+    },
+    /// `claim.prim` is past the mesh's triangles.
+    #[error("`claim.prim` {prim} is not a triangle of the mesh: it has {count} (0 to {})", count - 1)]
+    NoSuchPrim {
+        /// The index claimed.
+        prim: u64,
+        /// The mesh's triangles.
+        count: usize,
+    },
+    /// `claim.vertices` names a vertex past the mesh's.
+    #[error("`claim.vertices` names vertex {vertex}: the mesh has {count} (0 to {})", count.saturating_sub(1))]
+    NoSuchVertex {
+        /// The vertex index claimed.
+        vertex: u64,
+        /// The mesh's vertices.
+        count: usize,
+    },
+    /// No triangle of the mesh has the three claimed vertices.
+    #[error("`claim.vertices` {0:?}: no triangle of the mesh has these three vertices")]
+    NoTriangle([u64; 3]),
+}
+
 /// The triangle a closest-hit claim names: by its index in the mesh
 /// (`prim`), or by its three vertex indices in any order (`vertices`, for
 /// a BVH that renumbers its triangles).

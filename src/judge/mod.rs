@@ -580,7 +580,7 @@ fn scale_ulps<F: Real>(
 /// What a verdict needs of the case's query, in either precision.
 struct Decided {
     exact: ExactVerdict,
-    prim_is: Option<Result<crate::query::PrimIs, String>>,
+    prim_is: Option<Result<crate::query::PrimIs, crate::verdict::ClaimError>>,
     hole: Option<HoleKind>,
     scale_ulps: Option<u64>,
     /// `point_ulps` and `distance_ulps`, where claimed and both hit.
@@ -691,7 +691,7 @@ fn judge_claim(line: usize, case: &AnyCase, claim: &Claim, opts: &Options) -> Ju
     } = decided;
     let prim_is = match prim_is.transpose() {
         Ok(p) => p,
-        Err(e) => return Judged::error(line, e),
+        Err(e) => return Judged::error(line, e.to_string()),
     };
     let (point_ulps, distance_ulps) = match readings {
         Ok(r) => r,

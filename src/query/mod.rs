@@ -341,11 +341,6 @@ pub trait Test: 'static {
     fn probe<F: Real>(input: &Self::Input<F>) -> Probe<F>;
     /// The input with another probe of the same kind (`None` if invalid).
     fn with_probe<F: Real>(input: &Self::Input<F>, probe: Probe<F>) -> Option<Self::Input<F>>;
-    /// The triangle a ray–triangle input is tested against (for telling a
-    /// group's cracks from its grazes); `None` for other tests.
-    fn triangle<F: Real>(_input: &Self::Input<F>) -> Option<[F::V3; 3]> {
-        None
-    }
 
     /// The exact verdict by the fast exact arithmetic, `t` as a reduced
     /// fraction, for inputs of either precision.
@@ -371,33 +366,6 @@ pub trait Test: 'static {
         answer.agrees_with(truth.hit, truth.winding)
     }
 
-    /// A claimed triangle (a closest hit's `claim.prim`): whether the ray
-    /// meets it at the exact verdict's `t`, farther, or not at all; `Err`
-    /// for a test whose claims name no triangle, or an index out of range.
-    fn claimed_prim<F: Real>(
-        _input: &Self::Input<F>,
-        prim: ClaimedPrim,
-        _c: &Conventions,
-        _exact: &ExactVerdict,
-    ) -> Result<PrimIs, String> {
-        let field = match prim {
-            ClaimedPrim::Index(_) => "prim",
-            ClaimedPrim::Vertices(_) => "vertices",
-        };
-        Err(format!(
-            "`claim.{field}` is not a claim field of a {} case",
-            Self::NAME
-        ))
-    }
-    /// The kind of the hole a missed exact hit leaves (a closest hit: the
-    /// triangles at the closest point seen along the ray); `None` where
-    /// the test has no such notion.
-    fn hole<F: Real>(
-        _input: &Self::Input<F>,
-        _exact: &ExactVerdict,
-    ) -> Option<crate::verdict::HoleKind> {
-        None
-    }
     /// The largest absolute coordinate of the input: the scale a `t` error
     /// is measured against where `t` itself is near 0.
     fn scale<F: Real>(input: &Self::Input<F>) -> f64 {

@@ -446,35 +446,40 @@ impl Test for ClosestHitTest {
     fn margin(i: &Input) -> f64 {
         classes::margin(i)
     }
-    fn claimed_prim<F: Real>(
+    fn scale<F: Real>(i: &InputOf<F>) -> f64 {
+        let o = crate::arith::real::v3_f64::<F>(i.ray.origin());
+        o.iter().fold(i.scene.max_abs(), |m, x| m.max(x.abs()))
+    }
+}
+
+impl ClosestHitTest {
+    /// A claimed triangle: whether the ray meets it at the exact verdict's
+    /// `t` (one of `prims`), farther, or not at all (and then whether it
+    /// shares a vertex with the closest triangles).
+    pub(crate) fn claimed_prim<F: Real>(
         i: &InputOf<F>,
         prim: super::ClaimedPrim,
         c: &Conventions,
         exact: &ExactVerdict,
-    ) -> Result<super::PrimIs, String> {
+    ) -> Result<super::PrimIs, crate::verdict::ClaimError> {
         let n = i.scene.mesh().len();
         let closest = exact.prims.as_deref().unwrap_or(&[]);
         let p = match prim {
             super::ClaimedPrim::Index(prim) => u32::try_from(prim)
                 .ok()
                 .filter(|&p| (p as usize) < n)
-                .ok_or_else(|| {
-                    format!(
-                        "`claim.prim` {prim} is not a triangle of the mesh: it has {n} (0 to {})",
-                        n - 1
-                    )
-                })?,
+                .ok_or(crate::verdict::ClaimError::NoSuchPrim { prim, count: n })?,
             super::ClaimedPrim::Vertices(v) => {
                 let nv = i.scene.mesh().vertices().len();
-                let index =
-                    |k: u64| {
-                        u32::try_from(k).ok().filter(|&k| (k as usize) < nv).ok_or_else(|| {
-                        format!(
-                            "`claim.vertices` names vertex {k}: the mesh has {nv} (0 to {})",
-                            nv.saturating_sub(1)
-                        )
-                    })
-                    };
+                let index = |k: u64| {
+                    u32::try_from(k)
+                        .ok()
+                        .filter(|&k| (k as usize) < nv)
+                        .ok_or(crate::verdict::ClaimError::NoSuchVertex {
+                            vertex: k,
+                            count: nv,
+                        })
+                };
                 let found = i
                     .scene
                     .prims_with_vertices([index(v[0])?, index(v[1])?, index(v[2])?]);
@@ -484,11 +489,7 @@ impl Test for ClosestHitTest {
                     .iter()
                     .find(|p| closest.contains(p))
                     .or(found.first())
-                    .ok_or_else(|| {
-                        format!(
-                            "`claim.vertices` {v:?}: no triangle of the mesh has these three vertices"
-                        )
-                    })?
+                    .ok_or(crate::verdict::ClaimError::NoTriangle(v))?
             }
         };
         if closest.contains(&p) {
@@ -510,7 +511,9 @@ impl Test for ClosestHitTest {
             }
         })
     }
-    fn hole<F: Real>(i: &InputOf<F>, exact: &ExactVerdict) -> Option<super::triangle::HoleKind> {
+    /// The kind of the hole a missed exact hit leaves: the triangles at the
+    /// closest point, seen along the ray.
+    pub(crate) fn hole<F: Real>(i: &InputOf<F>, exact: &ExactVerdict) -> Option<super::triangle::HoleKind> {
         let prims = exact.prims.as_ref().filter(|_| exact.hit)?;
         let ray = (
             crate::arith::real::v3_f64::<F>(i.ray.origin()),
@@ -518,13 +521,6 @@ impl Test for ClosestHitTest {
         );
         Some(super::triangle::hole_kind(ray, &i.scene.vertices_of(prims)))
     }
-    fn scale<F: Real>(i: &InputOf<F>) -> f64 {
-        let o = crate::arith::real::v3_f64::<F>(i.ray.origin());
-        o.iter().fold(i.scene.max_abs(), |m, x| m.max(x.abs()))
-    }
-}
-
-impl ClosestHitTest {
     /// The mesh an input's ray is cast into, when it names one by path:
     /// what `judge --report` draws failures on.
     pub(crate) fn scene(i: &Input) -> Option<(Arc<SceneOf<f32>>, String)> {

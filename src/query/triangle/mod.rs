@@ -494,9 +494,6 @@ macro_rules! triangle_test_items {
         ) -> Option<TriangleInputOf<F>> {
             i.with_probe(p)
         }
-        fn triangle<F: Real>(i: &TriangleInputOf<F>) -> Option<[F::V3; 3]> {
-            Some(i.triangle.vertices())
-        }
         fn exact<F: Real>(input: &TriangleInputOf<F>, c: &Conventions) -> ExactVerdict {
             super::triangle::exact_under(input, c)
         }
