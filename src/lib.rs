@@ -122,7 +122,7 @@ macro_rules! dispatch {
         match $query {
             $($crate::QueryOf::$variant($i) => {
                 #[allow(unused_imports)]
-                use $crate::query::Test as _;
+                use $crate::query::{CaseFields as _, Classes as _, Oracles as _, Test as _};
                 #[allow(dead_code)]
                 type $T = $test;
                 $body
@@ -140,7 +140,7 @@ macro_rules! dispatch_name {
         let name: &str = $name;
         $(if name == <$test as $crate::query::Test>::NAME {
             #[allow(unused_imports)]
-            use $crate::query::Test as _;
+            use $crate::query::{CaseFields as _, Classes as _, Oracles as _, Test as _};
             #[allow(dead_code)]
             type $T = $test;
             $body
@@ -168,8 +168,29 @@ macro_rules! with_test_named {
     };
 }
 
+/// Every capability a registered test has: its core ([`Test`]), its case
+/// fields, its generator classes, its oracles and margins, and (feature
+/// `fuzz`) its fuzz input.
+#[cfg(not(feature = "fuzz"))]
+pub trait Registered: Test + query::CaseFields + query::Classes + query::Oracles {}
+#[cfg(not(feature = "fuzz"))]
+impl<T: Test + query::CaseFields + query::Classes + query::Oracles> Registered for T {}
+/// Every capability a registered test has: its core ([`Test`]), its case
+/// fields, its generator classes, its oracles and margins, and (feature
+/// `fuzz`) its fuzz input.
+#[cfg(feature = "fuzz")]
+pub trait Registered:
+    Test + query::CaseFields + query::Classes + query::Oracles + query::FuzzInput
+{
+}
+#[cfg(feature = "fuzz")]
+impl<T: Test + query::CaseFields + query::Classes + query::Oracles + query::FuzzInput> Registered
+    for T
+{
+}
+
 /// The registry variant of a test: how its input becomes a [`QueryOf`].
-pub trait Variant: Test {
+pub trait Variant: Registered {
     /// The query holding `input`.
     fn wrap<F: arith::Real>(input: Self::Input<F>) -> QueryOf<F>;
 }
@@ -289,7 +310,7 @@ impl<F: arith::Real> QueryOf<F> {
         with_test!(self, |T, i| T::scale(i))
     }
 
-    /// The query's fields in the case format (see [`Test::write`]).
+    /// The query's fields in the case format (see [`CaseFields::write`]).
     pub(crate) fn write_fields(&self, out: &mut serde_json::Map<String, serde_json::Value>) {
         with_test!(self, |T, i| T::write(i, out))
     }
@@ -384,7 +405,7 @@ impl Query {
 
     /// The test's independent exact oracles against `reference` (the rug
     /// reference's verdict under the default conventions): any message is
-    /// a bug ([`query::Test::oracle_checks`]). `simple`: the polygon is
+    /// a bug ([`query::Oracles::oracle_checks`]). `simple`: the polygon is
     /// simple (2D tests).
     #[cfg(feature = "rug")]
     pub(crate) fn oracle_checks(&self, reference: &ExactVerdict, simple: bool) -> Vec<String> {
@@ -396,7 +417,7 @@ impl Query {
     }
 
     /// The margin of the query in units of one f32 rounding (`0` on the
-    /// boundary of its decision; see [`Test::margin`]).
+    /// boundary of its decision; see [`query::Oracles::margin`]).
     #[cfg(feature = "rug")]
     pub fn margin(&self) -> f64 {
         with_test!(self, |T, i| T::margin(i))
@@ -406,7 +427,7 @@ impl Query {
     /// rounded to f32) and the margin of the query, sharing the rug work
     /// where the two use the same exact quantities: what the campaign
     /// computes for every query where an f32 form disagrees (see
-    /// [`Test::reference_and_margin`]).
+    /// [`query::Oracles::reference_and_margin`]).
     #[cfg(feature = "rug")]
     pub(crate) fn reference_and_margin(&self, robust: &Robust) -> (Robust, f64) {
         with_test!(self, |T, i| T::reference_and_margin(i, robust))

@@ -116,7 +116,7 @@ impl Cell {
 }
 
 /// The class of hard case each `--around` names, per test (the test's
-/// [`crate::query::Test::AROUND`]).
+/// [`crate::query::Classes::AROUND`]).
 pub fn class_around(test: &str, around: &str) -> Option<&'static str> {
     arounds_of(test)
         .iter()
@@ -309,7 +309,7 @@ pub(crate) fn step_ulps(x: f32, k: i64) -> f32 {
     }
 }
 
-/// A map-only base case of a test (see [`crate::query::Test::map_case`]).
+/// A map-only base case of a test (see [`crate::query::Classes::map_case`]).
 fn map_case(test: &str, class: &str) -> Option<Vec<Query>> {
     crate::with_test_named!(
         test,

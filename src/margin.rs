@@ -1,5 +1,5 @@
 //! How far a case is from the boundary of its decision, exactly: the
-//! toolkit a test's margin ([`crate::query::Test::margin`]) is written with.
+//! toolkit a test's margin ([`crate::query::Oracles::margin`]) is written with.
 //!
 //! A margin is a relative distance, expressed in units of `2^-24` (one f32
 //! rounding): a margin of 3 means that perturbing the deciding quantity by

@@ -71,11 +71,11 @@ use arbitrary::Unstructured;
 use rayproof::harness::campaign::{
     CHECKED_CONVENTIONS, Truth, certificate_checks, reference_check_under, reference_checks,
 };
-use rayproof::query::Conventions;
+use rayproof::query::{Conventions, FuzzInput};
 use rayproof::{Query, Query64};
 
 /// The structured input of `test`: each test builds its own from the
-/// bytes (`rayproof::query::Test::fuzz_input`, in the test's folder).
+/// bytes (`rayproof::query::FuzzInput::fuzz_input`, in the test's folder).
 fn structured(test: &str, u: &mut Unstructured) -> arbitrary::Result<Option<(Query, bool)>> {
     rayproof::with_test_named!(
         test,

@@ -289,7 +289,7 @@ impl<'p> ReadContext<'p> {
 }
 
 /// The fields of one case object (or of an object nested in one), as a
-/// test's [`crate::query::Test::read`] reads them: every accessor names
+/// test's `query::CaseFields::read` reads them: every accessor names
 /// the field in its error, with its full path (`box.min[2]`).
 #[derive(Clone, Copy)]
 pub struct Fields<'r, 'a> {

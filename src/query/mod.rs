@@ -318,17 +318,6 @@ pub trait Test: 'static {
     const EXIT: bool = false;
     /// The conventions a case of this test may state.
     const CONVENTIONS: &'static [Convention];
-    /// The case fields the test's input is read from (besides `query`,
-    /// `arith` and the conventions); everything else a case holds is kept
-    /// as an extra.
-    const FIELDS: &'static [&'static str];
-
-    /// Reads the input from a case's fields.
-    fn read<F: Real>(
-        fields: &crate::fields::Fields<'_, '_>,
-    ) -> Result<Self::Input<F>, crate::fields::CaseError>;
-    /// Writes the input's fields (the inverse of [`Test::read`]).
-    fn write<F: Real>(input: &Self::Input<F>, out: &mut serde_json::Map<String, serde_json::Value>);
     /// The input with every coordinate mapped: positions by `pos`,
     /// directions by `dir` (`None` when the result is not a valid input).
     /// Widening to f64 is the exact map; the f64 classes scale and shift.
@@ -341,7 +330,6 @@ pub trait Test: 'static {
     fn probe<F: Real>(input: &Self::Input<F>) -> Probe<F>;
     /// The input with another probe of the same kind (`None` if invalid).
     fn with_probe<F: Real>(input: &Self::Input<F>, probe: Probe<F>) -> Option<Self::Input<F>>;
-
     /// The exact verdict by the fast exact arithmetic, `t` as a reduced
     /// fraction, for inputs of either precision.
     fn exact<F: Real>(input: &Self::Input<F>, conventions: &Conventions) -> ExactVerdict;
@@ -365,7 +353,6 @@ pub trait Test: 'static {
     ) -> bool {
         answer.agrees_with(truth.hit, truth.winding)
     }
-
     /// The largest absolute coordinate of the input: the scale a `t` error
     /// is measured against where `t` itself is near 0.
     fn scale<F: Real>(input: &Self::Input<F>) -> f64 {
@@ -377,16 +364,28 @@ pub trait Test: 'static {
         let _ = Self::map::<F, F>(input, &seen, &|x| x);
         max.get()
     }
+}
+
+/// How a test's input is read from a case's fields and written back
+/// (the case format, `docs/format.md`), written with [`crate::fields`].
+pub trait CaseFields: Test {
+    /// The case fields the test's input is read from (besides `query`,
+    /// `arith` and the conventions); everything else a case holds is kept
+    /// as an extra.
+    const FIELDS: &'static [&'static str];
+    /// Reads the input from a case's fields.
+    fn read<F: Real>(
+        fields: &crate::fields::Fields<'_, '_>,
+    ) -> Result<Self::Input<F>, crate::fields::CaseError>;
+    /// Writes the input's fields (the inverse of [`CaseFields::read`]).
+    fn write<F: Real>(input: &Self::Input<F>, out: &mut serde_json::Map<String, serde_json::Value>);
+}
+
+/// A test's generator classes of hard cases (written with
+/// [`crate::classes`]), and what its maps are drawn around.
+pub trait Classes: Test {
     /// The generator classes of hard cases (drawn by the harness's generators).
     fn classes() -> &'static [crate::classes::Class<Self::Input<f32>>];
-    /// An input built from a fuzzer's bytes with structure that reaches the
-    /// hard cases (feature `fuzz`; see [`crate::fuzzing`]), and whether its
-    /// polygon is simple by construction (2D tests); `None` when the bytes
-    /// build no valid input.
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(
-        u: &mut arbitrary::Unstructured<'_>,
-    ) -> arbitrary::Result<Option<(Self::Input<f32>, bool)>>;
     /// The f32 class each f64-only class starts from
     /// (drawn by the harness's f64 generators): `(f64 class, base class)`.
     const F64_BASES: &'static [(&'static str, &'static str)];
@@ -397,6 +396,11 @@ pub trait Test: 'static {
     fn map_case(_class: &str) -> Option<Vec<Self::Input<f32>>> {
         None
     }
+}
+
+/// A test's independent exact oracles and its margins: what the campaign
+/// and `check` hold the fast exact verdict to (feature `rug`).
+pub trait Oracles: Test {
     /// The independent oracles' cross-checks on one input, given the
     /// reference verdict under the default conventions: any message is a
     /// bug. `simple`: a 2D polygon is known to be simple.
@@ -433,6 +437,20 @@ pub trait Test: 'static {
             },
         )
     }
+}
+
+/// A test's structured fuzz input (feature `fuzz`, written with
+/// [`crate::fuzzing`]).
+#[cfg(feature = "fuzz")]
+pub trait FuzzInput: Test {
+    /// An input built from a fuzzer's bytes with structure that reaches the
+    /// hard cases (feature `fuzz`; see [`crate::fuzzing`]), and whether its
+    /// polygon is simple by construction (2D tests); `None` when the bytes
+    /// build no valid input.
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(
+        u: &mut arbitrary::Unstructured<'_>,
+    ) -> arbitrary::Result<Option<(Self::Input<f32>, bool)>>;
 }
 
 /// `tmin <= t <= tmax` exactly.

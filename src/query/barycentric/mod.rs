@@ -173,7 +173,7 @@ pub struct Barycentric;
 
 impl Test for Barycentric {
     const NAME: &'static str = "barycentric";
-    super::triangle::triangle_test_items!();
+    super::triangle::triangle_test_items!(core);
     fn forms() -> &'static [Form<TriangleInput>] {
         const FORMS: &[Form<TriangleInput>] = &[
             Form::new(
@@ -208,6 +208,8 @@ impl Test for Barycentric {
         FORMS
     }
 }
+
+super::triangle::triangle_test_items!(capabilities Barycentric);
 
 #[cfg(test)]
 mod tests {

@@ -304,21 +304,6 @@ impl Test for ClosestHitTest {
     type Input<F: Real> = InputOf<F>;
     const NAME: &'static str = "closest_hit";
     const CONVENTIONS: &'static [super::Convention] = super::TRIANGLE_CONVENTIONS;
-    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "mesh", "mesh_sha256"];
-
-    fn read<F: Real>(f: &Fields) -> Result<InputOf<F>, CaseError> {
-        let (scene, source) = read_mesh::<F>(f)?;
-        Ok(InputOf {
-            scene,
-            source,
-            ray: f.ray()?,
-            interval: f.interval()?,
-        })
-    }
-    fn write<F: Real>(i: &InputOf<F>, m: &mut Map<String, Value>) {
-        crate::fields::ray_fields(m, &i.ray, &i.interval);
-        write_mesh(i, m);
-    }
     fn map<F: Real, G: Real>(
         i: &InputOf<F>,
         pos: &dyn Fn(F) -> G,
@@ -401,11 +386,33 @@ impl Test for ClosestHitTest {
             _ => true,
         }
     }
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
-        use arbitrary::Arbitrary;
-        Ok(fuzz::input(fuzz::MeshFuzz::arbitrary(u)?).map(|i| (i, false)))
+    fn scale<F: Real>(i: &InputOf<F>) -> f64 {
+        let o = crate::arith::real::v3_f64::<F>(i.ray.origin());
+        o.iter().fold(i.scene.max_abs(), |m, x| m.max(x.abs()))
     }
+}
+
+impl super::CaseFields for ClosestHitTest {
+    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "mesh", "mesh_sha256"];
+    fn read<F: Real>(f: &Fields) -> Result<InputOf<F>, CaseError> {
+        let (scene, source) = read_mesh::<F>(f)?;
+        Ok(InputOf {
+            scene,
+            source,
+            ray: f.ray()?,
+            interval: f.interval()?,
+        })
+    }
+    fn write<F: Real>(i: &InputOf<F>, m: &mut Map<String, Value>) {
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
+        write_mesh(i, m);
+    }
+}
+
+impl super::Classes for ClosestHitTest {
+    // No map: a map varies one primitive's inputs, and its cells say hit
+    // or miss, not which triangle; a mesh's failures are drawn by
+    // `judge --report` instead.
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
@@ -414,9 +421,9 @@ impl Test for ClosestHitTest {
         ("far_offset_f64", "mesh_edge"),
         ("huge_tiny_f64", "random"),
     ];
-    // No map: a map varies one primitive's inputs, and its cells say hit
-    // or miss, not which triangle; a mesh's failures are drawn by
-    // `judge --report` instead.
+}
+
+impl super::Oracles for ClosestHitTest {
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &Input, reference: &ExactVerdict, _: bool) -> Vec<String> {
         let mut problems = Vec::new();
@@ -446,9 +453,14 @@ impl Test for ClosestHitTest {
     fn margin(i: &Input) -> f64 {
         classes::margin(i)
     }
-    fn scale<F: Real>(i: &InputOf<F>) -> f64 {
-        let o = crate::arith::real::v3_f64::<F>(i.ray.origin());
-        o.iter().fold(i.scene.max_abs(), |m, x| m.max(x.abs()))
+}
+
+#[cfg(feature = "fuzz")]
+impl super::FuzzInput for ClosestHitTest {
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::MeshFuzz::arbitrary(u)?).map(|i| (i, false)))
     }
 }
 
@@ -472,13 +484,12 @@ impl ClosestHitTest {
             super::ClaimedPrim::Vertices(v) => {
                 let nv = i.scene.mesh().vertices().len();
                 let index = |k: u64| {
-                    u32::try_from(k)
-                        .ok()
-                        .filter(|&k| (k as usize) < nv)
-                        .ok_or(crate::verdict::ClaimError::NoSuchVertex {
+                    u32::try_from(k).ok().filter(|&k| (k as usize) < nv).ok_or(
+                        crate::verdict::ClaimError::NoSuchVertex {
                             vertex: k,
                             count: nv,
-                        })
+                        },
+                    )
                 };
                 let found = i
                     .scene
@@ -513,7 +524,10 @@ impl ClosestHitTest {
     }
     /// The kind of the hole a missed exact hit leaves: the triangles at the
     /// closest point, seen along the ray.
-    pub(crate) fn hole<F: Real>(i: &InputOf<F>, exact: &ExactVerdict) -> Option<super::triangle::HoleKind> {
+    pub(crate) fn hole<F: Real>(
+        i: &InputOf<F>,
+        exact: &ExactVerdict,
+    ) -> Option<super::triangle::HoleKind> {
         let prims = exact.prims.as_ref().filter(|_| exact.hit)?;
         let ray = (
             crate::arith::real::v3_f64::<F>(i.ray.origin()),

@@ -182,16 +182,6 @@ impl Test for Crossing {
     const NAME: &'static str = "crossing";
     const PLANAR: bool = true;
     const CONVENTIONS: &'static [super::Convention] = super::PLANAR_CONVENTIONS;
-    const FIELDS: &'static [&'static str] = PointInput::FIELDS;
-
-    fn read<F: Real>(
-        fields: &crate::fields::Fields,
-    ) -> Result<PointInputOf<F>, crate::fields::CaseError> {
-        PointInputOf::read(fields)
-    }
-    fn write<F: Real>(i: &PointInputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        i.write(m)
-    }
     fn map<F: Real, G: Real>(
         i: &PointInputOf<F>,
         pos: &dyn Fn(F) -> G,
@@ -259,18 +249,29 @@ impl Test for Crossing {
         ];
         FORMS
     }
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(
-        u: &mut arbitrary::Unstructured<'_>,
-    ) -> arbitrary::Result<Option<(PointInput, bool)>> {
-        use arbitrary::Arbitrary;
-        Ok(fuzz::point_input(fuzz::PointFuzz::arbitrary(u)?))
+}
+
+impl super::CaseFields for Crossing {
+    const FIELDS: &'static [&'static str] = PointInput::FIELDS;
+    fn read<F: Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<PointInputOf<F>, crate::fields::CaseError> {
+        PointInputOf::read(fields)
     }
+    fn write<F: Real>(i: &PointInputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
+        i.write(m)
+    }
+}
+
+impl super::Classes for Crossing {
     fn classes() -> &'static [crate::classes::Class<PointInput>] {
         classes::POLYGON
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = F64_BASES;
     const AROUND: &'static [(&'static str, &'static str)] = AROUND;
+}
+
+impl super::Oracles for Crossing {
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &PointInput, _: &ExactVerdict, simple: bool) -> Vec<String> {
         oracle_checks(i, simple)
@@ -280,6 +281,17 @@ impl Test for Crossing {
         margin::point_margin(i)
     }
     const BOUNDARY: &'static [super::Location] = &[super::Location::Boundary];
+}
+
+#[cfg(feature = "fuzz")]
+impl super::FuzzInput for Crossing {
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(
+        u: &mut arbitrary::Unstructured<'_>,
+    ) -> arbitrary::Result<Option<(PointInput, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::point_input(fuzz::PointFuzz::arbitrary(u)?))
+    }
 }
 
 /// The f64-only classes of the 2D tests and the f32 classes they start from.

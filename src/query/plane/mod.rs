@@ -378,28 +378,6 @@ impl Test for PlaneTest {
     type Input<F: Real> = InputOf<F>;
     const NAME: &'static str = "plane";
     const CONVENTIONS: &'static [super::Convention] = super::RAY_CONVENTIONS;
-    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "plane"];
-
-    fn read<F: Real>(
-        fields: &crate::fields::Fields,
-    ) -> Result<InputOf<F>, crate::fields::CaseError> {
-        let mut prefix = String::new();
-        let p = fields.object("plane", "an object {\"normal\", \"offset\"}", &mut prefix)?;
-        let (normal, offset) = (p.vec3::<F>("normal")?, p.num::<F>("offset")?);
-        Ok(InputOf {
-            ray: fields.ray()?,
-            interval: fields.interval()?,
-            plane: PlaneOf::new(normal, offset)?,
-        })
-    }
-    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        use crate::fields::{num_of, vec3_value};
-        crate::fields::ray_fields(m, &i.ray, &i.interval);
-        let mut p = serde_json::Map::new();
-        p.insert("normal".into(), vec3_value::<F>(i.plane.normal()));
-        p.insert("offset".into(), num_of::<F>(i.plane.offset()));
-        m.insert("plane".into(), serde_json::Value::Object(p));
-    }
     /// The normal is kept (converted); under `P ↦ sP + o·(1, 1, 1)` the
     /// plane `n · P = d` becomes `n · P = s d + o (n_x + n_y + n_z)`:
     /// `dir(offset) + pos(0) · Σn`, exact for the maps the crate uses on
@@ -473,11 +451,33 @@ impl Test for PlaneTest {
         ];
         FORMS
     }
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
-        use arbitrary::Arbitrary;
-        Ok(fuzz::input(fuzz::PlaneFuzz::arbitrary(u)?).map(|i| (i, false)))
+}
+
+impl super::CaseFields for PlaneTest {
+    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "plane"];
+    fn read<F: Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<InputOf<F>, crate::fields::CaseError> {
+        let mut prefix = String::new();
+        let p = fields.object("plane", "an object {\"normal\", \"offset\"}", &mut prefix)?;
+        let (normal, offset) = (p.vec3::<F>("normal")?, p.num::<F>("offset")?);
+        Ok(InputOf {
+            ray: fields.ray()?,
+            interval: fields.interval()?,
+            plane: PlaneOf::new(normal, offset)?,
+        })
     }
+    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
+        use crate::fields::{num_of, vec3_value};
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
+        let mut p = serde_json::Map::new();
+        p.insert("normal".into(), vec3_value::<F>(i.plane.normal()));
+        p.insert("offset".into(), num_of::<F>(i.plane.offset()));
+        m.insert("plane".into(), serde_json::Value::Object(p));
+    }
+}
+
+impl super::Classes for PlaneTest {
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
@@ -488,6 +488,9 @@ impl Test for PlaneTest {
     ];
     const AROUND: &'static [(&'static str, &'static str)] =
         &[("origin_on_plane", "origin_on_plane")];
+}
+
+impl super::Oracles for PlaneTest {
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &Input, reference: &ExactVerdict, _: bool) -> Vec<String> {
         oracle_checks(i, reference)
@@ -495,6 +498,15 @@ impl Test for PlaneTest {
     #[cfg(feature = "rug")]
     fn margin(i: &Input) -> f64 {
         margin(i)
+    }
+}
+
+#[cfg(feature = "fuzz")]
+impl super::FuzzInput for PlaneTest {
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::PlaneFuzz::arbitrary(u)?).map(|i| (i, false)))
     }
 }
 

@@ -244,7 +244,7 @@ pub struct Plucker;
 
 impl Test for Plucker {
     const NAME: &'static str = "plucker";
-    super::triangle::triangle_test_items!();
+    super::triangle::triangle_test_items!(core);
     fn forms() -> &'static [Form<TriangleInput>] {
         const FORMS: &[Form<TriangleInput>] = &[
             Form::new(
@@ -265,3 +265,5 @@ impl Test for Plucker {
         FORMS
     }
 }
+
+super::triangle::triangle_test_items!(capabilities Plucker);

@@ -1,4 +1,4 @@
-//! The generator classes of the ray–polygon test ([`super::Test::classes`]):
+//! The generator classes of the ray–polygon test ([`crate::query::Classes::classes`]):
 //! seeded, deterministic hard cases, built so that a class's claimed
 //! placement holds exactly (see [`crate::classes`]).
 

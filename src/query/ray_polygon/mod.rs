@@ -148,35 +148,6 @@ impl Test for RayPolygon {
         super::Convention::Tie,
         super::Convention::TminOpen,
     ];
-    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "polygon", "rule"];
-
-    fn read<F: Real>(f: &crate::fields::Fields) -> Result<InputOf<F>, crate::fields::CaseError> {
-        let rule = match f.lookup("rule") {
-            None => Rule::Crossing,
-            Some(v) => match v.as_str() {
-                Some("crossing") => Rule::Crossing,
-                Some("winding") => Rule::Winding,
-                _ => return Err(f.shape("rule", "\"crossing\" or \"winding\"", v)),
-            },
-        };
-        Ok(InputOf {
-            ray: f.ray()?,
-            interval: f.interval()?,
-            polygon: f.polygon3()?,
-            rule,
-        })
-    }
-    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        crate::fields::ray_fields(m, &i.ray, &i.interval);
-        m.insert(
-            "polygon".into(),
-            crate::fields::points3_value::<F>(i.polygon.vertices()),
-        );
-        m.insert(
-            "rule".into(),
-            serde_json::Value::String(i.rule.name().into()),
-        );
-    }
     fn map<F: Real, G: Real>(
         i: &InputOf<F>,
         pos: &dyn Fn(F) -> G,
@@ -233,17 +204,49 @@ impl Test for RayPolygon {
         )];
         FORMS
     }
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
-        use arbitrary::Arbitrary;
-        Ok(fuzz::input(fuzz::RayPolygonFuzz::arbitrary(u)?).map(|i| (i, false)))
+}
+
+impl super::CaseFields for RayPolygon {
+    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "polygon", "rule"];
+    fn read<F: Real>(f: &crate::fields::Fields) -> Result<InputOf<F>, crate::fields::CaseError> {
+        let rule = match f.lookup("rule") {
+            None => Rule::Crossing,
+            Some(v) => match v.as_str() {
+                Some("crossing") => Rule::Crossing,
+                Some("winding") => Rule::Winding,
+                _ => return Err(f.shape("rule", "\"crossing\" or \"winding\"", v)),
+            },
+        };
+        Ok(InputOf {
+            ray: f.ray()?,
+            interval: f.interval()?,
+            polygon: f.polygon3()?,
+            rule,
+        })
     }
+    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
+        m.insert(
+            "polygon".into(),
+            crate::fields::points3_value::<F>(i.polygon.vertices()),
+        );
+        m.insert(
+            "rule".into(),
+            serde_json::Value::String(i.rule.name().into()),
+        );
+    }
+}
+
+impl super::Classes for RayPolygon {
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::RAY_POLYGON
     }
     const F64_BASES: &'static [(&'static str, &'static str)] = super::triangle::F64_BASES;
     const AROUND: &'static [(&'static str, &'static str)] =
         &[("edge", "edge"), ("vertex", "vertex")];
+}
+
+impl super::Oracles for RayPolygon {
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &Input, exact: &ExactVerdict, _: bool) -> Vec<String> {
         oracle_checks(i, exact)
@@ -260,6 +263,15 @@ impl Test for RayPolygon {
     ) -> (crate::query::Robust, f64) {
         let on_boundary = robust.location.is_some_and(|l| Self::BOUNDARY.contains(&l));
         margin::ray_polygon_reference_and_margin(i, on_boundary)
+    }
+}
+
+#[cfg(feature = "fuzz")]
+impl super::FuzzInput for RayPolygon {
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::RayPolygonFuzz::arbitrary(u)?).map(|i| (i, false)))
     }
 }
 

@@ -218,28 +218,6 @@ impl Test for Slab {
     const NAME: &'static str = "slab";
     const EXIT: bool = true;
     const CONVENTIONS: &'static [super::Convention] = super::RAY_CONVENTIONS;
-    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "box"];
-
-    fn read<F: Real>(
-        fields: &crate::fields::Fields,
-    ) -> Result<InputOf<F>, crate::fields::CaseError> {
-        let mut prefix = String::new();
-        let b = fields.object("box", "an object {\"min\", \"max\"}", &mut prefix)?;
-        let (min, max) = (b.vec3::<F>("min")?, b.vec3::<F>("max")?);
-        Ok(InputOf {
-            ray: fields.ray()?,
-            interval: fields.interval()?,
-            aabb: AabbOf::new(min, max)?,
-        })
-    }
-    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        use crate::fields::vec3_value;
-        crate::fields::ray_fields(m, &i.ray, &i.interval);
-        let mut b = serde_json::Map::new();
-        b.insert("min".into(), vec3_value::<F>(i.aabb.min()));
-        b.insert("max".into(), vec3_value::<F>(i.aabb.max()));
-        m.insert("box".into(), serde_json::Value::Object(b));
-    }
     fn map<F: Real, G: Real>(
         i: &InputOf<F>,
         pos: &dyn Fn(F) -> G,
@@ -315,11 +293,33 @@ impl Test for Slab {
         ];
         FORMS
     }
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
-        use arbitrary::Arbitrary;
-        Ok(fuzz::input(fuzz::SlabInput::arbitrary(u)?).map(|i| (i, false)))
+}
+
+impl super::CaseFields for Slab {
+    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "box"];
+    fn read<F: Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<InputOf<F>, crate::fields::CaseError> {
+        let mut prefix = String::new();
+        let b = fields.object("box", "an object {\"min\", \"max\"}", &mut prefix)?;
+        let (min, max) = (b.vec3::<F>("min")?, b.vec3::<F>("max")?);
+        Ok(InputOf {
+            ray: fields.ray()?,
+            interval: fields.interval()?,
+            aabb: AabbOf::new(min, max)?,
+        })
     }
+    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
+        use crate::fields::vec3_value;
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
+        let mut b = serde_json::Map::new();
+        b.insert("min".into(), vec3_value::<F>(i.aabb.min()));
+        b.insert("max".into(), vec3_value::<F>(i.aabb.max()));
+        m.insert("box".into(), serde_json::Value::Object(b));
+    }
+}
+
+impl super::Classes for Slab {
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::SLAB
     }
@@ -332,6 +332,9 @@ impl Test for Slab {
     fn map_case(class: &str) -> Option<Vec<Input>> {
         (class == GRAZE).then(graze).flatten().map(|i| vec![i])
     }
+}
+
+impl super::Oracles for Slab {
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &Input, _: &ExactVerdict, _: bool) -> Vec<String> {
         let (a, b) = (reference(i), exact_naive(i));
@@ -344,6 +347,15 @@ impl Test for Slab {
     #[cfg(feature = "rug")]
     fn margin(i: &Input) -> f64 {
         margin::slab_margin(i)
+    }
+}
+
+#[cfg(feature = "fuzz")]
+impl super::FuzzInput for Slab {
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::SlabInput::arbitrary(u)?).map(|i| (i, false)))
     }
 }
 

@@ -178,29 +178,6 @@ impl Test for SphereTest {
     type Input<F: Real> = InputOf<F>;
     const NAME: &'static str = "sphere";
     const CONVENTIONS: &'static [super::Convention] = super::RAY_CONVENTIONS;
-    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "sphere"];
-    const BOUNDARY: &'static [Location] = &[Location::Tangent];
-
-    fn read<F: Real>(
-        fields: &crate::fields::Fields,
-    ) -> Result<InputOf<F>, crate::fields::CaseError> {
-        let mut prefix = String::new();
-        let s = fields.object("sphere", "an object {\"center\", \"radius\"}", &mut prefix)?;
-        let (center, radius) = (s.vec3::<F>("center")?, s.num::<F>("radius")?);
-        Ok(InputOf {
-            ray: fields.ray()?,
-            interval: fields.interval()?,
-            sphere: SphereOf::new(center, radius)?,
-        })
-    }
-    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
-        use crate::fields::{num_of, vec3_value};
-        crate::fields::ray_fields(m, &i.ray, &i.interval);
-        let mut s = serde_json::Map::new();
-        s.insert("center".into(), vec3_value::<F>(i.sphere.center()));
-        s.insert("radius".into(), num_of::<F>(i.sphere.radius()));
-        m.insert("sphere".into(), serde_json::Value::Object(s));
-    }
     /// The centre is a position, the radius a length (mapped as a
     /// direction: scaled, never shifted).
     fn map<F: Real, G: Real>(
@@ -285,11 +262,33 @@ impl Test for SphereTest {
         ];
         FORMS
     }
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
-        use arbitrary::Arbitrary;
-        Ok(fuzz::input(fuzz::SphereFuzz::arbitrary(u)?).map(|i| (i, false)))
+}
+
+impl super::CaseFields for SphereTest {
+    const FIELDS: &'static [&'static str] = &["ray", "tmin", "tmax", "sphere"];
+    fn read<F: Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<InputOf<F>, crate::fields::CaseError> {
+        let mut prefix = String::new();
+        let s = fields.object("sphere", "an object {\"center\", \"radius\"}", &mut prefix)?;
+        let (center, radius) = (s.vec3::<F>("center")?, s.num::<F>("radius")?);
+        Ok(InputOf {
+            ray: fields.ray()?,
+            interval: fields.interval()?,
+            sphere: SphereOf::new(center, radius)?,
+        })
     }
+    fn write<F: Real>(i: &InputOf<F>, m: &mut serde_json::Map<String, serde_json::Value>) {
+        use crate::fields::{num_of, vec3_value};
+        crate::fields::ray_fields(m, &i.ray, &i.interval);
+        let mut s = serde_json::Map::new();
+        s.insert("center".into(), vec3_value::<F>(i.sphere.center()));
+        s.insert("radius".into(), num_of::<F>(i.sphere.radius()));
+        m.insert("sphere".into(), serde_json::Value::Object(s));
+    }
+}
+
+impl super::Classes for SphereTest {
     fn classes() -> &'static [crate::classes::Class<Input>] {
         classes::CLASSES
     }
@@ -299,6 +298,10 @@ impl Test for SphereTest {
         ("huge_tiny_f64", "random"),
     ];
     const AROUND: &'static [(&'static str, &'static str)] = &[("tangent", "tangent")];
+}
+
+impl super::Oracles for SphereTest {
+    const BOUNDARY: &'static [Location] = &[Location::Tangent];
     #[cfg(feature = "rug")]
     fn oracle_checks(i: &Input, reference: &ExactVerdict, _: bool) -> Vec<String> {
         oracles::checks(i, reference)
@@ -306,6 +309,15 @@ impl Test for SphereTest {
     #[cfg(feature = "rug")]
     fn margin(i: &Input) -> f64 {
         oracles::margin(i)
+    }
+}
+
+#[cfg(feature = "fuzz")]
+impl super::FuzzInput for SphereTest {
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(fuzz::input(fuzz::SphereFuzz::arbitrary(u)?).map(|i| (i, false)))
     }
 }
 

@@ -457,27 +457,15 @@ pub(crate) fn robust64_under(
     super::open_at_tmin_robust(r, input.interval.tmin(), c, || exact_verdict(input, c.cull))
 }
 
-/// The [`super::Test`] items the two triangle tests (barycentric and
-/// Plücker) share: one input, one case schema, one robust form.
+/// What the two triangle tests (barycentric and Plücker) share: `core`,
+/// the [`super::Test`] items (one input, one robust form); `capabilities T`,
+/// the capability traits of `T` (one case schema, one set of classes, one
+/// margin, one fuzz input).
 macro_rules! triangle_test_items {
-    () => {
+    (core) => {
         type Input<F: Real> = TriangleInputOf<F>;
         const CONVENTIONS: &'static [super::Convention] = super::TRIANGLE_CONVENTIONS;
-        const FIELDS: &'static [&'static str] = TriangleInput::FIELDS;
-        const F64_BASES: &'static [(&'static str, &'static str)] = super::triangle::F64_BASES;
-        const AROUND: &'static [(&'static str, &'static str)] = super::triangle::AROUND;
 
-        fn read<F: Real>(
-            fields: &crate::fields::Fields,
-        ) -> Result<TriangleInputOf<F>, crate::fields::CaseError> {
-            TriangleInputOf::read(fields)
-        }
-        fn write<F: Real>(
-            i: &TriangleInputOf<F>,
-            m: &mut serde_json::Map<String, serde_json::Value>,
-        ) {
-            i.write(m)
-        }
         fn map<F: Real, G: Real>(
             i: &TriangleInputOf<F>,
             pos: &dyn Fn(F) -> G,
@@ -507,32 +495,59 @@ macro_rules! triangle_test_items {
         fn reference<F: Real>(input: &TriangleInputOf<F>, c: &Conventions) -> ExactVerdict {
             super::open_at_tmin(reference_of(input, c.cull), input.interval.tmin(), c)
         }
+    };
+    (capabilities $ty:ident) => {
+        impl super::CaseFields for $ty {
+            const FIELDS: &'static [&'static str] = TriangleInput::FIELDS;
+            fn read<F: Real>(
+                fields: &crate::fields::Fields,
+            ) -> Result<TriangleInputOf<F>, crate::fields::CaseError> {
+                TriangleInputOf::read(fields)
+            }
+            fn write<F: Real>(
+                i: &TriangleInputOf<F>,
+                m: &mut serde_json::Map<String, serde_json::Value>,
+            ) {
+                i.write(m)
+            }
+        }
+
+        impl super::Classes for $ty {
+            fn classes() -> &'static [crate::classes::Class<TriangleInput>] {
+                super::triangle::classes::TRIANGLE
+            }
+            const F64_BASES: &'static [(&'static str, &'static str)] = super::triangle::F64_BASES;
+            const AROUND: &'static [(&'static str, &'static str)] = super::triangle::AROUND;
+        }
+
+        impl super::Oracles for $ty {
+            #[cfg(feature = "rug")]
+            fn margin(i: &TriangleInput) -> f64 {
+                super::triangle::margin::triangle_margin(i)
+            }
+            const BOUNDARY: &'static [super::Location] =
+                &[super::Location::Edge, super::Location::Vertex];
+            #[cfg(feature = "rug")]
+            fn reference_and_margin(
+                i: &TriangleInput,
+                robust: &crate::query::Robust,
+            ) -> (crate::query::Robust, f64) {
+                let on_boundary = robust.location.is_some_and(|l| Self::BOUNDARY.contains(&l));
+                super::triangle::margin::triangle_reference_and_margin(i, on_boundary)
+            }
+        }
+
         #[cfg(feature = "fuzz")]
-        fn fuzz_input(
-            u: &mut arbitrary::Unstructured<'_>,
-        ) -> arbitrary::Result<Option<(TriangleInput, bool)>> {
-            use arbitrary::Arbitrary;
-            Ok(super::triangle::fuzz::triangle_input(
-                super::triangle::fuzz::TriangleFuzz::arbitrary(u)?,
-            )
-            .map(|i| (i, false)))
-        }
-        fn classes() -> &'static [crate::classes::Class<TriangleInput>] {
-            super::triangle::classes::TRIANGLE
-        }
-        #[cfg(feature = "rug")]
-        fn margin(i: &TriangleInput) -> f64 {
-            super::triangle::margin::triangle_margin(i)
-        }
-        const BOUNDARY: &'static [super::Location] =
-            &[super::Location::Edge, super::Location::Vertex];
-        #[cfg(feature = "rug")]
-        fn reference_and_margin(
-            i: &TriangleInput,
-            robust: &crate::query::Robust,
-        ) -> (crate::query::Robust, f64) {
-            let on_boundary = robust.location.is_some_and(|l| Self::BOUNDARY.contains(&l));
-            super::triangle::margin::triangle_reference_and_margin(i, on_boundary)
+        impl super::FuzzInput for $ty {
+            fn fuzz_input(
+                u: &mut arbitrary::Unstructured<'_>,
+            ) -> arbitrary::Result<Option<(TriangleInput, bool)>> {
+                use arbitrary::Arbitrary;
+                Ok(super::triangle::fuzz::triangle_input(
+                    super::triangle::fuzz::TriangleFuzz::arbitrary(u)?,
+                )
+                .map(|i| (i, false)))
+            }
         }
     };
 }

@@ -97,19 +97,6 @@ impl Test for Winding {
     const NAME: &'static str = "winding";
     const PLANAR: bool = true;
     const CONVENTIONS: &'static [super::Convention] = super::PLANAR_CONVENTIONS;
-    const FIELDS: &'static [&'static str] = PointInput::FIELDS;
-
-    fn read<F: crate::arith::Real>(
-        fields: &crate::fields::Fields,
-    ) -> Result<PointInputOf<F>, crate::fields::CaseError> {
-        PointInputOf::read(fields)
-    }
-    fn write<F: crate::arith::Real>(
-        i: &PointInputOf<F>,
-        m: &mut serde_json::Map<String, serde_json::Value>,
-    ) {
-        i.write(m)
-    }
     fn map<F: crate::arith::Real, G: crate::arith::Real>(
         i: &PointInputOf<F>,
         pos: &dyn Fn(F) -> G,
@@ -144,29 +131,6 @@ impl Test for Winding {
         let e = crossing::reference_full(input, c.tie);
         ExactVerdict::from_robust(&crossing::verdict_from_counts(&e, true), None, None)
     }
-    #[cfg(feature = "fuzz")]
-    fn fuzz_input(
-        u: &mut arbitrary::Unstructured<'_>,
-    ) -> arbitrary::Result<Option<(PointInput, bool)>> {
-        use arbitrary::Arbitrary;
-        Ok(super::crossing::fuzz::point_input(
-            super::crossing::fuzz::PointFuzz::arbitrary(u)?,
-        ))
-    }
-    fn classes() -> &'static [crate::classes::Class<PointInput>] {
-        super::crossing::classes::POLYGON
-    }
-    const F64_BASES: &'static [(&'static str, &'static str)] = crossing::F64_BASES;
-    const AROUND: &'static [(&'static str, &'static str)] = crossing::AROUND;
-    #[cfg(feature = "rug")]
-    fn oracle_checks(i: &PointInput, _: &ExactVerdict, simple: bool) -> Vec<String> {
-        crossing::oracle_checks(i, simple)
-    }
-    #[cfg(feature = "rug")]
-    fn margin(i: &PointInput) -> f64 {
-        super::crossing::margin::point_margin(i)
-    }
-    const BOUNDARY: &'static [super::Location] = &[super::Location::Boundary];
     fn forms() -> &'static [Form<PointInput>] {
         const FORMS: &[Form<PointInput>] = &[
             Form::new(
@@ -191,5 +155,53 @@ impl Test for Winding {
             .with_tie(Tie::LeftDown),
         ];
         FORMS
+    }
+}
+
+impl super::CaseFields for Winding {
+    const FIELDS: &'static [&'static str] = PointInput::FIELDS;
+    fn read<F: crate::arith::Real>(
+        fields: &crate::fields::Fields,
+    ) -> Result<PointInputOf<F>, crate::fields::CaseError> {
+        PointInputOf::read(fields)
+    }
+    fn write<F: crate::arith::Real>(
+        i: &PointInputOf<F>,
+        m: &mut serde_json::Map<String, serde_json::Value>,
+    ) {
+        i.write(m)
+    }
+}
+
+impl super::Classes for Winding {
+    fn classes() -> &'static [crate::classes::Class<PointInput>] {
+        super::crossing::classes::POLYGON
+    }
+    const F64_BASES: &'static [(&'static str, &'static str)] = crossing::F64_BASES;
+    const AROUND: &'static [(&'static str, &'static str)] = crossing::AROUND;
+}
+
+impl super::Oracles for Winding {
+    #[cfg(feature = "rug")]
+    fn oracle_checks(i: &PointInput, _: &ExactVerdict, simple: bool) -> Vec<String> {
+        crossing::oracle_checks(i, simple)
+    }
+    #[cfg(feature = "rug")]
+    fn margin(i: &PointInput) -> f64 {
+        super::crossing::margin::point_margin(i)
+    }
+    const BOUNDARY: &'static [super::Location] = &[super::Location::Boundary];
+}
+
+#[cfg(feature = "fuzz")]
+impl super::FuzzInput for Winding {
+    #[cfg(feature = "fuzz")]
+    fn fuzz_input(
+        u: &mut arbitrary::Unstructured<'_>,
+    ) -> arbitrary::Result<Option<(PointInput, bool)>> {
+        use arbitrary::Arbitrary;
+        Ok(super::crossing::fuzz::point_input(
+            super::crossing::fuzz::PointFuzz::arbitrary(u)?,
+        ))
     }
 }
