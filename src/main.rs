@@ -368,7 +368,8 @@ fn parse_precision(s: &str) -> std::result::Result<rayproof::arith::Precision, S
 pub(crate) fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
     let a = rayproof::harness::shard::parse_arg(s, |v| {
         std::env::var_os(v).map(|x| x.to_string_lossy().into_owned())
-    })?;
+    })
+    .map_err(|e| e.to_string())?;
     if s == "auto" {
         note!(
             "--shard auto: shard {}/{} ({})",

@@ -58,113 +58,211 @@ pub struct Auto {
     pub source: String,
 }
 
+/// Why `--shard` names no shard: each variant says which variable, or
+/// the label, is wrong and how to mend it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ShardError {
+    /// A `K/N` label that is not one.
+    #[error("shard {0:?} is not K/N with 0 <= K < N")]
+    Label(String),
+    /// A variable that is not a plain decimal number.
+    #[error("--shard auto: {name}={value:?} is not a non-negative decimal integer")]
+    NotANumber {
+        /// The variable.
+        name: String,
+        /// Its value.
+        value: String,
+    },
+    /// A variable too large for a shard number.
+    #[error("--shard auto: {name}={value} is too large")]
+    TooLarge {
+        /// The variable.
+        name: String,
+        /// Its value.
+        value: String,
+    },
+    /// A Slurm array variable set without the task ID.
+    #[error("--shard auto: {0} is set but not {SLURM_ID}: not a whole Slurm array task")]
+    SlurmPartial(String),
+    /// The task ID set without a variable Slurm sets with it.
+    #[error("--shard auto: {SLURM_ID} is set but not {0}, which Slurm sets for every array task")]
+    SlurmMissing(String),
+    /// A zero task count or step.
+    #[error("--shard auto: {SLURM_COUNT}={count} and {SLURM_STEP}={step}: both must be at least 1")]
+    SlurmZero {
+        /// The task count.
+        count: u64,
+        /// The step.
+        step: u64,
+    },
+    /// Task IDs that are not `MIN, MIN + STEP, …`.
+    #[error(
+        "--shard auto: the array's task IDs are not evenly spaced ({count} tasks from {min} to {} \
+         in steps of {step}): the shard is (ID - MIN) / STEP of COUNT, which needs \
+         sbatch --array=MIN-MAX[:STEP], e.g. --array=0-{}",
+        max.map_or("?".to_string(), |m| m.to_string()),
+        count - 1
+    )]
+    Uneven {
+        /// The task count.
+        count: u64,
+        /// The first ID.
+        min: u64,
+        /// The last ID, if stated.
+        max: Option<u64>,
+        /// The step.
+        step: u64,
+    },
+    /// A task ID outside the array.
+    #[error(
+        "--shard auto: {SLURM_ID}={id} is not one of the array's IDs ({min} to {last} in steps of \
+         {step})"
+    )]
+    NotAnId {
+        /// The task ID.
+        id: u64,
+        /// The first ID.
+        min: u64,
+        /// The last ID.
+        last: u64,
+        /// The step.
+        step: u64,
+    },
+    /// `RAYPROOF_SHARD_COUNT=0`.
+    #[error("--shard auto: {COUNT_VAR}=0: the count must be at least 1")]
+    ZeroCount,
+    /// The stated count and Slurm's differ.
+    #[error("--shard auto: {COUNT_VAR}={given} but {SLURM_COUNT}={slurm}: they must agree")]
+    CountsDisagree {
+        /// `RAYPROOF_SHARD_COUNT`.
+        given: u64,
+        /// `SLURM_ARRAY_TASK_COUNT`.
+        slurm: u64,
+    },
+    /// A Kubernetes index without the count.
+    #[error(
+        "--shard auto: {K8S_INDEX}={0} is set (a Kubernetes Indexed Job) but not {COUNT_VAR}: set \
+         it to the Job's spec.completions"
+    )]
+    K8sNoCount(u64),
+    /// A Kubernetes index not below the count.
+    #[error(
+        "--shard auto: {K8S_INDEX}={index} is not below {COUNT_VAR}={count}: the count must be the \
+         Job's spec.completions"
+    )]
+    K8sIndex {
+        /// The index.
+        index: u64,
+        /// The count.
+        count: u64,
+    },
+    /// Both engines' variables set, naming different shards.
+    #[error(
+        "--shard auto: the Slurm array task is shard {}/{} but the Kubernetes index is shard {}/{}: \
+         both engines' variables are set and disagree",
+        slurm.0, slurm.1, k8s.0, k8s.1
+    )]
+    EnginesDisagree {
+        /// Slurm's shard.
+        slurm: (u64, u64),
+        /// Kubernetes' shard.
+        k8s: (u64, u64),
+    },
+    /// No engine's variables: `hint` says what was found instead.
+    #[error(
+        "--shard auto found no batch engine's shard{hint}: it reads a Slurm array job's {SLURM_ID} \
+         (sbatch --array) or a Kubernetes Indexed Job's {K8S_INDEX} with {COUNT_VAR}; elsewhere \
+         give --shard K/N"
+    )]
+    NoEngine {
+        /// ` (… is set, but …)`, or empty.
+        hint: &'static str,
+    },
+}
+
 /// A variable's value as a plain decimal number (no sign, no space).
-fn number(var: &impl Fn(&str) -> Option<String>, name: &str) -> Result<Option<u64>, String> {
+fn number(var: &impl Fn(&str) -> Option<String>, name: &str) -> Result<Option<u64>, ShardError> {
     let Some(v) = var(name) else {
         return Ok(None);
     };
     if v.is_empty() || !v.bytes().all(|b| b.is_ascii_digit()) {
-        return Err(format!(
-            "--shard auto: {name}={v:?} is not a non-negative decimal integer"
-        ));
+        return Err(ShardError::NotANumber {
+            name: name.into(),
+            value: v,
+        });
     }
-    v.parse()
-        .map(Some)
-        .map_err(|_| format!("--shard auto: {name}={v} is too large"))
+    v.parse().map(Some).map_err(|_| ShardError::TooLarge {
+        name: name.into(),
+        value: v,
+    })
 }
 
 /// The shard of a Slurm array task, if `SLURM_ARRAY_TASK_ID` is set.
-fn slurm(var: &impl Fn(&str) -> Option<String>) -> Result<Option<(u64, u64)>, String> {
+fn slurm(var: &impl Fn(&str) -> Option<String>) -> Result<Option<(u64, u64)>, ShardError> {
     let Some(id) = number(var, SLURM_ID)? else {
         if let Some(other) = [SLURM_COUNT, SLURM_MIN, SLURM_MAX, SLURM_STEP]
             .into_iter()
             .find(|v| var(v).is_some())
         {
-            return Err(format!(
-                "--shard auto: {other} is set but not {SLURM_ID}: not a whole Slurm array task"
-            ));
+            return Err(ShardError::SlurmPartial(other.into()));
         }
         return Ok(None);
     };
-    let need = |name: &str| {
-        number(var, name)?.ok_or_else(|| {
-            format!("--shard auto: {SLURM_ID} is set but not {name}, which Slurm sets for every array task")
-        })
-    };
+    let need = |name: &str| number(var, name)?.ok_or_else(|| ShardError::SlurmMissing(name.into()));
     let count = need(SLURM_COUNT)?;
     let min = need(SLURM_MIN)?;
     let step = number(var, SLURM_STEP)?.unwrap_or(1);
     if count == 0 || step == 0 {
-        return Err(format!(
-            "--shard auto: {SLURM_COUNT}={count} and {SLURM_STEP}={step}: both must be at least 1"
-        ));
+        return Err(ShardError::SlurmZero { count, step });
     }
     let last = (count - 1)
         .checked_mul(step)
         .and_then(|span| span.checked_add(min));
     let max = number(var, SLURM_MAX)?.or(last);
     if last.is_none() || max != last {
-        return Err(format!(
-            "--shard auto: the array's task IDs are not evenly spaced ({count} tasks from {min} to {} \
-             in steps of {step}): the shard is (ID - MIN) / STEP of COUNT, which needs \
-             sbatch --array=MIN-MAX[:STEP], e.g. --array=0-{}",
-            max.map_or("?".to_string(), |m| m.to_string()),
-            count - 1
-        ));
+        return Err(ShardError::Uneven {
+            count,
+            min,
+            max,
+            step,
+        });
     }
     if id < min || (id - min) % step != 0 || (id - min) / step >= count {
-        return Err(format!(
-            "--shard auto: {SLURM_ID}={id} is not one of the array's IDs \
-             ({min} to {} in steps of {step})",
-            last.unwrap_or(min)
-        ));
+        return Err(ShardError::NotAnId {
+            id,
+            min,
+            last: last.unwrap_or(min),
+            step,
+        });
     }
     Ok(Some(((id - min) / step, count)))
 }
 
 /// The shard `--shard auto` means where the variables are as `var` gives
 /// them (`None` for a variable not set): see the [module docs](self).
-pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Auto, String> {
+pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Auto, ShardError> {
     let given_count = number(&var, COUNT_VAR)?;
     if given_count == Some(0) {
-        return Err(format!(
-            "--shard auto: {COUNT_VAR}=0: the count must be at least 1"
-        ));
+        return Err(ShardError::ZeroCount);
     }
     let slurm = slurm(&var)?;
     if let (Some((_, n)), Some(c)) = (slurm, given_count)
         && n != c
     {
-        return Err(format!(
-            "--shard auto: {COUNT_VAR}={c} but {SLURM_COUNT}={n}: they must agree"
-        ));
+        return Err(ShardError::CountsDisagree { given: c, slurm: n });
     }
     let k8s = match number(&var, K8S_INDEX)? {
         None => None,
         Some(index) => {
-            let count = given_count.ok_or_else(|| {
-                format!(
-                    "--shard auto: {K8S_INDEX}={index} is set (a Kubernetes Indexed Job) but not \
-                     {COUNT_VAR}: set it to the Job's spec.completions"
-                )
-            })?;
+            let count = given_count.ok_or(ShardError::K8sNoCount(index))?;
             if index >= count {
-                return Err(format!(
-                    "--shard auto: {K8S_INDEX}={index} is not below {COUNT_VAR}={count}: the \
-                     count must be the Job's spec.completions"
-                ));
+                return Err(ShardError::K8sIndex { index, count });
             }
             Some((index, count))
         }
     };
-    let label = |(k, n): (u64, u64)| format!("{k}/{n}");
     match (slurm, k8s) {
-        (Some(s), Some(k)) if s != k => Err(format!(
-            "--shard auto: the Slurm array task is shard {} but the Kubernetes index is shard {}: \
-             both engines' variables are set and disagree",
-            label(s),
-            label(k)
-        )),
+        (Some(s), Some(k)) if s != k => Err(ShardError::EnginesDisagree { slurm: s, k8s: k }),
         (Some(s), _) => Ok(Auto {
             shard: s,
             source: format!(
@@ -180,33 +278,30 @@ pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Auto, String> {
         }),
         (None, None) => {
             let hint = if given_count.is_some() {
-                format!(" ({COUNT_VAR} is set, but no index)")
+                " (RAYPROOF_SHARD_COUNT is set, but no index)"
             } else if var("SLURM_JOB_ID").is_some() {
                 " (SLURM_JOB_ID is set: this Slurm job is not an array job; submit it with \
                  sbatch --array=0-N-1)"
-                    .to_string()
             } else {
-                String::new()
+                ""
             };
-            Err(format!(
-                "--shard auto found no batch engine's shard{hint}: it reads a Slurm array job's \
-                 {SLURM_ID} (sbatch --array) or a Kubernetes Indexed Job's {K8S_INDEX} with \
-                 {COUNT_VAR}; elsewhere give --shard K/N"
-            ))
+            Err(ShardError::NoEngine { hint })
         }
     }
 }
 
 /// Parses a `--shard` argument: `K/N` ([`super::generate::parse_shard_label`])
 /// or `auto`, resolved by `from_env` with `var`.
-pub fn parse_arg(s: &str, var: impl Fn(&str) -> Option<String>) -> Result<Auto, String> {
+pub fn parse_arg(s: &str, var: impl Fn(&str) -> Option<String>) -> Result<Auto, ShardError> {
     if s == "auto" {
         from_env(var)
     } else {
-        super::generate::parse_shard_label(s).map(|shard| Auto {
-            shard,
-            source: "given".into(),
-        })
+        super::generate::parse_shard_label(s)
+            .map(|shard| Auto {
+                shard,
+                source: "given".into(),
+            })
+            .map_err(|_| ShardError::Label(s.into()))
     }
 }
 
@@ -274,7 +369,9 @@ mod tests {
 
     fn shard_of(vars: &[(String, String)]) -> Result<(u64, u64), String> {
         let pairs: Vec<(&str, &str)> = vars.iter().map(|(k, v)| (&**k, &**v)).collect();
-        from_env(env(&pairs)).map(|a| a.shard)
+        from_env(env(&pairs))
+            .map(|a| a.shard)
+            .map_err(|e| e.to_string())
     }
 
     #[test]
@@ -303,22 +400,26 @@ mod tests {
         let a = from_env(env(&[(K8S_INDEX, "2"), (COUNT_VAR, "5")])).unwrap();
         assert_eq!(a.shard, (2, 5));
         assert!(a.source.contains("JOB_COMPLETION_INDEX=2"), "{}", a.source);
-        let e = from_env(env(&[(K8S_INDEX, "2")])).unwrap_err();
+        let e = from_env(env(&[(K8S_INDEX, "2")])).unwrap_err().to_string();
         assert!(e.contains(COUNT_VAR) && e.contains("completions"), "{e}");
-        let e = from_env(env(&[(K8S_INDEX, "5"), (COUNT_VAR, "5")])).unwrap_err();
+        let e = from_env(env(&[(K8S_INDEX, "5"), (COUNT_VAR, "5")]))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not below"), "{e}");
     }
 
     #[test]
     fn no_engine_variables_is_an_error_that_says_what_auto_reads() {
-        let e = from_env(env(&[])).unwrap_err();
+        let e = from_env(env(&[])).unwrap_err().to_string();
         assert!(
             e.contains(SLURM_ID) && e.contains(K8S_INDEX) && e.contains("--shard K/N"),
             "{e}"
         );
-        let e = from_env(env(&[("SLURM_JOB_ID", "17")])).unwrap_err();
+        let e = from_env(env(&[("SLURM_JOB_ID", "17")]))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not an array job"), "{e}");
-        let e = from_env(env(&[(COUNT_VAR, "4")])).unwrap_err();
+        let e = from_env(env(&[(COUNT_VAR, "4")])).unwrap_err().to_string();
         assert!(e.contains("no index"), "{e}");
     }
 
@@ -334,7 +435,9 @@ mod tests {
             "0x1",
             "99999999999999999999",
         ] {
-            let e = from_env(env(&[(K8S_INDEX, bad), (COUNT_VAR, "4")])).unwrap_err();
+            let e = from_env(env(&[(K8S_INDEX, bad), (COUNT_VAR, "4")]))
+                .unwrap_err()
+                .to_string();
             assert!(e.contains(K8S_INDEX), "{bad:?}: {e}");
             let mut vars = slurm_task(1, 0, 3, 1);
             vars[4].1 = bad.to_string();
@@ -364,7 +467,9 @@ mod tests {
             let e = shard_of(&vars).unwrap_err();
             assert!(e.contains(missing), "{e}");
         }
-        let e = from_env(env(&[(SLURM_COUNT, "4")])).unwrap_err();
+        let e = from_env(env(&[(SLURM_COUNT, "4")]))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains(SLURM_ID), "{e}");
         // A step or count of 0.
         let mut zero = slurm_task(0, 0, 3, 1);
@@ -388,7 +493,9 @@ mod tests {
         vars.push((COUNT_VAR.into(), "8".into()));
         let e = shard_of(&vars).unwrap_err();
         assert!(e.contains("must agree"), "{e}");
-        let e = from_env(env(&[(K8S_INDEX, "0"), (COUNT_VAR, "0")])).unwrap_err();
+        let e = from_env(env(&[(K8S_INDEX, "0"), (COUNT_VAR, "0")]))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("at least 1"), "{e}");
     }
 
