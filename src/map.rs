@@ -147,6 +147,72 @@ pub const MAX_SIDE: u32 = 4096;
 /// core; a mesh group of `m` triangles gets `√(2²⁴ / m)` ulps.
 pub const MAX_DECISIONS: u64 = 1 << 24;
 
+/// Why a map cannot be drawn: each variant names what to change.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum MapError {
+    /// `--test` names no test.
+    #[error("unknown test {0:?}; the tests are {tests}", tests = TEST_NAMES.join(", "))]
+    UnknownTest(String),
+    /// A test with no map presets (closest_hit).
+    #[error(
+        "map does not draw {0}: a map varies one primitive's inputs and colours hit or miss, not \
+         which triangle; `rayproof judge --report DIR` draws a mesh's wrong claims"
+    )]
+    NotDrawn(String),
+    /// `--class` names none of the test's classes.
+    #[error("{test} has no class {class:?}; see `rayproof campaign --list-classes`")]
+    UnknownClass {
+        /// The test.
+        test: String,
+        /// The class given.
+        class: String,
+    },
+    /// `--form` names none of the test's forms.
+    #[error("{test} has no form {form:?}; its forms are {forms}")]
+    UnknownForm {
+        /// The test.
+        test: String,
+        /// The form given.
+        form: String,
+        /// The test's forms, comma-separated.
+        forms: String,
+    },
+    /// A size over a limit.
+    #[error(transparent)]
+    Size(#[from] SizeError),
+    /// No case near enough to the boundary without `--index`.
+    #[error(
+        "no {test}/{class} case among the first 256 has its boundary inside a map of {ulps} ulps; \
+         give --index"
+    )]
+    NoCrossing {
+        /// The test.
+        test: String,
+        /// The class.
+        class: String,
+        /// The map's side in ulps.
+        ulps: u32,
+    },
+    /// The generator drew no case.
+    #[error("the generator made no {test}/{class} case for seed {seed} index {index}")]
+    NoCase {
+        /// The test.
+        test: String,
+        /// The class.
+        class: String,
+        /// The seed.
+        seed: u64,
+        /// The index.
+        index: u64,
+    },
+    /// A cell's input left the valid range.
+    #[error("a moved input left the valid range")]
+    OutOfRange,
+    /// The form gave no answer.
+    #[error("the form gave no answer")]
+    NoAnswer,
+}
+
 /// A map size over a limit: refused before any work, naming the option.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 pub enum SizeError {
@@ -326,31 +392,23 @@ fn base_case(test: &str, class: &str, seed: u64, index: u64) -> Option<Vec<Query
     generate::generate(test, class, seed, index).map(|g| g.queries)
 }
 
-fn check_spec(s: &Spec) -> Result<(), String> {
+fn check_spec(s: &Spec) -> Result<(), MapError> {
     if !TEST_NAMES.contains(&s.test.as_str()) {
-        return Err(format!(
-            "unknown test {:?}; the tests are {}",
-            s.test,
-            TEST_NAMES.join(", ")
-        ));
+        return Err(MapError::UnknownTest(s.test.clone()));
     }
     if arounds(&s.test).is_empty() {
-        return Err(format!(
-            "map does not draw {}: a map varies one primitive's inputs and colours hit or miss, \
-             not which triangle; `rayproof judge --report DIR` draws a mesh's wrong claims",
-            s.test
-        ));
+        return Err(MapError::NotDrawn(s.test.clone()));
     }
     let known = generate::class_names(&s.test).contains(&s.class.as_str())
         || map_case(&s.test, &s.class).is_some();
     if !known {
-        return Err(format!(
-            "{} has no class {:?}; see `rayproof campaign --list-classes`",
-            s.test, s.class
-        ));
+        return Err(MapError::UnknownClass {
+            test: s.test.clone(),
+            class: s.class.clone(),
+        });
     }
     if !(2..=MAX_ULPS).contains(&s.ulps) || !s.ulps.is_multiple_of(2) {
-        return Err(SizeError::Ulps(s.ulps).to_string());
+        return Err(SizeError::Ulps(s.ulps).into());
     }
     Ok(())
 }
@@ -485,33 +543,31 @@ fn crossing_index(spec: &Spec) -> Option<u64> {
 }
 
 /// Computes the map of `spec`.
-pub fn compute(spec: &Spec) -> Result<Map, String> {
+pub fn compute(spec: &Spec) -> Result<Map, MapError> {
     check_spec(spec)?;
     let index = match spec.index {
         Some(i) => i,
-        None => crossing_index(spec).ok_or_else(|| {
-            format!(
-                "no {}/{} case among the first 256 has its boundary inside a map of {} ulps; \
-                 give --index",
-                spec.test, spec.class, spec.ulps
-            )
+        None => crossing_index(spec).ok_or_else(|| MapError::NoCrossing {
+            test: spec.test.clone(),
+            class: spec.class.clone(),
+            ulps: spec.ulps,
         })?,
     };
-    let queries = base_case(&spec.test, &spec.class, spec.seed, index).ok_or_else(|| {
-        format!(
-            "the generator made no {}/{} case for seed {} index {}",
-            spec.test, spec.class, spec.seed, index
-        )
-    })?;
-    check_decisions(spec.ulps, queries.len()).map_err(|e| e.to_string())?;
+    let queries =
+        base_case(&spec.test, &spec.class, spec.seed, index).ok_or_else(|| MapError::NoCase {
+            test: spec.test.clone(),
+            class: spec.class.clone(),
+            seed: spec.seed,
+            index,
+        })?;
+    check_decisions(spec.ulps, queries.len())?;
     let forms = form_names(&spec.test);
     if !forms.contains(&spec.form.as_str()) {
-        return Err(format!(
-            "{} has no form {:?}; its forms are {}",
-            spec.test,
-            spec.form,
-            forms.join(", ")
-        ));
+        return Err(MapError::UnknownForm {
+            test: spec.test.clone(),
+            form: spec.form.clone(),
+            forms: forms.join(", "),
+        });
     }
     let vary = vary_of(&queries);
     let axes = match vary {
@@ -532,10 +588,8 @@ pub fn compute(spec: &Spec) -> Result<Map, String> {
             let mut f_winding = None;
             let mut edge = false;
             for (m, q) in queries.iter().enumerate() {
-                let q = moved(q, &vary, di, dj)
-                    .ok_or_else(|| "a moved input left the valid range".to_string())?;
-                let (hit, winding, r) =
-                    form_answer(&q, &spec.form).ok_or("the form gave no answer")?;
+                let q = moved(q, &vary, di, dj).ok_or(MapError::OutOfRange)?;
+                let (hit, winding, r) = form_answer(&q, &spec.form).ok_or(MapError::NoAnswer)?;
                 if r.hit {
                     e_set |= 1 << m;
                 }

@@ -70,14 +70,19 @@ fn the_f32_textbook_forms_fail_somewhere_on_the_triangle_and_slab_maps() {
 fn bad_specs_are_refused_with_the_reason() {
     let mut s = spec("barycentric", "edge", "textbook", 64);
     s.form = "nope".into();
-    let e = map::compute(&s).unwrap_err();
+    let e = map::compute(&s).unwrap_err().to_string();
     assert!(e.contains("textbook"), "lists the forms: {e}");
     let mut s = spec("barycentric", "edge", "textbook", 63);
     s.ulps = 63;
-    assert!(map::compute(&s).unwrap_err().contains("even"));
+    assert!(map::compute(&s).unwrap_err().to_string().contains("even"));
     let mut s = spec("barycentric", "edge", "textbook", 64);
     s.class = "nope".into();
-    assert!(map::compute(&s).unwrap_err().contains("no class"));
+    assert!(
+        map::compute(&s)
+            .unwrap_err()
+            .to_string()
+            .contains("no class")
+    );
 }
 
 #[test]
