@@ -480,6 +480,56 @@ pub(super) fn check_samples(
     Ok(())
 }
 
+/// Why shard reports do not merge into one.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MergeError {
+    /// No report given.
+    #[error("no report to merge")]
+    NoReports,
+    /// A report that is not a valid campaign report.
+    #[error("{name}: {why}")]
+    Invalid {
+        /// The report's file.
+        name: String,
+        /// What is wrong with it.
+        why: String,
+    },
+    /// A shard stopped by `--time` (without `--partial`).
+    #[error(
+        "{0} was stopped by --time before its case count: it covers an unknown share of the plan \
+         (merge it with --partial to get a report marked partial)"
+    )]
+    Truncated(String),
+    /// Two reports of different campaigns.
+    #[error("{name} and {first} have different {what}: shards of different campaigns")]
+    Differ {
+        /// The report's file.
+        name: String,
+        /// The first report's file.
+        first: String,
+        /// What differs.
+        what: &'static str,
+    },
+    /// One shard in two reports.
+    #[error("shard {k}/{n} is in both {other} and {name}")]
+    Twice {
+        /// The shard.
+        k: u64,
+        /// The shard count.
+        n: u64,
+        /// The first report holding it.
+        other: String,
+        /// The second.
+        name: String,
+    },
+    /// Shards no report holds (the first ten).
+    #[error("shards missing: {0}")]
+    Missing(String),
+    /// A merged count past `u64`.
+    #[error("counts overflow")]
+    Overflow,
+}
+
 /// Merges shard reports into one, refusing anything that would not be the
 /// report of one whole campaign: each report must pass
 /// [`validate_report`]; all must share the seed, case count, tests,
@@ -487,23 +537,25 @@ pub(super) fn check_samples(
 /// `0..N` exactly once. A time-truncated report is refused unless
 /// `partial` (the result is then marked truncated). Sums are checked.
 /// `reports` pairs each report with a label (its path) for the messages.
-pub fn merge_reports(reports: &[(String, Report)], partial: bool) -> Result<Report, String> {
+pub fn merge_reports(reports: &[(String, Report)], partial: bool) -> Result<Report, MergeError> {
     let Some((first_name, first)) = reports.first() else {
-        return Err("no report to merge".into());
+        return Err(MergeError::NoReports);
     };
     let mut seen: BTreeMap<u64, &str> = BTreeMap::new();
     let mut n = 0;
     for (name, r) in reports {
-        let shards = validate_report(r).map_err(|e| format!("{name}: {e}"))?;
+        let shards = validate_report(r).map_err(|why| MergeError::Invalid {
+            name: name.clone(),
+            why,
+        })?;
         n = shards[0].1;
         if r.truncated && !partial {
-            return Err(format!(
-                "{name} was stopped by --time before its case count: it covers an unknown share of \
-                 the plan (merge it with --partial to get a report marked partial)"
-            ));
+            return Err(MergeError::Truncated(name.clone()));
         }
-        let differs = |what: &str| {
-            format!("{name} and {first_name} have different {what}: shards of different campaigns")
+        let differs = |what: &'static str| MergeError::Differ {
+            name: name.clone(),
+            first: first_name.clone(),
+            what,
         };
         if r.seed != first.seed {
             return Err(differs("seeds"));
@@ -522,7 +574,12 @@ pub fn merge_reports(reports: &[(String, Report)], partial: bool) -> Result<Repo
         }
         for (k, _) in shards {
             if let Some(other) = seen.insert(k, name) {
-                return Err(format!("shard {k}/{n} is in both {other} and {name}"));
+                return Err(MergeError::Twice {
+                    k,
+                    n,
+                    other: other.to_string(),
+                    name: name.clone(),
+                });
             }
         }
     }
@@ -532,7 +589,7 @@ pub fn merge_reports(reports: &[(String, Report)], partial: bool) -> Result<Repo
         .map(|k| format!("{k}/{n}"))
         .collect();
     if !missing.is_empty() {
-        return Err(format!("shards missing: {}", missing.join(", ")));
+        return Err(MergeError::Missing(missing.join(", ")));
     }
     // Overflow check on every sum before merging (each count is bounded by
     // its cell's cases, so checking cases and the report totals suffices).
@@ -542,18 +599,18 @@ pub fn merge_reports(reports: &[(String, Report)], partial: bool) -> Result<Repo
     for (_, r) in reports {
         for (t, x) in &r.timing {
             let e = timed.entry(t.as_str()).or_default();
-            *e = e.checked_add(x.queries).ok_or("counts overflow")?;
+            *e = e.checked_add(x.queries).ok_or(MergeError::Overflow)?;
         }
         for (k, c) in &r.cells {
             let e = cases.entry(k.as_str()).or_default();
-            *e = e.checked_add(c.cases).ok_or("counts overflow")?;
+            *e = e.checked_add(c.cases).ok_or(MergeError::Overflow)?;
         }
         for (t, x) in
             totals
                 .iter_mut()
                 .zip([r.failures_total, r.reference_checks, r.reference_full])
         {
-            *t = t.checked_add(x).ok_or("counts overflow")?;
+            *t = t.checked_add(x).ok_or(MergeError::Overflow)?;
         }
     }
     let mut merged = first.clone();

@@ -19,7 +19,7 @@ pub use checks::{
     reference_checks,
 };
 mod merge;
-pub use merge::{merge_reports, validate_report};
+pub use merge::{MergeError, merge_reports, validate_report};
 
 /// Upper edges of the `t_ulps` histogram buckets (the last is open).
 pub const T_ULPS_BUCKETS: [u64; 7] = [0, 1, 2, 4, 16, 256, 65536];
