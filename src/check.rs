@@ -197,6 +197,33 @@ fn fraction_matches(v: &Value, exact: Option<&Fraction>, precision: Precision) -
     })
 }
 
+/// Why a case's `expect` cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ExpectError {
+    /// `expect` is not an object.
+    #[error("`expect` must be an object, found {0}")]
+    NotObject(String),
+    /// `expect` is `{}`.
+    #[error("`expect` is empty: give some of {fields}", fields = EXPECT_FIELDS.join(", "))]
+    Empty,
+    /// A field of the wrong kind.
+    #[error("`expect.{field}` must be {what}, found {found}")]
+    Wrong {
+        /// The field.
+        field: String,
+        /// What it must be.
+        what: &'static str,
+        /// What it is.
+        found: String,
+    },
+    /// A field no exact verdict has.
+    #[error(
+        "`expect.{0}` is not a field of an exact verdict (one of {fields})",
+        fields = EXPECT_FIELDS.join(", ")
+    )]
+    Unknown(String),
+}
+
 /// Whether the exact verdict matches the case's `expect` object, field by
 /// field; `None` when the case has no `expect`; `Err` when `expect` is
 /// malformed (not an object, empty, an unknown field, a field of the wrong
@@ -206,20 +233,23 @@ pub fn expect_check(
     extra: &Map<String, Value>,
     e: &ExactVerdict,
     precision: Precision,
-) -> Option<Result<bool, String>> {
+) -> Option<Result<bool, ExpectError>> {
     let expect = extra.get("expect")?;
     let Some(expect) = expect.as_object() else {
-        return Some(Err(format!("`expect` must be an object, found {expect}")));
+        return Some(Err(ExpectError::NotObject(expect.to_string())));
     };
     if expect.is_empty() {
-        return Some(Err(format!(
-            "`expect` is empty: give some of {}",
-            EXPECT_FIELDS.join(", ")
-        )));
+        return Some(Err(ExpectError::Empty));
     }
     let mut ok = true;
     for (k, v) in expect {
-        let wrong = |what: &str| Err(format!("`expect.{k}` must be {what}, found {v}"));
+        let wrong = |what: &'static str| {
+            Err(ExpectError::Wrong {
+                field: k.clone(),
+                what,
+                found: v.to_string(),
+            })
+        };
         let matched = match k.as_str() {
             "hit" => match v.as_bool() {
                 Some(b) => b == e.hit,
@@ -278,10 +308,7 @@ pub fn expect_check(
                 }
             }
             other => {
-                return Some(Err(format!(
-                    "`expect.{other}` is not a field of an exact verdict (one of {})",
-                    EXPECT_FIELDS.join(", ")
-                )));
+                return Some(Err(ExpectError::Unknown(other.to_string())));
             }
         };
         ok &= matched;
@@ -398,12 +425,16 @@ pub fn exact_forms(
 }
 
 /// The typed row of [`report_any`]; `Err` for a malformed `expect`.
-pub fn check_row(line: usize, case: &AnyCase) -> Result<CheckRow, String> {
+pub fn check_row(line: usize, case: &AnyCase) -> Result<CheckRow, ExpectError> {
     check_row_with(line, case, CrossCheck::All)
 }
 
 /// [`check_row`], cross-checking the exact verdict by the forms `which`.
-pub fn check_row_with(line: usize, case: &AnyCase, which: CrossCheck) -> Result<CheckRow, String> {
+pub fn check_row_with(
+    line: usize,
+    case: &AnyCase,
+    which: CrossCheck,
+) -> Result<CheckRow, ExpectError> {
     let planar = case.planar();
     let conventions = case.conventions();
     let exact = match case {

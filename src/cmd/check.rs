@@ -48,7 +48,7 @@ pub(crate) fn run(
                 ) {
                     Err(e) => error(rec.line, e.to_string()),
                     Ok(c) => match check::check_row_with(rec.line, &c, cross_check) {
-                        Err(e) => error(rec.line, e),
+                        Err(e) => error(rec.line, e.to_string()),
                         Ok(mut row) => {
                             row.file = file.clone();
                             let bad =

@@ -777,7 +777,7 @@ pub unsafe extern "C" fn rayproof_check_json(case_line: *const c_char) -> *mut c
         match oracle::case::parse_any(text) {
             Err(e) => error_row(&e.to_string()),
             Ok(case) => match oracle::check::check_row(1, &case) {
-                Err(e) => error_row(&e),
+                Err(e) => error_row(&e.to_string()),
                 Ok(row) => {
                     serde_json::to_string(&row).unwrap_or_else(|e| error_row(&e.to_string()))
                 }

@@ -205,7 +205,7 @@ pub(crate) fn guarded<T>(f: impl FnOnce() -> Result<T, String>) -> Result<T, Str
 fn check_row(line: &str, reading: &Reading) -> Result<(oracle::case::AnyCase, Value), String> {
     guarded(|| {
         let case = parse_any_in(line, &reading.context()).map_err(|e| e.to_string())?;
-        let row = oracle::check::check_row(1, &case)?;
+        let row = oracle::check::check_row(1, &case).map_err(|e| e.to_string())?;
         let value = serde_json::to_value(row).map_err(|e| e.to_string())?;
         Ok((case, value))
     })

@@ -252,7 +252,7 @@ fn check(line: &str, js: bool) -> String {
     };
     let row = match oracle::check::check_row(1, &case) {
         Ok(r) => r,
-        Err(e) => return error_row(&e),
+        Err(e) => return error_row(&e.to_string()),
     };
     let Ok(mut value) = serde_json::to_value(row) else {
         return error_row("internal error: the row did not serialize");
