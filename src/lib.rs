@@ -122,7 +122,7 @@ macro_rules! dispatch {
         match $query {
             $($crate::QueryOf::$variant($i) => {
                 #[allow(unused_imports)]
-                use $crate::query::{CaseFields as _, Classes as _, Oracles as _, Test as _};
+                use $crate::query::{CaseFields as _, Classes as _, FuzzInput as _, Oracles as _, Test as _};
                 #[allow(dead_code)]
                 type $T = $test;
                 $body
@@ -140,7 +140,7 @@ macro_rules! dispatch_name {
         let name: &str = $name;
         $(if name == <$test as $crate::query::Test>::NAME {
             #[allow(unused_imports)]
-            use $crate::query::{CaseFields as _, Classes as _, Oracles as _, Test as _};
+            use $crate::query::{CaseFields as _, Classes as _, FuzzInput as _, Oracles as _, Test as _};
             #[allow(dead_code)]
             type $T = $test;
             $body
@@ -169,21 +169,12 @@ macro_rules! with_test_named {
 }
 
 /// Every capability a registered test has: its core ([`Test`]), its case
-/// fields, its generator classes, its oracles and margins, and (feature
-/// `fuzz`) its fuzz input.
-#[cfg(not(feature = "fuzz"))]
-pub trait Registered: Test + query::CaseFields + query::Classes + query::Oracles {}
-#[cfg(not(feature = "fuzz"))]
-impl<T: Test + query::CaseFields + query::Classes + query::Oracles> Registered for T {}
-/// Every capability a registered test has: its core ([`Test`]), its case
-/// fields, its generator classes, its oracles and margins, and (feature
-/// `fuzz`) its fuzz input.
-#[cfg(feature = "fuzz")]
+/// fields, its generator classes, its oracles and margins (feature `rug`)
+/// and its fuzz input (feature `fuzz`).
 pub trait Registered:
     Test + query::CaseFields + query::Classes + query::Oracles + query::FuzzInput
 {
 }
-#[cfg(feature = "fuzz")]
 impl<T: Test + query::CaseFields + query::Classes + query::Oracles + query::FuzzInput> Registered
     for T
 {

@@ -71,7 +71,7 @@ use arbitrary::Unstructured;
 use rayproof::harness::campaign::{
     CHECKED_CONVENTIONS, Truth, certificate_checks, reference_check_under, reference_checks,
 };
-use rayproof::query::{Conventions, FuzzInput};
+use rayproof::query::Conventions;
 use rayproof::{Query, Query64};
 
 /// The structured input of `test`: each test builds its own from the

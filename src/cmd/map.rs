@@ -79,22 +79,14 @@ pub(crate) fn run(args: &Args) -> Result<ExitCode> {
         Some(c) => c.clone(),
         None => match map::class_around(&args.test, &args.around) {
             Some(c) => c.to_string(),
+            // No presets: an unknown test, or one map does not draw, which
+            // `map::compute` refuses with its reason before any work.
+            None if map::arounds(&args.test).is_empty() => args.around.clone(),
             None => bail!(
                 "--around {:?} is not a case of {:?}; it has {}",
                 args.around,
                 args.test,
-                if map::arounds(&args.test).is_empty() {
-                    if rayproof::TEST_NAMES.contains(&args.test.as_str()) {
-                        "no map presets: map does not draw it (`rayproof judge --report DIR` draws a mesh's wrong claims)".to_string()
-                    } else {
-                        format!(
-                            "no map presets: it is no test (the tests are {})",
-                            rayproof::TEST_NAMES.join(", ")
-                        )
-                    }
-                } else {
-                    map::arounds(&args.test).join(", ")
-                }
+                map::arounds(&args.test).join(", ")
             ),
         },
     };

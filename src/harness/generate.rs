@@ -59,22 +59,6 @@ pub fn generate(test: &str, class: &str, seed: u64, index: u64) -> Option<Genera
     crate::with_test_named!(test, |T| draw::<T>(class, &mut rng), None)
 }
 
-/// Parses a shard label strictly: `K/N` in plain decimal digits (no sign,
-/// no space), `N ≥ 1`, `K < N`.
-pub fn parse_shard_label(s: &str) -> Result<(u64, u64), String> {
-    let digits = |x: &str| !x.is_empty() && x.bytes().all(|b| b.is_ascii_digit());
-    let bad = || format!("shard {s:?} is not K/N with 0 <= K < N");
-    let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    if !digits(k) || !digits(n) {
-        return Err(bad());
-    }
-    let (k, n): (u64, u64) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
-    if n == 0 || k >= n {
-        return Err(bad());
-    }
-    Ok((k, n))
-}
-
 /// How many of the global indices `0..cases` shard `k` of `n` runs.
 #[cfg(feature = "rug")]
 pub(crate) fn shard_cases(cases: u64, (k, n): (u64, u64)) -> u64 {

@@ -168,16 +168,33 @@ pub enum ShardError {
         /// Kubernetes' shard.
         k8s: (u64, u64),
     },
-    /// No engine's variables: `hint` says what was found instead.
+    /// No engine's variables (`count_set`: the count was given without an
+    /// index; `slurm_job`: a Slurm job that is not an array job).
     #[error(
-        "--shard auto found no batch engine's shard{hint}: it reads a Slurm array job's {SLURM_ID} \
+        "--shard auto found no batch engine's shard{}: it reads a Slurm array job's {SLURM_ID} \
          (sbatch --array) or a Kubernetes Indexed Job's {K8S_INDEX} with {COUNT_VAR}; elsewhere \
-         give --shard K/N"
+         give --shard K/N",
+        no_engine_hint(*count_set, *slurm_job)
     )]
     NoEngine {
-        /// ` (… is set, but …)`, or empty.
-        hint: &'static str,
+        /// [`COUNT_VAR`] is set.
+        count_set: bool,
+        /// `SLURM_JOB_ID` is set.
+        slurm_job: bool,
     },
+}
+
+/// What `--shard auto` found instead of a shard, for its error.
+fn no_engine_hint(count_set: bool, slurm_job: bool) -> String {
+    if count_set {
+        format!(" ({COUNT_VAR} is set, but no index)")
+    } else if slurm_job {
+        " (SLURM_JOB_ID is set: this Slurm job is not an array job; submit it with \
+         sbatch --array=0-N-1)"
+            .to_string()
+    } else {
+        String::new()
+    }
 }
 
 /// A variable's value as a plain decimal number (no sign, no space).
@@ -276,32 +293,39 @@ pub fn from_env(var: impl Fn(&str) -> Option<String>) -> Result<Auto, ShardError
             shard: k,
             source: format!("Kubernetes {K8S_INDEX}={} of {COUNT_VAR}={}", k.0, k.1),
         }),
-        (None, None) => {
-            let hint = if given_count.is_some() {
-                " (RAYPROOF_SHARD_COUNT is set, but no index)"
-            } else if var("SLURM_JOB_ID").is_some() {
-                " (SLURM_JOB_ID is set: this Slurm job is not an array job; submit it with \
-                 sbatch --array=0-N-1)"
-            } else {
-                ""
-            };
-            Err(ShardError::NoEngine { hint })
-        }
+        (None, None) => Err(ShardError::NoEngine {
+            count_set: given_count.is_some(),
+            slurm_job: var("SLURM_JOB_ID").is_some(),
+        }),
     }
 }
 
-/// Parses a `--shard` argument: `K/N` ([`super::generate::parse_shard_label`])
+/// Parses a shard label strictly: `K/N` in plain decimal digits (no sign,
+/// no space), `N ≥ 1`, `K < N`.
+pub fn parse_shard_label(s: &str) -> Result<(u64, u64), ShardError> {
+    let digits = |x: &str| !x.is_empty() && x.bytes().all(|b| b.is_ascii_digit());
+    let bad = || ShardError::Label(s.into());
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    if !digits(k) || !digits(n) {
+        return Err(bad());
+    }
+    let (k, n): (u64, u64) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// Parses a `--shard` argument: `K/N` ([`parse_shard_label`])
 /// or `auto`, resolved by `from_env` with `var`.
 pub fn parse_arg(s: &str, var: impl Fn(&str) -> Option<String>) -> Result<Auto, ShardError> {
     if s == "auto" {
         from_env(var)
     } else {
-        super::generate::parse_shard_label(s)
-            .map(|shard| Auto {
-                shard,
-                source: "given".into(),
-            })
-            .map_err(|_| ShardError::Label(s.into()))
+        parse_shard_label(s).map(|shard| Auto {
+            shard,
+            source: "given".into(),
+        })
     }
 }
 

@@ -439,9 +439,8 @@ pub trait Oracles: Test {
     }
 }
 
-/// A test's structured fuzz input (feature `fuzz`, written with
-/// [`crate::fuzzing`]).
-#[cfg(feature = "fuzz")]
+/// A test's structured fuzz input (feature `fuzz`, written with the
+/// toolkit `crate::fuzzing`); without the feature it has no items.
 pub trait FuzzInput: Test {
     /// An input built from a fuzzer's bytes with structure that reaches the
     /// hard cases (feature `fuzz`; see [`crate::fuzzing`]), and whether its

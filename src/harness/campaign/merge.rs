@@ -3,8 +3,8 @@
 
 use super::*;
 
-pub use crate::harness::generate::parse_shard_label;
 pub(crate) use crate::harness::generate::shard_cases;
+pub use crate::harness::shard::parse_shard_label;
 
 /// Checks one report on its own: well-formed shards of one `N`, known
 /// tests and classes, every count within the cases it counts, one group per

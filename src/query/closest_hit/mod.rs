@@ -455,7 +455,6 @@ impl super::Oracles for ClosestHitTest {
     }
 }
 
-#[cfg(feature = "fuzz")]
 impl super::FuzzInput for ClosestHitTest {
     #[cfg(feature = "fuzz")]
     fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {

@@ -3,8 +3,7 @@
 
 use crate::fuzzing::*;
 use crate::geom::Polygon2;
-#[allow(unused_imports)]
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 /// The 2D targets' input.
 #[derive(arbitrary::Arbitrary, Debug)]

@@ -283,7 +283,6 @@ impl super::Oracles for Crossing {
     const BOUNDARY: &'static [super::Location] = &[super::Location::Boundary];
 }
 
-#[cfg(feature = "fuzz")]
 impl super::FuzzInput for Crossing {
     #[cfg(feature = "fuzz")]
     fn fuzz_input(

@@ -2,8 +2,6 @@
 //! fuzzer's bytes with [`crate::fuzzing`]'s structure.
 
 use crate::fuzzing::*;
-#[allow(unused_imports)]
-use glam::{Vec2, Vec3};
 
 /// The plane target's input.
 #[derive(arbitrary::Arbitrary, Debug)]

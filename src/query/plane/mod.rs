@@ -501,7 +501,6 @@ impl super::Oracles for PlaneTest {
     }
 }
 
-#[cfg(feature = "fuzz")]
 impl super::FuzzInput for PlaneTest {
     #[cfg(feature = "fuzz")]
     fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {

@@ -3,7 +3,6 @@
 
 use crate::fuzzing::*;
 use crate::geom::Polygon3;
-#[allow(unused_imports)]
 use glam::{Vec2, Vec3};
 
 /// How a 2D polygon is placed in 3D.

@@ -266,7 +266,6 @@ impl super::Oracles for RayPolygon {
     }
 }
 
-#[cfg(feature = "fuzz")]
 impl super::FuzzInput for RayPolygon {
     #[cfg(feature = "fuzz")]
     fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {

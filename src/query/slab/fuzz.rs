@@ -3,8 +3,7 @@
 
 use crate::fuzzing::*;
 use crate::geom::Aabb;
-#[allow(unused_imports)]
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 /// Where on a box a ray is aimed.
 #[derive(arbitrary::Arbitrary, Debug, Clone, Copy)]

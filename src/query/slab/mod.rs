@@ -350,7 +350,6 @@ impl super::Oracles for Slab {
     }
 }
 
-#[cfg(feature = "fuzz")]
 impl super::FuzzInput for Slab {
     #[cfg(feature = "fuzz")]
     fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {

@@ -2,8 +2,7 @@
 //! fuzzer's bytes with [`crate::fuzzing`]'s structure.
 
 use crate::fuzzing::*;
-#[allow(unused_imports)]
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 /// Where a ray is aimed at a sphere.
 #[derive(arbitrary::Arbitrary, Debug, Clone, Copy)]

@@ -312,7 +312,6 @@ impl super::Oracles for SphereTest {
     }
 }
 
-#[cfg(feature = "fuzz")]
 impl super::FuzzInput for SphereTest {
     #[cfg(feature = "fuzz")]
     fn fuzz_input(u: &mut arbitrary::Unstructured<'_>) -> arbitrary::Result<Option<(Input, bool)>> {

@@ -3,8 +3,6 @@
 
 use crate::fuzzing::*;
 use crate::geom::Triangle;
-#[allow(unused_imports)]
-use glam::{Vec2, Vec3};
 
 /// The triangle targets' input.
 #[derive(arbitrary::Arbitrary, Debug)]

@@ -537,8 +537,8 @@ macro_rules! triangle_test_items {
             }
         }
 
-        #[cfg(feature = "fuzz")]
         impl super::FuzzInput for $ty {
+            #[cfg(feature = "fuzz")]
             fn fuzz_input(
                 u: &mut arbitrary::Unstructured<'_>,
             ) -> arbitrary::Result<Option<(TriangleInput, bool)>> {

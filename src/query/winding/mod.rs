@@ -193,7 +193,6 @@ impl super::Oracles for Winding {
     const BOUNDARY: &'static [super::Location] = &[super::Location::Boundary];
 }
 
-#[cfg(feature = "fuzz")]
 impl super::FuzzInput for Winding {
     #[cfg(feature = "fuzz")]
     fn fuzz_input(
