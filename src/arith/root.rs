@@ -36,6 +36,9 @@ pub trait Ring:
     fn sgn(&self) -> i8;
     /// The value as a [`BigInt`].
     fn to_big(&self) -> BigInt;
+    /// An approximation `f · 2^e` of the value, `|f|` in `[1, 2)` (or
+    /// `f = 0`), within a relative `2^-52` (as [`Int::approx`]).
+    fn approx(&self) -> (f64, i32);
 }
 
 impl<N: Int> Ring for N {
@@ -61,6 +64,10 @@ impl<N: Int> Ring for N {
         };
         BigInt::from_biguint(sign, BigUint::new(digits))
     }
+    #[inline]
+    fn approx(&self) -> (f64, i32) {
+        Int::approx(self)
+    }
 }
 
 impl Ring for BigInt {
@@ -77,6 +84,10 @@ impl Ring for BigInt {
     }
     fn to_big(&self) -> BigInt {
         self.clone()
+    }
+    fn approx(&self) -> (f64, i32) {
+        let (m, e) = crate::arith::wide::approx(&self.magnitude().to_u64_digits());
+        (if self.sign() == Sign::Minus { -m } else { m }, e)
     }
 }
 
@@ -185,7 +196,41 @@ pub(crate) fn cmp_root<T: Ring>(a: &T, b: &T, c: &T, larger: bool, x: Dyadic) ->
 /// and `c / q`), or `1` where that leaves the f64 range: it only chooses
 /// where [`round_search`] starts.
 pub(crate) fn estimate(a: f64, b: f64, c: f64, larger: bool) -> f64 {
-    let disc = (b * b - 4.0 * a * c).max(0.0);
+    estimate_with(a, b, c, b * b - 4.0 * a * c, larger)
+}
+
+/// [`estimate`] from exact integer coefficients and their exact
+/// discriminant `b² − 4ac`, each given as [`Ring::approx`] gives it: every
+/// one rounded once, so the root is found to a few units of f64 however
+/// the coefficients' own f64 arithmetic would cancel (a huge sphere's
+/// `|R − c|² − r²`). Scaled by one common power of two first, which moves
+/// no root.
+pub(crate) fn estimate_exact(
+    a: (f64, i32),
+    b: (f64, i32),
+    c: (f64, i32),
+    disc: (f64, i32),
+    larger: bool,
+) -> f64 {
+    use crate::arith::wide::pow2;
+    let top = [a, b, c]
+        .iter()
+        .filter(|x| x.0 != 0.0)
+        .map(|x| x.1)
+        .max()
+        .unwrap_or(0);
+    // At most 2^±2046 apart in all: two steps keep each factor finite.
+    let at = |(f, e): (f64, i32), k: i32| {
+        let d = e - k * top;
+        f * pow2(d / 2) * pow2(d - d / 2)
+    };
+    estimate_with(at(a, 1), at(b, 1), at(c, 1), at(disc, 2), larger)
+}
+
+/// The root of `a t² + b t + c` given the discriminant `disc` (see
+/// [`estimate`]).
+fn estimate_with(a: f64, b: f64, c: f64, disc: f64, larger: bool) -> f64 {
+    let disc = disc.max(0.0);
     let q = -0.5 * (b + b.signum() * disc.sqrt());
     let (r1, r2) = (q / a, c / q);
     let (lo, hi) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };

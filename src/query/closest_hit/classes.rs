@@ -630,24 +630,22 @@ pub const CLASSES: &[Class<Input>] = &[
 /// through a shared edge or vertex has margin 0.
 #[cfg(feature = "rug")]
 pub(crate) fn margin(i: &Input) -> f64 {
-    let mesh = i.scene.mesh();
-    (0..mesh.len() as u32)
-        .filter_map(|p| {
-            let t = crate::geom::Triangle::new(
-                mesh.triangle(p)[0],
-                mesh.triangle(p)[1],
-                mesh.triangle(p)[2],
-            )
-            .ok()?;
-            Some(crate::query::triangle::margin::triangle_margin(
-                &crate::query::TriangleInput {
-                    ray: i.ray,
-                    interval: i.interval,
-                    triangle: t,
-                },
-            ))
-        })
-        .fold(f64::INFINITY, f64::min)
+    reference_and_margin(i).1
+}
+
+/// The rug reference's closest hit under the default conventions and the
+/// [`margin`], from one rug solve of each triangle (the two share it).
+#[cfg(feature = "rug")]
+pub(crate) fn reference_and_margin(i: &Input) -> (super::engine::ClosestHit, f64) {
+    use crate::query::triangle::{margin, reference};
+    let c = crate::query::Conventions::default();
+    let mut least = f64::INFINITY;
+    let hit = super::engine::reference_by(i.scene.mesh(), &i.ray, &i.interval, &c, |t| {
+        let solve = reference::reference_solve(t);
+        least = least.min(margin::triangle_margin_of(&solve, t));
+        reference::reference_from(solve, t, c.cull)
+    });
+    (hit, least)
 }
 
 /// A case of `class` on a user's mesh as a query, the mesh named by

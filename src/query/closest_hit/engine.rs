@@ -636,6 +636,22 @@ pub fn reference<F: Real>(
     interval: &IntervalOf<F>,
     c: &Conventions,
 ) -> ClosestHit {
+    reference_by(mesh, ray, interval, c, |input| {
+        crate::query::barycentric::reference_of(input, c.cull)
+    })
+}
+
+/// [`reference`] with each triangle's rug verdict (under `c.cull`) given by
+/// `verdict`: for a caller that also wants the rug solution of every
+/// triangle (the campaign's margin), solved once.
+#[cfg(feature = "rug")]
+pub(crate) fn reference_by<F: Real>(
+    mesh: &MeshOf<F>,
+    ray: &RayOf<F>,
+    interval: &IntervalOf<F>,
+    c: &Conventions,
+    mut verdict: impl FnMut(&crate::query::TriangleInputOf<F>) -> crate::query::ExactVerdict,
+) -> ClosestHit {
     let mut best: Option<(Fraction, Vec<(u32, crate::query::ExactVerdict)>)> = None;
     for prim in 0..mesh.len() as u32 {
         let [a, b, cc] = mesh.triangle(prim);
@@ -647,11 +663,7 @@ pub fn reference<F: Real>(
             interval: *interval,
             triangle,
         };
-        let v = crate::query::open_at_tmin(
-            crate::query::barycentric::reference_of(&input, c.cull),
-            interval.tmin(),
-            c,
-        );
+        let v = crate::query::open_at_tmin(verdict(&input), interval.tmin(), c);
         let Some(t) = v.t.clone().filter(|_| v.hit) else {
             continue;
         };

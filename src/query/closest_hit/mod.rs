@@ -453,6 +453,11 @@ impl super::Oracles for ClosestHitTest {
     fn margin(i: &Input) -> f64 {
         classes::margin(i)
     }
+    #[cfg(feature = "rug")]
+    fn reference_and_margin(i: &Input, _: &Robust) -> (Robust, f64) {
+        let (hit, margin) = classes::reference_and_margin(i);
+        (verdict(hit).rounded(), margin)
+    }
 }
 
 impl super::FuzzInput for ClosestHitTest {

@@ -48,7 +48,7 @@ pub(super) struct Ints {
 }
 
 impl Ints {
-    fn of(q: &Coords) -> Ints {
+    pub(super) fn of(q: &Coords) -> Ints {
         let (o, d, c) = (q.origin, q.dir, q.center);
         let values = [
             o[0], o[1], o[2], d[0], d[1], d[2], c[0], c[1], c[2], q.radius,
@@ -97,6 +97,19 @@ impl Ints {
             (b.clone() * b - T::make(4, false, 0) * a * c).sgn()
         }
         crate::arith::root::with_ring!(4 * self.w + 10, |T| sign::<T>(self))
+    }
+
+    /// An f64 estimate of a root from the exact coefficients and
+    /// discriminant (see `root::estimate_exact`): where the exact search
+    /// starts, so that it needs a few comparisons, not a gallop over the
+    /// floats that an estimate from cancelling f64 arithmetic costs.
+    pub(super) fn estimate(&self, larger: bool) -> f64 {
+        fn at<T: Ring>(s: &Ints, larger: bool) -> f64 {
+            let [a, b, c] = s.coefficients::<T>();
+            let disc = b.clone() * b.clone() - T::make(4, false, 0) * a.clone() * c.clone();
+            root::estimate_exact(a.approx(), b.approx(), c.approx(), disc.approx(), larger)
+        }
+        crate::arith::root::with_ring!(4 * self.w + 10, |T| at::<T>(self, larger))
     }
 
     /// Compares a root with the dyadic `x`, exactly.
@@ -198,22 +211,9 @@ pub(super) fn filter(q: &Coords, open: bool) -> Option<Filtered> {
     Some(Filtered::Miss)
 }
 
-/// An f64 estimate of a root from the f64 inputs (only where the search
-/// starts).
-pub(super) fn estimate(q: &Coords, larger: bool) -> f64 {
-    let oc: [f64; 3] = std::array::from_fn(|k| q.origin[k] - q.center[k]);
-    let dot = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
-    root::estimate(
-        dot(q.dir, q.dir),
-        2.0 * dot(q.dir, oc),
-        dot(oc, oc) - q.radius * q.radius,
-        larger,
-    )
-}
-
 /// The exact root rounded to `P`.
-pub(super) fn round_exact<P: Real>(q: &Coords, s: &Ints, larger: bool) -> P {
-    round_root::<P>(|x| s.cmp(larger, x), estimate(q, larger))
+pub(super) fn round_exact<P: Real>(s: &Ints, larger: bool) -> P {
+    round_root::<P>(|x| s.cmp(larger, x), s.estimate(larger))
 }
 
 pub(super) fn location(tangent: bool) -> Location {
@@ -239,14 +239,14 @@ pub fn robust_query<P: Real>(q: &Coords, open: bool) -> RobustOf<P> {
             let mid = 0.5 * (t.lo + t.hi);
             let half = 0.5 * (t.hi - t.lo);
             let t = certain_round::<P>(mid, half)
-                .unwrap_or_else(|| round_exact::<P>(q, &Ints::of(q), larger));
+                .unwrap_or_else(|| round_exact::<P>(&Ints::of(q), larger));
             hit(t, false)
         }
         None => {
             let s = Ints::of(q);
             match decide_exact(q, &s, open) {
                 None => RobustOf::default(),
-                Some(d) => hit(round_exact::<P>(q, &s, d.larger), d.tangent),
+                Some(d) => hit(round_exact::<P>(&s, d.larger), d.tangent),
             }
         }
     }
@@ -260,7 +260,7 @@ pub fn robust_exact<P: Real>(q: &Coords, open: bool) -> RobustOf<P> {
         None => RobustOf::default(),
         Some(d) => RobustOf {
             hit: true,
-            t: Some(round_exact::<P>(q, &s, d.larger)),
+            t: Some(round_exact::<P>(&s, d.larger)),
             location: Some(location(d.tangent)),
             ..RobustOf::default()
         },

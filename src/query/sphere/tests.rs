@@ -188,3 +188,39 @@ fn every_form_finds_both_exact_roots_of_a_lecture_sphere() {
     }
     assert_eq!(rtg_of::<f64>(&i), Some(4.0));
 }
+
+#[test]
+fn the_exact_search_starts_within_ulps_of_a_huge_spheres_roots() {
+    use crate::arith::root;
+    // |R − c|² − r² cancels in f64 (both about 10^60): an estimate from
+    // the f64 inputs is off by far more than the root itself, one from
+    // the exact coefficients within a few ulps.
+    let i = input(
+        [0.25, 0.5, 0.75],
+        [0.001, 0.002, 1.0],
+        [0.0, 0.0, 1e30],
+        1e30,
+    );
+    let q = robust::Coords::of(&i);
+    let s = robust::Ints::of(&q);
+    let oc: [f64; 3] = std::array::from_fn(|k| q.origin[k] - q.center[k]);
+    let dot = |x: [f64; 3], y: [f64; 3]| x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    let (a, b, c) = (
+        dot(q.dir, q.dir),
+        2.0 * dot(q.dir, oc),
+        dot(oc, oc) - q.radius * q.radius,
+    );
+    for larger in [false, true] {
+        let t: f64 = robust::round_exact(&s, larger);
+        let ulps = |x: f64| (x.to_bits() as i64 - t.to_bits() as i64).unsigned_abs();
+        assert!(
+            ulps(s.estimate(larger)) <= 4,
+            "{larger}: {t} vs {}",
+            s.estimate(larger)
+        );
+        if !larger {
+            let naive = root::estimate(a, b, c, larger);
+            assert!(ulps(naive) > 1 << 20, "the f64 estimate {naive} near {t}");
+        }
+    }
+}

@@ -10,7 +10,11 @@ pub(crate) fn triangle_margin(i: &crate::query::TriangleInput) -> f64 {
     triangle_margin_of(&barycentric::reference_solve(i), i)
 }
 
-fn triangle_margin_of(solve: &super::Solve<Rational>, i: &crate::query::TriangleInput) -> f64 {
+/// The margin of a ray–triangle input from its rug solution `solve`.
+pub(crate) fn triangle_margin_of(
+    solve: &super::Solve<Rational>,
+    i: &crate::query::TriangleInput,
+) -> f64 {
     match solve {
         super::Solve::Solved { beta, gamma, t, .. } => {
             let alpha = Rational::from(1) - beta - gamma;
