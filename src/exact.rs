@@ -10,6 +10,48 @@ use glam::{Vec2, Vec3};
 use rug::{Integer, Rational};
 use std::cmp::Ordering;
 
+/// Routes GMP's allocations (every rug number's limbs) through the Rust
+/// global allocator, for a program whose allocator beats the C library's
+/// `malloc` (the command line's mimalloc: GMP's malloc, realloc and free
+/// were a third of the time of the rug reference). Process-wide, and to be
+/// called before any rug number exists (a number allocated by one
+/// allocator must not be freed by the other): first thing in `main`,
+/// before any thread starts. Calling it again is harmless.
+///
+/// # Safety
+///
+/// No rug number (or other GMP allocation) may be alive when it is
+/// called, and no other thread may be using GMP.
+pub unsafe fn route_gmp_allocations() {
+    use std::alloc::{Layout, alloc, dealloc, realloc};
+    use std::ffi::c_void;
+    // GMP's limbs are 8 bytes; 16 is what malloc promises.
+    const ALIGN: usize = 16;
+    fn layout(size: usize) -> Layout {
+        Layout::from_size_align(size.max(1), ALIGN).expect("a GMP block size")
+    }
+    extern "C" fn allocate(size: usize) -> *mut c_void {
+        let p = unsafe { alloc(layout(size)) };
+        if p.is_null() {
+            std::alloc::handle_alloc_error(layout(size));
+        }
+        p.cast()
+    }
+    extern "C" fn reallocate(p: *mut c_void, old: usize, new: usize) -> *mut c_void {
+        let q = unsafe { realloc(p.cast(), layout(old), new.max(1)) };
+        if q.is_null() {
+            std::alloc::handle_alloc_error(layout(new));
+        }
+        q.cast()
+    }
+    extern "C" fn free(p: *mut c_void, size: usize) {
+        unsafe { dealloc(p.cast(), layout(size)) }
+    }
+    unsafe {
+        gmp_mpfr_sys::gmp::set_memory_functions(Some(allocate), Some(reallocate), Some(free));
+    }
+}
+
 /// A point or vector with rational coordinates.
 pub type QVec3 = [Rational; 3];
 /// A 2D point with rational coordinates.

@@ -382,6 +382,13 @@ pub(crate) fn parse_shard(s: &str) -> std::result::Result<(u64, u64), String> {
 }
 
 fn main() -> ExitCode {
+    // GMP through mimalloc too (see the allocator above): first, while no
+    // rug number exists and no other thread runs.
+    #[cfg(feature = "rug")]
+    // SAFETY: nothing has used GMP yet, and this is the only thread.
+    unsafe {
+        rayproof::exact::route_gmp_allocations();
+    }
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Check {
