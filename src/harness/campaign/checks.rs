@@ -56,6 +56,9 @@ pub struct Truth<'q> {
     conventions: Conventions,
     robust: Robust,
     other: Vec<(Conventions, Robust)>,
+    /// Each form's agreement once decided (a closest hit's can cost a
+    /// second engine run, and the campaign asks it up to three times).
+    agreed: Vec<(&'static str, Conventions, bool)>,
 }
 
 impl<'q> Truth<'q> {
@@ -67,6 +70,7 @@ impl<'q> Truth<'q> {
             conventions,
             robust,
             other: Vec::new(),
+            agreed: Vec::new(),
         }
     }
 
@@ -91,8 +95,17 @@ impl<'q> Truth<'q> {
     /// Whether form `f` decides as the exact test does (under the
     /// conventions it is judged under).
     pub(crate) fn agrees(&mut self, f: &FormVerdict) -> bool {
+        let known = self
+            .agreed
+            .iter()
+            .find(|(form, c, _)| *form == f.form && *c == f.judged_under);
+        if let Some(&(_, _, a)) = known {
+            return a;
+        }
         let r = self.for_form(f);
-        self.query.form_agrees(f, &r)
+        let a = self.query.form_agrees(f, &r);
+        self.agreed.push((f.form, f.judged_under, a));
+        a
     }
 }
 

@@ -4,8 +4,8 @@
 //! beside it on the same lines.
 //!
 //! ```sh
-//! cargo build --release --example json_floor
-//! target/release/examples/json_floor cases.jsonl > /dev/null
+//! cargo build --release --manifest-path scripts/json-floor/Cargo.toml
+//! scripts/json-floor/target/release/json-floor cases.jsonl > /dev/null
 //! ```
 //!
 //! A line that is not JSON is an error (exit 1), as it would be for the
