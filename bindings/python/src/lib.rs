@@ -82,6 +82,7 @@
 
 mod batch;
 mod numbers;
+mod rays;
 mod scene;
 
 use numbers::{case_to_py, line_of};

@@ -53,7 +53,7 @@ fn precision_named(arith: &str) -> PyResult<Precision> {
     }
 }
 
-fn v3<F: Real>(v: [f64; 3]) -> F::V3 {
+pub(crate) fn v3<F: Real>(v: [f64; 3]) -> F::V3 {
     // Exact: each coordinate was read as a value of F's precision.
     F::V3::new(F::from_f64(v[0]), F::from_f64(v[1]), F::from_f64(v[2]))
 }
@@ -251,6 +251,72 @@ impl Scene {
             .map_err(PyValueError::new_err)?;
         hit_dict(py, &hit, precision)
     }
+
+    /// The exact closest hit of many rays in one call: `origins` and
+    /// `dirs` are `n` rows of `[x, y, z]` each (a float32 or float64 numpy
+    /// array of shape `(n, 3)`, any buffer of `3n` floats, or a sequence
+    /// of `[x, y, z]`), the interval, `cull` and `tmin_open` as
+    /// `closest_hit`'s, one for every ray. Numbers are read as
+    /// `closest_hit` reads them: for an f32 scene a float64 array must
+    /// hold f32 values (ValueError names the first that is not). The rays
+    /// are decided on `threads` worker threads (default: every core) with
+    /// the GIL released; a ray that is not one (a zero `dir`) is a
+    /// ValueError naming its index.
+    ///
+    /// Returns a dict of columns, `array.array`s of `n` items (each also
+    /// a buffer: `numpy.asarray(a)` shares it): `hit` (`B`: 1 or 0);
+    /// `t_nearest` (`d`: the exact `t` correctly rounded to the scene's
+    /// precision, NaN on a miss); `prim` (`q`: the first of the triangles
+    /// attaining it, the one `closest_hit` lists first; -1 on a miss);
+    /// `location` (`b`: the index in `Scene.LOCATIONS`, `interior`,
+    /// `edge`, `vertex`, of the hit on that triangle; -1 on a miss);
+    /// `front_face` (`b`: 1, 0, or -1 on a miss). With `full=True` also
+    /// `t` (the exact `t` of each ray as a fraction `"p/q"`, or `None`)
+    /// and `prims` (every triangle attaining it, ascending): exactly
+    /// `closest_hit`'s answer, at the price of the fraction; without it
+    /// the fraction is formed only where the rounding needs it.
+    ///
+    /// >>> scene = rayproof.Scene([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0]],
+    /// ...                        [[0, 1, 2], [1, 3, 2]])
+    /// >>> h = scene.closest_hits([[0.5, 0.5, -1], [2, 2, -1]], [[0, 0, 1], [0, 0, 1]])
+    /// >>> list(h["hit"]), list(h["prim"]), [rayproof.Scene.LOCATIONS[k] for k in h["location"][:1]]
+    /// ([1, 0], [0, -1], ['edge'])
+    #[pyo3(signature = (origins, dirs, tmin = None, tmax = None, *, cull = "none", tmin_open = false, full = false, threads = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn closest_hits<'py>(
+        &self,
+        py: Python<'py>,
+        origins: &Bound<'py, PyAny>,
+        dirs: &Bound<'py, PyAny>,
+        tmin: Option<&Bound<'py, PyAny>>,
+        tmax: Option<&Bound<'py, PyAny>>,
+        cull: &str,
+        tmin_open: bool,
+        full: bool,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let precision = self.precision();
+        let origins = crate::rays::rows3(origins, "origins", precision)?;
+        let dirs = crate::rays::rows3(dirs, "dirs", precision)?;
+        let end = |v: Option<&Bound<'py, PyAny>>, name: &str, default: f64| match v {
+            Some(v) if !v.is_none() => coordinate(v, &|| name.to_string(), precision),
+            _ => Ok(default),
+        };
+        let ends = (end(tmin, "tmin", 0.0)?, end(tmax, "tmax", f64::INFINITY)?);
+        let c = Conventions {
+            cull: cull_named(cull)?,
+            tmin_open,
+            ..Conventions::default()
+        };
+        match &self.inner {
+            Inner::F32(s) => crate::rays::run(py, s, &origins, &dirs, ends, &c, full, threads),
+            Inner::F64(s) => crate::rays::run(py, s, &origins, &dirs, ends, &c, full, threads),
+        }
+    }
+
+    /// The names of `closest_hits`' `location` codes, by code.
+    #[classattr]
+    const LOCATIONS: [&'static str; 3] = crate::rays::LOCATIONS;
 
     /// The precision of the vertices: `"f32"` or `"f64"`.
     #[getter]

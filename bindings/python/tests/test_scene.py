@@ -217,3 +217,103 @@ def test_bad_meshes_and_rays_raise_naming_the_fault(tmp_path):
     (tmp_path / "big.obj").write_text(OCTA_OBJ)
     with pytest.raises(ValueError, match="more than the limit of 10 bytes"):
         rayproof.Scene.from_obj(tmp_path / "big.obj", max_mesh_bytes=10)
+
+
+# Rays at the octahedron's shared vertex, edges and faces, beside it and
+# from inside, in f32 values.
+BATCH_RAYS = [
+    ([0, 0, 3], [0, 0, -1]),            # the vertex (0, 0, 1): four faces
+    ([0, 0, -3], [0, 0, 1]),            # the vertex (0, 0, -1)
+    ([0.5, 0.5, -3], [0, 0, 1]),        # through the edge x = y on the lower half
+    ([0.25, 0.125, 3], [0, 0, -1]),     # a face's interior
+    ([5, 5, 5], [1, 0, 0]),             # away from the mesh: a miss
+    ([0, 0, 0], [0.125, 0.25, 1]),      # from inside: a front face is behind
+    ([2, 0.25, 0.25], [-1, 0, 0]),
+]
+
+
+def test_closest_hits_answers_every_ray_as_closest_hit_does():
+    scene = rayproof.Scene(OCTA_V, OCTA_T)
+    origins = [o for o, _ in BATCH_RAYS]
+    dirs = [d for _, d in BATCH_RAYS]
+    h = scene.closest_hits(origins, dirs, full=True)
+    assert set(h) == {"hit", "t_nearest", "prim", "location", "front_face", "t", "prims"}
+    assert [a.typecode for a in (h["hit"], h["t_nearest"], h["prim"], h["location"], h["front_face"])] \
+        == ["B", "d", "q", "b", "b"]
+    for i, (o, d) in enumerate(BATCH_RAYS):
+        one = scene.closest_hit(o, d)
+        assert h["hit"][i] == one["hit"], i
+        assert h["t"][i] == one["t"] and h["prims"][i] == one["prims"], i
+        if one["hit"]:
+            assert h["t_nearest"][i] == one["t_nearest"] and h["prim"][i] == one["prims"][0]
+            assert rayproof.Scene.LOCATIONS[h["location"][i]] == one["location"]
+            assert h["front_face"][i] == int(one["front_face"])
+        else:
+            assert math.isnan(h["t_nearest"][i]) and h["prim"][i] == -1
+            assert h["location"][i] == -1 and h["front_face"][i] == -1
+    # Without full, the same columns (the fraction only where rounding needs it).
+    fast = scene.closest_hits(origins, dirs)
+    assert "t" not in fast and "prims" not in fast
+    for k in ("hit", "prim", "location", "front_face"):
+        assert list(fast[k]) == list(h[k]), k
+    assert [x if x == x else None for x in fast["t_nearest"]] == [x if x == x else None for x in h["t_nearest"]]
+    assert list(h["hit"]) == [1, 1, 1, 1, 0, 1, 1] and h["prims"][0] == [0, 1, 2, 3]
+
+
+def test_closest_hits_reads_flat_buffers_and_the_interval_and_conventions():
+    import array
+    scene = rayproof.Scene(OCTA_V, OCTA_T)
+    origins = array.array("f", [x for o, _ in BATCH_RAYS for x in o])
+    dirs = array.array("d", [x for _, d in BATCH_RAYS for x in d])
+    h = scene.closest_hits(origins, dirs, tmin=0.5, tmax=2.5, cull="back", threads=1)
+    for i, (o, d) in enumerate(BATCH_RAYS):
+        one = scene.closest_hit(o, d, 0.5, 2.5, cull="back")
+        assert h["hit"][i] == one["hit"] and h["prim"][i] == (one["prims"][0] if one["hit"] else -1), i
+    # tmin_open: the vertex at t = 2 exactly, with tmin = 2, is no hit.
+    closed = scene.closest_hits([[0, 0, 3]], [[0, 0, -1]], tmin=2)
+    assert (closed["prim"][0], closed["t_nearest"][0]) == (0, 2.0)
+    # Open: past the top vertex to the bottom one, (0, 0, -1) at t = 4.
+    open_ = scene.closest_hits([[0, 0, 3]], [[0, 0, -1]], tmin=2, tmin_open=True)
+    assert (open_["prim"][0], open_["t_nearest"][0]) == (4, 4.0)
+    assert len(scene.closest_hits([], [])["hit"]) == 0
+
+
+def test_closest_hits_on_all_threads_equals_one_thread():
+    scene = rayproof.Scene(OCTA_V, OCTA_T)
+    # 2,000 rays on a lattice through the mesh's box, many through edges and vertices.
+    rays = [([x / 4, y / 4, 3], [(x % 3) / 8, (y % 5) / 8, -1]) for x in range(-6, 7) for y in range(-6, 7)] * 12
+    origins, dirs = [o for o, _ in rays], [d for _, d in rays]
+    one, all_ = scene.closest_hits(origins, dirs, threads=1), scene.closest_hits(origins, dirs)
+    for k in ("hit", "prim", "location", "front_face"):
+        assert list(one[k]) == list(all_[k]), k
+
+
+def test_closest_hits_refuses_what_is_not_rays_naming_it():
+    scene = rayproof.Scene(OCTA_V, OCTA_T)
+    with pytest.raises(ValueError, match="ray 1: .*non-zero direction"):
+        scene.closest_hits([[0, 0, 3], [0, 0, 3]], [[0, 0, -1], [0, 0, 0]])
+    with pytest.raises(ValueError, match="origins has 2 rays and dirs 1"):
+        scene.closest_hits([[0, 0, 3], [0, 0, 3]], [[0, 0, -1]])
+    with pytest.raises(ValueError, match=r"dirs\[0\]\[2\] = 0.1 is not an f32 value"):
+        import array
+        scene.closest_hits([[0, 0, 3]], array.array("d", [0, 0, 0.1]))
+    with pytest.raises(ValueError, match=r"shape \[4\], not \(n, 3\)"):
+        import array
+        scene.closest_hits(array.array("f", [0, 0, 3, 1]), [[0, 0, -1]])
+    with pytest.raises(TypeError, match="origins is a int, not rows of 3 numbers"):
+        scene.closest_hits(5, [[0, 0, -1]])
+    with pytest.raises(ValueError, match="threads must be at least 1"):
+        scene.closest_hits([[0, 0, 3]], [[0, 0, -1]], threads=0)
+
+
+def test_closest_hits_takes_numpy_arrays():
+    np = pytest.importorskip("numpy")
+    scene = rayproof.Scene(OCTA_V, OCTA_T)
+    origins = np.array([o for o, _ in BATCH_RAYS], dtype=np.float32)
+    dirs = np.array([d for _, d in BATCH_RAYS], dtype=np.float64)
+    h = scene.closest_hits(origins, dirs)
+    assert list(h["hit"]) == [1, 1, 1, 1, 0, 1, 1]
+    assert np.asarray(h["prim"]).dtype == np.int64 and np.asarray(h["t_nearest"]).shape == (7,)
+    # A transposed (not C-ordered) array is read in its logical order.
+    h2 = scene.closest_hits(np.ascontiguousarray(origins.T).T, dirs)
+    assert list(h2["prim"]) == list(h["prim"])
