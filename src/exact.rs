@@ -144,31 +144,38 @@ pub type ZVec3 = [Integer; 3];
 /// (no gcd per operation, as rational arithmetic needs), and only a final
 /// quotient is a rational.
 pub(crate) fn dyadic_integers<const N: usize>(xs: [f64; N]) -> ([Integer; N], i32) {
-    let (ints, k) = dyadic(&xs);
-    let mut it = ints.into_iter();
-    (std::array::from_fn(|_| it.next().expect("N values")), k)
+    let parts = xs.map(crate::arith::split);
+    let lo = lowest(&parts);
+    (parts.map(|p| integer(p, lo)), lo)
 }
 
 /// [`dyadic_integers`] of any number of values.
 pub(crate) fn dyadic_integer_vec(xs: &[f64]) -> Vec<Integer> {
-    dyadic(xs).0
+    let parts: Vec<_> = xs.iter().map(|&x| crate::arith::split(x)).collect();
+    let lo = lowest(&parts);
+    parts.into_iter().map(|p| integer(p, lo)).collect()
 }
 
-/// The integers `Xᵢ = xᵢ · 2^-e` and `e`.
-fn dyadic(xs: &[f64]) -> (Vec<Integer>, i32) {
-    let parts: Vec<Option<(u64, i32, bool)>> = xs.iter().map(|&x| crate::arith::split(x)).collect();
-    let lo = parts.iter().flatten().map(|p| p.1).min().unwrap_or(0);
-    let ints = parts
-        .iter()
-        .map(|p| match *p {
-            None => Integer::new(),
-            Some((m, e, neg)) => {
-                let x = Integer::from(m) << (e - lo) as u32;
-                if neg { -x } else { x }
-            }
-        })
-        .collect();
-    (ints, lo)
+/// The common exponent `e`: the least of the odd significands' (0 when
+/// every value is zero).
+fn lowest(parts: &[Option<(u64, i32, bool)>]) -> i32 {
+    parts.iter().flatten().map(|p| p.1).min().unwrap_or(0)
+}
+
+/// The integer `x · 2^-lo` of a split float `x` (zero for `None`),
+/// allocated once at its final size.
+fn integer(p: Option<(u64, i32, bool)>, lo: i32) -> Integer {
+    use rug::Assign;
+    match p {
+        None => Integer::new(),
+        Some((m, e, neg)) => {
+            let shift = (e - lo) as u32;
+            let mut x = Integer::with_capacity(64 + shift as usize);
+            x.assign(m);
+            x <<= shift;
+            if neg { -x } else { x }
+        }
+    }
 }
 
 /// `a - b` in integers.

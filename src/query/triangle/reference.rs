@@ -26,11 +26,38 @@ fn det(u: &ZVec3, v: &ZVec3, w: &ZVec3) -> Integer {
     dot3i(u, &cross3i(v, w))
 }
 
-/// Solves the system exactly (the rug reference), by Cramer's rule. The
-/// coordinates are dyadic, so divided by a common power of two `2^e` they
-/// are integers: the four determinants are integers (scaled by `2^-3e`,
-/// which cancels in each quotient), and only the quotients are rationals.
-pub fn reference_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
+/// Cramer's rule in integers: the determinant `|A|` and the numerators of
+/// `β`, `γ` and `t` (each `|Aᵢ| / |A|`), every one over the coordinates'
+/// common power of two `2^e` (see [`reference_solve`]), and `e`.
+struct Numerators {
+    det: Integer,
+    beta: Integer,
+    gamma: Integer,
+    t: Integer,
+    e: i32,
+}
+
+/// Why the system has no unique solution: `|A| = 0`.
+#[derive(Clone, Copy)]
+enum Singular {
+    /// The triangle has zero area.
+    Degenerate,
+    /// The ray is parallel to the triangle's plane.
+    Parallel,
+}
+
+impl Singular {
+    fn solve(self) -> Solve<Rational> {
+        match self {
+            Singular::Degenerate => Solve::Degenerate,
+            Singular::Parallel => Solve::Parallel,
+        }
+    }
+}
+
+/// The system's determinants (the rug reference's one computation), or
+/// why it has no unique solution.
+fn numerators<F: Real>(input: &TriangleInputOf<F>) -> Result<Numerators, Singular> {
     let [a, b, c] = input
         .triangle
         .vertices()
@@ -49,20 +76,38 @@ pub fn reference_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
     let ac_x_d = cross3i(&ac, &d);
     let det_a = dot3i(&ab, &ac_x_d);
     if det_a.is_zero() {
-        return if cross3i(&ab, &ac).iter().all(|x| x.is_zero()) {
-            Solve::Degenerate
+        return Err(if cross3i(&ab, &ac).iter().all(|x| x.is_zero()) {
+            Singular::Degenerate
         } else {
-            Solve::Parallel
-        };
+            Singular::Parallel
+        });
     }
-    let beta = Rational::from((dot3i(&ao, &ac_x_d), det_a.clone()));
-    let gamma = Rational::from((det(&ab, &ao, &d), det_a.clone()));
-    let t = Rational::from((det(&ab, &ac, &ao), det_a.clone()));
-    let mut det_a = Rational::from(det_a);
-    if e >= 0 {
-        det_a <<= (3 * e) as u32;
+    Ok(Numerators {
+        beta: dot3i(&ao, &ac_x_d),
+        gamma: det(&ab, &ao, &d),
+        t: det(&ab, &ac, &ao),
+        det: det_a,
+        e,
+    })
+}
+
+/// Solves the system exactly (the rug reference), by Cramer's rule. The
+/// coordinates are dyadic, so divided by a common power of two `2^e` they
+/// are integers: the four determinants are integers (scaled by `2^-3e`,
+/// which cancels in each quotient), and only the quotients are rationals.
+pub fn reference_solve<F: Real>(input: &TriangleInputOf<F>) -> Solve<Rational> {
+    let n = match numerators(input) {
+        Ok(n) => n,
+        Err(why) => return why.solve(),
+    };
+    let beta = Rational::from((n.beta, n.det.clone()));
+    let gamma = Rational::from((n.gamma, n.det.clone()));
+    let t = Rational::from((n.t, n.det.clone()));
+    let mut det_a = Rational::from(n.det);
+    if n.e >= 0 {
+        det_a <<= (3 * n.e) as u32;
     } else {
-        det_a >>= (-3 * e) as u32;
+        det_a >>= (-3 * n.e) as u32;
     }
     Solve::Solved {
         det: det_a,
@@ -109,8 +154,49 @@ fn decide<F: Real>(solve: Solve<Rational>, input: &TriangleInputOf<F>) -> Option
 /// The rug reference's verdict: the hit, or a miss located `parallel` or
 /// `degenerate` when `|A| = 0`; with `cull: back`, a back face (`|A| > 0`)
 /// is a miss located nowhere.
+///
+/// Decided as [`reference_from`] decides the solved system, with the
+/// quotients left undivided: the point is in the closed triangle when
+/// `β·|A|`, `γ·|A|` and `α·|A| = |A| − β·|A| − γ·|A|` all have the sign of
+/// `|A|` or are zero (the same signs and zeros as `β`, `γ`, `α`), and only
+/// then is `t` formed as a rational, to be compared with the interval.
+/// Most triangles of a mesh are missed so, without a gcd.
 pub(crate) fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
-    reference_from(reference_solve(input), input, cull)
+    let n = match numerators(input) {
+        Ok(n) => n,
+        Err(why) => return reference_from(why.solve(), input, cull),
+    };
+    let front_face = n.det.is_negative();
+    let miss = ExactVerdict {
+        front_face: Some(front_face),
+        ..ExactVerdict::default()
+    };
+    if cull == Cull::Back && !front_face {
+        return miss;
+    }
+    let alpha = Integer::from(&n.det - &n.beta) - &n.gamma;
+    let weights = [&n.beta, &n.gamma, &alpha];
+    let sign = n.det.cmp0();
+    if weights.iter().any(|w| w.cmp0() == sign.reverse()) {
+        return miss;
+    }
+    let location = match weights.iter().filter(|w| w.is_zero()).count() {
+        0 => Location::Interior,
+        1 => Location::Edge,
+        _ => Location::Vertex,
+    };
+    let t = Rational::from((n.t, n.det));
+    let (tmin, tmax) = interval_of(&input.interval);
+    if !in_interval(&t, &tmin, &tmax) {
+        return miss;
+    }
+    ExactVerdict {
+        hit: true,
+        location: Some(location),
+        t: Some(Fraction::from_rug(&t)),
+        front_face: Some(front_face),
+        ..ExactVerdict::default()
+    }
 }
 
 /// [`reference_of`] from the solved system (for callers that also need
