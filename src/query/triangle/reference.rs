@@ -226,3 +226,47 @@ pub(crate) fn reference_from<F: Real>(
 pub fn exact_verdict(input: &TriangleInput) -> ExactVerdict {
     reference_of(input, Cull::None)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Query;
+    use crate::harness::generate;
+
+    /// The verdict decided from the undivided determinants is the one of
+    /// the divided quotients, on every generator class (vertices, edges,
+    /// parallel rays, slivers: the boundary itself) and both culls.
+    #[test]
+    fn the_undivided_verdict_is_the_verdict_of_the_quotients() {
+        let (mut hits, mut boundary, mut culled) = (0, 0, 0);
+        for class in generate::class_names("barycentric") {
+            for index in 0..64 {
+                let Some(g) = generate::generate("barycentric", class, 5, index) else {
+                    continue;
+                };
+                for q in g.queries {
+                    let Query::Barycentric(i) = q else {
+                        unreachable!()
+                    };
+                    for cull in [Cull::None, Cull::Back] {
+                        let fast = reference_of(&i, cull);
+                        assert_eq!(
+                            fast,
+                            reference_from(reference_solve(&i), &i, cull),
+                            "{class}/{index} under {cull:?}"
+                        );
+                        hits += usize::from(fast.hit);
+                        boundary += usize::from(matches!(
+                            fast.location,
+                            Some(Location::Edge | Location::Vertex)
+                        ));
+                        culled += usize::from(cull == Cull::Back && fast.front_face == Some(false));
+                    }
+                }
+            }
+        }
+        // The classes reach what the shortcut decides differently from a
+        // division: hits on edges and vertices, and culled back faces.
+        assert!(hits > 500 && boundary > 200 && culled > 200, "{hits} {boundary} {culled}");
+    }
+}
