@@ -129,16 +129,18 @@ pub struct Work {
     pub triangles: u64,
 }
 
-/// One triangle's exact decision, as the engine keeps it.
+/// One triangle's exact decision, as the engine keeps it: its robust
+/// verdict with `t` correctly rounded to `P` (the mesh's precision in
+/// the traversal, f64 in the brute force).
 #[derive(Debug, Clone)]
-struct Candidate {
+struct Candidate<P> {
     prim: u32,
-    robust: RobustOf<f64>,
+    robust: RobustOf<P>,
     query: TriangleCoords,
     fraction: Option<Fraction>,
 }
 
-impl Candidate {
+impl<P> Candidate<P> {
     fn fraction(&mut self) -> &Fraction {
         if self.fraction.is_none() {
             self.fraction = Some(exact_t(&self.query));
@@ -172,15 +174,15 @@ fn decide(q: &TriangleCoords, c: &Conventions) -> Option<(RobustOf<f64>, Option<
 
 /// [`decide`] from the robust verdict `r` of `q` (the scalar form's, or
 /// a batch lane's, which is the same).
-fn decided(
+fn decided<P: Real>(
     q: &TriangleCoords,
-    r: RobustOf<f64>,
+    r: RobustOf<P>,
     c: &Conventions,
-) -> Option<(RobustOf<f64>, Option<Fraction>)> {
+) -> Option<(RobustOf<P>, Option<Fraction>)> {
     if !r.hit {
         return None;
     }
-    if c.tmin_open && r.t == Some(q.tmin) {
+    if c.tmin_open && r.t.map(P::to_f64) == Some(q.tmin) {
         // Rounds to tmin: the exact t decides.
         let t = exact_t(q);
         if t.cmp_float(q.tmin) == Ordering::Equal {
@@ -218,19 +220,27 @@ fn reference_triangle(q: &TriangleCoords) -> crate::query::ExactVerdict {
     crate::query::barycentric::reference_of(&input, q.cull)
 }
 
-/// Keeps the candidates attaining the least exact `t`.
-#[derive(Default)]
-struct Nearest {
-    best: Vec<Candidate>,
+/// Keeps the candidates attaining the least exact `t`, each `t` rounded
+/// to `P`: rounding is monotone, so of two rounded `t`s the smaller
+/// belongs to the smaller exact `t`, and only equal ones need the exact
+/// `t`s compared.
+struct Nearest<P> {
+    best: Vec<Candidate<P>>,
 }
 
-impl Nearest {
+impl<P> Default for Nearest<P> {
+    fn default() -> Self {
+        Nearest { best: Vec::new() }
+    }
+}
+
+impl<P: Real> Nearest<P> {
     /// The rounded `t` of the best so far.
-    fn t(&self) -> Option<f64> {
+    fn t(&self) -> Option<P> {
         self.best.first().and_then(|c| c.robust.t)
     }
 
-    fn offer(&mut self, mut c: Candidate) {
+    fn offer(&mut self, mut c: Candidate<P>) {
         let Some(best) = self.t() else {
             self.best.push(c);
             return;
@@ -250,22 +260,26 @@ impl Nearest {
         }
     }
 
-    /// The closest hit with `t` rounded to `P`. The kept `t` is the exact
-    /// one correctly rounded to f64, so within half an f64 ulp of it: that
-    /// enclosure rounds to one `P` unless it holds a rounding midpoint of
-    /// `P` (rare: the exact `t` within about an f64 ulp of one), and only
-    /// then is the exact `t` computed (double rounding, f64 then `P`, could
-    /// be wrong there).
-    fn rounded<P: Real>(mut self) -> Option<RoundedHit<P>> {
+    /// The closest hit with `t` rounded to `Q`. The kept `t` is the exact
+    /// one correctly rounded to `P`: it is the answer when `Q` is `P`. A
+    /// coarser `Q`: the kept `t` is within half a `P` ulp of the exact
+    /// one, an enclosure that rounds to one `Q` unless it holds a rounding
+    /// midpoint of `Q` (rare: the exact `t` within about a `P` ulp of
+    /// one), and only then is the exact `t` computed (double rounding
+    /// could be wrong there). A finer `Q`: from the exact `t`.
+    fn rounded<Q: Real>(mut self) -> Option<RoundedHit<Q>> {
         let k = (0..self.best.len()).min_by_key(|&k| self.best[k].prim)?;
         let c = &mut self.best[k];
-        let t64 = c.robust.t.expect("a hit has a t");
-        let t = if P::PRECISION == 53 {
-            P::from_f64(t64)
+        let kept = c.robust.t.expect("a hit has a t");
+        let t = if Q::PRECISION == P::PRECISION {
+            Q::from_f64(kept.to_f64())
+        } else if Q::PRECISION < P::PRECISION {
+            let tp = kept.to_f64();
+            let half_ulp = (kept.next_up().to_f64() - tp).max(tp - kept.next_down().to_f64()) / 2.0;
+            crate::arith::certain_round::<Q>(tp, half_ulp)
+                .unwrap_or_else(|| c.fraction().round::<Q>())
         } else {
-            let half_ulp = (t64.next_up() - t64).max(t64 - t64.next_down()) / 2.0;
-            crate::arith::certain_round::<P>(t64, half_ulp)
-                .unwrap_or_else(|| c.fraction().round::<P>())
+            c.fraction().round::<Q>()
         };
         Some(RoundedHit {
             prim: c.prim,
@@ -408,13 +422,13 @@ impl<F: Real> SceneOf<F> {
         ray: &RayOf<F>,
         interval: &IntervalOf<F>,
         c: &Conventions,
-    ) -> (Nearest, Work) {
+    ) -> (Nearest<F>, Work) {
         let origin = v3_f64::<F>(ray.origin());
         let dir = v3_f64::<F>(ray.dir());
         let conservative = ConservativeRay::new(origin, dir);
         let tmin = interval.tmin().to_f64();
         let tmax = interval.tmax().to_f64();
-        let mut nearest = Nearest::default();
+        let mut nearest = Nearest::<F>::default();
         // The end of the interval still searched: it holds the exact best t.
         let end = std::cell::Cell::new(tmax);
         let tris = self.bvh.leaf_triangles();
@@ -445,7 +459,9 @@ impl<F: Real> SceneOf<F> {
                         tmax,
                         cull: c.cull,
                     };
-                    let hits = triangle::batch::one_ray::<f64, LEAF_LANES>(&ray, &lanes);
+                    // `t` rounded to the mesh's precision: for an f32
+                    // mesh most hits are rounded by the filter alone.
+                    let hits = triangle::batch::one_ray::<F, LEAF_LANES>(&ray, &lanes);
                     for k in 0..n {
                         if !hits.hit[k] {
                             continue;
@@ -458,8 +474,10 @@ impl<F: Real> SceneOf<F> {
                                 query: q,
                                 fraction,
                             });
+                            // Every exact t that rounds to the best's rounded
+                            // t lies at or below the next float up.
                             if let Some(t) = nearest.t() {
-                                end.set(end.get().min(t.next_up()));
+                                end.set(end.get().min(t.next_up().to_f64()));
                             }
                         }
                     }

@@ -267,6 +267,9 @@ mod tests {
         }
         // The classes reach what the shortcut decides differently from a
         // division: hits on edges and vertices, and culled back faces.
-        assert!(hits > 500 && boundary > 200 && culled > 200, "{hits} {boundary} {culled}");
+        assert!(
+            hits > 500 && boundary > 200 && culled > 200,
+            "{hits} {boundary} {culled}"
+        );
     }
 }
