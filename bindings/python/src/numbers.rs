@@ -103,6 +103,13 @@ pub fn coordinate(
     }
 }
 
+/// The vector of three coordinates read by [`coordinate`] (so each a
+/// value of `F`'s precision: exact).
+pub(crate) fn v3<F: oracle::arith::Real>(v: [f64; 3]) -> F::V3 {
+    use oracle::arith::Vec3Like;
+    F::V3::new(F::from_f64(v[0]), F::from_f64(v[1]), F::from_f64(v[2]))
+}
+
 /// Three coordinates (a list, tuple or array of 3 numbers).
 pub fn vec3(
     obj: &Bound<'_, PyAny>,

@@ -2,8 +2,7 @@
 //! read from and written to flat buffers (a numpy array, an
 //! `array.array`), decided on worker threads with the GIL released.
 
-use crate::numbers::{exact_in, vec3};
-use crate::scene::v3;
+use crate::numbers::{exact_in, v3, vec3};
 use oracle::arith::{Precision, Real};
 use oracle::geom::{IntervalOf, RayOf};
 use oracle::query::closest_hit::engine::SceneOf;

@@ -1,7 +1,7 @@
 //! `rayproof.Scene`: a triangle mesh and its hierarchy, built once, and
 //! the exact closest hit of any number of rays.
 
-use crate::numbers::{coordinate, vec3};
+use crate::numbers::{coordinate, v3, vec3};
 use crate::{cull_named, guarded};
 use oracle::arith::{Precision, Real, Vec3Like};
 use oracle::geom::{IntervalOf, RayOf};
@@ -51,11 +51,6 @@ fn precision_named(arith: &str) -> PyResult<Precision> {
             "arith is \"f32\" or \"f64\", not {other:?}"
         ))),
     }
-}
-
-pub(crate) fn v3<F: Real>(v: [f64; 3]) -> F::V3 {
-    // Exact: each coordinate was read as a value of F's precision.
-    F::V3::new(F::from_f64(v[0]), F::from_f64(v[1]), F::from_f64(v[2]))
 }
 
 fn inline<F: Real>(vertices: &[[f64; 3]], triangles: Vec<[u32; 3]>) -> PyResult<SceneOf<F>> {
@@ -123,6 +118,28 @@ fn hit_dict<'py>(
     }
     d.set_item("prims", PyList::new(py, &h.prims)?)?;
     Ok(d)
+}
+
+/// The interval's ends (`tmin` 0 and `tmax` +∞ when `None`, read as
+/// coordinates are) and the conventions of a closest-hit call.
+fn interval_and_conventions(
+    tmin: Option<&Bound<'_, PyAny>>,
+    tmax: Option<&Bound<'_, PyAny>>,
+    cull: &str,
+    tmin_open: bool,
+    precision: Precision,
+) -> PyResult<((f64, f64), Conventions)> {
+    let end = |v: Option<&Bound<'_, PyAny>>, name: &str, default: f64| match v {
+        Some(v) if !v.is_none() => coordinate(v, &|| name.to_string(), precision),
+        _ => Ok(default),
+    };
+    let ends = (end(tmin, "tmin", 0.0)?, end(tmax, "tmax", f64::INFINITY)?);
+    let c = Conventions {
+        cull: cull_named(cull)?,
+        tmin_open,
+        ..Conventions::default()
+    };
+    Ok((ends, c))
 }
 
 /// The closest hit of one ray in `scene`, its ends checked.
@@ -231,16 +248,7 @@ impl Scene {
         let precision = self.precision();
         let origin = vec3(origin, &|| "origin".into(), precision)?;
         let dir = vec3(dir, &|| "dir".into(), precision)?;
-        let end = |v: Option<&Bound<'py, PyAny>>, name: &str, default: f64| match v {
-            Some(v) if !v.is_none() => coordinate(v, &|| name.to_string(), precision),
-            _ => Ok(default),
-        };
-        let ends = (end(tmin, "tmin", 0.0)?, end(tmax, "tmax", f64::INFINITY)?);
-        let c = Conventions {
-            cull: cull_named(cull)?,
-            tmin_open,
-            ..Conventions::default()
-        };
+        let (ends, c) = interval_and_conventions(tmin, tmax, cull, tmin_open, precision)?;
         let hit = py
             .detach(|| {
                 guarded(|| match &self.inner {
@@ -298,16 +306,7 @@ impl Scene {
         let precision = self.precision();
         let origins = crate::rays::rows3(origins, "origins", precision)?;
         let dirs = crate::rays::rows3(dirs, "dirs", precision)?;
-        let end = |v: Option<&Bound<'py, PyAny>>, name: &str, default: f64| match v {
-            Some(v) if !v.is_none() => coordinate(v, &|| name.to_string(), precision),
-            _ => Ok(default),
-        };
-        let ends = (end(tmin, "tmin", 0.0)?, end(tmax, "tmax", f64::INFINITY)?);
-        let c = Conventions {
-            cull: cull_named(cull)?,
-            tmin_open,
-            ..Conventions::default()
-        };
+        let (ends, c) = interval_and_conventions(tmin, tmax, cull, tmin_open, precision)?;
         match &self.inner {
             Inner::F32(s) => crate::rays::run(py, s, &origins, &dirs, ends, &c, full, threads),
             Inner::F64(s) => crate::rays::run(py, s, &origins, &dirs, ends, &c, full, threads),
