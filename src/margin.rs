@@ -8,13 +8,19 @@
 //! as its error bound says; a disagreement at a large margin is a bug.
 
 use crate::exact::{QVec2, q};
-use rug::Rational;
+use rug::{Integer, Rational};
+use std::cmp::Ordering;
 
 /// One f32 rounding, as a relative quantity.
 pub const ROUNDING: f64 = 1.0 / 16_777_216.0;
 
 pub(crate) fn rel(gap: &Rational, scale: f64) -> f64 {
-    let g = gap.to_f64().abs();
+    rel_f64(gap.to_f64(), scale)
+}
+
+/// [`rel`] of a gap given as `Rational::to_f64` gives it.
+fn rel_f64(gap: f64, scale: f64) -> f64 {
+    let g = gap.abs();
     if g == 0.0 {
         0.0
     } else if scale == 0.0 || !scale.is_finite() {
@@ -36,6 +42,76 @@ pub(crate) fn interval_margin(t: &Rational, interval: &crate::geom::Interval) ->
         ));
     }
     m
+}
+
+/// The quotient `n / d` (`d ≠ 0`) as `Rational::to_f64` gives the reduced
+/// fraction: truncated towards zero (GMP's `mpq_get_d`), with no gcd.
+/// The quotient of the integers to 55 or 56 bits is exact integer
+/// division (a truncation), its conversion truncates to 53 bits, and two
+/// truncations are one; scaling back by a power of two is exact for a
+/// normal result. Outside the normal range, the rational's own conversion.
+pub(crate) fn quotient_f64(n: &Integer, d: &Integer) -> f64 {
+    if n.is_zero() {
+        return 0.0;
+    }
+    let shift = 55 + i64::from(d.significant_bits()) - i64::from(n.significant_bits());
+    let (num, den) = (Integer::from(n.abs_ref()), Integer::from(d.abs_ref()));
+    let q = if shift >= 0 {
+        (num << shift as u32) / den
+    } else {
+        num / (den << (-shift) as u32)
+    };
+    let negative = (n.cmp0() == Ordering::Less) != (d.cmp0() == Ordering::Less);
+    let half = -(shift as i32) / 2;
+    let x = q.to_f64()
+        * crate::arith::wide::pow2(half)
+        * crate::arith::wide::pow2(-(shift as i32) - half);
+    if x.is_normal() && shift.abs() < 2000 {
+        if negative { -x } else { x }
+    } else {
+        Rational::from((n.clone(), d.clone())).to_f64()
+    }
+}
+
+/// [`interval_margin`] of `t = nt / det`, computed as it is, but from the
+/// quotient's numerator and denominator: no gcd.
+pub(crate) fn interval_margin_of(
+    nt: &Integer,
+    det: &Integer,
+    interval: &crate::geom::Interval,
+) -> f64 {
+    let t = quotient_f64(nt, det);
+    // `t − x` for the f32 `x = m · 2^e`: `(nt − x · det) / det`, both
+    // scaled by `2^-e` when `e < 0`.
+    let gap = |x: f32| -> f64 {
+        let Some((m, e, neg)) = crate::arith::split(f64::from(x)) else {
+            return quotient_f64(nt, det);
+        };
+        let xm = Integer::from(m) * det;
+        let xm = if neg { -xm } else { xm };
+        if e >= 0 {
+            quotient_f64(&(Integer::from(nt - (xm << e as u32))), det)
+        } else {
+            let k = (-e) as u32;
+            quotient_f64(&(Integer::from(nt << k) - xm), &Integer::from(det << k))
+        }
+    };
+    let mut m = rel_f64(
+        gap(interval.tmin()),
+        t.abs().max(f64::from(interval.tmin().abs())),
+    );
+    if interval.tmax().is_finite() {
+        m = m.min(rel_f64(
+            gap(interval.tmax()),
+            t.abs().max(f64::from(interval.tmax().abs())),
+        ));
+    }
+    m
+}
+
+/// [`rel`] of `n / d` (scale 1): how far a barycentric weight is from 0.
+pub(crate) fn rel_quotient(n: &Integer, d: &Integer) -> f64 {
+    rel_f64(quotient_f64(n, d), 1.0)
 }
 
 /// The distance from `p` to the closest edge of the polygon, relative to

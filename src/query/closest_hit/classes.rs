@@ -637,13 +637,13 @@ pub(crate) fn margin(i: &Input) -> f64 {
 /// [`margin`], from one rug solve of each triangle (the two share it).
 #[cfg(feature = "rug")]
 pub(crate) fn reference_and_margin(i: &Input) -> (super::engine::ClosestHit, f64) {
-    use crate::query::triangle::{margin, reference};
+    use crate::query::triangle::reference;
     let c = crate::query::Conventions::default();
     let mut least = f64::INFINITY;
     let hit = super::engine::reference_by(i.scene.mesh(), &i.ray, &i.interval, &c, |t| {
-        let solve = reference::reference_solve(t);
-        least = least.min(margin::triangle_margin_of(&solve, t));
-        reference::reference_from(solve, t, c.cull)
+        let (verdict, margin) = reference::reference_and_margin_of(t, c.cull);
+        least = least.min(margin);
+        verdict
     });
     (hit, least)
 }

@@ -162,10 +162,36 @@ fn decide<F: Real>(solve: Solve<Rational>, input: &TriangleInputOf<F>) -> Option
 /// then is `t` formed as a rational, to be compared with the interval.
 /// Most triangles of a mesh are missed so, without a gcd.
 pub(crate) fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
-    let n = match numerators(input) {
-        Ok(n) => n,
-        Err(why) => return reference_from(why.solve(), input, cull),
-    };
+    match numerators(input) {
+        Ok(n) => verdict_of(&n, input, cull),
+        Err(why) => reference_from(why.solve(), input, cull),
+    }
+}
+
+/// [`reference_of`] and the margin ([`super::margin`]) of an f32 input
+/// from one computation of the determinants: the margin's quotients as
+/// `Rational::to_f64` gives them, without forming the rationals.
+pub(crate) fn reference_and_margin_of(
+    input: &crate::query::TriangleInput,
+    cull: Cull,
+) -> (ExactVerdict, f64) {
+    use crate::margin::{interval_margin_of, rel_quotient};
+    match numerators(input) {
+        Err(why) => (reference_from(why.solve(), input, cull), 0.0),
+        Ok(n) => {
+            let alpha = Integer::from(&n.det - &n.beta) - &n.gamma;
+            let margin = [&n.beta, &n.gamma, &alpha]
+                .iter()
+                .map(|w| rel_quotient(w, &n.det))
+                .fold(f64::INFINITY, f64::min)
+                .min(interval_margin_of(&n.t, &n.det, &input.interval));
+            (verdict_of(&n, input, cull), margin)
+        }
+    }
+}
+
+/// The verdict of the solved system, from its undivided determinants.
+fn verdict_of<F: Real>(n: &Numerators, input: &TriangleInputOf<F>, cull: Cull) -> ExactVerdict {
     let front_face = n.det.is_negative();
     let miss = ExactVerdict {
         front_face: Some(front_face),
@@ -185,7 +211,7 @@ pub(crate) fn reference_of<F: Real>(input: &TriangleInputOf<F>, cull: Cull) -> E
         1 => Location::Edge,
         _ => Location::Vertex,
     };
-    let t = Rational::from((n.t, n.det));
+    let t = Rational::from((&n.t, &n.det));
     let (tmin, tmax) = interval_of(&input.interval);
     if !in_interval(&t, &tmin, &tmax) {
         return miss;
