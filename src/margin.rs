@@ -90,7 +90,7 @@ pub(crate) fn interval_margin_of(
         let xm = Integer::from(m) * det;
         let xm = if neg { -xm } else { xm };
         if e >= 0 {
-            quotient_f64(&(Integer::from(nt - (xm << e as u32))), det)
+            quotient_f64(&(nt - (xm << e as u32)), det)
         } else {
             let k = (-e) as u32;
             quotient_f64(&(Integer::from(nt << k) - xm), &Integer::from(det << k))
