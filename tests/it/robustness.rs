@@ -1978,10 +1978,19 @@ fn judge_keeps_a_fixed_record_per_group_however_many_groups_and_members() {
     let none = write("none.jsonl", &|_| String::new());
     let own = write("own.jsonl", &|k| format!(r#""group":"g{k}","#));
     let one = write("one.jsonl", &|_| r#""group":"one","#.to_string());
+    // The least peak of three runs: how far the reader runs ahead of the
+    // two workers varies from run to run (seen: 68 to 191 bytes a group
+    // from one binary on one file), and only adds to what is kept.
     let peak = |path: &Path| {
-        let (code, kib) = exit_and_peak_kib(rayproof().arg("judge").arg(path).arg("--no-fail"));
-        assert_eq!(code, 0, "judge {}", path.display());
-        kib
+        (0..3)
+            .map(|_| {
+                let (code, kib) =
+                    exit_and_peak_kib(rayproof().arg("judge").arg(path).arg("--no-fail"));
+                assert_eq!(code, 0, "judge {}", path.display());
+                kib
+            })
+            .min()
+            .expect("three runs")
     };
     let (base, own, one) = (peak(&none), peak(&own), peak(&one));
     // About 70 bytes a group (src/judge/groups.rs); the members kept for
