@@ -28,11 +28,13 @@ fn det(u: &ZVec3, v: &ZVec3, w: &ZVec3) -> Integer {
 
 /// Cramer's rule in integers: the determinant `|A|` and the numerators of
 /// `β`, `γ` and `t` (each `|Aᵢ| / |A|`), every one over the coordinates'
-/// common power of two `2^e` (see [`reference_solve`]), and `e`.
+/// common power of two `2^e` (see [`reference_solve`]), and `e`; with
+/// `α|A| = |A| − β|A| − γ|A|`, which the verdict and the margin both need.
 struct Numerators {
     det: Integer,
     beta: Integer,
     gamma: Integer,
+    alpha: Integer,
     t: Integer,
     e: i32,
 }
@@ -82,9 +84,12 @@ fn numerators<F: Real>(input: &TriangleInputOf<F>) -> Result<Numerators, Singula
             Singular::Parallel
         });
     }
+    let beta = dot3i(&ao, &ac_x_d);
+    let gamma = det(&ab, &ao, &d);
     Ok(Numerators {
-        beta: dot3i(&ao, &ac_x_d),
-        gamma: det(&ab, &ao, &d),
+        alpha: Integer::from(&det_a - &beta) - &gamma,
+        beta,
+        gamma,
         t: det(&ab, &ac, &ao),
         det: det_a,
         e,
@@ -125,11 +130,17 @@ pub fn location(beta: &Rational, gamma: &Rational) -> Option<Location> {
         return None;
     }
     let zeros = [beta, gamma, &alpha].iter().filter(|x| x.is_zero()).count();
-    Some(match zeros {
+    Some(on_triangle(zeros))
+}
+
+/// Where a point of the closed triangle lies, by how many of its three
+/// barycentric weights are zero.
+fn on_triangle(zeros: usize) -> Location {
+    match zeros {
         0 => Location::Interior,
         1 => Location::Edge,
         _ => Location::Vertex,
-    })
+    }
 }
 
 /// The exact test (the rug reference): the hit, or `None` for a miss.
@@ -179,8 +190,7 @@ pub(crate) fn reference_and_margin_of(
     match numerators(input) {
         Err(why) => (reference_from(why.solve(), input, cull), 0.0),
         Ok(n) => {
-            let alpha = Integer::from(&n.det - &n.beta) - &n.gamma;
-            let margin = [&n.beta, &n.gamma, &alpha]
+            let margin = [&n.beta, &n.gamma, &n.alpha]
                 .iter()
                 .map(|w| rel_quotient(w, &n.det))
                 .fold(f64::INFINITY, f64::min)
@@ -200,17 +210,12 @@ fn verdict_of<F: Real>(n: &Numerators, input: &TriangleInputOf<F>, cull: Cull) -
     if cull == Cull::Back && !front_face {
         return miss;
     }
-    let alpha = Integer::from(&n.det - &n.beta) - &n.gamma;
-    let weights = [&n.beta, &n.gamma, &alpha];
+    let weights = [&n.beta, &n.gamma, &n.alpha];
     let sign = n.det.cmp0();
     if weights.iter().any(|w| w.cmp0() == sign.reverse()) {
         return miss;
     }
-    let location = match weights.iter().filter(|w| w.is_zero()).count() {
-        0 => Location::Interior,
-        1 => Location::Edge,
-        _ => Location::Vertex,
-    };
+    let location = on_triangle(weights.iter().filter(|w| w.is_zero()).count());
     let t = Rational::from((&n.t, &n.det));
     let (tmin, tmax) = interval_of(&input.interval);
     if !in_interval(&t, &tmin, &tmax) {
