@@ -9,7 +9,9 @@
 //! nothing by itself: a traversal asks a box test whether a ray may meet a
 //! box (`Bvh::traverse`), and is exact when that test is conservative
 //! (it never answers "no" for a box the exact ray meets within the
-//! interval) — see [`ConservativeRay`].
+//! interval). The exact engine walks it collapsed to four-wide nodes
+//! ([`super::wide`], whose box test is the conservative one); the
+//! textbook f32 closest hit walks it as it is.
 //!
 //! The triangles' vertices are copied into leaf order
 //! (`Bvh::leaf_triangles`) so that a leaf's triangles are read from one
@@ -428,71 +430,6 @@ fn sah_split(items: &mut [Item], centroids: &Bounds) -> Option<usize> {
     (i > 0 && i < items.len()).then_some(i)
 }
 
-/// A ray prepared for the conservative box test, in f64.
-///
-/// Per axis the slab ends are `t = (X − R) · (1/D)`: three f64 roundings
-/// (the difference, the reciprocal, the product), so a finite normal
-/// result is within `(1 + u)³ − 1 < 3.01 u` (relative, `u = 2^-53`) of the
-/// exact end; a subnormal one within `2^-1074` absolute (a difference is
-/// exact when its result is subnormal). Each near end is moved down and
-/// each far end up by `4u` relative and `2^-1000` absolute, so the exact
-/// ends lie inside. Where anything is not finite (an f64 input's
-/// difference or reciprocal overflowing, a box end at `±∞`) the axis is
-/// taken as unbounded: the test may then answer "maybe", never "no".
-/// `D = 0` is decided exactly: the origin's coordinate against the box.
-/// So a box the exact ray meets within `[tmin, tmax]` is never rejected,
-/// for f32 and f64 inputs alike (f32 inputs never overflow in f64).
-#[derive(Debug, Clone, Copy)]
-pub struct ConservativeRay {
-    origin: [f64; 3],
-    inv: [f64; 3],
-    parallel: [bool; 3],
-}
-
-/// The relative widening of a slab end.
-const WIDEN: f64 = 4.0 * crate::arith::filter::U64;
-/// The absolute widening of a slab end (far above the subnormal errors).
-const TINY_T: f64 = 9.332_636_185_032_189e-302; // 2^-1000
-
-impl ConservativeRay {
-    /// The ray from `origin` along `dir` (coordinates exact in f64).
-    pub fn new(origin: [f64; 3], dir: [f64; 3]) -> ConservativeRay {
-        ConservativeRay {
-            origin,
-            inv: dir.map(|d| 1.0 / d),
-            parallel: dir.map(|d| d == 0.0),
-        }
-    }
-
-    /// `Some(entry)` when the exact ray may meet the closed box at some
-    /// `t` in `[tmin, tmax]` (`entry` a lower bound of the first such
-    /// `t`), `None` when it certainly does not.
-    #[inline]
-    pub(crate) fn enter(&self, node: &Node, tmin: f64, tmax: f64) -> Option<f64> {
-        let mut near = tmin;
-        let mut far = tmax;
-        for k in 0..3 {
-            let (lo, hi) = (f64::from(node.min[k]), f64::from(node.max[k]));
-            let o = self.origin[k];
-            if self.parallel[k] {
-                if o < lo || o > hi {
-                    return None;
-                }
-                continue;
-            }
-            let t1 = (lo - o) * self.inv[k];
-            let t2 = (hi - o) * self.inv[k];
-            let (tn, tf) = if t1 <= t2 { (t1, t2) } else { (t2, t1) };
-            if !(tn.is_finite() && tf.is_finite()) {
-                continue;
-            }
-            near = near.max(tn - tn.abs() * WIDEN - TINY_T);
-            far = far.min(tf + tf.abs() * WIDEN + TINY_T);
-        }
-        (near <= far).then_some(near)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -575,31 +512,5 @@ mod tests {
         assert!(f64::from(n.min[0]) <= 0.1 && f64::from(n.max[0]) >= 0.3);
         assert_eq!((n.min[1], n.max[1]), (f32::NEG_INFINITY, f32::INFINITY));
         assert!(f64::from(n.min[2]) <= 1e-300 && n.min[2] >= 0.0);
-    }
-
-    #[test]
-    fn the_conservative_test_keeps_a_box_touched_at_its_corner_and_drops_a_clear_miss() {
-        let node = Node {
-            min: [0.0, 0.0, 0.0],
-            max: [1.0, 1.0, 1.0],
-            first: 0,
-            count: 1,
-        };
-        // Exactly through the corner (1, 1, 1), and exactly along a face.
-        let corner = ConservativeRay::new([2.0, 2.0, 2.0], [-1.0, -1.0, -1.0]);
-        assert!(corner.enter(&node, 0.0, f64::INFINITY).is_some());
-        let face = ConservativeRay::new([-1.0, 1.0, 0.5], [1.0, 0.0, 0.0]);
-        assert!(face.enter(&node, 0.0, f64::INFINITY).is_some());
-        let off = ConservativeRay::new([-1.0, 1.0 + 1e-6, 0.5], [1.0, 0.0, 0.0]);
-        assert!(off.enter(&node, 0.0, f64::INFINITY).is_none());
-        // Behind the origin, and beyond tmax.
-        let ahead = ConservativeRay::new([2.0, 0.5, 0.5], [1.0, 0.0, 0.0]);
-        assert!(ahead.enter(&node, 0.0, f64::INFINITY).is_none());
-        let short = ConservativeRay::new([-1.0, 0.5, 0.5], [1.0, 0.0, 0.0]);
-        assert!(short.enter(&node, 0.0, 0.5).is_none());
-        assert!(short.enter(&node, 0.0, 1.0).is_some());
-        // An overflowing f64 axis is unbounded, not a miss.
-        let huge = ConservativeRay::new([-1e308, 0.5, 0.5], [1e-308, 0.0, 0.0]);
-        assert!(huge.enter(&node, 0.0, f64::INFINITY).is_some());
     }
 }

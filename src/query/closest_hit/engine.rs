@@ -17,8 +17,9 @@
 //!
 //! * **No subtree holding a hit is skipped.** A node's box holds its
 //!   triangles exactly ([`super::bvh`]), and the box test is conservative
-//!   ([`super::bvh::ConservativeRay`]): it may visit a box the ray misses, never
-//!   reject one it meets within the interval searched.
+//!   ([`super::wide::WideRay`], four boxes at once): it may
+//!   visit a box the ray misses, never reject one it meets within the
+//!   interval searched.
 //! * **Each triangle is decided exactly**, by the robust form of the
 //!   triangle tests ([`crate::query::triangle`]: an f64 filter, an exact
 //!   integer stage where the filter cannot decide), with `t` correctly
@@ -55,7 +56,8 @@
 //! assert_eq!(hit.t.unwrap().to_string(), "1/1");
 //! ```
 
-use super::bvh::{BvhOf, ConservativeRay};
+use super::bvh::BvhOf;
+use super::wide::{Wide, WideRay};
 use crate::arith::real::v3_f64;
 use crate::arith::{Fraction, Real};
 use crate::geom::{IntervalOf, RayOf};
@@ -78,6 +80,8 @@ const LEAF_LANES: usize = super::bvh::MAX_LEAF;
 #[derive(Debug, Clone)]
 pub struct SceneOf<F: Real> {
     mesh: MeshOf<F>,
+    /// The hierarchy collapsed to four-wide nodes, which the engine walks.
+    wide: Wide,
     bvh: BvhOf<F>,
     max_abs: f64,
     /// The triangles by their vertex indices (sorted), built on the first
@@ -123,7 +127,7 @@ pub struct RoundedHit<P> {
 /// The work of one closest-hit query.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Work {
-    /// Hierarchy nodes whose box was tested.
+    /// Boxes tested (the occupied lanes of each wide node visited).
     pub nodes: u64,
     /// Triangles decided.
     pub triangles: u64,
@@ -311,9 +315,11 @@ impl<F: Real> SceneOf<F> {
     /// The scene of `mesh`: its hierarchy built once.
     pub fn new(mesh: MeshOf<F>) -> SceneOf<F> {
         let bvh = BvhOf::build(&mesh);
+        let wide = Wide::of(&bvh);
         let max_abs = mesh.max_abs();
         SceneOf {
             mesh,
+            wide,
             bvh,
             max_abs,
             by_vertices: std::sync::OnceLock::new(),
@@ -358,6 +364,7 @@ impl<F: Real> SceneOf<F> {
         std::mem::size_of_val(self.mesh.vertices())
             + self.mesh.triangles().len() * 12
             + self.bvh.heap_bytes()
+            + self.wide.heap_bytes()
     }
 
     /// The robust query of triangle `tri` (vertices) for the ray.
@@ -425,69 +432,63 @@ impl<F: Real> SceneOf<F> {
     ) -> (Nearest<F>, Work) {
         let origin = v3_f64::<F>(ray.origin());
         let dir = v3_f64::<F>(ray.dir());
-        let conservative = ConservativeRay::new(origin, dir);
         let tmin = interval.tmin().to_f64();
         let tmax = interval.tmax().to_f64();
         let mut nearest = Nearest::<F>::default();
         // The end of the interval still searched: it holds the exact best t.
-        let end = std::cell::Cell::new(tmax);
+        let mut end = tmax;
         let tris = self.bvh.leaf_triangles();
-        let (nodes, triangles) = (std::cell::Cell::new(0u64), std::cell::Cell::new(0u64));
-        self.bvh.traverse(
-            |node| {
-                nodes.set(nodes.get() + 1);
-                conservative.enter(node, tmin, end.get())
-            },
-            |first, count| {
-                triangles.set(triangles.get() + count as u64);
-                // A leaf's triangles decided at once by the batch robust
-                // form, over the interval as it stands at the leaf: a
-                // triangle that a hit earlier in the leaf would have put
-                // beyond the end is decided over the longer interval,
-                // and its hit, at an exact t beyond `next_up` of the best
-                // rounded t, rounds above it and is not kept
-                // (`Nearest::offer`): the closest hit is the same.
-                for start in (first..first + count).step_by(LEAF_LANES) {
-                    let n = (first + count - start).min(LEAF_LANES);
-                    let lanes =
-                        Triangles::<LEAF_LANES>::from_fn(n, |k| tris[start + k].map(v3_f64::<F>));
-                    let tmax = end.get();
-                    let ray = TriangleRay {
-                        origin,
-                        dir,
-                        tmin,
-                        tmax,
-                        cull: c.cull,
-                    };
-                    // `t` rounded to the mesh's precision: for an f32
-                    // mesh most hits are rounded by the filter alone.
-                    let hits = triangle::batch::one_ray::<F, LEAF_LANES>(&ray, &lanes);
-                    for k in 0..n {
-                        if !hits.hit[k] {
-                            continue;
-                        }
-                        let q = Self::query(origin, dir, &tris[start + k], tmin, tmax, c.cull);
-                        if let Some((robust, fraction)) = decided(&q, hits.get(k), c) {
-                            nearest.offer(Candidate {
-                                prim: self.bvh.prim(start + k),
-                                robust,
-                                query: q,
-                                fraction,
-                            });
-                            // Every exact t that rounds to the best's rounded
-                            // t lies at or below the next float up.
-                            if let Some(t) = nearest.t() {
-                                end.set(end.get().min(t.next_up().to_f64()));
-                            }
+        let mut triangles = 0u64;
+        let leaf = |first: usize, count: usize| {
+            triangles += count as u64;
+            // A leaf's triangles decided at once by the batch robust
+            // form, over the interval as it stands at the leaf: a
+            // triangle that a hit earlier in the leaf would have put
+            // beyond the end is decided over the longer interval, and
+            // its hit, at an exact t beyond `next_up` of the best rounded
+            // t, rounds above it and is not kept (`Nearest::offer`): the
+            // closest hit is the same.
+            for start in (first..first + count).step_by(LEAF_LANES) {
+                let n = (first + count - start).min(LEAF_LANES);
+                let lanes =
+                    Triangles::<LEAF_LANES>::from_fn(n, |k| tris[start + k].map(v3_f64::<F>));
+                let tmax = end;
+                let ray = TriangleRay {
+                    origin,
+                    dir,
+                    tmin,
+                    tmax,
+                    cull: c.cull,
+                };
+                // `t` rounded to the mesh's precision: for an f32 mesh
+                // most hits are rounded by the filter alone.
+                let hits = triangle::batch::one_ray::<F, LEAF_LANES>(&ray, &lanes);
+                for k in 0..n {
+                    if !hits.hit[k] {
+                        continue;
+                    }
+                    let q = Self::query(origin, dir, &tris[start + k], tmin, tmax, c.cull);
+                    if let Some((robust, fraction)) = decided(&q, hits.get(k), c) {
+                        nearest.offer(Candidate {
+                            prim: self.bvh.prim(start + k),
+                            robust,
+                            query: q,
+                            fraction,
+                        });
+                        // Every exact t that rounds to the best's rounded
+                        // t lies at or below the next float up.
+                        if let Some(t) = nearest.t() {
+                            end = end.min(t.next_up().to_f64());
                         }
                     }
                 }
-            },
-        );
-        let work = Work {
-            nodes: nodes.get(),
-            triangles: triangles.get(),
+            }
+            end
         };
+        let nodes = self
+            .wide
+            .traverse(&WideRay::new(origin, dir), tmin, tmax, leaf);
+        let work = Work { nodes, triangles };
         (nearest, work)
     }
 

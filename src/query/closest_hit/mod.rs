@@ -45,6 +45,7 @@ pub mod classes;
 pub mod engine;
 #[cfg(feature = "fuzz")]
 pub(crate) mod fuzz;
+pub mod wide;
 
 use super::{Answer, Conventions, ExactVerdict, Form, Probe, Robust, RobustOf, Test};
 use crate::arith::{Precision, Real};
