@@ -483,7 +483,8 @@ pub(crate) fn dispatch<K: Kernel<N>, const N: usize>(kernel: &K) -> K::Out {
 }
 
 /// A coordinate of a batch: one value for every lane (`f64`: the shared
-/// ray, or the shared box or triangle) or one per lane (`[f64; N]`).
+/// ray, or the shared box or triangle) or one per lane (`[f64; N]`, or
+/// `[f32; N]` held exactly in f64).
 pub(crate) trait Spread<const N: usize>: Copy {
     /// The value in every lane.
     fn lanes<L: Lanes<N>>(self) -> L;
@@ -510,6 +511,21 @@ impl<const N: usize> Spread<N> for [f64; N] {
     #[inline(always)]
     fn at(self, k: usize) -> f64 {
         self[k]
+    }
+}
+
+impl<const N: usize> Spread<N> for [f32; N] {
+    #[inline(always)]
+    fn lanes<L: Lanes<N>>(self) -> L {
+        let mut a = [0.0; N];
+        for k in 0..N {
+            a[k] = f64::from(self[k]);
+        }
+        L::from_array(a)
+    }
+    #[inline(always)]
+    fn at(self, k: usize) -> f64 {
+        f64::from(self[k])
     }
 }
 
@@ -783,11 +799,14 @@ mod avx {
         }
         #[inline(always)]
         fn first(len: usize) -> Self {
-            let mut bools = [false; N];
-            for (k, b) in bools.iter_mut().enumerate() {
-                *b = k < len;
-            }
-            Self::from_array(bools)
+            // Lane k is taken where len > k: one comparison a register.
+            let len = len.min(N) as i64;
+            // SAFETY: the type's doc.
+            AvxMask(each_register!(N, |r| unsafe {
+                let k = 4 * r as i64;
+                let lanes = _mm256_setr_epi64x(k, k + 1, k + 2, k + 3);
+                _mm256_castsi256_pd(_mm256_cmpgt_epi64(_mm256_set1_epi64x(len), lanes))
+            }))
         }
         #[inline(always)]
         fn bits(self) -> u32 {
@@ -826,5 +845,31 @@ mod tests {
             F64s::select(Mask::from_array([true, false, true, false]), a, b).0[1],
             1.0
         );
+    }
+
+    /// The masks of the first `len` lanes, at the instruction set
+    /// `dispatch` picks.
+    struct First(usize);
+    impl<const N: usize> Kernel<N> for First {
+        type Out = u32;
+        #[inline(always)]
+        fn run<L: Lanes<N>>(&self) -> u32 {
+            L::Mask::first(self.0).bits()
+        }
+    }
+
+    #[test]
+    fn the_first_lanes_mask_is_the_same_at_every_instruction_set() {
+        for len in 0..=10 {
+            assert_eq!(
+                dispatch::<First, 4>(&First(len)),
+                Mask::<4>::first(len).bits()
+            );
+            assert_eq!(
+                dispatch::<First, 8>(&First(len)),
+                Mask::<8>::first(len).bits()
+            );
+            assert_eq!(Mask::<8>::first(len).bits(), (1u32 << len.min(8)) - 1);
+        }
     }
 }

@@ -62,7 +62,7 @@ use crate::arith::real::v3_f64;
 use crate::arith::{Fraction, Real};
 use crate::geom::{IntervalOf, RayOf};
 use crate::mesh::{self, MeshOf};
-use crate::query::triangle::batch::{TriangleRay, Triangles};
+use crate::query::triangle::batch::TriangleRay;
 use crate::query::triangle::{self, Coords as TriangleCoords};
 use crate::query::{Conventions, Cull, Location, RobustOf};
 use std::any::Any;
@@ -71,10 +71,6 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, LazyLock, Mutex, OnceLock, RwLock};
 use std::time::SystemTime;
-
-/// The lanes of the batch triangle test a leaf is decided with (a leaf
-/// holds at most this many).
-const LEAF_LANES: usize = super::bvh::MAX_LEAF;
 
 /// A mesh and its hierarchy.
 #[derive(Debug, Clone)]
@@ -227,41 +223,55 @@ fn reference_triangle(q: &TriangleCoords) -> crate::query::ExactVerdict {
 /// Keeps the candidates attaining the least exact `t`, each `t` rounded
 /// to `P`: rounding is monotone, so of two rounded `t`s the smaller
 /// belongs to the smaller exact `t`, and only equal ones need the exact
-/// `t`s compared.
+/// `t`s compared. The first is held inline (most rays have one), the ties
+/// beside it.
 struct Nearest<P> {
-    best: Vec<Candidate<P>>,
+    first: Option<Candidate<P>>,
+    ties: Vec<Candidate<P>>,
 }
 
 impl<P> Default for Nearest<P> {
     fn default() -> Self {
-        Nearest { best: Vec::new() }
+        Nearest {
+            first: None,
+            ties: Vec::new(),
+        }
     }
 }
 
 impl<P: Real> Nearest<P> {
     /// The rounded `t` of the best so far.
     fn t(&self) -> Option<P> {
-        self.best.first().and_then(|c| c.robust.t)
+        self.first.as_ref().and_then(|c| c.robust.t)
     }
 
     fn offer(&mut self, mut c: Candidate<P>) {
-        let Some(best) = self.t() else {
-            self.best.push(c);
+        let Some(first) = self.first.as_mut() else {
+            self.first = Some(c);
             return;
         };
         let t = c.robust.t.expect("a hit has a t");
+        let best = first.robust.t.expect("a hit has a t");
         let order = match t.partial_cmp(&best) {
-            Some(Ordering::Equal) | None => c.fraction().cmp(self.best[0].fraction()),
+            Some(Ordering::Equal) | None => c.fraction().cmp(first.fraction()),
             Some(o) => o,
         };
         match order {
             Ordering::Less => {
-                self.best.clear();
-                self.best.push(c);
+                *first = c;
+                self.ties.clear();
             }
-            Ordering::Equal => self.best.push(c),
+            Ordering::Equal => self.ties.push(c),
             Ordering::Greater => {}
         }
+    }
+
+    /// Every candidate kept, the first first.
+    fn all(self) -> Vec<Candidate<P>> {
+        let mut all = Vec::with_capacity(1 + self.ties.len());
+        all.extend(self.first);
+        all.extend(self.ties);
+        all
     }
 
     /// The closest hit with `t` rounded to `Q`. The kept `t` is the exact
@@ -272,8 +282,11 @@ impl<P: Real> Nearest<P> {
     /// one), and only then is the exact `t` computed (double rounding
     /// could be wrong there). A finer `Q`: from the exact `t`.
     fn rounded<Q: Real>(mut self) -> Option<RoundedHit<Q>> {
-        let k = (0..self.best.len()).min_by_key(|&k| self.best[k].prim)?;
-        let c = &mut self.best[k];
+        let first = self.first.as_mut()?;
+        let c = match self.ties.iter_mut().min_by_key(|c| c.prim) {
+            Some(tie) if tie.prim < first.prim => tie,
+            _ => first,
+        };
         let kept = c.robust.t.expect("a hit has a t");
         let t = if Q::PRECISION == P::PRECISION {
             Q::from_f64(kept.to_f64())
@@ -293,20 +306,21 @@ impl<P: Real> Nearest<P> {
         })
     }
 
-    fn finish(mut self) -> ClosestHit {
-        if self.best.is_empty() {
+    fn finish(self) -> ClosestHit {
+        let mut best = self.all();
+        if best.is_empty() {
             return ClosestHit::default();
         }
-        self.best.sort_by_key(|c| c.prim);
-        self.best.dedup_by_key(|c| c.prim);
-        let t = self.best[0].fraction().clone();
-        let first = &self.best[0];
+        best.sort_by_key(|c| c.prim);
+        best.dedup_by_key(|c| c.prim);
+        let t = best[0].fraction().clone();
+        let first = &best[0];
         ClosestHit {
             hit: true,
             t: Some(t),
             location: first.robust.location,
             front_face: first.robust.front_face,
-            prims: self.best.iter().map(|c| c.prim).collect(),
+            prims: best.iter().map(|c| c.prim).collect(),
         }
     }
 }
@@ -439,8 +453,7 @@ impl<F: Real> SceneOf<F> {
         let mut end = tmax;
         let tris = self.bvh.leaf_triangles();
         let mut triangles = 0u64;
-        let leaf = |first: usize, count: usize| {
-            triangles += count as u64;
+        let leaf = |chunk: usize, chunks: usize| {
             // A leaf's triangles decided at once by the batch robust
             // form, over the interval as it stands at the leaf: a
             // triangle that a hit earlier in the leaf would have put
@@ -448,10 +461,9 @@ impl<F: Real> SceneOf<F> {
             // its hit, at an exact t beyond `next_up` of the best rounded
             // t, rounds above it and is not kept (`Nearest::offer`): the
             // closest hit is the same.
-            for start in (first..first + count).step_by(LEAF_LANES) {
-                let n = (first + count - start).min(LEAF_LANES);
-                let lanes =
-                    Triangles::<LEAF_LANES>::from_fn(n, |k| tris[start + k].map(v3_f64::<F>));
+            for chunk in chunk..chunk + chunks {
+                let (start, n) = self.wide.chunk(chunk);
+                triangles += n as u64;
                 let tmax = end;
                 let ray = TriangleRay {
                     origin,
@@ -462,7 +474,7 @@ impl<F: Real> SceneOf<F> {
                 };
                 // `t` rounded to the mesh's precision: for an f32 mesh
                 // most hits are rounded by the filter alone.
-                let hits = triangle::batch::one_ray::<F, LEAF_LANES>(&ray, &lanes);
+                let hits = self.wide.leaf_hits::<F>(chunk, &ray);
                 for k in 0..n {
                     if !hits.hit[k] {
                         continue;

@@ -10,9 +10,10 @@
 //! box the exact ray meets within the interval searched): the bound that
 //! makes it so is derived at [`WideRay`] and tested at the boundary.
 
-use super::bvh::{BvhOf, MAX_DEPTH, Node};
+use super::bvh::{BvhOf, MAX_DEPTH, MAX_LEAF, Node};
 use crate::arith::Real;
-use crate::arith::lanes::{Kernel, LaneMask, Lanes, dispatch};
+use crate::arith::lanes::{Kernel, LaneMask, Lanes, Spread, dispatch};
+use crate::query::triangle::batch::{self, Hits, TriangleRay};
 
 /// Children of a wide node.
 pub const WIDTH: usize = 4;
@@ -21,9 +22,9 @@ pub const WIDTH: usize = 4;
 const EMPTY: u32 = u32::MAX;
 
 /// A node of up to [`WIDTH`] children: per lane a box and either an
-/// inner node (`count == 0`: the wide node at index `first`) or a leaf of
-/// `count` triangles at leaf positions `first..first + count`; an empty
-/// lane (from `occupied` on) has `first == EMPTY`.
+/// inner node (`count == 0`: the wide node at index `first`) or a leaf,
+/// held in `count` chunks of at most [`MAX_LEAF`] triangles from chunk
+/// `first` on; an empty lane (from `occupied` on) has `first == EMPTY`.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 pub struct WideNode {
@@ -47,10 +48,24 @@ impl WideNode {
     };
 }
 
-/// The wide hierarchy (the root first).
+/// A leaf chunk's triangles as lanes: `[vertex][axis][lane]`.
+type LeafLanes<T> = [[[T; MAX_LEAF]; 3]; 3];
+
+/// The leaf chunks' triangles as lanes, in the mesh's precision (read by
+/// the batch triangle test directly, without a copy a leaf).
+#[derive(Debug, Clone)]
+enum Leaves {
+    F32(Vec<LeafLanes<f32>>),
+    F64(Vec<LeafLanes<f64>>),
+}
+
+/// The wide hierarchy (the root first) and its leaves' triangles.
 #[derive(Debug, Clone)]
 pub struct Wide {
     nodes: Vec<WideNode>,
+    /// Per chunk: its first leaf position and how many triangles.
+    chunks: Vec<(u32, u32)>,
+    leaves: Leaves,
 }
 
 /// A box's surface area (the collapse opens the largest child first).
@@ -67,6 +82,7 @@ impl Wide {
     pub(crate) fn of<F: Real>(bvh: &BvhOf<F>) -> Wide {
         let bin = bvh.nodes();
         let mut nodes = Vec::with_capacity(bin.len() / (WIDTH - 1) + 1);
+        let mut chunks = Vec::with_capacity(bvh.leaf_triangles().len() / 2 + 1);
         // A root that is a leaf (a mesh of a few triangles) is the root's
         // only lane.
         let lanes = if bin[0].count > 0 {
@@ -74,8 +90,57 @@ impl Wide {
         } else {
             vec![bin[0].first as usize, bin[0].first as usize + 1]
         };
-        collapse(bin, lanes, &mut nodes);
-        Wide { nodes }
+        collapse(bin, lanes, &mut nodes, &mut chunks);
+        let tris = bvh.leaf_triangles();
+        // Lanes past a chunk's triangles repeat its last one, as the batch
+        // form's own copies do.
+        let lanes_of = |&(first, len): &(u32, u32)| -> LeafLanes<f64> {
+            let mut l = [[[0.0; MAX_LEAF]; 3]; 3];
+            for k in 0..MAX_LEAF {
+                let tri = &tris[(first + (k as u32).min(len - 1)) as usize];
+                for (j, v) in tri.iter().enumerate() {
+                    for (i, x) in crate::arith::real::v3_f64::<F>(*v).into_iter().enumerate() {
+                        l[j][i][k] = x;
+                    }
+                }
+            }
+            l
+        };
+        let leaves = if F::PRECISION == f32::MANTISSA_DIGITS {
+            // Exact: the coordinates are f32 values.
+            Leaves::F32(
+                chunks
+                    .iter()
+                    .map(|c| lanes_of(c).map(|v| v.map(|a| a.map(|x| x as f32))))
+                    .collect(),
+            )
+        } else {
+            Leaves::F64(chunks.iter().map(lanes_of).collect())
+        };
+        Wide {
+            nodes,
+            chunks,
+            leaves,
+        }
+    }
+
+    /// Chunk `c`'s first leaf position and number of triangles.
+    #[inline]
+    pub(crate) fn chunk(&self, c: usize) -> (usize, usize) {
+        let (first, len) = self.chunks[c];
+        (first as usize, len as usize)
+    }
+
+    /// The batch robust triangle test of `ray` against chunk `c`'s
+    /// triangles (lane `k`: leaf position `chunk(c).0 + k`), `t` rounded
+    /// to `P`.
+    #[inline]
+    pub(crate) fn leaf_hits<P: Real>(&self, c: usize, ray: &TriangleRay) -> Hits<P, MAX_LEAF> {
+        let len = self.chunks[c].1 as usize;
+        match &self.leaves {
+            Leaves::F32(l) => batch::one_ray_of::<P, _, MAX_LEAF>(ray, &l[c], len),
+            Leaves::F64(l) => batch::one_ray_of::<P, _, MAX_LEAF>(ray, &l[c], len),
+        }
     }
 
     /// The wide nodes, the root first.
@@ -86,11 +151,17 @@ impl Wide {
 
     /// Bytes held.
     pub(crate) fn heap_bytes(&self) -> usize {
+        let leaves = match &self.leaves {
+            Leaves::F32(l) => l.capacity() * std::mem::size_of::<LeafLanes<f32>>(),
+            Leaves::F64(l) => l.capacity() * std::mem::size_of::<LeafLanes<f64>>(),
+        };
         self.nodes.capacity() * std::mem::size_of::<WideNode>()
+            + self.chunks.capacity() * 8
+            + leaves
     }
 
     /// Walks the hierarchy nearest box first, over `[tmin, tmax]`.
-    /// `leaf(first, count)` visits a leaf's positions and returns the end
+    /// `leaf(first, count)` visits a leaf's chunks and returns the end
     /// of the interval still searched (at most the previous one); a box
     /// whose lower bound of entry lies beyond that end is not visited.
     /// Returns the boxes tested. Exact when [`WideRay::enter`] is
@@ -112,16 +183,21 @@ impl Wide {
         let mut end = tmax;
         let mut boxes = 0u64;
         // Each inner node visited replaces its entry by at most WIDTH.
-        let root = Entry {
+        // Left uninitialised: a few kilobytes written a ray cost more than
+        // a whole traversal of a coherent ray.
+        let mut stack =
+            [const { std::mem::MaybeUninit::<Entry>::uninit() }; (WIDTH - 1) * MAX_DEPTH + 1];
+        stack[0].write(Entry {
             near: f64::NEG_INFINITY,
             first: 0,
             count: 0,
-        };
-        let mut stack = [root; (WIDTH - 1) * MAX_DEPTH + 1];
+        });
         let mut top = 1usize;
         while top > 0 {
             top -= 1;
-            let Entry { near, first, count } = stack[top];
+            // SAFETY: every entry below `top` has been written (the root
+            // above, the others where `top` is raised below).
+            let Entry { near, first, count } = unsafe { stack[top].assume_init() };
             if near > end {
                 continue;
             }
@@ -148,11 +224,11 @@ impl Wide {
                 n += 1;
             }
             for &(near, lane) in &met[..n] {
-                stack[top] = Entry {
+                stack[top].write(Entry {
                     near,
                     first: node.first[lane],
                     count: node.count[lane],
-                };
+                });
                 top += 1;
             }
         }
@@ -161,8 +237,14 @@ impl Wide {
 }
 
 /// Appends the wide node of the binary nodes `lanes` (and, first, its
-/// index; then the wide nodes below it) and returns its index.
-fn collapse(bin: &[Node], mut lanes: Vec<usize>, out: &mut Vec<WideNode>) -> u32 {
+/// index; then the wide nodes below it) and returns its index; a leaf's
+/// triangles are appended to `chunks` in chunks of at most [`MAX_LEAF`].
+fn collapse(
+    bin: &[Node],
+    mut lanes: Vec<usize>,
+    out: &mut Vec<WideNode>,
+    chunks: &mut Vec<(u32, u32)>,
+) -> u32 {
     while lanes.len() < WIDTH {
         let Some(k) = (0..lanes.len())
             .filter(|&k| bin[lanes[k]].count == 0)
@@ -184,11 +266,14 @@ fn collapse(bin: &[Node], mut lanes: Vec<usize>, out: &mut Vec<WideNode>) -> u32
             w.max[k][lane] = n.max[k];
         }
         if n.count > 0 {
-            w.first[lane] = n.first;
-            w.count[lane] = n.count;
+            w.first[lane] = chunks.len() as u32;
+            for start in (n.first..n.first + n.count).step_by(MAX_LEAF) {
+                chunks.push((start, (n.first + n.count - start).min(MAX_LEAF as u32)));
+            }
+            w.count[lane] = chunks.len() as u32 - w.first[lane];
         } else {
             let children = vec![n.first as usize, n.first as usize + 1];
-            w.first[lane] = collapse(bin, children, out);
+            w.first[lane] = collapse(bin, children, out, chunks);
         }
     }
     w.occupied = lanes.len() as u8;
@@ -291,8 +376,7 @@ impl Kernel<WIDTH> for Enter<'_> {
         let mut inside = L::Mask::first(usize::from(node.occupied));
         for k in 0..3 {
             let o = L::splat(ray.origin[k]);
-            let lo = L::from_array(node.min[k].map(f64::from));
-            let hi = L::from_array(node.max[k].map(f64::from));
+            let (lo, hi): (L, L) = (node.min[k].lanes(), node.max[k].lanes());
             let (enter, leave) = match ray.axis[k] {
                 Axis::Unbounded => continue,
                 Axis::Parallel => {
@@ -502,8 +586,13 @@ mod tests {
                     stack.push(w.first[l] as usize);
                     continue;
                 }
-                for p in w.first[l]..w.first[l] + w.count[l] {
-                    let prim = bvh.prim(p as usize);
+                let chunks = w.first[l] as usize..(w.first[l] + w.count[l]) as usize;
+                let positions = chunks.flat_map(|c| {
+                    let (first, len) = wide.chunk(c);
+                    first..first + len
+                });
+                for p in positions {
+                    let prim = bvh.prim(p);
                     seen[prim as usize] += 1;
                     for x in mesh.triangle(prim).map(|v| v.to_array()) {
                         for (k, x) in x.into_iter().enumerate() {

@@ -310,9 +310,18 @@ fn kernel<P: Real, R: Spread<N>, V: Spread<N>, L: Lanes<N>, const N: usize>(
 ) -> Hits<P, N> {
     const { assert!(N >= 1 && N <= 32, "1 to 32 lanes") };
     let splat = L::splat;
-    let o: [L; 3] = s.origin.map(|x| x.lanes());
-    let d: [L; 3] = s.dir.map(|x| x.lanes());
-    let v: [[L; 3]; 3] = s.vertices.map(|vj| vj.map(|x| x.lanes()));
+    // Written out, not `map`: `map` is not always inlined, and the AVX
+    // lanes must not leave their AVX-compiled kernel.
+    #[inline(always)]
+    fn lanes3<S: Spread<N>, L: Lanes<N>, const N: usize>(v: &[S; 3]) -> [L; 3] {
+        [v[0].lanes(), v[1].lanes(), v[2].lanes()]
+    }
+    let (o, d): ([L; 3], [L; 3]) = (lanes3(s.origin), lanes3(s.dir));
+    let v: [[L; 3]; 3] = [
+        lanes3(&s.vertices[0]),
+        lanes3(&s.vertices[1]),
+        lanes3(&s.vertices[2]),
+    ];
     let ([a, b, c], [bc, _, _], e) = edge_functions(o, d, v);
     let mut m = splat(0.0);
     for x in [a, b, c] {
@@ -435,6 +444,19 @@ fn finish<P: Real, R: Spread<N>, V: Spread<N>, L: Lanes<N>, const N: usize>(
 #[inline]
 pub fn one_ray<P: Real, const N: usize>(ray: &TriangleRay, tris: &Triangles<N>) -> Hits<P, N> {
     dispatch(&ray.against(&tris.vertices, tris.len))
+}
+
+/// [`one_ray`] against triangles stored as lanes (`vertices[j][i][k]`:
+/// vertex `j`, axis `i`, lane `k`; f32 lanes are held exactly in f64), the
+/// first `len` of them (the others copies of a taken one): the same
+/// verdicts as `one_ray` of the same triangles.
+#[inline]
+pub(crate) fn one_ray_of<P: Real, V: Spread<N>, const N: usize>(
+    ray: &TriangleRay,
+    vertices: &[[V; 3]; 3],
+    len: usize,
+) -> Hits<P, N> {
+    dispatch(&ray.against(vertices, len))
 }
 
 /// Up to `N` rays against one triangle: lane `k` is
