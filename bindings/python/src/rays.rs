@@ -182,7 +182,11 @@ fn array<'py>(py: Python<'py>, typecode: &str, bytes: &[u8]) -> PyResult<Bound<'
 
 /// The bytes of a column, in native order.
 fn bytes<T: Copy, const W: usize>(xs: &[T], to: impl Fn(T) -> [u8; W]) -> Vec<u8> {
-    xs.iter().flat_map(|&x| to(x)).collect()
+    let mut out = Vec::with_capacity(xs.len() * W);
+    for &x in xs {
+        out.extend_from_slice(&to(x));
+    }
+    out
 }
 
 /// The columns as the dict `Scene.closest_hits` returns.

@@ -281,7 +281,7 @@ impl<P: Real> Nearest<P> {
     /// midpoint of `Q` (rare: the exact `t` within about a `P` ulp of
     /// one), and only then is the exact `t` computed (double rounding
     /// could be wrong there). A finer `Q`: from the exact `t`.
-    fn rounded<Q: Real>(mut self) -> Option<RoundedHit<Q>> {
+    fn rounded<Q: Real>(&mut self) -> Option<RoundedHit<Q>> {
         let first = self.first.as_mut()?;
         let c = match self.ties.iter_mut().min_by_key(|c| c.prim) {
             Some(tie) if tie.prim < first.prim => tie,
@@ -419,7 +419,8 @@ impl<F: Real> SceneOf<F> {
         interval: &IntervalOf<F>,
         c: &Conventions,
     ) -> (ClosestHit, Work) {
-        let (nearest, work) = self.nearest(ray, interval, c);
+        let mut nearest = Nearest::default();
+        let work = self.nearest(ray, interval, c, &mut nearest);
         (nearest.finish(), work)
     }
 
@@ -433,22 +434,26 @@ impl<F: Real> SceneOf<F> {
         interval: &IntervalOf<F>,
         c: &Conventions,
     ) -> (Option<RoundedHit<P>>, Work) {
-        let (nearest, work) = self.nearest(ray, interval, c);
+        // Filled in place: a candidate is a few hundred bytes, which a
+        // returned value would copy.
+        let mut nearest = Nearest::default();
+        let work = self.nearest(ray, interval, c, &mut nearest);
         (nearest.rounded::<P>(), work)
     }
 
-    /// The traversal: the candidates at the least exact `t`.
+    /// The traversal: the candidates at the least exact `t`, offered to
+    /// `nearest`.
     fn nearest(
         &self,
         ray: &RayOf<F>,
         interval: &IntervalOf<F>,
         c: &Conventions,
-    ) -> (Nearest<F>, Work) {
+        nearest: &mut Nearest<F>,
+    ) -> Work {
         let origin = v3_f64::<F>(ray.origin());
         let dir = v3_f64::<F>(ray.dir());
         let tmin = interval.tmin().to_f64();
         let tmax = interval.tmax().to_f64();
-        let mut nearest = Nearest::<F>::default();
         // The end of the interval still searched: it holds the exact best t.
         let mut end = tmax;
         let tris = self.bvh.leaf_triangles();
@@ -500,8 +505,7 @@ impl<F: Real> SceneOf<F> {
         let nodes = self
             .wide
             .traverse(&WideRay::new(origin, dir), tmin, tmax, leaf);
-        let work = Work { nodes, triangles };
-        (nearest, work)
+        Work { nodes, triangles }
     }
 
     /// The exact decision of the ray against one triangle of the mesh

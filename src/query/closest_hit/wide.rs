@@ -165,22 +165,48 @@ impl Wide {
     /// of the interval still searched (at most the previous one); a box
     /// whose lower bound of entry lies beyond that end is not visited.
     /// Returns the boxes tested. Exact when [`WideRay::enter`] is
-    /// conservative.
+    /// conservative. The whole walk runs at the instruction set of the
+    /// box test's lanes (one dispatch a ray, not one a node).
     #[inline]
     pub(crate) fn traverse(
         &self,
         ray: &WideRay,
         tmin: f64,
         tmax: f64,
-        mut leaf: impl FnMut(usize, usize) -> f64,
+        leaf: impl FnMut(usize, usize) -> f64,
     ) -> u64 {
+        dispatch(&Walk {
+            wide: self,
+            ray,
+            tmin,
+            tmax,
+            leaf: std::cell::RefCell::new(leaf),
+        })
+    }
+}
+
+/// [`Wide::traverse`] as a lane kernel.
+struct Walk<'a, Leaf> {
+    wide: &'a Wide,
+    ray: &'a WideRay,
+    tmin: f64,
+    tmax: f64,
+    leaf: std::cell::RefCell<Leaf>,
+}
+
+impl<Leaf: FnMut(usize, usize) -> f64> Kernel<WIDTH> for Walk<'_, Leaf> {
+    type Out = u64;
+    #[inline(always)]
+    fn run<L: Lanes<WIDTH>>(&self) -> u64 {
         #[derive(Clone, Copy)]
         struct Entry {
             near: f64,
             first: u32,
             count: u32,
         }
-        let mut end = tmax;
+        let (nodes, ray, tmin) = (&self.wide.nodes, self.ray, self.tmin);
+        let mut leaf = self.leaf.borrow_mut();
+        let mut end = self.tmax;
         let mut boxes = 0u64;
         // Each inner node visited replaces its entry by at most WIDTH.
         // Left uninitialised: a few kilobytes written a ray cost more than
@@ -202,11 +228,11 @@ impl Wide {
                 continue;
             }
             if count > 0 {
-                end = leaf(first as usize, count as usize);
+                end = (*leaf)(first as usize, count as usize);
                 continue;
             }
-            let node = &self.nodes[first as usize];
-            let (near, mut hit) = ray.enter(node, tmin, end);
+            let node = &nodes[first as usize];
+            let (near, mut hit) = enter::<L>(ray, node, tmin, end);
             boxes += u64::from(node.occupied);
             // The lanes met, farthest first, so that the nearest is popped
             // next.
@@ -348,54 +374,51 @@ impl WideRay {
     /// there (clear: it certainly does not, or the lane is empty).
     #[inline]
     pub fn enter(&self, node: &WideNode, tmin: f64, tmax: f64) -> ([f64; WIDTH], u32) {
-        dispatch(&Enter {
-            ray: self,
-            node,
-            tmin,
-            tmax,
-        })
+        struct Enter<'a>(&'a WideRay, &'a WideNode, f64, f64);
+        impl Kernel<WIDTH> for Enter<'_> {
+            type Out = ([f64; WIDTH], u32);
+            #[inline(always)]
+            fn run<L: Lanes<WIDTH>>(&self) -> Self::Out {
+                enter::<L>(self.0, self.1, self.2, self.3)
+            }
+        }
+        dispatch(&Enter(self, node, tmin, tmax))
     }
 }
 
-/// [`WideRay::enter`] as a lane kernel.
-struct Enter<'a> {
-    ray: &'a WideRay,
-    node: &'a WideNode,
+/// [`WideRay::enter`] in lanes `L`.
+#[inline(always)]
+fn enter<L: Lanes<WIDTH>>(
+    ray: &WideRay,
+    node: &WideNode,
     tmin: f64,
     tmax: f64,
-}
-
-impl Kernel<WIDTH> for Enter<'_> {
-    type Out = ([f64; WIDTH], u32);
-    #[inline(always)]
-    fn run<L: Lanes<WIDTH>>(&self) -> Self::Out {
-        let (ray, node) = (self.ray, self.node);
-        let (widen, tiny) = (L::splat(WIDEN), L::splat(TINY_T));
-        let mut near = L::splat(self.tmin);
-        let mut far = L::splat(self.tmax);
-        let mut inside = L::Mask::first(usize::from(node.occupied));
-        for k in 0..3 {
-            let o = L::splat(ray.origin[k]);
-            let (lo, hi): (L, L) = (node.min[k].lanes(), node.max[k].lanes());
-            let (enter, leave) = match ray.axis[k] {
-                Axis::Unbounded => continue,
-                Axis::Parallel => {
-                    inside = inside & lo.le(o) & o.le(hi);
-                    continue;
-                }
-                Axis::Rising => (lo, hi),
-                Axis::Falling => (hi, lo),
-            };
-            let inv = L::splat(ray.inv[k]);
-            let (tn, tf) = ((enter - o) * inv, (leave - o) * inv);
-            let finite = tn.finite() & tf.finite();
-            let tn = tn - tn.abs() * widen - tiny;
-            let tf = tf + tf.abs() * widen + tiny;
-            near = L::select(finite, near.max(tn), near);
-            far = L::select(finite, far.min(tf), far);
-        }
-        (near.to_array(), (inside & near.le(far)).bits())
+) -> ([f64; WIDTH], u32) {
+    let (widen, tiny) = (L::splat(WIDEN), L::splat(TINY_T));
+    let mut near = L::splat(tmin);
+    let mut far = L::splat(tmax);
+    let mut inside = L::Mask::first(usize::from(node.occupied));
+    for k in 0..3 {
+        let o = L::splat(ray.origin[k]);
+        let (lo, hi): (L, L) = (node.min[k].lanes(), node.max[k].lanes());
+        let (enter, leave) = match ray.axis[k] {
+            Axis::Unbounded => continue,
+            Axis::Parallel => {
+                inside = inside & lo.le(o) & o.le(hi);
+                continue;
+            }
+            Axis::Rising => (lo, hi),
+            Axis::Falling => (hi, lo),
+        };
+        let inv = L::splat(ray.inv[k]);
+        let (tn, tf) = ((enter - o) * inv, (leave - o) * inv);
+        let finite = tn.finite() & tf.finite();
+        let tn = tn - tn.abs() * widen - tiny;
+        let tf = tf + tf.abs() * widen + tiny;
+        near = L::select(finite, near.max(tn), near);
+        far = L::select(finite, far.min(tf), far);
     }
+    (near.to_array(), (inside & near.le(far)).bits())
 }
 
 #[cfg(test)]
