@@ -235,6 +235,8 @@ pub trait Lanes<const N: usize>:
     fn splat(x: f64) -> Self;
     /// The lanes of an array.
     fn from_array(a: [f64; N]) -> Self;
+    /// The lanes of an array of f32, each held exactly.
+    fn from_f32(a: [f32; N]) -> Self;
     /// The lanes as an array.
     fn to_array(self) -> [f64; N];
     /// `|x|`.
@@ -305,6 +307,14 @@ impl<const N: usize> Lanes<N> for F64s<N> {
     #[inline(always)]
     fn from_array(a: [f64; N]) -> Self {
         F64s(a)
+    }
+    #[inline(always)]
+    fn from_f32(a: [f32; N]) -> Self {
+        let mut out = [0.0; N];
+        for k in 0..N {
+            out[k] = f64::from(a[k]);
+        }
+        F64s(out)
     }
     #[inline(always)]
     fn to_array(self) -> [f64; N] {
@@ -517,11 +527,7 @@ impl<const N: usize> Spread<N> for [f64; N] {
 impl<const N: usize> Spread<N> for [f32; N] {
     #[inline(always)]
     fn lanes<L: Lanes<N>>(self) -> L {
-        let mut a = [0.0; N];
-        for k in 0..N {
-            a[k] = f64::from(self[k]);
-        }
-        L::from_array(a)
+        L::from_f32(self)
     }
     #[inline(always)]
     fn at(self, k: usize) -> f64 {
@@ -676,6 +682,16 @@ mod avx {
             // reads 4 from `4r < 8`.
             Avx(each_register!(N, |r| unsafe {
                 _mm256_loadu_pd(buf.as_ptr().add(4 * r))
+            }))
+        }
+        #[inline(always)]
+        fn from_f32(a: [f32; N]) -> Self {
+            let mut buf = [0.0f32; 8];
+            buf[..N].copy_from_slice(&a);
+            // SAFETY: the type's doc; `buf` holds 8 values, register `r`
+            // reads 4 from `4r < 8`, widened exactly.
+            Avx(each_register!(N, |r| unsafe {
+                _mm256_cvtps_pd(_mm_loadu_ps(buf.as_ptr().add(4 * r)))
             }))
         }
         #[inline(always)]
@@ -856,6 +872,40 @@ mod tests {
         fn run<L: Lanes<N>>(&self) -> u32 {
             L::Mask::first(self.0).bits()
         }
+    }
+
+    /// f32 lanes widened, at the instruction set `dispatch` picks.
+    struct Widen([f32; 8]);
+    impl<const N: usize> Kernel<N> for Widen {
+        type Out = [f64; N];
+        #[inline(always)]
+        fn run<L: Lanes<N>>(&self) -> [f64; N] {
+            L::from_f32(std::array::from_fn(|k| self.0[k])).to_array()
+        }
+    }
+
+    #[test]
+    fn f32_lanes_widen_exactly_at_every_instruction_set() {
+        let x = [
+            1.5,
+            -0.0,
+            f32::MAX,
+            f32::from_bits(1),
+            f32::INFINITY,
+            0.1,
+            -3.25,
+            f32::MIN,
+        ];
+        let widened = x.map(f64::from);
+        assert_eq!(
+            dispatch::<Widen, 8>(&Widen(x)).map(f64::to_bits),
+            widened.map(f64::to_bits)
+        );
+        let four: [f64; 4] = dispatch::<Widen, 4>(&Widen(x));
+        assert_eq!(
+            four.map(f64::to_bits),
+            std::array::from_fn(|k| widened[k].to_bits())
+        );
     }
 
     #[test]

@@ -336,14 +336,21 @@ const TINY_T: f64 = f64::MIN_POSITIVE * 16_777_216.0;
 /// relative error far beyond `u`), the product (relative `u` when normal,
 /// `2^-1075` absolute when subnormal). So a finite computed end `c` of an
 /// exact end `e` has `|c − e| ≤ γ₃|e| + 2^-1075` (`γ₃ = 3u/(1 − 3u)`).
-/// The near end is moved to `c − 8u|c| − τ` and the far end to
-/// `c + 8u|c| + τ` (`τ = 2^-998`): each of those two operations rounds by
-/// at most `u` of its result, so the moved end is at least
-/// `c ∓ 6.9u|c| ∓ τ/2`, beyond `e`. A lane whose ends are not finite (the
-/// difference or the product overflowing, a box end at `±∞` for an f64
-/// mesh) takes the axis as unbounded. The test may visit a box the ray
-/// misses, never reject one it meets within `[tmin, tmax]`; f32 inputs
-/// never overflow in f64.
+///
+/// The ends are widened once, after the axes: the computed near end
+/// `n = max(tmin, c₀, c₁, c₂)` (a maximum rounds nothing) is `tmin`, which
+/// is exact, or the computed end `c` of one axis, whose exact end `e` is
+/// at most the exact near end; so the exact near end is at least
+/// `n − γ₃|e| − 2^-1075 ≥ n − 3.01u|n| − 2^-1074`, and likewise the exact
+/// far end at most `f + 3.01u|f| + 2^-1074` for the computed far end `f`.
+/// The test compares `n − 8u|n| − τ` with `f + 8u|f| + τ` (`τ = 2^-998`):
+/// each of those two operations rounds by at most `u` of its result, so
+/// the moved ends are at least `6.9u|·| + τ/2` beyond the computed ones,
+/// and so beyond the exact ones. A lane whose ends on an axis are not
+/// finite (the difference or the product overflowing, a box end at `±∞`
+/// for an f64 mesh) takes that axis as unbounded. The test may visit a
+/// box the ray misses, never reject one it meets within `[tmin, tmax]`;
+/// f32 inputs never overflow in f64.
 #[derive(Debug, Clone, Copy)]
 pub struct WideRay {
     origin: [f64; 3],
@@ -413,11 +420,11 @@ fn enter<L: Lanes<WIDTH>>(
         let inv = L::splat(ray.inv[k]);
         let (tn, tf) = ((enter - o) * inv, (leave - o) * inv);
         let finite = tn.finite() & tf.finite();
-        let tn = tn - tn.abs() * widen - tiny;
-        let tf = tf + tf.abs() * widen + tiny;
         near = L::select(finite, near.max(tn), near);
         far = L::select(finite, far.min(tf), far);
     }
+    let near = near - near.abs() * widen - tiny;
+    let far = far + far.abs() * widen + tiny;
     (near.to_array(), (inside & near.le(far)).bits())
 }
 
