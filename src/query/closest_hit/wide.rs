@@ -1,7 +1,8 @@
 //! The exact engine's hierarchy: the binary one ([`super::bvh`])
-//! collapsed to nodes of up to [`WIDTH`] children, whose boxes are stored
-//! side by side (one lane each) and tested at once, in f32 lanes
-//! ([`WideRay`]) wherever the ray's coordinates are f32 values.
+//! collapsed to nodes of up to [`WIDTH`] children, whose f32 boxes are
+//! stored side by side (one lane each) and tested at once in f64 lanes
+//! ([`WideRay`]: one AVX2 register where the processor has it), and whose
+//! leaves' triangles are stored as the batch triangle test's lanes.
 //!
 //! Collapsing keeps every box of the binary hierarchy: a wide node's
 //! lanes are binary nodes, each with the box built for it, so a lane's box
