@@ -74,14 +74,38 @@ fn check_shape(shape: &[usize], name: &str) -> PyResult<()> {
     }
 }
 
-/// The answers, column by column (see `Scene.closest_hits`).
+/// One ray's answer, as the columns of `Scene.closest_hits` hold it.
+#[derive(Clone, Copy)]
+struct Row {
+    t_nearest: f64,
+    prim: i64,
+    hit: u8,
+    location: i8,
+    front_face: i8,
+}
+
+impl Row {
+    fn new(hit: bool, t: f64, prim: i64, l: Option<Location>, f: Option<bool>) -> Row {
+        Row {
+            t_nearest: t,
+            prim,
+            hit: u8::from(hit),
+            location: match l {
+                Some(Location::Interior) => 0,
+                Some(Location::Edge) => 1,
+                Some(Location::Vertex) => 2,
+                _ => -1,
+            },
+            front_face: f.map_or(-1, i8::from),
+        }
+    }
+}
+
+/// The answers, a row a ray (one push a ray; the columns are taken out
+/// once, in `columns`).
 #[derive(Default)]
 struct Columns {
-    hit: Vec<u8>,
-    t_nearest: Vec<f64>,
-    prim: Vec<i64>,
-    location: Vec<i8>,
-    front_face: Vec<i8>,
+    rows: Vec<Row>,
     /// With `full`: each ray's exact `t` and every triangle attaining it.
     exact: Vec<(Option<String>, Vec<u32>)>,
 }
@@ -89,34 +113,17 @@ struct Columns {
 impl Columns {
     fn with_capacity(n: usize, full: bool) -> Columns {
         Columns {
-            hit: Vec::with_capacity(n),
-            t_nearest: Vec::with_capacity(n),
-            prim: Vec::with_capacity(n),
-            location: Vec::with_capacity(n),
-            front_face: Vec::with_capacity(n),
+            rows: Vec::with_capacity(n),
             exact: Vec::with_capacity(if full { n } else { 0 }),
         }
     }
 
     fn push(&mut self, hit: bool, t: f64, prim: i64, l: Option<Location>, f: Option<bool>) {
-        self.hit.push(u8::from(hit));
-        self.t_nearest.push(t);
-        self.prim.push(prim);
-        self.location.push(match l {
-            Some(Location::Interior) => 0,
-            Some(Location::Edge) => 1,
-            Some(Location::Vertex) => 2,
-            _ => -1,
-        });
-        self.front_face.push(f.map_or(-1, i8::from));
+        self.rows.push(Row::new(hit, t, prim, l, f));
     }
 
     fn append(&mut self, mut o: Columns) {
-        self.hit.append(&mut o.hit);
-        self.t_nearest.append(&mut o.t_nearest);
-        self.prim.append(&mut o.prim);
-        self.location.append(&mut o.location);
-        self.front_face.append(&mut o.front_face);
+        self.rows.append(&mut o.rows);
         self.exact.append(&mut o.exact);
     }
 }
@@ -181,10 +188,10 @@ fn array<'py>(py: Python<'py>, typecode: &str, bytes: &[u8]) -> PyResult<Bound<'
 }
 
 /// The bytes of a column, in native order.
-fn bytes<T: Copy, const W: usize>(xs: &[T], to: impl Fn(T) -> [u8; W]) -> Vec<u8> {
-    let mut out = Vec::with_capacity(xs.len() * W);
-    for &x in xs {
-        out.extend_from_slice(&to(x));
+fn bytes<const W: usize>(rows: &[Row], to: impl Fn(&Row) -> [u8; W]) -> Vec<u8> {
+    let mut out = Vec::with_capacity(rows.len() * W);
+    for r in rows {
+        out.extend_from_slice(&to(r));
     }
     out
 }
@@ -192,20 +199,16 @@ fn bytes<T: Copy, const W: usize>(xs: &[T], to: impl Fn(T) -> [u8; W]) -> Vec<u8
 /// The columns as the dict `Scene.closest_hits` returns.
 fn columns<'py>(py: Python<'py>, c: Columns, full: bool) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
-    d.set_item("hit", array(py, "B", &c.hit)?)?;
-    d.set_item(
-        "t_nearest",
-        array(py, "d", &bytes(&c.t_nearest, f64::to_ne_bytes))?,
-    )?;
-    d.set_item("prim", array(py, "q", &bytes(&c.prim, i64::to_ne_bytes))?)?;
-    d.set_item(
-        "location",
-        array(py, "b", &bytes(&c.location, i8::to_ne_bytes))?,
-    )?;
-    d.set_item(
-        "front_face",
-        array(py, "b", &bytes(&c.front_face, i8::to_ne_bytes))?,
-    )?;
+    let r = &c.rows;
+    d.set_item("hit", array(py, "B", &bytes(r, |r| [r.hit]))?)?;
+    let t = bytes(r, |r| r.t_nearest.to_ne_bytes());
+    d.set_item("t_nearest", array(py, "d", &t)?)?;
+    let prim = bytes(r, |r| r.prim.to_ne_bytes());
+    d.set_item("prim", array(py, "q", &prim)?)?;
+    let location = bytes(r, |r| r.location.to_ne_bytes());
+    d.set_item("location", array(py, "b", &location)?)?;
+    let front = bytes(r, |r| r.front_face.to_ne_bytes());
+    d.set_item("front_face", array(py, "b", &front)?)?;
     if full {
         let (ts, prims): (Vec<Option<String>>, Vec<Vec<u32>>) = c.exact.into_iter().unzip();
         d.set_item("t", PyList::new(py, ts)?)?;
