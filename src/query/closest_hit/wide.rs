@@ -14,7 +14,8 @@
 use super::bvh::{BvhOf, MAX_DEPTH, MAX_LEAF, Node};
 use crate::arith::Real;
 use crate::arith::lanes::{Kernel, LaneMask, Lanes, Spread, dispatch};
-use crate::query::triangle::batch::{self, Hits, TriangleRay};
+use crate::arith::real::v3_f64;
+use crate::query::triangle::batch::{self, Hits, TriangleRay, Triangles};
 
 /// Children of a wide node.
 pub const WIDTH: usize = 4;
@@ -93,19 +94,12 @@ impl Wide {
         };
         collapse(bin, lanes, &mut nodes, &mut chunks);
         let tris = bvh.leaf_triangles();
-        // Lanes past a chunk's triangles repeat its last one, as the batch
-        // form's own copies do.
+        // The batch form's own constructor (unused lanes repeat the last
+        // triangle), kept as f64 lanes or narrowed below.
         let lanes_of = |&(first, len): &(u32, u32)| -> LeafLanes<f64> {
-            let mut l = [[[0.0; MAX_LEAF]; 3]; 3];
-            for k in 0..MAX_LEAF {
-                let tri = &tris[(first + (k as u32).min(len - 1)) as usize];
-                for (j, v) in tri.iter().enumerate() {
-                    for (i, x) in crate::arith::real::v3_f64::<F>(*v).into_iter().enumerate() {
-                        l[j][i][k] = x;
-                    }
-                }
-            }
-            l
+            let first = first as usize;
+            Triangles::<MAX_LEAF>::from_fn(len as usize, |k| tris[first + k].map(v3_f64::<F>))
+                .vertices
         };
         let leaves = if F::PRECISION == f32::MANTISSA_DIGITS {
             // Exact: the coordinates are f32 values.
